@@ -1,0 +1,36 @@
+"""Controllers of the 3-RRR robot: `smc` (eq. 7), `ansmc_pid` (method [20], eq. 29) and the
+proposed `ansmc_itsm` (eqs. 9, 18-20), as CasADi functions with one common signature.
+
+See :func:`make_controller` and SPEC §6.
+"""
+
+from .gains import (
+    CONTROLLER_NAMES,
+    AdaptParams,
+    ITSMGains,
+    PIDGains,
+    RBFParams,
+    SMCGains,
+    default_gains,
+    from_dict,
+    gains_class,
+    gains_from_toml,
+)
+from .laws import INPUT_NAMES, OUTPUT_NAMES, Controller, make_controller
+
+__all__ = [
+    "CONTROLLER_NAMES",
+    "INPUT_NAMES",
+    "OUTPUT_NAMES",
+    "AdaptParams",
+    "Controller",
+    "ITSMGains",
+    "PIDGains",
+    "RBFParams",
+    "SMCGains",
+    "default_gains",
+    "from_dict",
+    "gains_class",
+    "gains_from_toml",
+    "make_controller",
+]

@@ -1,0 +1,386 @@
+"""Controller gains: validated, immutable, Table II defaults.
+
+Every gain of the three controllers (SPEC §6, paper Table II) lives in a frozen dataclass.
+Per-joint gains are tuples of 3 floats (the diagonals of the paper's diagonal matrices); a
+scalar given for a per-joint gain is broadcast to all three joints. Validation happens in
+``__post_init__`` and raises :class:`ValueError` naming the field and the offending value.
+
+Gains can be built from a mapping (for instance a TOML table) with :func:`from_dict` or from a
+TOML file with :func:`gains_from_toml`; unknown keys are rejected with a close-match suggestion.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import tomllib
+from collections.abc import Mapping
+from dataclasses import dataclass, field, fields
+from os import PathLike
+from typing import Any, Callable, TypeAlias
+
+Triple: TypeAlias = tuple[float, float, float]
+
+CONTROLLER_NAMES: tuple[str, str, str] = ("smc", "ansmc_pid", "ansmc_itsm")
+
+_N_JOINTS = 3
+
+
+def _number(owner: str, name: str, value: Any) -> float:
+    """Convert ``value`` to float, rejecting booleans and non-numbers with a named error."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ValueError(f"{owner}.{name} must be a number, got {value!r}")
+    return float(value)
+
+
+def _check(owner: str, name: str, value: float, ok: Callable[[float], bool], rule: str) -> float:
+    """Return ``value`` if it is finite and satisfies ``ok``, else raise a named ValueError."""
+    if not (math.isfinite(value) and ok(value)):
+        raise ValueError(f"{owner}.{name} must be {rule}, got {value!r}")
+    return value
+
+
+def _set_scalar(obj: Any, name: str, ok: Callable[[float], bool], rule: str) -> None:
+    """Validate and normalise the scalar field ``name`` of the frozen dataclass ``obj``."""
+    owner = type(obj).__name__
+    value = _check(owner, name, _number(owner, name, getattr(obj, name)), ok, rule)
+    object.__setattr__(obj, name, value)
+
+
+def _set_vector(
+    obj: Any, name: str, ok: Callable[[float], bool], rule: str, length: int | None = _N_JOINTS
+) -> None:
+    """Validate and normalise the sequence field ``name`` of the frozen dataclass ``obj``.
+
+    A scalar is broadcast to ``length`` entries; ``length=None`` accepts any non-empty length.
+    """
+    owner = type(obj).__name__
+    raw = getattr(obj, name)
+    if isinstance(raw, (int, float)) and not isinstance(raw, bool) and length is not None:
+        raw = (raw,) * length
+    if isinstance(raw, (str, bytes)) or not hasattr(raw, "__len__"):
+        raise ValueError(f"{owner}.{name} must be a sequence of numbers, got {raw!r}")
+    if (length is not None and len(raw) != length) or len(raw) == 0:
+        expected = f"{length}" if length is not None else "at least 1"
+        raise ValueError(f"{owner}.{name} must have {expected} entries, got {len(raw)}: {raw!r}")
+    values = tuple(
+        _check(owner, f"{name}[{i}]", _number(owner, f"{name}[{i}]", v), ok, rule)
+        for i, v in enumerate(raw)
+    )
+    object.__setattr__(obj, name, values)
+
+
+def _positive(v: float) -> bool:
+    return v > 0.0
+
+
+def _any(v: float) -> bool:
+    return True
+
+
+_POSITIVE = "positive and finite"
+
+
+@dataclass(frozen=True)
+class RBFParams:
+    """Radial basis function network of both neural controllers (eqs. 15-17, 20).
+
+    Parameters
+    ----------
+    width : float
+        Gaussian width b of every hidden node, in the units of the input x = [e; ė]
+        (rad and rad/s mixed, as in the paper), so σ_j = exp(−‖x − z_j‖² / b²). Default 5.
+    centers : tuple of float, shape (L,)
+        Centre value z_j of hidden node j, the same in all 6 input components
+        (rad / rad/s). Default 0.5·[−1.5, −1, −0.5, 0, 0.5, 1, 1.5], so L = 7.
+    Phi : tuple of 3 floats
+        Diagonal of the learning-rate matrix Φ in Ŵ̇ = σ·sᵀ·Φ, per output joint
+        (N m/rad, since σ is dimensionless and s is in rad/s). Default 500.
+    W0 : float
+        Initial weights Ŵ(0) = W0 · eye(L, 3) (N m). Default 0.1.
+    """
+
+    width: float = 5.0
+    centers: tuple[float, ...] = tuple(0.5 * v for v in (-1.5, -1.0, -0.5, 0.0, 0.5, 1.0, 1.5))
+    Phi: Triple = (500.0, 500.0, 500.0)
+    W0: float = 0.1
+
+    def __post_init__(self) -> None:
+        _set_scalar(self, "width", _positive, _POSITIVE)
+        _set_vector(self, "centers", _any, "finite", length=None)
+        _set_vector(self, "Phi", _positive, _POSITIVE)
+        _set_scalar(self, "W0", _any, "finite")
+
+    @property
+    def n_nodes(self) -> int:
+        """Number L of hidden nodes."""
+        return len(self.centers)
+
+
+@dataclass(frozen=True)
+class AdaptParams:
+    """Adaptive switching gain K̂ of both neural controllers (eq. 19).
+
+    Parameters
+    ----------
+    gamma : tuple of 3 floats
+        Adaptation rate γ_i in K̂̇_i = γ_i|s_i| (N m/rad). Default 0.1.
+    lam : tuple of 3 floats
+        Dead-zone half width λ_i: K̂_i adapts only while |s_i| > λ_i (rad/s). Default 2.
+    K0 : tuple of 3 floats
+        Initial gain K̂(0), non-negative (N m). Default 0.
+    """
+
+    gamma: Triple = (0.1, 0.1, 0.1)
+    lam: Triple = (2.0, 2.0, 2.0)
+    K0: Triple = (0.0, 0.0, 0.0)
+
+    def __post_init__(self) -> None:
+        _set_vector(self, "gamma", _positive, _POSITIVE)
+        _set_vector(self, "lam", _positive, _POSITIVE)
+        _set_vector(self, "K0", lambda v: v >= 0.0, "non-negative and finite")
+
+
+@dataclass(frozen=True)
+class SMCGains:
+    """Classic sliding mode controller `smc` (eq. 7, Table II).
+
+    Parameters
+    ----------
+    c : tuple of 3 floats
+        Surface slope in s = ė + c·e (1/s). Default 10.
+    kappa : tuple of 3 floats
+        Switching gain κ of κ·sgn(s) (N m). Default 0.9.
+    H : tuple of 3 floats
+        Linear reaching gain H of H·s (N m s/rad). Default 5.
+    """
+
+    c: Triple = (10.0, 10.0, 10.0)
+    kappa: Triple = (0.9, 0.9, 0.9)
+    H: Triple = (5.0, 5.0, 5.0)
+
+    def __post_init__(self) -> None:
+        for name in ("c", "kappa", "H"):
+            _set_vector(self, name, _positive, _POSITIVE)
+
+
+@dataclass(frozen=True)
+class PIDGains:
+    """Adaptive neural PID sliding mode controller `ansmc_pid`, method [20] (eq. 29, Table II).
+
+    Parameters
+    ----------
+    c : tuple of 3 floats
+        Proportional surface gain in s = ė + c·e + β∫e dt (1/s). Default 10.
+    beta : tuple of 3 floats
+        Integral surface gain β (1/s²). Default 0.01.
+    H : tuple of 3 floats
+        Linear reaching gain H of H·s (N m s/rad). Default 5.
+    rbf : RBFParams
+        Neural network parameters.
+    adapt : AdaptParams
+        Adaptive switching gain parameters.
+    """
+
+    c: Triple = (10.0, 10.0, 10.0)
+    beta: Triple = (0.01, 0.01, 0.01)
+    H: Triple = (5.0, 5.0, 5.0)
+    rbf: RBFParams = field(default_factory=RBFParams)
+    adapt: AdaptParams = field(default_factory=AdaptParams)
+
+    def __post_init__(self) -> None:
+        for name in ("c", "beta", "H"):
+            _set_vector(self, name, _positive, _POSITIVE)
+        _check_nested(self)
+
+
+@dataclass(frozen=True)
+class ITSMGains:
+    """Proposed adaptive neural integral terminal sliding mode controller `ansmc_itsm`
+    (eqs. 9, 18-20, Table II).
+
+    Parameters
+    ----------
+    c : tuple of 3 floats
+        Gain of the terminal term c_i|e_i|^m_i sgn(e_i) (rad^(1−m_i)/s). Default 10.
+    beta : tuple of 3 floats
+        Gain of the integral term β_i∫|e_i|^n_i sgn(e_i) dt (rad^(1−n_i)/s²). Default 0.01.
+    H : tuple of 3 floats
+        Linear reaching gain H of H·s (N m s/rad). Default 5.
+    p, q : float
+        Exponent m_i = p if |e_i| > 1 rad else q; p > 1, 0 < q < 1 (dimensionless).
+        Defaults 1.6, 0.8.
+    l, r : float
+        Exponent n_i = l if |e_i| > 1 rad else r; l > 1, 0 < r < 1 (dimensionless).
+        Defaults 1.6, 0.8.
+    eps : float
+        Regularisation of the singular factor |e_i|^(m_i−1) in B_i, replaced by
+        max(|e_i|, eps)^(m_i−1); 0 < eps < 1 so the p-regime (|e_i| > 1) is untouched (rad).
+        Default 1e-9.
+    rbf : RBFParams
+        Neural network parameters.
+    adapt : AdaptParams
+        Adaptive switching gain parameters.
+    """
+
+    c: Triple = (10.0, 10.0, 10.0)
+    beta: Triple = (0.01, 0.01, 0.01)
+    H: Triple = (5.0, 5.0, 5.0)
+    p: float = 1.6
+    q: float = 0.8
+    l: float = 1.6  # noqa: E741 (the paper's name)
+    r: float = 0.8
+    eps: float = 1e-9
+    rbf: RBFParams = field(default_factory=RBFParams)
+    adapt: AdaptParams = field(default_factory=AdaptParams)
+
+    def __post_init__(self) -> None:
+        for name in ("c", "beta", "H"):
+            _set_vector(self, name, _positive, _POSITIVE)
+        for name in ("p", "l"):
+            _set_scalar(self, name, lambda v: v > 1.0, "> 1 and finite")
+        for name in ("q", "r"):
+            _set_scalar(self, name, lambda v: 0.0 < v < 1.0, "in (0, 1)")
+        _set_scalar(self, "eps", lambda v: 0.0 < v < 1.0, "in (0, 1)")
+        _check_nested(self)
+
+
+Gains: TypeAlias = SMCGains | PIDGains | ITSMGains
+
+GAINS_CLASSES: dict[str, type[SMCGains] | type[PIDGains] | type[ITSMGains]] = {
+    "smc": SMCGains,
+    "ansmc_pid": PIDGains,
+    "ansmc_itsm": ITSMGains,
+}
+
+_NESTED: dict[str, type[RBFParams] | type[AdaptParams]] = {"rbf": RBFParams, "adapt": AdaptParams}
+
+
+def _check_nested(obj: PIDGains | ITSMGains) -> None:
+    """Reject nested parameter fields of the wrong type (e.g. a plain dict)."""
+    for name, cls in _NESTED.items():
+        if not isinstance(getattr(obj, name), cls):
+            raise ValueError(
+                f"{type(obj).__name__}.{name} must be a {cls.__name__}, "
+                f"got {getattr(obj, name)!r}"
+            )
+
+
+def _suggest(word: str, choices: list[str]) -> str:
+    """Return a ``"; did you mean 'x'?"`` suffix for the closest of ``choices``, or ``""``."""
+    close = difflib.get_close_matches(word, choices, n=1)
+    return f"; did you mean {close[0]!r}?" if close else ""
+
+
+def gains_class(name: str) -> type[SMCGains] | type[PIDGains] | type[ITSMGains]:
+    """Gains dataclass of controller ``name``.
+
+    Raises
+    ------
+    ValueError
+        If ``name`` is not one of :data:`CONTROLLER_NAMES` (with a close-match suggestion).
+    """
+    if name not in GAINS_CLASSES:
+        raise ValueError(
+            f"unknown controller {name!r}; expected one of {CONTROLLER_NAMES}"
+            + _suggest(name, list(CONTROLLER_NAMES))
+        )
+    return GAINS_CLASSES[name]
+
+
+def _build(cls: type, mapping: Mapping[str, Any], where: str) -> Any:
+    """Instantiate dataclass ``cls`` from ``mapping``, recursing into nested parameter tables."""
+    if not isinstance(mapping, Mapping):
+        raise ValueError(f"{where} must be a table of gains, got {mapping!r}")
+    known = [f.name for f in fields(cls)]
+    kwargs: dict[str, Any] = {}
+    for key, value in mapping.items():
+        if key not in known:
+            raise ValueError(
+                f"unknown key {key!r} in {where}; known keys: {', '.join(known)}"
+                + _suggest(key, known)
+            )
+        nested = _NESTED.get(key)
+        kwargs[key] = _build(nested, value, f"{where}.{key}") if nested else value
+    return cls(**kwargs)
+
+
+def default_gains(name: str) -> Gains:
+    """Table II gains of controller ``name``.
+
+    Parameters
+    ----------
+    name : str
+        One of :data:`CONTROLLER_NAMES`.
+
+    Returns
+    -------
+    SMCGains | PIDGains | ITSMGains
+        The default gains.
+
+    Raises
+    ------
+    ValueError
+        If ``name`` is not a known controller.
+    """
+    return gains_class(name)()
+
+
+def from_dict(name: str, mapping: Mapping[str, Any]) -> Gains:
+    """Build the gains of controller ``name`` from a mapping; absent keys keep Table II values.
+
+    Parameters
+    ----------
+    name : str
+        One of :data:`CONTROLLER_NAMES`.
+    mapping : Mapping
+        Gain fields of the matching dataclass; ``rbf`` and ``adapt`` are nested mappings
+        of :class:`RBFParams` and :class:`AdaptParams` fields.
+
+    Returns
+    -------
+    SMCGains | PIDGains | ITSMGains
+
+    Raises
+    ------
+    ValueError
+        Unknown controller or key (the message names it and suggests a close match), or an
+        invalid value (the message names the field).
+    """
+    return _build(gains_class(name), mapping, f"[{name}] gains")
+
+
+def gains_from_toml(path: str | PathLike[str]) -> Gains:
+    """Read controller gains from a TOML file.
+
+    The file names its controller with a top-level ``controller`` key; the other top-level
+    keys are the gain fields, and ``[rbf]`` / ``[adapt]`` tables hold the nested parameters::
+
+        controller = "ansmc_itsm"
+        c = [10.0, 10.0, 10.0]
+        eps = 1e-9
+        [rbf]
+        Phi = [500.0, 500.0, 500.0]
+        [adapt]
+        K0 = [0.0, 0.0, 0.0]
+
+    Parameters
+    ----------
+    path : str or PathLike
+        The TOML file.
+
+    Returns
+    -------
+    SMCGains | PIDGains | ITSMGains
+
+    Raises
+    ------
+    ValueError
+        Missing ``controller`` key, or any error of :func:`from_dict`.
+    """
+    with open(path, "rb") as fh:
+        table = tomllib.load(fh)
+    name = table.pop("controller", None)
+    if not isinstance(name, str):
+        raise ValueError(f"{path}: missing string key 'controller' (one of {CONTROLLER_NAMES})")
+    return from_dict(name, table)

@@ -1,0 +1,128 @@
+"""Numeric evaluation of the SymPy derivation (the ``numpy`` backend).
+
+The full-coordinate matrices of :mod:`ansmc.derive.symbolic` are compiled to
+NumPy with :func:`sympy.lambdify` for one geometry; the reduction to the
+active joints is then done numerically, exactly as the derivation states it:
+
+* ``S = [I; -Phi_d^-1 Phi_a]`` spans the motions allowed by the constraints
+  (``Phi_q S = 0``, ``Phi_a``, ``Phi_d`` the columns of the active and the
+  dependent coordinates);
+* ``dS = [0; -Phi_d^-1 dPhi_q S]`` from differentiating ``Phi_q S = 0``;
+* ``M = S^T M_q S``, ``C = S^T (M_q dS + C_q S)``.
+
+It also solves the unreduced system with Lagrange multipliers
+(:meth:`SymPyModel.kkt_accelerations`), a check on the reduction itself.
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+import sympy as sp
+
+from ansmc import kinematics
+from ansmc.derive.symbolic import SymbolicModel, derive, parameter_values
+from ansmc.geometry import Geometry
+
+__all__ = ["SymPyModel"]
+
+
+class SymPyModel:
+    """The SymPy-derived model, evaluated with NumPy for one geometry.
+
+    Configuration arguments are the platform pose ``X`` (3,); full
+    coordinates ``q`` (9,) follow from the closed-form IK.
+    """
+
+    def __init__(self, geom: Geometry, model: SymbolicModel | None = None) -> None:
+        self.geom = geom
+        model = derive() if model is None else model
+        q_sym = sp.symbols("q0:9")
+        dq_sym = sp.symbols("dq0:9")
+        # Derivatives first, so that q(t) inside them is not replaced on its own.
+        to_plain = {**dict(zip(model.dq, dq_sym)), **dict(zip(model.q, q_sym))}
+        values = {model.params[k]: v for k, v in parameter_values(geom).items()}
+
+        def compile_(expr: sp.Matrix, args: tuple) -> Callable[..., np.ndarray]:
+            plain = expr.subs(to_plain).subs(values)
+            return sp.lambdify(args, plain, modules="numpy", cse=True)
+
+        self._M_q = compile_(model.M_q, (q_sym,))
+        self._C_q = compile_(model.C_q, (q_sym, dq_sym))
+        self._Phi = compile_(model.Phi, (q_sym,))
+        self._Phi_q = compile_(model.Phi_q, (q_sym,))
+        self._dPhi_q = compile_(model.dPhi_q, (q_sym, dq_sym))
+
+    # ------------------------------------------------------------ coordinates
+    def full_coordinates(self, X: np.ndarray) -> np.ndarray:
+        """q = (theta_a, theta_p, x, y, phi), (9,), from the pose X by IK."""
+        theta_a, theta_p = kinematics.ik(self.geom, X)
+        return np.concatenate([theta_a, theta_p, np.asarray(X, dtype=float)])
+
+    def constraint_residual(self, q: np.ndarray) -> np.ndarray:
+        """Phi(q), (6,), m: zero on the loop closure."""
+        return np.asarray(self._Phi(q), dtype=float).ravel()
+
+    def S(self, q: np.ndarray) -> np.ndarray:
+        """Basis of the constrained velocities, (9, 3): ``dq = S dtheta_a``."""
+        Phi_q = np.asarray(self._Phi_q(q), dtype=float)
+        S = np.zeros((9, 3))
+        S[:3] = np.eye(3)
+        S[3:] = -np.linalg.solve(Phi_q[:, 3:], Phi_q[:, :3])
+        return S
+
+    def dS(self, q: np.ndarray, dq: np.ndarray, S: np.ndarray) -> np.ndarray:
+        """Time derivative of S, (9, 3), from ``d/dt (Phi_q S) = 0``."""
+        Phi_q = np.asarray(self._Phi_q(q), dtype=float)
+        dS = np.zeros((9, 3))
+        dS[3:] = -np.linalg.solve(Phi_q[:, 3:], np.asarray(self._dPhi_q(q, dq), dtype=float) @ S)
+        return dS
+
+    # --------------------------------------------------------------- dynamics
+    def mass_matrix(self, X: np.ndarray) -> np.ndarray:
+        """Reduced mass matrix ``S^T M_q S``, (3, 3), kg m^2."""
+        q = self.full_coordinates(X)
+        S = self.S(q)
+        return S.T @ np.asarray(self._M_q(q), dtype=float) @ S
+
+    def coriolis_matrix(self, X: np.ndarray, dtheta_a: np.ndarray) -> np.ndarray:
+        """Reduced Coriolis matrix ``S^T (M_q dS + C_q S)``, (3, 3), kg m^2/s."""
+        q = self.full_coordinates(X)
+        S = self.S(q)
+        dq = S @ np.asarray(dtheta_a, dtype=float)
+        M_q = np.asarray(self._M_q(q), dtype=float)
+        C_q = np.asarray(self._C_q(q, dq), dtype=float)
+        return S.T @ (M_q @ self.dS(q, dq, S) + C_q @ S)
+
+    def forward_dynamics(self, X: np.ndarray, dtheta_a: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """``M^-1 (tau - C dtheta_a)``, (3,), rad/s^2."""
+        dtheta_a = np.asarray(dtheta_a, dtype=float)
+        rhs = np.asarray(tau, dtype=float) - self.coriolis_matrix(X, dtheta_a) @ dtheta_a
+        return np.linalg.solve(self.mass_matrix(X), rhs)
+
+    def kkt_accelerations(self, X: np.ndarray, dtheta_a: np.ndarray,
+                          tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Solve the unreduced constrained system with Lagrange multipliers.
+
+        ``[M_q Phi_q^T; Phi_q 0] [ddq; -lambda] = [Q - C_q dq; -dPhi_q dq]``
+        with ``Q = (tau, 0, ..., 0)``.
+
+        Returns
+        -------
+        ddq : ndarray, (9,)
+            Accelerations of all coordinates.
+        lam : ndarray, (6,)
+            Constraint forces at the C_i, N.
+        """
+        q = self.full_coordinates(X)
+        dq = self.S(q) @ np.asarray(dtheta_a, dtype=float)
+        M_q = np.asarray(self._M_q(q), dtype=float)
+        Phi_q = np.asarray(self._Phi_q(q), dtype=float)
+        K = np.block([[M_q, Phi_q.T], [Phi_q, np.zeros((6, 6))]])
+        Q = np.zeros(9)
+        Q[:3] = tau
+        rhs = np.concatenate([Q - np.asarray(self._C_q(q, dq), dtype=float) @ dq,
+                              -np.asarray(self._dPhi_q(q, dq), dtype=float) @ dq])
+        sol = np.linalg.solve(K, rhs)
+        return sol[:9], -sol[9:]

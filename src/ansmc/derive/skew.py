@@ -1,0 +1,76 @@
+"""Symbolic proof that ``dM/dt - 2C`` is skew-symmetric, in full coordinates
+and after the reduction to the active joints.
+
+The paper's Lyapunov argument (eqs. 27-28) needs ``s^T (dM/dt - 2C) s = 0``.
+Two identities establish it for this robot, and SymPy checks each by
+expanding to the zero matrix (no trigonometric simplification is needed:
+both sides are built by the chain rule from the same partial derivatives):
+
+1. ``K_q + K_q^T = 0`` with ``K_q = dM_q/dt - 2 C_q`` and ``C_q`` the
+   Christoffel matrix of :mod:`ansmc.derive.symbolic`.
+2. For an *arbitrary* time-varying ``S(t)`` of shape (9, 3), with
+   ``M = S^T M_q S`` and ``C = S^T (M_q dS + C_q S)``:
+   ``dM/dt - 2C = S^T K_q S + (dS^T M_q S - S^T M_q dS)``.
+   Both terms on the right are skew (the first by identity 1, the second as
+   ``N - N^T``), so the reduced ``dM/dt - 2C`` is skew for the robot's own
+   ``S`` (which satisfies ``Phi_q S = 0``) in particular.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+from ansmc.derive.symbolic import SymbolicModel, derive, t
+
+__all__ = ["SkewCertificate", "prove_skew_symmetry"]
+
+
+@dataclass(frozen=True)
+class SkewCertificate:
+    """What SymPy proved, with the expressions to show.
+
+    Attributes
+    ----------
+    K_q : sympy.Matrix, (9, 9)
+        ``dM_q/dt - 2 C_q``.
+    full_symmetric_part_is_zero : bool
+        Identity 1: ``K_q + K_q^T`` expands to the zero matrix.
+    reduction_identity_holds : bool
+        Identity 2 expands to the zero matrix for a generic ``S(t)``.
+    reduced_symmetric_part_is_zero : bool
+        ``(dM/dt - 2C) + (dM/dt - 2C)^T`` expands to zero for a generic ``S(t)``.
+    """
+
+    K_q: sp.Matrix
+    full_symmetric_part_is_zero: bool
+    reduction_identity_holds: bool
+    reduced_symmetric_part_is_zero: bool
+
+    @property
+    def holds(self) -> bool:
+        return (self.full_symmetric_part_is_zero and self.reduction_identity_holds
+                and self.reduced_symmetric_part_is_zero)
+
+
+def _is_zero(matrix: sp.Matrix) -> bool:
+    return all(sp.expand(entry) == 0 for entry in matrix)
+
+
+def prove_skew_symmetry(model: SymbolicModel | None = None) -> SkewCertificate:
+    """Run both symbolic identities on the derived model."""
+    model = derive() if model is None else model
+    M_q, C_q = model.M_q, model.C_q
+    K_q = (M_q.diff(t) - 2 * C_q).applyfunc(sp.expand)
+    full_ok = _is_zero(K_q + K_q.T)
+
+    # A generic S(t): every entry an undefined function of time.
+    S = sp.Matrix(9, 3, lambda r, s: sp.Function(f"S_{r}{s}", real=True)(t))
+    dS = S.diff(t)
+    M = S.T * M_q * S
+    C = S.T * (M_q * dS + C_q * S)
+    K = M.diff(t) - 2 * C
+    identity_ok = _is_zero(K - (S.T * K_q * S + (dS.T * M_q * S - S.T * M_q * dS)))
+    reduced_ok = _is_zero(K + K.T)
+    return SkewCertificate(K_q, full_ok, identity_ok, reduced_ok)

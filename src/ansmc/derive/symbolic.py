@@ -1,0 +1,175 @@
+"""Constrained Lagrangian dynamics of the 3-RRR robot, derived with SymPy.
+
+Read this module as the physics, top to bottom:
+
+1. **Coordinates.** Full (dependent) coordinates of the 7 moving bodies,
+   ``q = (theta_a1..3, theta_p1..3, x, y, phi)`` (9), of which 3 are free.
+2. **Bodies.** Three active links (hinged at A_i), three passive links
+   (hinged at B_i), the platform (centre of mass at P). Each body's centre of
+   mass position and absolute angle are written as functions of q.
+3. **Energy.** Kinetic energy ``T = sum 1/2 m |v|^2 + 1/2 I w^2``; the robot is
+   horizontal, so there is no potential energy: ``L = T``.
+4. **Constraints.** Six loop closures ``Phi(q) = 0``: the tip of leg i is
+   the platform vertex C_i (x and y for each leg).
+5. **Equations of motion.** Lagrange's equations with multipliers,
+   ``M_q qdd + C_q qd = Q + Phi_q^T lambda``, ``M_q = d2T/dqd2``, ``C_q`` the
+   Christoffel form of ``M_q``, ``Q = (tau_a, 0, ...)``.
+6. **Reduction.** ``qd = S(q) dtheta_a`` with ``Phi_q S = 0``; premultiplying by
+   ``S^T`` removes the multipliers:
+   ``M = S^T M_q S``, ``C = S^T (M_q dS + C_q S)``, ``M ddtheta_a + C dtheta_a = tau_a``.
+
+The parameters (lengths, masses, inertias, base and vertex positions) stay
+symbols, so one derivation serves every geometry; :func:`parameter_values`
+maps a :class:`~ansmc.geometry.Geometry` onto them. Numeric evaluation lives
+in :mod:`ansmc.derive.numeric`; proofs of skew-symmetry in :mod:`ansmc.derive.skew`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import sympy as sp
+
+from ansmc.geometry import Geometry
+
+__all__ = ["Body", "SymbolicModel", "derive", "parameter_values"]
+
+t = sp.Symbol("t", real=True)
+
+
+@dataclass(frozen=True)
+class Body:
+    """A planar rigid body: its centre of mass position and absolute angle as functions of q(t)."""
+
+    name: str
+    mass: sp.Symbol
+    inertia: sp.Symbol
+    com: sp.Matrix        # (2, 1) position of the centre of mass, m
+    angle: sp.Expr        # absolute angle, rad
+
+    def kinetic_energy(self) -> sp.Expr:
+        """``1/2 m |d com/dt|^2 + 1/2 I (d angle/dt)^2``, J."""
+        v = self.com.diff(t)
+        return sp.Rational(1, 2) * self.mass * (v.T * v)[0] + sp.Rational(1, 2) * self.inertia * self.angle.diff(t) ** 2
+
+
+@dataclass(frozen=True)
+class SymbolicModel:
+    """The derived full-coordinate model.
+
+    Attributes
+    ----------
+    q, dq : sympy.Matrix, (9, 1)
+        Coordinates as functions of t and their time derivatives.
+    params : dict[str, sympy.Symbol]
+        Geometry parameters (see :func:`parameter_values`).
+    bodies : tuple of Body
+        The 7 bodies.
+    T : sympy.Expr
+        Kinetic energy.
+    Phi : sympy.Matrix, (6, 1)
+        Loop-closure constraints, m.
+    M_q : sympy.Matrix, (9, 9)
+        Mass matrix in full coordinates.
+    C_q : sympy.Matrix, (9, 9)
+        Christoffel Coriolis matrix in full coordinates.
+    Phi_q, dPhi_q : sympy.Matrix, (6, 9)
+        Constraint Jacobian and its time derivative.
+    """
+
+    q: sp.Matrix
+    dq: sp.Matrix
+    params: dict[str, sp.Symbol]
+    bodies: tuple[Body, ...]
+    T: sp.Expr
+    Phi: sp.Matrix
+    M_q: sp.Matrix
+    C_q: sp.Matrix
+    Phi_q: sp.Matrix
+    dPhi_q: sp.Matrix
+
+
+def _unit(angle: sp.Expr) -> sp.Matrix:
+    return sp.Matrix([sp.cos(angle), sp.sin(angle)])
+
+
+def _rotation(angle: sp.Expr) -> sp.Matrix:
+    return sp.Matrix([[sp.cos(angle), -sp.sin(angle)], [sp.sin(angle), sp.cos(angle)]])
+
+
+def christoffel(M: sp.Matrix, q: sp.Matrix, dq: sp.Matrix) -> sp.Matrix:
+    """Coriolis matrix from Christoffel symbols of the first kind.
+
+    ``C_kj = sum_i 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k) dq_i``; with it
+    ``dM/dt - 2C`` is skew-symmetric (see :mod:`ansmc.derive.skew`).
+    """
+    n = M.shape[0]
+    dM = [M.diff(q[i]) for i in range(n)]
+    C = sp.zeros(n, n)
+    for k in range(n):
+        for j in range(n):
+            C[k, j] = sum(sp.Rational(1, 2) * (dM[i][k, j] + dM[j][k, i] - dM[k][i, j]) * dq[i]
+                          for i in range(n))
+    return C
+
+
+@lru_cache(maxsize=1)
+def derive() -> SymbolicModel:
+    """Derive the model (symbolic in every geometry parameter; cached)."""
+    # 1. Coordinates
+    theta_a = [sp.Function(f"theta_a{i + 1}", real=True)(t) for i in range(3)]
+    theta_p = [sp.Function(f"theta_p{i + 1}", real=True)(t) for i in range(3)]
+    x, y, phi = (sp.Function(n, real=True)(t) for n in ("x", "y", "phi"))
+    q = sp.Matrix([*theta_a, *theta_p, x, y, phi])
+
+    # Parameters
+    l1, l2 = sp.symbols("l_1 l_2", positive=True)
+    r_a, r_p = sp.symbols("r_a r_p", nonnegative=True)            # com distances
+    m_a, m_p, m_P = sp.symbols("m_a m_p m_P", positive=True)
+    I_a, I_p, I_P = sp.symbols("I_a I_p I_P", positive=True)        # about the com
+    A = [sp.Matrix(sp.symbols(f"a_{i + 1}x a_{i + 1}y", real=True)) for i in range(3)]
+    c = [sp.Matrix(sp.symbols(f"c_{i + 1}x c_{i + 1}y", real=True)) for i in range(3)]
+    params = {str(s): s for s in (l1, l2, r_a, r_p, m_a, m_p, m_P, I_a, I_p, I_P)}
+    params |= {str(s): s for v in (*A, *c) for s in v}
+
+    # 2. Bodies
+    P = sp.Matrix([x, y])
+    bodies: list[Body] = []
+    tips: list[sp.Matrix] = []
+    for i in range(3):
+        psi = theta_a[i] + theta_p[i]                     # absolute angle of the passive link
+        B = A[i] + l1 * _unit(theta_a[i])
+        bodies.append(Body(f"active link {i + 1}", m_a, I_a, A[i] + r_a * _unit(theta_a[i]), theta_a[i]))
+        bodies.append(Body(f"passive link {i + 1}", m_p, I_p, B + r_p * _unit(psi), psi))
+        tips.append(B + l2 * _unit(psi))
+    bodies.append(Body("platform", m_P, I_P, P, phi))
+
+    # 3. Energy (no gravity in the horizontal plane)
+    T = sp.expand(sum(b.kinetic_energy() for b in bodies))
+
+    # 4. Constraints: tip of leg i = platform vertex C_i
+    Phi = sp.Matrix.vstack(*[tips[i] - (P + _rotation(phi) * c[i]) for i in range(3)])
+
+    # 5. Lagrange: M_q = Hessian of T in the velocities; C_q from Christoffel symbols
+    dq = q.diff(t)
+    v = sp.Matrix(sp.symbols("v0:9"))                     # placeholders for the Hessian
+    T_v = T.subs(dict(zip(dq, v)))
+    M_q = sp.Matrix(9, 9, lambda r, s: sp.simplify(T_v.diff(v[r], v[s])))
+    C_q = christoffel(M_q, q, dq).applyfunc(sp.simplify)
+    Phi_q = Phi.jacobian(q)
+    dPhi_q = Phi_q.diff(t)
+    return SymbolicModel(q, dq, params, tuple(bodies), T, Phi, M_q, C_q, Phi_q, dPhi_q)
+
+
+def parameter_values(geom: Geometry) -> dict[str, float]:
+    """Values of the symbolic parameters of :func:`derive` for a geometry (SI)."""
+    values = {
+        "l_1": geom.active_link.length, "l_2": geom.passive_link.length,
+        "r_a": geom.active_link.com, "r_p": geom.passive_link.com,
+        "m_a": geom.active_link.mass, "m_p": geom.passive_link.mass, "m_P": geom.platform.mass,
+        "I_a": geom.active_link.inertia, "I_p": geom.passive_link.inertia, "I_P": geom.platform.inertia,
+    }
+    for i, ((ax, ay), (cx, cy)) in enumerate(zip(geom.base, geom.vertex_offsets())):
+        values |= {f"a_{i + 1}x": ax, f"a_{i + 1}y": ay, f"c_{i + 1}x": cx, f"c_{i + 1}y": cy}
+    return values

@@ -1,0 +1,336 @@
+"""Robot geometry and mass data of a 3-RRR planar parallel manipulator.
+
+A :class:`Geometry` is immutable and validated on construction. It is built
+from the paper's Table I (:meth:`Geometry.table_i`) or from the TOML file
+format of SPEC §3 (:meth:`Geometry.from_toml`). Its :attr:`Geometry.content_hash`
+identifies the physical robot (everything but the name) and keys every
+derived or generated artefact.
+
+Conventions (SPEC §1-§2), SI units throughout:
+
+* base joints ``A_i`` in the world frame, (3, 2) in m;
+* platform vertex ``C_i = P + R(phi) * l3 * [cos alpha_i, sin alpha_i]``;
+* active link ``A_i -> B_i`` of length ``l1``, passive link ``B_i -> C_i`` of
+  length ``l2``; centres of mass at ``com`` from the link's proximal joint;
+* ``branch[i] = +1`` selects the elbow with ``theta_p_i in (0, pi)``.
+"""
+
+from __future__ import annotations
+
+import difflib
+import hashlib
+import json
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping
+
+__all__ = ["Geometry", "GeometryError", "Link", "Platform"]
+
+
+class GeometryError(ValueError):
+    """A geometry that is malformed, degenerate or cannot be assembled."""
+
+
+@dataclass(frozen=True)
+class Link:
+    """A rigid link between two hinges.
+
+    Attributes
+    ----------
+    length : float
+        Distance between the two hinges, m.
+    mass : float
+        kg.
+    com : float
+        Distance of the centre of mass from the proximal hinge, along the link, m.
+    inertia : float
+        Moment of inertia about the centre of mass, about z, kg m^2.
+    """
+
+    length: float
+    mass: float
+    com: float
+    inertia: float
+
+
+@dataclass(frozen=True)
+class Platform:
+    """The moving platform (end effector).
+
+    Attributes
+    ----------
+    circumradius : float
+        Distance ``l3`` from the platform point P to each vertex C_i, m.
+    vertex_angles_deg : tuple of 3 float
+        Angle of vertex i in the platform frame, degrees.
+    mass : float
+        kg, centre of mass at P.
+    inertia : float
+        Moment of inertia about P, about z, kg m^2.
+    """
+
+    circumradius: float
+    vertex_angles_deg: tuple[float, float, float]
+    mass: float
+    inertia: float
+
+
+# The file format of SPEC §3: table -> key -> expected kind.
+_SCHEMA: dict[str, dict[str, str]] = {
+    "base": {"A": "points3"},
+    "platform": {"circumradius": "positive", "vertex_angles_deg": "vector3",
+                 "mass": "positive", "inertia": "positive"},
+    "active_link": {"length": "positive", "mass": "positive", "com": "nonnegative",
+                    "inertia": "positive"},
+    "passive_link": {"length": "positive", "mass": "positive", "com": "nonnegative",
+                     "inertia": "positive"},
+    "kinematics": {"branch": "branch3", "home": "vector3"},
+}
+
+
+@dataclass(frozen=True)
+class Geometry:
+    """Validated, immutable description of one 3-RRR robot.
+
+    Attributes
+    ----------
+    name : str
+        Identifier used for output folders (``derivation/<name>/``).
+    base : tuple of 3 (x, y) tuples
+        Base joint positions A_i, m.
+    platform : Platform
+    active_link, passive_link : Link
+    branch : tuple of 3 int
+        +1: elbow with theta_p in (0, pi); -1: the mirror, per leg.
+    home : tuple of 3 float
+        Home pose (x, y, phi) in m, m, rad: the robot's initial pose, the
+        starting guess of forward kinematics.
+
+    Raises
+    ------
+    GeometryError
+        On construction, if a value is non-finite or non-positive where it
+        must be positive, if base joints coincide, or if the home pose cannot
+        be reached or is near a singularity.
+    """
+
+    name: str
+    base: tuple[tuple[float, float], tuple[float, float], tuple[float, float]]
+    platform: Platform
+    active_link: Link
+    passive_link: Link
+    branch: tuple[int, int, int]
+    home: tuple[float, float, float]
+    content_hash: str = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        _check_values(self.to_dict(), source=f"geometry {self.name!r}")
+        _check_base(self.base, source=f"geometry {self.name!r}")
+        payload = json.dumps(_physical_content(self), sort_keys=True)
+        object.__setattr__(self, "content_hash", hashlib.sha256(payload.encode()).hexdigest())
+        # Import here: kinematics depends on this module.
+        from ansmc.kinematics import check_pose
+
+        try:
+            check_pose(self, self.home)
+        except GeometryError as err:
+            raise GeometryError(f"geometry {self.name!r}: [kinematics].home {list(self.home)}: {err}") from None
+
+    # ------------------------------------------------------------------ builders
+    @classmethod
+    def table_i(cls) -> "Geometry":
+        """The paper's robot: Table I with the base and conventions of SPEC §1."""
+        s3 = math.sqrt(3.0)
+        return cls(
+            name="table_i",
+            base=((0.0, 0.0), (0.5, 0.0), (0.25, 0.25 * s3)),
+            platform=Platform(0.072, (210.0, 330.0, 90.0), 1.1985, 6.0742e-3),
+            active_link=Link(0.2, 0.5028, 0.1, 1.9971e-3),
+            passive_link=Link(0.2, 0.5512, 0.1, 2.4823e-3),
+            branch=(1, 1, 1),
+            home=(0.25, s3 / 12.0, 0.0),
+        )
+
+    @classmethod
+    def from_toml(cls, path: str | Path) -> "Geometry":
+        """Read a geometry file (SPEC §3).
+
+        Raises
+        ------
+        GeometryError
+            Naming the file, the key and the problem, for a file that cannot
+            be read or parsed, a missing or unknown key, a value of the wrong
+            type or range, or a home pose that cannot be assembled.
+        """
+        path = Path(path)
+        try:
+            text = path.read_text(encoding="utf-8")
+        except OSError as err:
+            raise GeometryError(f"{path}: cannot read geometry file: {err.strerror}") from None
+        try:
+            data = tomllib.loads(text)
+        except tomllib.TOMLDecodeError as err:
+            raise GeometryError(f"{path}: not valid TOML: {err}") from None
+        return cls.from_dict(data, source=str(path))
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any], source: str = "geometry") -> "Geometry":
+        """Build from the parsed TOML structure of SPEC §3 (see :meth:`to_dict`)."""
+        _check_keys(data, source)
+        _check_values(data, source)
+        name = data.get("name", Path(source).stem)
+        if not isinstance(name, str) or not name.isidentifier():
+            raise GeometryError(f"{source}: name: must be an identifier (letters, digits, _), got {name!r}")
+        base = tuple((float(p[0]), float(p[1])) for p in data["base"]["A"])
+        _check_base(base, source)
+        pl, al, pa, kin = (data[k] for k in ("platform", "active_link", "passive_link", "kinematics"))
+        try:
+            return cls(
+                name=name,
+                base=base,  # type: ignore[arg-type]
+                platform=Platform(float(pl["circumradius"]),
+                                  tuple(float(a) for a in pl["vertex_angles_deg"]),  # type: ignore[arg-type]
+                                  float(pl["mass"]), float(pl["inertia"])),
+                active_link=Link(*(float(al[k]) for k in ("length", "mass", "com", "inertia"))),
+                passive_link=Link(*(float(pa[k]) for k in ("length", "mass", "com", "inertia"))),
+                branch=tuple(int(b) for b in kin["branch"]),  # type: ignore[arg-type]
+                home=tuple(float(h) for h in kin["home"]),  # type: ignore[arg-type]
+            )
+        except GeometryError as err:
+            raise GeometryError(str(err).replace(f"geometry {name!r}", source, 1)) from None
+
+    # --------------------------------------------------------------- accessors
+    def to_dict(self) -> dict[str, Any]:
+        """The TOML structure of SPEC §3 (round-trips through :meth:`from_dict`)."""
+        return {
+            "name": self.name,
+            "base": {"A": [list(p) for p in self.base]},
+            "platform": {"circumradius": self.platform.circumradius,
+                         "vertex_angles_deg": list(self.platform.vertex_angles_deg),
+                         "mass": self.platform.mass, "inertia": self.platform.inertia},
+            "active_link": _link_dict(self.active_link),
+            "passive_link": _link_dict(self.passive_link),
+            "kinematics": {"branch": list(self.branch), "home": list(self.home)},
+        }
+
+    def to_toml(self) -> str:
+        """The geometry as a TOML file text (floats written with full precision)."""
+        lines = [f'name = "{self.name}"']
+        for table, entries in self.to_dict().items():
+            if table == "name":
+                continue
+            lines.append(f"\n[{table}]")
+            lines += [f"{key} = {_toml_value(value)}" for key, value in entries.items()]
+        return "\n".join(lines) + "\n"
+
+    def vertex_offsets(self) -> tuple[tuple[float, float], ...]:
+        """Platform vertices C_i - P in the platform frame, (3, 2) in m."""
+        r = self.platform.circumradius
+        return tuple((r * math.cos(math.radians(a)), r * math.sin(math.radians(a)))
+                     for a in self.platform.vertex_angles_deg)
+
+
+# ----------------------------------------------------------------- validation
+def _check_keys(data: Mapping[str, Any], source: str) -> None:
+    if not isinstance(data, Mapping):
+        raise GeometryError(f"{source}: expected a table of tables, got {type(data).__name__}")
+    for table in data:
+        if table != "name" and table not in _SCHEMA:
+            raise GeometryError(f"{source}: unknown table [{table}]{_suggest(table, _SCHEMA)}")
+    for table, keys in _SCHEMA.items():
+        if table not in data:
+            raise GeometryError(f"{source}: missing table [{table}]")
+        if not isinstance(data[table], Mapping):
+            raise GeometryError(f"{source}: [{table}] must be a table, got {type(data[table]).__name__}")
+        for key in data[table]:
+            if key not in keys:
+                raise GeometryError(f"{source}: unknown key [{table}].{key}{_suggest(key, keys)}")
+        for key in keys:
+            if key not in data[table]:
+                raise GeometryError(f"{source}: missing key [{table}].{key}")
+
+
+def _check_values(data: Mapping[str, Any], source: str) -> None:
+    for table, keys in _SCHEMA.items():
+        for key, kind in keys.items():
+            _check_value(data[table][key], kind, f"{source}: [{table}].{key}")
+
+
+def _check_value(value: Any, kind: str, where: str) -> None:
+    if kind in ("positive", "nonnegative"):
+        x = _number(value, where)
+        if kind == "positive" and not x > 0:
+            raise GeometryError(f"{where}: must be positive, got {value!r}")
+        if kind == "nonnegative" and not x >= 0:
+            raise GeometryError(f"{where}: must be non-negative, got {value!r}")
+    elif kind == "vector3":
+        for j, v in enumerate(_sequence(value, 3, where)):
+            _number(v, f"{where}[{j}]")
+    elif kind == "points3":
+        for j, p in enumerate(_sequence(value, 3, where)):
+            for k, v in enumerate(_sequence(p, 2, f"{where}[{j}]")):
+                _number(v, f"{where}[{j}][{k}]")
+    elif kind == "branch3":
+        for j, b in enumerate(_sequence(value, 3, where)):
+            if isinstance(b, bool) or b not in (1, -1):
+                raise GeometryError(f"{where}[{j}]: must be +1 or -1, got {b!r}")
+
+
+def _number(value: Any, where: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise GeometryError(f"{where}: must be a number, got {type(value).__name__} {value!r}")
+    if not math.isfinite(value):
+        raise GeometryError(f"{where}: must be finite, got {value!r}")
+    return float(value)
+
+
+def _sequence(value: Any, n: int, where: str) -> list[Any]:
+    if isinstance(value, (str, bytes, Mapping)) or not hasattr(value, "__len__"):
+        raise GeometryError(f"{where}: must be an array of {n}, got {type(value).__name__} {value!r}")
+    if len(value) != n:
+        raise GeometryError(f"{where}: must have {n} entries, got {len(value)}")
+    return list(value)
+
+
+def _check_base(base: Any, source: str) -> None:
+    # Coincident base joints make the base a degenerate (non-)triangle.
+    for i in range(3):
+        for j in range(i + 1, 3):
+            if math.dist(base[i], base[j]) < 1e-9:
+                raise GeometryError(f"{source}: [base].A: joints A{i + 1} and A{j + 1} coincide")
+    (ax, ay), (bx, by), (cx, cy) = base
+    if abs((bx - ax) * (cy - ay) - (by - ay) * (cx - ax)) < 1e-12:
+        raise GeometryError(f"{source}: [base].A: the three base joints are collinear")
+
+
+def _suggest(word: str, choices: Any) -> str:
+    close = difflib.get_close_matches(word, list(choices), n=1)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+def _link_dict(link: Link) -> dict[str, float]:
+    return {"length": link.length, "mass": link.mass, "com": link.com, "inertia": link.inertia}
+
+
+def _toml_value(value: Any) -> str:
+    if isinstance(value, list):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    return repr(value)
+
+
+def _physical_content(geom: Geometry) -> dict[str, Any]:
+    # float.hex makes the hash exact and independent of repr rounding.
+    def exact(v: Any) -> Any:
+        if isinstance(v, float):
+            return v.hex()
+        if isinstance(v, dict):
+            return {k: exact(x) for k, x in v.items()}
+        if isinstance(v, list):
+            return [exact(x) for x in v]
+        return v
+
+    content = geom.to_dict()
+    del content["name"]
+    return exact(content)

@@ -1,0 +1,361 @@
+"""Kinematics of the 3-RRR robot: closed-form IK, Newton FK, velocity and
+acceleration maps, singularity measures.
+
+The per-leg formulas (``leg_*``) are written once over an array namespace
+``xp``: :mod:`numpy` (vectorised over leading axes) or :mod:`casadi` (SX
+expressions for code generation). They avoid inverse trigonometric functions
+except where an angle itself is wanted, which keeps the generated code lean.
+
+Shapes: a pose ``X = (x, y, phi)`` is (..., 3) in m, m, rad; joint angles
+``theta_a`` (absolute, active) and ``theta_p`` (passive, relative to the
+active link) are (..., 3) in rad.
+
+Velocity map, per leg i (SPEC §2 conventions, ``u_a``, ``u_p`` the unit
+vectors of the active and passive links, ``r_i = R(phi) c_i``)::
+
+    l1 sin(theta_p_i) * dtheta_a_i = u_p_i . dC_i,      dC_i = dP + dphi * E r_i
+
+so ``A dtheta_a = B dX`` with ``A = diag(l1 sin theta_p)`` (serial
+singularity where it vanishes) and rows ``B_i = [u_p_i, r_i x u_p_i]``
+(parallel singularity where B is singular).
+"""
+
+from __future__ import annotations
+
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from ansmc.geometry import Geometry, GeometryError
+
+__all__ = [
+    "KinematicsError", "UnreachablePoseError", "SingularPoseError", "FKConvergenceError",
+    "SERIAL_THRESHOLD", "PARALLEL_THRESHOLD",
+    "Leg", "leg_ik", "leg_rates", "leg_accelerations",
+    "ik", "fk", "jacobian_matrices", "velocity_map", "joint_rates", "joint_accelerations",
+    "serial_measure", "parallel_measure", "check_pose", "wrap_angle",
+]
+
+#: Minimum |sin theta_p| on any leg before a pose counts as near a serial singularity.
+SERIAL_THRESHOLD = 0.1
+#: Minimum inverse condition number of the dimensionless B before a pose counts
+#: as near a parallel singularity.
+PARALLEL_THRESHOLD = 0.05
+
+
+class KinematicsError(GeometryError):
+    """A pose the robot cannot take, or kinematics that cannot be solved."""
+
+
+class UnreachablePoseError(KinematicsError):
+    """A leg cannot reach the platform vertex it must hold."""
+
+
+class SingularPoseError(KinematicsError):
+    """A pose at or near a serial or parallel singularity."""
+
+
+class FKConvergenceError(KinematicsError):
+    """Newton forward kinematics did not converge."""
+
+
+class Leg(NamedTuple):
+    """Closed-form IK of one leg; every field is a scalar (or array) of xp.
+
+    Fields: vertex offset ``r = R(phi) c_i`` (rx, ry) in m; ``cos_p``,
+    ``sin_p`` of the passive angle; unit vectors ``ua`` (active link) and
+    ``up`` (passive link) as (x, y) pairs.
+    """
+
+    rx: Any
+    ry: Any
+    cos_p: Any
+    sin_p: Any
+    ua_x: Any
+    ua_y: Any
+    up_x: Any
+    up_y: Any
+
+
+def leg_ik(xp: Any, geom: Geometry, i: int, x: Any, y: Any, cos_phi: Any, sin_phi: Any) -> Leg:
+    """Closed-form inverse kinematics of leg ``i`` (0-based) for pose (x, y, phi).
+
+    ``cos_p`` outside [-1, 1] means the leg cannot reach (NaN follows in
+    ``sin_p``); callers that need an error check it.
+    """
+    l1, l2 = geom.active_link.length, geom.passive_link.length
+    ax, ay = geom.base[i]
+    cx, cy = geom.vertex_offsets()[i]
+    rx = cos_phi * cx - sin_phi * cy
+    ry = sin_phi * cx + cos_phi * cy
+    dx = x + rx - ax
+    dy = y + ry - ay
+    r2 = dx * dx + dy * dy
+    cos_p = (r2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)
+    sin_p = geom.branch[i] * xp.sqrt(1.0 - cos_p * cos_p)
+    # Rotate d by minus the angle of (l1 + l2 cos_p, l2 sin_p): no atan2 needed.
+    k1 = l1 + l2 * cos_p
+    k2 = l2 * sin_p
+    ua_x = (k1 * dx + k2 * dy) / r2
+    ua_y = (k1 * dy - k2 * dx) / r2
+    up_x = (dx - l1 * ua_x) / l2
+    up_y = (dy - l1 * ua_y) / l2
+    return Leg(rx, ry, cos_p, sin_p, ua_x, ua_y, up_x, up_y)
+
+
+def _vertex_velocity(leg: Leg, dx: Any, dy: Any, dphi: Any) -> tuple[Any, Any]:
+    return dx - dphi * leg.ry, dy + dphi * leg.rx
+
+
+def leg_rates(geom: Geometry, leg: Leg, dx: Any, dy: Any, dphi: Any) -> tuple[Any, Any]:
+    """Rates of the active angle and of the passive link's absolute angle psi.
+
+    Returns ``(dtheta_a_i, dpsi_i)`` in rad/s; ``dtheta_p_i = dpsi_i - dtheta_a_i``.
+    """
+    l1, l2 = geom.active_link.length, geom.passive_link.length
+    vx, vy = _vertex_velocity(leg, dx, dy, dphi)
+    dtheta_a = (leg.up_x * vx + leg.up_y * vy) / (l1 * leg.sin_p)
+    dpsi = -(leg.ua_x * vx + leg.ua_y * vy) / (l2 * leg.sin_p)
+    return dtheta_a, dpsi
+
+
+def leg_accelerations(geom: Geometry, leg: Leg, dX: tuple[Any, Any, Any],
+                      ddX: tuple[Any, Any, Any]) -> tuple[Any, Any]:
+    """Accelerations ``(ddtheta_a_i, ddpsi_i)`` in rad/s^2 from the platform's.
+
+    Differentiates ``l1 sin(theta_p) dtheta_a = u_p . dC`` and
+    ``-l2 sin(theta_p) dpsi = u_a . dC`` once more in time.
+    """
+    l1, l2 = geom.active_link.length, geom.passive_link.length
+    dx, dy, dphi = dX
+    ddx, ddy, ddphi = ddX
+    vx, vy = _vertex_velocity(leg, dx, dy, dphi)
+    acc_x = ddx - ddphi * leg.ry - dphi * dphi * leg.rx
+    acc_y = ddy + ddphi * leg.rx - dphi * dphi * leg.ry
+    dtheta_a, dpsi = leg_rates(geom, leg, dx, dy, dphi)
+    dtheta_p = dpsi - dtheta_a
+    # d/dt u_p = dpsi * E u_p and d/dt u_a = dtheta_a * E u_a, E the 90° rotation.
+    up_dot_v = dpsi * (leg.up_x * vy - leg.up_y * vx)
+    ua_dot_v = dtheta_a * (leg.ua_x * vy - leg.ua_y * vx)
+    ddtheta_a = (leg.up_x * acc_x + leg.up_y * acc_y + up_dot_v
+                 - l1 * leg.cos_p * dtheta_p * dtheta_a) / (l1 * leg.sin_p)
+    ddpsi = -(leg.ua_x * acc_x + leg.ua_y * acc_y + ua_dot_v
+              + l2 * leg.cos_p * dtheta_p * dpsi) / (l2 * leg.sin_p)
+    return ddtheta_a, ddpsi
+
+
+# ---------------------------------------------------------------- NumPy API
+def wrap_angle(angle: np.ndarray) -> np.ndarray:
+    """Wrap angles to (-pi, pi], rad."""
+    return np.pi - np.mod(np.pi - np.asarray(angle, dtype=float), 2.0 * np.pi)
+
+
+def _legs(geom: Geometry, X: np.ndarray) -> list[Leg]:
+    X = _as_pose(X)
+    c, s = np.cos(X[..., 2]), np.sin(X[..., 2])
+    with np.errstate(invalid="ignore"):
+        return [leg_ik(np, geom, i, X[..., 0], X[..., 1], c, s) for i in range(3)]
+
+
+def _as_pose(X: Any, name: str = "X") -> np.ndarray:
+    X = np.asarray(X, dtype=float)
+    if X.shape[-1:] != (3,):
+        raise ValueError(f"{name} must have shape (..., 3) = (x, y, phi), got {X.shape}")
+    if not np.all(np.isfinite(X)):
+        raise ValueError(f"{name} must be finite, got {X}")
+    return X
+
+
+def _check_reach(legs: list[Leg], X: np.ndarray) -> None:
+    for i, leg in enumerate(legs):
+        bad = np.abs(leg.cos_p) > 1.0
+        if np.any(bad):
+            where = X if X.ndim == 1 else X[bad][0]
+            raise UnreachablePoseError(
+                f"leg {i + 1} cannot reach pose {np.round(where, 6).tolist()}: the distance "
+                f"A{i + 1}-C{i + 1} is outside [|l1 - l2|, l1 + l2] (cos theta_p = "
+                f"{float(np.ravel(leg.cos_p[bad] if X.ndim > 1 else leg.cos_p)[0]):.4g})")
+
+
+def ik(geom: Geometry, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Inverse kinematics on the geometry's branch.
+
+    Parameters
+    ----------
+    X : array_like, shape (..., 3)
+        Platform pose (x, y, phi), m, m, rad.
+
+    Returns
+    -------
+    theta_a, theta_p : ndarray, shape (..., 3)
+        Active (absolute) and passive (relative) joint angles, rad, in (-pi, pi].
+
+    Raises
+    ------
+    UnreachablePoseError
+        Naming the leg that cannot reach.
+    """
+    X = _as_pose(X)
+    legs = _legs(geom, X)
+    _check_reach(legs, X)
+    theta_a = np.stack([np.arctan2(leg.ua_y, leg.ua_x) for leg in legs], axis=-1)
+    theta_p = np.stack([np.arctan2(leg.sin_p, leg.cos_p) for leg in legs], axis=-1)
+    return theta_a, theta_p
+
+
+def jacobian_matrices(geom: Geometry, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The velocity-map matrices ``A`` (diagonal) and ``B`` with ``A dtheta_a = B dX``.
+
+    Returns
+    -------
+    A : ndarray, shape (..., 3, 3), m
+    B : ndarray, shape (..., 3, 3), columns (x, y) dimensionless, column phi in m
+    """
+    X = _as_pose(X)
+    legs = _legs(geom, X)
+    _check_reach(legs, X)
+    l1 = geom.active_link.length
+    A = np.zeros(X.shape[:-1] + (3, 3))
+    B = np.empty(X.shape[:-1] + (3, 3))
+    for i, leg in enumerate(legs):
+        A[..., i, i] = l1 * leg.sin_p
+        B[..., i, 0] = leg.up_x
+        B[..., i, 1] = leg.up_y
+        B[..., i, 2] = leg.rx * leg.up_y - leg.ry * leg.up_x
+    return A, B
+
+
+def velocity_map(geom: Geometry, X: np.ndarray, dtheta_a: np.ndarray) -> np.ndarray:
+    """Platform velocity ``dX = B^-1 A dtheta_a``, (..., 3) in m/s, m/s, rad/s."""
+    A, B = jacobian_matrices(geom, X)
+    return np.linalg.solve(B, (A @ np.asarray(dtheta_a, dtype=float)[..., None]))[..., 0]
+
+
+def joint_rates(geom: Geometry, X: np.ndarray, dX: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Joint rates ``(dtheta_a, dtheta_p)`` for a platform velocity dX, rad/s, (..., 3) each."""
+    X, dX = _as_pose(X), _as_pose(dX, "dX")
+    legs = _legs(geom, X)
+    _check_reach(legs, X)
+    rates = [leg_rates(geom, leg, dX[..., 0], dX[..., 1], dX[..., 2]) for leg in legs]
+    dtheta_a = np.stack([r[0] for r in rates], axis=-1)
+    dtheta_p = np.stack([r[1] - r[0] for r in rates], axis=-1)
+    return dtheta_a, dtheta_p
+
+
+def joint_accelerations(geom: Geometry, X: np.ndarray, dX: np.ndarray,
+                        ddX: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Joint accelerations ``(ddtheta_a, ddtheta_p)``, rad/s^2, (..., 3) each.
+
+    The acceleration map ``ddtheta_a = J ddX + dJ dX`` in closed form.
+    """
+    X, dX, ddX = _as_pose(X), _as_pose(dX, "dX"), _as_pose(ddX, "ddX")
+    legs = _legs(geom, X)
+    _check_reach(legs, X)
+    acc = [leg_accelerations(geom, leg, tuple(np.moveaxis(dX, -1, 0)),
+                             tuple(np.moveaxis(ddX, -1, 0))) for leg in legs]
+    ddtheta_a = np.stack([a[0] for a in acc], axis=-1)
+    ddtheta_p = np.stack([a[1] - a[0] for a in acc], axis=-1)
+    return ddtheta_a, ddtheta_p
+
+
+def serial_measure(geom: Geometry, X: np.ndarray) -> np.ndarray:
+    """|sin theta_p| of each leg, (..., 3): 0 at a serial (type I) singularity."""
+    X = _as_pose(X)
+    legs = _legs(geom, X)
+    _check_reach(legs, X)
+    return np.stack([np.abs(leg.sin_p) for leg in legs], axis=-1)
+
+
+def parallel_measure(geom: Geometry, X: np.ndarray) -> np.ndarray:
+    """Inverse condition number of the dimensionless platform Jacobian, (...,).
+
+    ``B diag(1, 1, 1/l3)`` (its rotation column made dimensionless by the
+    platform's circumradius); 0 at a parallel (type II) singularity, 1 at best.
+    """
+    _, B = jacobian_matrices(geom, X)
+    Bn = B * np.array([1.0, 1.0, 1.0 / geom.platform.circumradius])
+    sv = np.linalg.svd(Bn, compute_uv=False)
+    return sv[..., -1] / sv[..., 0]
+
+
+def check_pose(geom: Geometry, X: np.ndarray) -> None:
+    """Raise if pose X is unreachable or within the singularity thresholds.
+
+    Raises
+    ------
+    UnreachablePoseError, SingularPoseError
+        Naming the leg or the singularity type, the measure and the threshold.
+    """
+    X = _as_pose(X)
+    serial = serial_measure(geom, X)
+    i = int(np.argmin(serial))
+    if serial[i] < SERIAL_THRESHOLD:
+        raise SingularPoseError(
+            f"near a serial singularity: leg {i + 1} has |sin theta_p| = {serial[i]:.3g} "
+            f"< threshold {SERIAL_THRESHOLD} (the leg is almost straight or folded)")
+    parallel = float(parallel_measure(geom, X))
+    if parallel < PARALLEL_THRESHOLD:
+        raise SingularPoseError(
+            f"near a parallel singularity: inverse condition number of the dimensionless "
+            f"platform Jacobian = {parallel:.3g} < threshold {PARALLEL_THRESHOLD}")
+
+
+def fk(geom: Geometry, theta_a: np.ndarray, X_guess: np.ndarray | None = None,
+       tol: float = 1e-13, max_iter: int = 30) -> np.ndarray:
+    """Forward kinematics by Newton's method on the closed-form IK.
+
+    Iterates ``X <- X + (B^-1 A)(theta_a - IK(X))``, halving the step when an
+    iterate leaves the workspace.
+
+    Parameters
+    ----------
+    theta_a : array_like, shape (3,)
+        Active joint angles, rad.
+    X_guess : array_like, shape (3,), optional
+        Starting pose (warm start, e.g. the previous solution); default home.
+    tol : float
+        Convergence tolerance on max |theta_a - IK(X)|, rad.
+
+    Returns
+    -------
+    X : ndarray, shape (3,)
+        The pose in the assembly mode reached from the guess.
+
+    Raises
+    ------
+    FKConvergenceError
+        If Newton does not converge in ``max_iter`` iterations.
+    """
+    theta_a = np.asarray(theta_a, dtype=float)
+    if theta_a.shape != (3,) or not np.all(np.isfinite(theta_a)):
+        raise ValueError(f"theta_a must be 3 finite angles, got {theta_a}")
+    X = _as_pose(geom.home if X_guess is None else X_guess, "X_guess").copy()
+    residual = _fk_residual(geom, theta_a, X)
+    if residual is None:
+        raise FKConvergenceError(f"FK: the starting guess {X.tolist()} is not reachable")
+    for _ in range(max_iter):
+        if np.max(np.abs(residual)) < tol:
+            return X
+        A, B = jacobian_matrices(geom, X)
+        step = np.linalg.solve(B, A @ residual)
+        for _halving in range(30):
+            trial = X + step
+            trial_residual = _fk_residual(geom, theta_a, trial)
+            if trial_residual is not None and np.max(np.abs(trial_residual)) < np.max(np.abs(residual)):
+                break
+            step = 0.5 * step
+        else:
+            break
+        X, residual = trial, trial_residual
+    raise FKConvergenceError(
+        f"FK did not converge for theta_a = {theta_a.tolist()} from X = "
+        f"{np.round(_as_pose(geom.home if X_guess is None else X_guess), 6).tolist()}: "
+        f"residual {np.max(np.abs(residual)):.3g} rad after {max_iter} iterations "
+        f"(the joints may be outside the workspace, or near a singularity)")
+
+
+def _fk_residual(geom: Geometry, theta_a: np.ndarray, X: np.ndarray) -> np.ndarray | None:
+    try:
+        return wrap_angle(theta_a - ik(geom, X)[0])
+    except UnreachablePoseError:
+        return None
