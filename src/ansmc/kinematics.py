@@ -33,7 +33,7 @@ __all__ = [
     "SERIAL_THRESHOLD", "PARALLEL_THRESHOLD",
     "Leg", "leg_ik", "leg_rates", "leg_accelerations",
     "ik", "fk", "jacobian_matrices", "velocity_map", "joint_rates", "joint_accelerations",
-    "serial_measure", "parallel_measure", "check_pose", "wrap_angle",
+    "serial_measure", "parallel_measure", "check_pose", "sample_workspace", "wrap_angle",
 ]
 
 #: Minimum |sin theta_p| on any leg before a pose counts as near a serial singularity.
@@ -359,3 +359,24 @@ def _fk_residual(geom: Geometry, theta_a: np.ndarray, X: np.ndarray) -> np.ndarr
         return wrap_angle(theta_a - ik(geom, X)[0])
     except UnreachablePoseError:
         return None
+
+
+def sample_workspace(geom: Geometry, n: int, rng: np.random.Generator,
+                     half_width: tuple[float, float, float] = (0.05, 0.05, 0.4)) -> np.ndarray:
+    """Random poses around home that pass :func:`check_pose`, (n, 3).
+
+    Poses are drawn uniformly in the box ``home +- half_width`` (m, m, rad)
+    and kept only when reachable and clear of both singularity types.
+    """
+    home, width = np.asarray(geom.home), np.asarray(half_width)
+    poses: list[np.ndarray] = []
+    for _ in range(200 * n):
+        X = home + rng.uniform(-1.0, 1.0, 3) * width
+        try:
+            check_pose(geom, X)
+        except KinematicsError:
+            continue
+        poses.append(X)
+        if len(poses) == n:
+            return np.array(poses)
+    raise KinematicsError(f"fewer than {n} valid poses found within {half_width} of home")

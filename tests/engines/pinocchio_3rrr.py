@@ -207,6 +207,14 @@ def _solve(rob: PinRobot, q: np.ndarray, dq: np.ndarray, tau: np.ndarray) -> np.
         rob.constraint_datas,
         prox,
     )
+    # Converged means the proximal iterate stopped moving (relative criterion, reached
+    # in ~3 iterations here). Do not judge by prox.absolute_residual: measured on this
+    # robot it stays O(0.1) even when the accelerations are exact to round-off.
+    if prox.iter >= prox.max_iter and prox.relative_residual > prox.relative_accuracy:
+        raise RuntimeError(
+            f"constraintDynamics did not converge in {prox.iter} iterations "
+            f"(relative residual {prox.relative_residual:.3g})"
+        )
     return rob.from_pin_v(ddq_pin)
 
 

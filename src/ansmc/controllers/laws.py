@@ -158,9 +158,8 @@ def make_controller(name: str, gains: Gains | None = None) -> Controller:
         K = xc[layout["K"]]
         sig = rbf.sigma(ca.vertcat(e, de), gains.rbf)
         f_hat = rbf.output(W, sig)
-        dxc = ca.vertcat(
-            surf.z_dot, ca.vec(rbf.weight_rate(sig, s, gains.rbf)), adaptive.gain_rate(s, gains.adapt)
-        )
+        W_dot = rbf.weight_rate(sig, s, gains.rbf)
+        dxc = ca.vertcat(surf.z_dot, ca.vec(W_dot), adaptive.gain_rate(s, gains.adapt))
         switching = K * ca.sign(s)
     else:
         f_hat = ca.SX.zeros(_N, 1)

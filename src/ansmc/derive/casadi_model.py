@@ -33,7 +33,7 @@ import casadi as ca
 from ansmc.geometry import Geometry
 from ansmc.kinematics import Leg, leg_ik, leg_rates
 
-__all__ = ["ModelTerms", "model_terms", "model_functions", "fk_functions"]
+__all__ = ["ModelTerms", "model_terms", "model_functions", "fk_functions", "time_derivative"]
 
 
 @dataclass(frozen=True)
@@ -55,7 +55,7 @@ class ModelTerms:
     legs: tuple[Leg, ...]
 
 
-def _ddt(expr: ca.SX, X: ca.SX, dX: ca.SX) -> ca.SX:
+def time_derivative(expr: ca.SX, X: ca.SX, dX: ca.SX) -> ca.SX:
     """Time derivative of an expression of X along dX (forward-mode AD)."""
     return ca.reshape(ca.jtimes(ca.vec(expr), X, dX), expr.shape[0], expr.shape[1])
 
@@ -77,7 +77,7 @@ def model_terms(geom: Geometry) -> ModelTerms:
     # Platform: M_P = diag(m, m, I) in X coordinates, constant
     M_P = ca.diag(ca.DM([plat.mass, plat.mass, plat.inertia]))
     M = J_X.T @ M_P @ J_X
-    C = J_X.T @ M_P @ _ddt(J_X, X, dX)
+    C = J_X.T @ M_P @ time_derivative(J_X, X, dX)
 
     # Legs in (theta_a_i, psi_i): the active link turns about A_i, the passive
     # link is the second link of a 2R arm.
@@ -90,7 +90,7 @@ def model_terms(geom: Geometry) -> ModelTerms:
         e_i = ca.DM.zeros(1, 3)
         e_i[i] = 1.0
         G = ca.vertcat(e_i, g)
-        dG = ca.vertcat(ca.DM.zeros(1, 3), _ddt(g, X, dX))
+        dG = ca.vertcat(ca.DM.zeros(1, 3), time_derivative(g, X, dX))
         M_leg = ca.vertcat(ca.horzcat(m_a_eff, coupling * leg.cos_p),
                            ca.horzcat(coupling * leg.cos_p, m_p_eff))
         dtheta_ai, dpsi = leg_rates(geom, leg, dX[0], dX[1], dX[2])

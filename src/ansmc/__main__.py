@@ -1,0 +1,5 @@
+"""``python -m ansmc`` runs the command-line interface."""
+
+from ansmc.cli import main
+
+raise SystemExit(main())

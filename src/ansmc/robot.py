@@ -1,0 +1,147 @@
+"""The user-facing robot model: one API over the model backends.
+
+Shapes, documented once: joint angles ``theta_a`` (active, absolute) and
+``theta_p`` (passive, relative), rates ``dtheta_a``, accelerations
+``ddtheta_a`` and torques ``tau`` are (3,) in rad, rad/s, rad/s^2, N m; a pose
+``X = (x, y, phi)`` is (3,) in m, m, rad; ``M`` and ``C`` are (3, 3).
+
+Functions of ``theta_a`` alone find the platform pose by forward kinematics
+from the home pose; pass ``X=`` to give a known pose (it is checked against
+``theta_a``).
+"""
+
+from __future__ import annotations
+
+from typing import Protocol
+
+import numpy as np
+
+from ansmc import kinematics
+from ansmc.geometry import Geometry
+
+__all__ = ["Robot", "BACKENDS"]
+
+#: Model backends: ``casadi`` (the CasADi functions code is generated from)
+#: and ``numpy`` (the SymPy derivation evaluated with NumPy).
+BACKENDS = ("casadi", "numpy")
+
+
+class _Backend(Protocol):
+    def mass_matrix(self, X: np.ndarray) -> np.ndarray: ...
+    def coriolis_matrix(self, X: np.ndarray, dtheta_a: np.ndarray) -> np.ndarray: ...
+
+
+class _CasadiBackend:
+    def __init__(self, geom: Geometry) -> None:
+        from ansmc.derive.casadi_model import model_functions
+
+        self.functions = model_functions(geom)
+
+    def mass_matrix(self, X: np.ndarray) -> np.ndarray:
+        return self.functions["mass_matrix"](X).full()
+
+    def coriolis_matrix(self, X: np.ndarray, dtheta_a: np.ndarray) -> np.ndarray:
+        return self.functions["coriolis_matrix"](X, dtheta_a).full()
+
+
+class _NumpyBackend:
+    def __init__(self, geom: Geometry) -> None:
+        from ansmc.derive.numeric import SymPyModel
+
+        self.model = SymPyModel(geom)
+
+    def mass_matrix(self, X: np.ndarray) -> np.ndarray:
+        return self.model.mass_matrix(X)
+
+    def coriolis_matrix(self, X: np.ndarray, dtheta_a: np.ndarray) -> np.ndarray:
+        return self.model.coriolis_matrix(X, dtheta_a)
+
+
+class Robot:
+    """Kinematics and active-joint dynamics ``M ddtheta_a + C dtheta_a = tau``.
+
+    Parameters
+    ----------
+    geom : Geometry, optional
+        Default :meth:`Geometry.table_i`.
+    backend : {"casadi", "numpy"}
+        Which derivation evaluates the dynamics.
+    """
+
+    def __init__(self, geom: Geometry | None = None, backend: str = "casadi") -> None:
+        if backend not in BACKENDS:
+            raise ValueError(f"unknown backend {backend!r}; available: {', '.join(BACKENDS)}")
+        self.geom = Geometry.table_i() if geom is None else geom
+        self.backend = backend
+        self._model: _Backend = (_CasadiBackend if backend == "casadi" else _NumpyBackend)(self.geom)
+
+    def __repr__(self) -> str:
+        return f"Robot({self.geom.name!r}, backend={self.backend!r})"
+
+    # ------------------------------------------------------------ kinematics
+    def ik(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Closed-form inverse kinematics on the geometry's branch: ``(theta_a, theta_p)``."""
+        return kinematics.ik(self.geom, X)
+
+    def fk(self, theta_a: np.ndarray, X_guess: np.ndarray | None = None) -> np.ndarray:
+        """Forward kinematics by Newton from ``X_guess`` (default home): ``X``."""
+        return kinematics.fk(self.geom, theta_a, X_guess)
+
+    def pose(self, theta_a: np.ndarray, X: np.ndarray | None = None) -> np.ndarray:
+        """The platform pose for ``theta_a``: FK from home, or ``X`` checked against it.
+
+        Raises
+        ------
+        ValueError
+            If a given ``X`` does not belong to ``theta_a`` (IK differs by more than 1e-8 rad).
+        """
+        theta_a = _vector(theta_a, "theta_a")
+        if X is None:
+            return self.fk(theta_a)
+        X = _vector(X, "X")
+        mismatch = np.max(np.abs(kinematics.wrap_angle(self.ik(X)[0] - theta_a)))
+        if mismatch > 1e-8:
+            raise ValueError(f"X = {X.tolist()} is not the pose of theta_a = {theta_a.tolist()}: "
+                             f"IK(X) differs by {mismatch:.3g} rad")
+        return X
+
+    # -------------------------------------------------------------- dynamics
+    def mass_matrix(self, theta_a: np.ndarray, X: np.ndarray | None = None) -> np.ndarray:
+        """Mass matrix M(theta_a), (3, 3), kg m^2, symmetric positive definite."""
+        return self._model.mass_matrix(self.pose(theta_a, X))
+
+    def coriolis_matrix(self, theta_a: np.ndarray, dtheta_a: np.ndarray,
+                        X: np.ndarray | None = None) -> np.ndarray:
+        """Coriolis matrix C(theta_a, dtheta_a), (3, 3), kg m^2/s; ``dM/dt - 2C`` is skew."""
+        return self._model.coriolis_matrix(self.pose(theta_a, X), _vector(dtheta_a, "dtheta_a"))
+
+    def forward_dynamics(self, theta_a: np.ndarray, dtheta_a: np.ndarray, tau: np.ndarray,
+                         X: np.ndarray | None = None) -> np.ndarray:
+        """Accelerations of the ideal robot ``M^-1 (tau - C dtheta_a)``, (3,), rad/s^2."""
+        X = self.pose(theta_a, X)
+        dtheta_a = _vector(dtheta_a, "dtheta_a")
+        rhs = _vector(tau, "tau") - self._model.coriolis_matrix(X, dtheta_a) @ dtheta_a
+        return np.linalg.solve(self._model.mass_matrix(X), rhs)
+
+    def inverse_dynamics(self, theta_a: np.ndarray, dtheta_a: np.ndarray, ddtheta_a: np.ndarray,
+                         X: np.ndarray | None = None) -> np.ndarray:
+        """Torques ``M ddtheta_a + C dtheta_a`` of the ideal robot, (3,), N m."""
+        X = self.pose(theta_a, X)
+        dtheta_a = _vector(dtheta_a, "dtheta_a")
+        return (self._model.mass_matrix(X) @ _vector(ddtheta_a, "ddtheta_a")
+                + self._model.coriolis_matrix(X, dtheta_a) @ dtheta_a)
+
+    def kinetic_energy(self, theta_a: np.ndarray, dtheta_a: np.ndarray,
+                       X: np.ndarray | None = None) -> float:
+        """``1/2 dtheta_a^T M dtheta_a``, J."""
+        dtheta_a = _vector(dtheta_a, "dtheta_a")
+        return 0.5 * float(dtheta_a @ self.mass_matrix(theta_a, X) @ dtheta_a)
+
+
+def _vector(value: np.ndarray, name: str) -> np.ndarray:
+    v = np.asarray(value, dtype=float)
+    if v.shape != (3,):
+        raise ValueError(f"{name} must have shape (3,), got {v.shape}")
+    if not np.all(np.isfinite(v)):
+        raise ValueError(f"{name} must be finite, got {v.tolist()}")
+    return v

@@ -1,0 +1,1 @@
+"""Simulation: integrators, plant, scenario and closed loop."""
