@@ -9,7 +9,12 @@ import time
 from pathlib import Path
 from typing import Sequence
 
+from ansmc.controllers import CONTROLLER_NAMES, default_gains, gains_from_toml, with_overrides
 from ansmc.geometry import Geometry, GeometryError
+from ansmc.sim.integrators import TABLEAUS
+from ansmc.sim.plant import PlantOptions
+from ansmc.sim.scenario import MODES, Scenario
+from ansmc.sim.trajectory import Circle
 
 __all__ = ["main"]
 
@@ -53,6 +58,117 @@ def _cmd_verify(args: argparse.Namespace) -> int:
     return 1 if failed else 0
 
 
+def _on_off(text: str) -> bool:
+    if text not in ("on", "off"):
+        raise argparse.ArgumentTypeError(f"expected on or off, got {text!r}")
+    return text == "on"
+
+
+def _add_scenario_options(p: argparse.ArgumentParser, full: bool) -> None:
+    p.add_argument("--geometry", metavar="FILE", help="geometry TOML file (default: Table I)")
+    p.add_argument("--mode", choices=MODES, default="continuous",
+                   help="controller evaluated in every stage (continuous, the paper's) or held per sample")
+    p.add_argument("--out", default="results", metavar="DIR", help="output folder (default: results)")
+    if not full:
+        return
+    p.add_argument("--controller", choices=CONTROLLER_NAMES, default="ansmc_itsm")
+    p.add_argument("--duration", type=float, default=20.0, help="s (default 20)")
+    p.add_argument("--h", type=float, default=1e-3, help="fixed step, s (default 1e-3)")
+    p.add_argument("--integrator", choices=tuple(TABLEAUS), default="ode5")
+    p.add_argument("--friction", type=_on_off, default=True, metavar="on|off")
+    p.add_argument("--friction-scale", type=float, default=1.0)
+    p.add_argument("--disturbance", type=_on_off, default=True, metavar="on|off")
+    p.add_argument("--disturbance-scale", type=float, default=1.0)
+    p.add_argument("--disturbance-onset", type=float, default=8.0, help="s (default 8)")
+    p.add_argument("--model-error", type=float, default=0.1, help="delta: M_hat = (1 - delta) M (default 0.1)")
+    p.add_argument("--radius", type=float, default=0.03, help="reference circle radius, m (default 0.03)")
+    p.add_argument("--gains", metavar="FILE", help="controller gains TOML (default: Table II)")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a gain, e.g. --set c=12 --set H=5,5,6 --set rbf.Phi=800")
+    p.add_argument("--Phi", help="network learning rate Φ (shortcut for --set rbf.Phi=...)")
+    p.add_argument("--K0", help="initial adaptive gain K̂(0) (shortcut for --set adapt.K0=...)")
+    p.add_argument("--W0", help="initial weight scale, Ŵ(0) = W0·eye(7, 3) (shortcut for --set rbf.W0=...)")
+    p.add_argument("--eps", help="ε of the ITSM regularisation (shortcut for --set eps=...)")
+
+
+def _scenario(args: argparse.Namespace) -> Scenario:
+    if not hasattr(args, "controller"):
+        return Scenario(mode=args.mode)
+    gains = gains_from_toml(args.gains) if args.gains else default_gains(args.controller)
+    if args.gains and not isinstance(gains, type(default_gains(args.controller))):
+        raise ValueError(f"{args.gains} holds gains of another controller than {args.controller!r}")
+    overrides = dict(_key_value(item) for item in args.set)
+    for flag, key in (("Phi", "rbf.Phi"), ("K0", "adapt.K0"), ("W0", "rbf.W0"), ("eps", "eps")):
+        if getattr(args, flag) is not None:
+            overrides[key] = getattr(args, flag)
+    plant = PlantOptions(model_error=args.model_error, friction=args.friction,
+                         friction_scale=args.friction_scale, disturbance=args.disturbance,
+                         disturbance_scale=args.disturbance_scale, disturbance_onset=args.disturbance_onset)
+    return Scenario(controller=args.controller, gains=with_overrides(gains, overrides), plant=plant,
+                    trajectory=Circle(radius=args.radius), duration=args.duration, h=args.h,
+                    mode=args.mode, integrator=args.integrator)
+
+
+def _key_value(item: str) -> tuple[str, str]:
+    key, sep, value = item.partition("=")
+    if not sep or not key:
+        raise ValueError(f"--set expects KEY=VALUE, got {item!r}")
+    return key.strip(), value.strip()
+
+
+def _write_run(results: dict, geom: Geometry, out: Path, figures: bool) -> list[Path]:
+    from ansmc.analysis.table3 import table3, table3_markdown
+
+    out.mkdir(parents=True, exist_ok=True)
+    table = table3(results)
+    written = [out / "table3.json", out / "table3.md"]
+    written[0].write_text(json.dumps(table, indent=2) + "\n")
+    written[1].write_text(table3_markdown(table))
+    if figures:
+        from ansmc.analysis.figures import save_figures
+
+        written += save_figures(results, geom, out)
+    return written
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from ansmc.analysis.table3 import run_controllers, table3_markdown, table3
+
+    geom = _geometry(args.geometry)
+    scenario = _scenario(args)
+    names = (scenario.controller,) if args.command == "simulate" else CONTROLLER_NAMES
+    start = time.perf_counter()
+    results = run_controllers(geom, scenario, names)
+    written = _write_run(results, geom, Path(args.out), figures=True)
+    print(table3_markdown(table3(results)))
+    _say(f"wrote {len(written)} files to {args.out}/ in {time.perf_counter() - start:.1f} s: "
+         + ", ".join(p.name for p in written))
+    return 0
+
+
+def _cmd_report(args: argparse.Namespace) -> int:
+    from ansmc.analysis.study import reproduction_report
+
+    geom = Geometry.table_i()
+    start = time.perf_counter()
+    _say("reproduction report: Table III in four settings and the sensitivities ...")
+    markdown, data = reproduction_report(
+        geom, processes=args.processes,
+        progress=lambda done, total: _say(f"  run {done}/{total} ({time.perf_counter() - start:.0f} s)"))
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "report.md").write_text(markdown)
+    (out / "report.json").write_text(json.dumps(data, indent=2) + "\n")
+    if args.readme:
+        from ansmc.readme import replace_section
+
+        replace_section(args.readme, "reproduction-report", markdown)
+    print(markdown)
+    _say(f"wrote {out}/report.md and report.json" + (f", updated {args.readme}" if args.readme else "")
+         + f" in {time.perf_counter() - start:.0f} s")
+    return 0
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="ansmc", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -68,6 +184,20 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.add_argument("--json", action="store_true", help="print the figures as JSON")
     p.set_defaults(run=_cmd_verify)
+
+    p = sub.add_parser("reproduce", help="the paper's scenario with the three controllers: Table III and Figs. 5-10")
+    _add_scenario_options(p, full=False)
+    p.set_defaults(run=_cmd_run)
+
+    p = sub.add_parser("simulate", help="one controller on the paper's scenario with any option changed")
+    _add_scenario_options(p, full=True)
+    p.set_defaults(run=_cmd_run)
+
+    p = sub.add_parser("report", help="Table III in four settings and the sensitivities behind every difference")
+    p.add_argument("--out", default="results", metavar="DIR", help="output folder (default: results)")
+    p.add_argument("--readme", metavar="FILE", help="also replace the reproduction-report section of FILE")
+    p.add_argument("--processes", type=_positive_int, default=None, help="parallel runs (default: all cores)")
+    p.set_defaults(run=_cmd_report)
     return parser
 
 
@@ -83,6 +213,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
         return args.run(args)
-    except GeometryError as err:
+    except (GeometryError, ValueError) as err:
         _say(f"ansmc {args.command}: error: {err}")
         return 2

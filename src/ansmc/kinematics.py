@@ -31,9 +31,9 @@ from ansmc.geometry import Geometry, GeometryError
 __all__ = [
     "KinematicsError", "UnreachablePoseError", "SingularPoseError", "FKConvergenceError",
     "SERIAL_THRESHOLD", "PARALLEL_THRESHOLD",
-    "Leg", "leg_ik", "leg_rates", "leg_accelerations",
+    "Leg", "leg_ik", "leg_angles", "leg_rates", "leg_accelerations",
     "ik", "fk", "jacobian_matrices", "velocity_map", "joint_rates", "joint_accelerations",
-    "serial_measure", "parallel_measure", "check_pose", "sample_workspace", "wrap_angle",
+    "serial_measure", "parallel_measure", "check_pose", "check_path", "sample_workspace", "wrap_angle",
 ]
 
 #: Minimum |sin theta_p| on any leg before a pose counts as near a serial singularity.
@@ -101,6 +101,11 @@ def leg_ik(xp: Any, geom: Geometry, i: int, x: Any, y: Any, cos_phi: Any, sin_ph
     up_x = (dx - l1 * ua_x) / l2
     up_y = (dy - l1 * ua_y) / l2
     return Leg(rx, ry, cos_p, sin_p, ua_x, ua_y, up_x, up_y)
+
+
+def leg_angles(xp: Any, leg: Leg) -> tuple[Any, Any]:
+    """``(theta_a_i, theta_p_i)`` of a solved leg, rad, in (-pi, pi]."""
+    return xp.atan2(leg.ua_y, leg.ua_x), xp.atan2(leg.sin_p, leg.cos_p)
 
 
 def _vertex_velocity(leg: Leg, dx: Any, dy: Any, dphi: Any) -> tuple[Any, Any]:
@@ -198,9 +203,8 @@ def ik(geom: Geometry, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     X = _as_pose(X)
     legs = _legs(geom, X)
     _check_reach(legs, X)
-    theta_a = np.stack([np.arctan2(leg.ua_y, leg.ua_x) for leg in legs], axis=-1)
-    theta_p = np.stack([np.arctan2(leg.sin_p, leg.cos_p) for leg in legs], axis=-1)
-    return theta_a, theta_p
+    angles = [leg_angles(np, leg) for leg in legs]
+    return np.stack([a[0] for a in angles], axis=-1), np.stack([a[1] for a in angles], axis=-1)
 
 
 def jacobian_matrices(geom: Geometry, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -298,6 +302,50 @@ def check_pose(geom: Geometry, X: np.ndarray) -> None:
         raise SingularPoseError(
             f"near a parallel singularity: inverse condition number of the dimensionless "
             f"platform Jacobian = {parallel:.3g} < threshold {PARALLEL_THRESHOLD}")
+
+
+def check_path(geom: Geometry, X: np.ndarray, t: np.ndarray) -> dict[str, float]:
+    """Check that a path of poses stays reachable and clear of both singularities.
+
+    Parameters
+    ----------
+    X : ndarray, shape (n, 3)
+        Poses along the path, m, m, rad.
+    t : ndarray, shape (n,)
+        Their times, s (for the messages).
+
+    Returns
+    -------
+    dict
+        The margins along the path: ``serial_min`` (min |sin theta_p|) and
+        ``parallel_min`` (min inverse condition number), with their thresholds.
+
+    Raises
+    ------
+    UnreachablePoseError, SingularPoseError
+        Naming the first time, the leg or the singularity type, the margin and the threshold.
+    """
+    X = _as_pose(X)
+    legs = _legs(geom, X)
+    for i, leg in enumerate(legs):
+        bad = np.flatnonzero(np.abs(leg.cos_p) > 1.0)
+        if bad.size:
+            k = bad[0]
+            raise UnreachablePoseError(f"leg {i + 1} cannot reach the path at t = {t[k]:.4g} s, "
+                                       f"pose {np.round(X[k], 6).tolist()}")
+    serial = serial_measure(geom, X)
+    parallel = parallel_measure(geom, X)
+    for name, measure, threshold in (("serial", serial.min(axis=-1), SERIAL_THRESHOLD),
+                                     ("parallel", parallel, PARALLEL_THRESHOLD)):
+        bad = np.flatnonzero(measure < threshold)
+        if bad.size:
+            k = bad[0]
+            which = f" (leg {int(np.argmin(serial[k])) + 1})" if name == "serial" else ""
+            raise SingularPoseError(f"the path comes near a {name} singularity{which} at t = {t[k]:.4g} s, "
+                                    f"pose {np.round(X[k], 6).tolist()}: margin {measure[k]:.3g} < "
+                                    f"threshold {threshold}")
+    return {"serial_min": float(serial.min()), "serial_threshold": SERIAL_THRESHOLD,
+            "parallel_min": float(parallel.min()), "parallel_threshold": PARALLEL_THRESHOLD}
 
 
 def fk(geom: Geometry, theta_a: np.ndarray, X_guess: np.ndarray | None = None,

@@ -15,6 +15,7 @@ from .gains import (
     from_dict,
     gains_class,
     gains_from_toml,
+    with_overrides,
 )
 from .laws import INPUT_NAMES, OUTPUT_NAMES, Controller, make_controller
 
@@ -33,4 +34,5 @@ __all__ = [
     "gains_class",
     "gains_from_toml",
     "make_controller",
+    "with_overrides",
 ]

@@ -15,7 +15,7 @@ import difflib
 import math
 import tomllib
 from collections.abc import Mapping
-from dataclasses import dataclass, field, fields
+from dataclasses import asdict, dataclass, field, fields
 from os import PathLike
 from typing import Any, Callable, TypeAlias
 
@@ -384,3 +384,35 @@ def gains_from_toml(path: str | PathLike[str]) -> Gains:
     if not isinstance(name, str):
         raise ValueError(f"{path}: missing string key 'controller' (one of {CONTROLLER_NAMES})")
     return from_dict(name, table)
+
+
+def with_overrides(gains: Gains, overrides: Mapping[str, str]) -> Gains:
+    """A copy of ``gains`` with fields set from text, as given on a command line.
+
+    Parameters
+    ----------
+    gains : SMCGains | PIDGains | ITSMGains
+    overrides : Mapping[str, str]
+        ``field -> value``; nested fields are dotted (``"rbf.Phi"``, ``"adapt.K0"``);
+        per-joint values are one number (all joints) or three separated by commas.
+
+    Raises
+    ------
+    ValueError
+        An unknown field or a value that is not a number (naming it), or an invalid gain.
+    """
+    name = next(n for n, cls in GAINS_CLASSES.items() if isinstance(gains, cls))
+    mapping = asdict(gains)
+    for key, text in overrides.items():
+        try:
+            values = tuple(float(v) for v in str(text).split(","))
+        except ValueError:
+            raise ValueError(f"gain {key}: expected a number or three separated by commas, got {text!r}") from None
+        *parents, leaf = key.split(".")
+        table = mapping
+        for part in parents:
+            if not isinstance(table.get(part), dict):
+                raise ValueError(f"unknown gain table {part!r} in {key!r} for {name}")
+            table = table[part]
+        table[leaf] = values[0] if len(values) == 1 else values
+    return from_dict(name, mapping)

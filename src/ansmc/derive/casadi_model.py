@@ -31,7 +31,7 @@ from dataclasses import dataclass
 import casadi as ca
 
 from ansmc.geometry import Geometry
-from ansmc.kinematics import Leg, leg_ik, leg_rates
+from ansmc.kinematics import Leg, leg_angles, leg_ik, leg_rates
 
 __all__ = ["ModelTerms", "model_terms", "model_functions", "fk_functions", "time_derivative"]
 
@@ -99,8 +99,9 @@ def model_terms(geom: Geometry) -> ModelTerms:
         M += G.T @ M_leg @ G
         C += G.T @ (M_leg @ dG + C_leg @ G)
 
-    theta_a = ca.vertcat(*[ca.atan2(leg.ua_y, leg.ua_x) for leg in legs])
-    theta_p = ca.vertcat(*[ca.atan2(leg.sin_p, leg.cos_p) for leg in legs])
+    angles = [leg_angles(ca, leg) for leg in legs]
+    theta_a = ca.vertcat(*[a[0] for a in angles])
+    theta_p = ca.vertcat(*[a[1] for a in angles])
     return ModelTerms(X, dtheta_a, theta_a, theta_p, J_X, M, C, legs)
 
 

@@ -1,0 +1,1 @@
+"""Analysis of simulation runs: metrics, figures, reports."""

@@ -1,0 +1,449 @@
+"""The paper's Figs. 5-10 from simulation runs (section IV).
+
+Every function takes a mapping ``{controller_name: SimResult}`` (any subset of
+``smc``, ``ansmc_pid``, ``ansmc_itsm``) and the robot geometry, and returns a
+:class:`matplotlib.figure.Figure` built with the object-oriented API on the Agg
+canvas: nothing touches ``pyplot``'s global state, so calls are independent and
+safe in tests and batch runs. :func:`save_figures` writes all six as PNG files.
+
+| function | file | paper caption |
+|---|---|---|
+| :func:`fig5_xy` | ``fig5_xy.png`` | desired and actual XY path of the platform, zoom on the reaching phase |
+| :func:`fig6_phi` | ``fig6_phi.png`` | desired and actual platform angle phi(t), zoom on the first second |
+| :func:`fig7_errors` | ``fig7_errors.png`` | joint errors abs(e_i(t)), log scale |
+| :func:`fig8_torques` | ``fig8_torques.png`` | control torques tau_i(t), zoom after the disturbance onset |
+| :func:`fig9_uncertainty` | ``fig9_uncertainty.png`` | network estimate f_hat against the true lumped uncertainty f |
+| :func:`fig10_gains` | ``fig10_gains.png`` | adaptive sliding gains K_hat_i(t) |
+
+Figs. 9 and 10 exist only for the neural controllers (``ansmc_pid``,
+``ansmc_itsm``); ``smc`` results passed to them are ignored.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Callable, Mapping
+
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from ansmc.geometry import Geometry
+from ansmc.sim.closed_loop import SimResult
+
+__all__ = [
+    "COLORS",
+    "LABELS",
+    "ORDER",
+    "NEURAL",
+    "FIGURES",
+    "fig5_xy",
+    "fig6_phi",
+    "fig7_errors",
+    "fig8_torques",
+    "fig9_uncertainty",
+    "fig10_gains",
+    "save_figures",
+]
+
+#: Controllers in the paper's order (SMC, method [20], proposed).
+ORDER = ("smc", "ansmc_pid", "ansmc_itsm")
+#: The controllers with an RBF network and an adaptive gain (Figs. 9, 10).
+NEURAL = ("ansmc_pid", "ansmc_itsm")
+#: One colour per controller, the same in every figure.
+COLORS = {"smc": "#d62728", "ansmc_pid": "#1f77b4", "ansmc_itsm": "#2ca02c"}
+#: Legend labels, in the paper's words.
+LABELS = {"smc": "SMC", "ansmc_pid": "method [20] (ANSMC-PID)", "ansmc_itsm": "proposed (ANSMC-ITSM)"}
+#: Line style of the desired trajectory.
+DESIRED = {"color": "black", "linestyle": "--", "linewidth": 1.2, "label": "desired"}
+
+DPI = 130
+#: Default disturbance onset, s, when a result does not carry one (SPEC §5).
+ONSET = 8.0
+#: Floor for abs(e) on the log axes of Fig. 7 (rad): exact zeros cannot be drawn.
+ERROR_FLOOR = 1e-12
+#: Short window after the disturbance onset for the chattering insets of Fig. 8, s.
+CHATTER_WINDOW = 0.1
+#: Reaching phase of the zoom panels, s.
+REACH = 0.5
+
+Results = Mapping[str, SimResult]
+
+
+# --------------------------------------------------------------------------- helpers
+
+def _new_figure(width: float, height: float) -> Figure:
+    fig = Figure(figsize=(width, height), layout="constrained")
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def _ordered(results: Results, allowed: tuple[str, ...] = ORDER) -> list[tuple[str, SimResult]]:
+    """The results in the paper's order, restricted to ``allowed``; unknown names are an error."""
+    if not isinstance(results, Mapping):
+        raise TypeError(f"results must be a mapping {{controller_name: SimResult}}, got {type(results).__name__}")
+    unknown = [name for name in results if name not in ORDER]
+    if unknown:
+        raise ValueError(f"unknown controller name(s) {', '.join(map(repr, unknown))}; expected some of {', '.join(ORDER)}")
+    chosen = [(name, results[name]) for name in allowed if name in results]
+    if not chosen:
+        raise ValueError(f"no results to plot: need at least one of {', '.join(allowed)}, got "
+                         f"{', '.join(results) or 'none'}")
+    return chosen
+
+
+def _reference(results: list[tuple[str, SimResult]]) -> SimResult:
+    """The result with the longest time axis (the desired trajectory is drawn from it)."""
+    return max((r for _, r in results), key=lambda r: r.t[-1])
+
+
+def _onset(result: SimResult) -> float | None:
+    """Disturbance onset of a run, s, or None if it has no disturbance."""
+    plant = getattr(result.scenario, "plant", None)
+    if plant is None:
+        return ONSET
+    return float(plant.disturbance_onset) if plant.disturbance else None
+
+
+def _mark_onset(ax: Axes, onset: float | None, t_end: float, label: bool = False) -> None:
+    if onset is not None and onset <= t_end:
+        ax.axvline(onset, color="0.4", linestyle=":", linewidth=1.0,
+                   label=f"disturbance onset t = {onset:g} s" if label else None)
+
+
+def _window(t: np.ndarray, t0: float, t1: float) -> np.ndarray:
+    return (t >= t0 - 1e-12) & (t <= t1 + 1e-12)
+
+
+def _limits(values: list[np.ndarray], pad: float = 0.08, min_span: float = 0.0) -> tuple[float, float]:
+    """Padded (lo, hi) over finite values."""
+    data = np.concatenate([np.ravel(v) for v in values])
+    data = data[np.isfinite(data)]
+    if data.size == 0:
+        return -1.0, 1.0
+    lo, hi = float(data.min()), float(data.max())
+    span = max(hi - lo, min_span, 1e-12 * max(1.0, abs(lo), abs(hi)))
+    mid = 0.5 * (lo + hi)
+    half = 0.5 * span * (1 + 2 * pad)
+    return mid - half, mid + half
+
+
+def _desired_poses(result: SimResult, geom: Geometry) -> np.ndarray:
+    return result.scenario.trajectory.poses(geom, result.t)
+
+
+def _title(fig: Figure, number: int, text: str) -> None:
+    fig.suptitle(f"Fig. {number} \u2013 {text}", fontsize=13)
+
+
+# --------------------------------------------------------------------------- Fig. 5
+
+def fig5_xy(results: Results, geom: Geometry, reach: float = REACH) -> Figure:
+    """Fig. 5: desired and actual XY path of the platform point P.
+
+    Left: the whole run, equal aspect. Right: zoom on the reaching phase
+    ``0 <= t <= reach`` from the home start to the circle.
+    """
+    runs = _ordered(results)
+    ref = _reference(runs)
+    fig = _new_figure(12.0, 6.6)
+    ax, zoom = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1, 1]})
+    desired = _desired_poses(ref, geom)
+    ticks = np.arange(1, 6) * reach / 5          # equal-time markers in the zoom
+    for name, r in runs:
+        ax.plot(r.X[:, 0], r.X[:, 1], color=COLORS[name], linewidth=1.1, label=LABELS[name])
+        w = _window(r.t, 0, 2 * reach)
+        zoom.plot(r.X[w, 0], r.X[w, 1], color=COLORS[name], linewidth=1.3, label=LABELS[name])
+        k = np.searchsorted(r.t, ticks - 1e-12)
+        k = k[k < r.t.size]
+        zoom.plot(r.X[k, 0], r.X[k, 1], marker="o", markersize=4, linestyle="none", color=COLORS[name])
+    # The desired path on top, so it shows where the lines converge onto it.
+    ax.plot(desired[:, 0], desired[:, 1], zorder=5, **DESIRED)
+    w = _window(ref.t, 0, 2 * reach)
+    zoom.plot(desired[w, 0], desired[w, 1], zorder=5, **DESIRED)
+    k = np.searchsorted(ref.t, ticks - 1e-12)
+    k = k[k < ref.t.size]
+    zoom.plot(desired[k, 0], desired[k, 1], marker="o", markersize=4, linestyle="none", color="black", zorder=6,
+              label=f"positions at t = {ticks[0]:g}, {ticks[1]:g}, \u2026, {ticks[-1]:g} s")
+    home = np.asarray(geom.home, dtype=float)
+    for a in (ax, zoom):
+        a.plot(home[0], home[1], marker="s", color="black", markersize=6, linestyle="none", label="home (start)",
+               zorder=6)
+    d0 = desired[0]
+    zoom.plot(d0[0], d0[1], marker="x", color="black", markersize=9, linestyle="none", label="desired at t = 0",
+              zorder=6)
+    # Zoom window: the actual paths and the desired arc over the reaching phase.
+    pts_x, pts_y = [home[0:1], desired[_window(ref.t, 0, reach), 0]], [home[1:2], desired[_window(ref.t, 0, reach), 1]]
+    for _, r in runs:
+        w = _window(r.t, 0, reach)
+        pts_x.append(r.X[w, 0])
+        pts_y.append(r.X[w, 1])
+    (x0, x1), (y0, y1) = _limits(pts_x, pad=0.06), _limits(pts_y, pad=0.06)
+    span = max(x1 - x0, y1 - y0)
+    xc, yc = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
+    zoom.set_xlim(xc - span / 2, xc + span / 2)
+    zoom.set_ylim(yc - span / 2, yc + span / 2)
+    # Main panel: the whole circle and every path.
+    (X0, X1), (Y0, Y1) = (_limits([desired[:, 0]] + [r.X[:, 0] for _, r in runs], pad=0.08),
+                          _limits([desired[:, 1]] + [r.X[:, 1] for _, r in runs], pad=0.08))
+    span = max(X1 - X0, Y1 - Y0)
+    ax.set_xlim(0.5 * (X0 + X1) - span / 2, 0.5 * (X0 + X1) + span / 2)
+    ax.set_ylim(0.5 * (Y0 + Y1) - span / 2, 0.5 * (Y0 + Y1) + span / 2)
+    ax.indicate_inset_zoom(zoom, edgecolor="0.3")
+    for a in (ax, zoom):
+        a.set_aspect("equal", adjustable="box")
+        a.set_xlabel("x (m)")
+        a.set_ylabel("y (m)")
+        a.grid(True, alpha=0.3)
+    ax.set_title(f"whole run, 0\u2013{ref.t[-1]:g} s")
+    zoom.set_title(f"zoom: reaching phase, 0\u2013{reach:g} s")
+    # One legend for both panels, outside them: the home start sits in the middle of the circle.
+    handles, labels = zoom.get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncol=min(len(labels), 4), fontsize=9)
+    _title(fig, 5, "desired and actual XY path of the platform")
+    return fig
+
+
+# --------------------------------------------------------------------------- Fig. 6
+
+def fig6_phi(results: Results, geom: Geometry, zoom_end: float = 1.0) -> Figure:
+    """Fig. 6: desired and actual platform angle phi(t), in mrad; bottom: zoom on ``0 <= t <= zoom_end``."""
+    runs = _ordered(results)
+    ref = _reference(runs)
+    fig = _new_figure(11.0, 7.6)
+    ax, zoom = fig.subplots(2, 1)
+    desired = _desired_poses(ref, geom)[:, 2]
+    scale = 1e3     # rad -> mrad: phi stays within a few mrad
+    for a, (t0, t1) in ((ax, (0.0, ref.t[-1])), (zoom, (0.0, zoom_end))):
+        for name, r in runs:
+            w = _window(r.t, t0, t1)
+            a.plot(r.t[w], scale * r.X[w, 2], color=COLORS[name], linewidth=1.0, label=LABELS[name])
+        w = _window(ref.t, t0, t1)
+        a.plot(ref.t[w], scale * desired[w], zorder=5, **DESIRED)
+        a.set_xlim(t0, t1)
+        a.set_xlabel("t (s)")
+        a.set_ylabel("\u03c6 (mrad)")
+        a.grid(True, alpha=0.3)
+    _mark_onset(ax, _onset(ref), ref.t[-1], label=True)
+    ax.set_title("whole run")
+    zoom.set_title(f"zoom: first {zoom_end:g} s (reaching phase)")
+    handles, labels = ax.get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncol=len(labels), fontsize=9)
+    _title(fig, 6, "desired and actual rotation angle \u03c6 of the platform")
+    return fig
+
+
+# --------------------------------------------------------------------------- Fig. 7
+
+def fig7_errors(results: Results, geom: Geometry, floor: float = ERROR_FLOOR,
+                zoom_end: float = 1.0) -> Figure:
+    """Fig. 7: abs(e_i(t)) per joint on a log scale, one line per controller.
+
+    Left column: three stacked panels (joints) over the whole run, shared t
+    axis, the disturbance onset a dotted vertical line. Right column: the
+    same on the reaching phase ``0 <= t <= zoom_end``, same y axis per row.
+    Zeros are clipped to ``floor`` (rad) so that the log scale can draw them.
+    """
+    runs = _ordered(results)
+    ref = _reference(runs)
+    fig = _new_figure(12.0, 9.0)
+    axes = fig.subplots(3, 2, sharex="col", sharey="row", gridspec_kw={"width_ratios": [3, 1]})
+    onset = _onset(ref)
+    for i in range(3):
+        ax, zoom = axes[i]
+        for name, r in runs:
+            err = np.maximum(np.abs(r.e[:, i]), floor)
+            ax.plot(r.t, err, color=COLORS[name], linewidth=0.8, label=LABELS[name])
+            w = _window(r.t, 0, zoom_end)
+            zoom.plot(r.t[w], err[w], color=COLORS[name], linewidth=1.0)
+        ax.set_yscale("log")
+        _mark_onset(ax, onset, ref.t[-1], label=(i == 0))
+        ax.set_xlim(0, ref.t[-1])
+        zoom.set_xlim(0, zoom_end)
+        ax.set_ylabel(f"|e$_{i + 1}$| (rad)")
+        for a in (ax, zoom):
+            a.grid(True, which="major", alpha=0.3)
+        ax.set_title(f"joint {i + 1}", fontsize=10, loc="left")
+        zoom.set_title(f"joint {i + 1}, zoom 0\u2013{zoom_end:g} s", fontsize=10, loc="left")
+    axes[-1, 0].set_xlabel("t (s)")
+    axes[-1, 1].set_xlabel("t (s)")
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncol=len(labels), fontsize=9)
+    _title(fig, 7, "joint errors |e$_i$| (log scale)")
+    return fig
+
+
+# --------------------------------------------------------------------------- Fig. 8
+
+def fig8_torques(results: Results, geom: Geometry, window: float = CHATTER_WINDOW) -> Figure:
+    """Fig. 8: control torques tau_i(t), N m; rows joints, columns controllers.
+
+    Each panel has an inset on ``[onset, onset + window]`` that shows the
+    chattering of the switching term. The rows share their y axis, so the
+    controllers compare directly; the y range follows ``t >= 0.5 s`` (the
+    reaching transient is cut and its peak written in the panel).
+    """
+    runs = _ordered(results)
+    ref = _reference(runs)
+    n = len(runs)
+    fig = _new_figure(4.6 * n + 1.0, 9.0)
+    axes = np.atleast_2d(fig.subplots(3, n, sharex=True, squeeze=False))
+    onset = _onset(ref)
+    t_zoom = onset if onset is not None and onset + window <= ref.t[-1] else 0.5 * ref.t[-1]
+    for i in range(3):
+        steady = [r.signals["tau"][r.t >= min(REACH, 0.5 * r.t[-1]), i] for _, r in runs]
+        lo, hi = _limits(steady, pad=0.1)
+        hi += 0.7 * (hi - lo)           # headroom for the inset
+        for j, (name, r) in enumerate(runs):
+            ax = axes[i, j]
+            tau = r.signals["tau"][:, i]
+            ax.plot(r.t, tau, color=COLORS[name], linewidth=0.6)
+            ax.set_ylim(lo, hi)
+            ax.set_xlim(0, ref.t[-1])
+            ax.grid(True, alpha=0.3)
+            _mark_onset(ax, onset, ref.t[-1])
+            k = int(np.argmax(np.abs(tau)))
+            if tau[k] < lo or tau[k] > hi:
+                ax.text(0.015, 0.97, f"reaching peak {tau[k]:.1f} N m\nat t = {r.t[k]:.3f} s (cut)",
+                        transform=ax.transAxes, fontsize=7, color="0.3", va="top")
+            inset = ax.inset_axes([0.5, 0.62, 0.48, 0.35])
+            w = _window(r.t, t_zoom, t_zoom + window)
+            inset.plot(r.t[w], tau[w], color=COLORS[name], linewidth=0.8, marker=".", markersize=1.5)
+            inset.set_xlim(t_zoom, t_zoom + window)
+            inset.tick_params(labelsize=6)
+            inset.set_title(f"{t_zoom:g}\u2013{t_zoom + window:g} s", fontsize=7, pad=2)
+            inset.grid(True, alpha=0.3)
+            if i == 0:
+                ax.set_title(LABELS[name], color=COLORS[name], fontsize=11)
+            if j == 0:
+                ax.set_ylabel(f"\u03c4$_{i + 1}$ (N m)")
+            if i == 2:
+                ax.set_xlabel("t (s)")
+    _title(fig, 8, "control torques \u03c4$_i$ (rows: joints; insets: chattering after the disturbance onset)")
+    return fig
+
+
+# --------------------------------------------------------------------------- Fig. 9
+
+def fig9_uncertainty(results: Results, geom: Geometry) -> Figure:
+    """Fig. 9: the network's estimate f_hat against the true lumped uncertainty f, N m.
+
+    Rows joints, columns the neural controllers. The y range follows the true
+    f with margin; where f_hat's reaching transient leaves it, its peak is
+    written in the panel and an inset shows the first 0.5 s in full.
+    """
+    runs = _ordered(results, NEURAL)
+    ref = _reference(runs)
+    n = len(runs)
+    fig = _new_figure(5.6 * n + 0.6, 9.0)
+    axes = np.atleast_2d(fig.subplots(3, n, sharex=True, squeeze=False))
+    onset = _onset(ref)
+    for i in range(3):
+        lo, hi = _limits([r.signals["f_true"][:, i] for _, r in runs]
+                         + [r.signals["f_hat"][r.t >= REACH, i] for _, r in runs], pad=0.1)
+        hi += 0.6 * (hi - lo)           # headroom for the legend and the inset
+        for j, (name, r) in enumerate(runs):
+            ax = axes[i, j]
+            f_hat, f_true = r.signals["f_hat"][:, i], r.signals["f_true"][:, i]
+            # Estimate wide and coloured, truth dashed on top: both show where they coincide.
+            ax.plot(r.t, f_hat, color=COLORS[name], linewidth=2.2, alpha=0.8, label="estimate $\\hat{f}$")
+            ax.plot(r.t, f_true, color="black", linewidth=0.9, linestyle="--", label="true f")
+            late = r.t >= min(1.0, 0.5 * r.t[-1])
+            rms = float(np.sqrt(np.mean((f_true[late] - f_hat[late]) ** 2)))
+            note = f"RMS(f \u2212 $\\hat{{f}}$), t \u2265 {r.t[late][0]:g} s: {rms:.2g} N m"
+            ax.set_ylim(lo, hi)
+            ax.set_xlim(0, ref.t[-1])
+            ax.grid(True, alpha=0.3)
+            _mark_onset(ax, onset, ref.t[-1])
+            cut = bool(np.any((f_hat < lo) | (f_hat > hi)))
+            if cut:
+                k = int(np.argmax(np.abs(f_hat)))
+                note += f"\n$\\hat{{f}}$ peak {f_hat[k]:.1f} N m at t = {r.t[k]:.3f} s (cut; see inset)"
+            ax.text(0.015, 0.83, note, transform=ax.transAxes, fontsize=7, color="0.3", va="top")
+            if cut:
+                inset = ax.inset_axes([0.62, 0.6, 0.36, 0.37])
+                w = _window(r.t, 0, REACH)
+                inset.plot(r.t[w], f_hat[w], color=COLORS[name], linewidth=1.6, alpha=0.8)
+                inset.plot(r.t[w], f_true[w], color="black", linewidth=0.8, linestyle="--")
+                inset.set_xlim(0, REACH)
+                inset.tick_params(labelsize=6)
+                inset.set_title(f"0\u2013{REACH:g} s", fontsize=7, pad=2)
+                inset.grid(True, alpha=0.3)
+            if i == 0:
+                ax.set_title(LABELS[name], color=COLORS[name], fontsize=11)
+                ax.legend(loc="upper left", fontsize=8, ncol=2, framealpha=0.9)
+            if j == 0:
+                ax.set_ylabel(f"f$_{i + 1}$ (N m)")
+            if i == 2:
+                ax.set_xlabel("t (s)")
+    _title(fig, 9, "estimated $\\hat{f}$ and true lumped uncertainty f per joint")
+    return fig
+
+
+# --------------------------------------------------------------------------- Fig. 10
+
+def fig10_gains(results: Results, geom: Geometry) -> Figure:
+    """Fig. 10: the adaptive sliding gains K_hat_i(t) of the neural controllers.
+
+    Three stacked panels (joints), one line per controller. Eq. (19) raises
+    K_hat_i only while abs(s_i) > lambda_i, so a gain can stay at its initial
+    value: each line's final value is given in the legend.
+    """
+    runs = _ordered(results, NEURAL)
+    ref = _reference(runs)
+    fig = _new_figure(11.0, 8.0)
+    axes = fig.subplots(3, 1, sharex=True)
+    onset = _onset(ref)
+    for i, ax in enumerate(axes):
+        for k, (name, r) in enumerate(runs):
+            K = r.controller_state("K")[:, i]
+            # The lines may coincide (both at K_hat(0)): the later one dashed so both show.
+            ax.plot(r.t, K, color=COLORS[name], linewidth=1.4, linestyle="-" if k == 0 else "--",
+                    label=f"{LABELS[name]}: final {K[-1]:.3g}")
+        ax.set_ylabel(f"$\\hat{{K}}_{i + 1}$ (N m)")
+        ax.set_xlim(0, ref.t[-1])
+        ax.grid(True, alpha=0.3)
+        ax.set_title(f"joint {i + 1}", fontsize=10, loc="left")
+        _mark_onset(ax, onset, ref.t[-1])
+        ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 3), useMathText=True)
+        lo, hi = ax.get_ylim()
+        ax.set_ylim(lo, hi + 0.35 * (hi - lo))
+        ax.legend(loc="upper right", fontsize=8, framealpha=0.9)
+    axes[-1].set_xlabel("t (s)")
+    _title(fig, 10, "adaptive sliding gains $\\hat{K}_i$ (eq. 19)")
+    return fig
+
+
+# --------------------------------------------------------------------------- all
+
+#: File name -> (figure function, needs a neural controller).
+FIGURES: dict[str, tuple[Callable[[Results, Geometry], Figure], bool]] = {
+    "fig5_xy.png": (fig5_xy, False),
+    "fig6_phi.png": (fig6_phi, False),
+    "fig7_errors.png": (fig7_errors, False),
+    "fig8_torques.png": (fig8_torques, False),
+    "fig9_uncertainty.png": (fig9_uncertainty, True),
+    "fig10_gains.png": (fig10_gains, True),
+}
+
+
+def save_figures(results: Results, geom: Geometry, out_dir: str | Path, dpi: int = DPI) -> list[Path]:
+    """Write Figs. 5-10 as PNG files into ``out_dir`` (created if needed).
+
+    Figs. 9 and 10 are skipped when ``results`` holds no neural controller.
+    Returns the paths written, in figure order.
+    """
+    runs = dict(_ordered(results))
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    has_neural = any(name in runs for name in NEURAL)
+    written = []
+    for filename, (make, neural_only) in FIGURES.items():
+        if neural_only and not has_neural:
+            continue
+        fig = make(runs, geom)
+        path = out / filename
+        fig.savefig(path, dpi=dpi)
+        written.append(path)
+    return written

@@ -1,0 +1,77 @@
+"""Metrics of a run (SPEC §7): Table III's RMS errors, chattering, convergence, peaks.
+
+All metrics take arrays (sampled every step h) and return plain floats or
+lists, ready for JSON.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ansmc.sim.closed_loop import SimResult
+
+__all__ = ["PAPER_TABLE_III", "rms_errors", "total_variation_rate", "convergence_time", "summary"]
+
+#: The paper's Table III, RMS joint errors over t = 1..20 s, rad.
+PAPER_TABLE_III = {
+    "smc": (3.043e-4, 3.634e-4, 3.269e-4),
+    "ansmc_pid": (1.624e-5, 1.274e-5, 0.769e-5),
+    "ansmc_itsm": (1.181e-6, 0.927e-6, 0.500e-6),
+}
+
+#: The evaluation window of eq. (33), s.
+WINDOW = (1.0, 20.0)
+#: The error band of the convergence time, rad, and the time it must hold until, s.
+CONVERGENCE_BAND = 1e-3
+CONVERGENCE_UNTIL = 8.0
+
+
+def _window(t: np.ndarray, start: float, stop: float) -> np.ndarray:
+    tol = 1e-9 * max(1.0, stop)
+    return (t >= start - tol) & (t <= stop + tol)
+
+
+def rms_errors(t: np.ndarray, e: np.ndarray, window: tuple[float, float] = WINDOW) -> list[float]:
+    """E_i of eq. (33): RMS of e_i over the samples in ``window``, rad, per joint."""
+    mask = _window(t, *window)
+    return np.sqrt(np.mean(e[mask] ** 2, axis=0)).tolist()
+
+
+def total_variation_rate(t: np.ndarray, tau: np.ndarray, window: tuple[float, float] = WINDOW) -> list[float]:
+    """Chattering: total variation of tau_i per second over ``window``, N m/s, per joint."""
+    mask = _window(t, *window)
+    duration = t[mask][-1] - t[mask][0]
+    return (np.sum(np.abs(np.diff(tau[mask], axis=0)), axis=0) / duration).tolist()
+
+
+def convergence_time(t: np.ndarray, e: np.ndarray, band: float = CONVERGENCE_BAND,
+                     until: float = CONVERGENCE_UNTIL) -> float | None:
+    """First t after which every |e_i| < band up to ``until``, s; None if never."""
+    mask = t <= until + 1e-9
+    outside = np.flatnonzero(np.max(np.abs(e[mask]), axis=1) >= band)
+    if outside.size == 0:
+        return float(t[0])
+    last = outside[-1]
+    return None if last + 1 >= mask.sum() else float(t[last + 1])
+
+
+def summary(result: SimResult) -> dict[str, Any]:
+    """The metrics of one run: ``E``, ``tv``, ``t_conv``, ``tau_peak`` and the estimate error.
+
+    ``tau_peak`` is max |tau_i| over the run (N m); ``f_rms``/``f_err_rms`` the RMS
+    of the true lumped uncertainty and of ``f - f_hat`` over the window (N m).
+    """
+    t, e = result.t, result.e
+    tau = result.signals["tau"]
+    f, f_hat = result.signals["f_true"], result.signals["f_hat"]
+    mask = _window(t, *WINDOW)
+    return {
+        "E": rms_errors(t, e),
+        "tv": total_variation_rate(t, tau),
+        "t_conv": convergence_time(t, e),
+        "tau_peak": np.max(np.abs(tau), axis=0).tolist(),
+        "f_rms": np.sqrt(np.mean(f[mask] ** 2, axis=0)).tolist(),
+        "f_err_rms": np.sqrt(np.mean((f - f_hat)[mask] ** 2, axis=0)).tolist(),
+    }

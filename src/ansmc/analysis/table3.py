@@ -1,0 +1,71 @@
+"""Table III: the three controllers on one scenario, beside the paper's numbers.
+
+``run_controllers`` simulates each controller (validating every scenario
+before the first run), ``table3`` collects the metrics in the JSON layout of
+``table3.json``, and ``table3_markdown`` renders it with the ratios to the paper.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Callable, Mapping, Sequence
+
+from ansmc.analysis.metrics import PAPER_TABLE_III, summary
+from ansmc.controllers import CONTROLLER_NAMES
+from ansmc.geometry import Geometry
+from ansmc.sim.closed_loop import SimResult, progress_bar, simulate
+from ansmc.sim.scenario import Scenario
+
+__all__ = ["LABELS", "run_controllers", "table3", "table3_markdown"]
+
+#: How the paper names the controllers.
+LABELS = {"smc": "SMC (eq. 7)", "ansmc_pid": "Method [20] (eq. 29)", "ansmc_itsm": "Proposed ANSMC (eq. 18)"}
+
+
+def run_controllers(geom: Geometry, scenario: Scenario, controllers: Sequence[str] = CONTROLLER_NAMES,
+                    progress: bool = True,
+                    simulate_fn: Callable[[Geometry, Scenario, Any], SimResult] = simulate) -> dict[str, SimResult]:
+    """Simulate ``scenario`` with each controller (Table II gains unless the scenario's match)."""
+    scenarios = {name: scenario if name == scenario.controller else scenario.replace(controller=name)
+                 for name in controllers}
+    for sc in scenarios.values():
+        sc.check_workspace(geom)         # every refusal before the first simulation
+    return {name: simulate_fn(geom, sc, progress_bar(f"{name} ({sc.mode})") if progress else None)
+            for name, sc in scenarios.items()}
+
+
+def table3(results: Mapping[str, SimResult]) -> dict[str, Any]:
+    """The ``table3.json`` structure: mode, the common scenario, per-controller metrics."""
+    first = next(iter(results.values())).scenario.to_dict()
+    common = {k: v for k, v in first.items() if k not in ("controller", "gains")}
+    return {
+        "mode": first["mode"],
+        "scenario": common,
+        "controllers": {name: summary(r) | {"gains": r.scenario.to_dict()["gains"]} for name, r in results.items()},
+    }
+
+
+def _ratio(ours: float, paper: float) -> str:
+    return f"{ours / paper:.2g}×"
+
+
+def table3_markdown(table: Mapping[str, Any], title: str | None = None) -> str:
+    """Markdown: E1-E3 ours beside the paper's, ratios, chattering, convergence, peak torque."""
+    lines = [f"### {title or 'Table III, ' + table['mode'] + ' mode'}", "",
+             "| controller | E1 (rad) | E2 (rad) | E3 (rad) | paper E1 | paper E2 | paper E3 | ours / paper |",
+             "|---|---|---|---|---|---|---|---|"]
+    for name, m in table["controllers"].items():
+        paper = PAPER_TABLE_III[name]
+        ratios = ", ".join(_ratio(o, p) for o, p in zip(m["E"], paper))
+        lines.append(f"| {LABELS[name]} | " + " | ".join(f"{v:.3e}" for v in m["E"]) + " | "
+                     + " | ".join(f"{v:.3e}" for v in paper) + f" | {ratios} |")
+    lines += ["", "| controller | chattering TV(τ) (N m/s) | t_conv (s) | peak \\|τ\\| (N m) | RMS f (N m) | RMS f − f̂ (N m) |",
+              "|---|---|---|---|---|---|"]
+    for name, m in table["controllers"].items():
+        t_conv = "never" if m["t_conv"] is None else f"{m['t_conv']:.3f}"
+        lines.append(f"| {LABELS[name]} | " + ", ".join(f"{v:.3g}" for v in m["tv"]) + f" | {t_conv} | "
+                     + ", ".join(f"{v:.3g}" for v in m["tau_peak"]) + " | "
+                     + ", ".join(f"{v:.3g}" for v in m["f_rms"]) + " | "
+                     + ", ".join(f"{v:.3g}" for v in m["f_err_rms"]) + " |")
+    lines += ["", "E_i: RMS of e_i over t = 1…20 s (eq. 33). Chattering: total variation of τ_i per second "
+              "over the same window. t_conv: first time after which every |e_i| < 1e-3 rad until t = 8 s."]
+    return "\n".join(lines) + "\n"

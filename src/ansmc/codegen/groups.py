@@ -1,0 +1,67 @@
+"""What is generated: named groups of CasADi functions, one C file and header each.
+
+A group is a name and a builder ``geom -> Group``. Adding a group (for instance
+the closed loop) is one entry in :data:`GROUPS`::
+
+    "closed_loop": lambda geom: Group(closed_loop_functions(geom)),
+
+Every argument name of a new function needs an entry in
+:data:`ansmc.codegen.docs.ARGUMENTS` (the generator says which one is missing).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from functools import partial
+
+import casadi as ca
+
+from ansmc.controllers import CONTROLLER_NAMES, make_controller
+from ansmc.derive.casadi_model import fk_functions, model_functions, model_terms
+from ansmc.geometry import Geometry
+
+__all__ = ["GROUPS", "Group"]
+
+
+@dataclass(frozen=True)
+class Group:
+    """The functions of one generated C file.
+
+    Attributes
+    ----------
+    functions : Mapping[str, casadi.Function]
+        SX functions by name; the C names are the name with the geometry prefix.
+    notes : tuple of str
+        Markdown paragraphs for the README (constants compiled into the code…).
+    """
+
+    functions: Mapping[str, ca.Function]
+    notes: tuple[str, ...] = field(default=())
+
+
+def _model(geom: Geometry) -> Group:
+    terms = model_terms(geom)
+    return Group({**model_functions(geom, terms), **fk_functions(geom, terms=terms)})
+
+
+def _controller(name: str, geom: Geometry) -> Group:
+    # The control laws do not depend on the geometry: their model enters as M_hat, C_hat.
+    del geom
+    ctrl = make_controller(name)
+    layout = ", ".join(f"`{key}` = xc[{sl.start}:{sl.stop}]" for key, sl in ctrl.layout.items())
+    notes = [f"Gains compiled in (the Table II defaults): `{ctrl.gains!r}`."]
+    if ctrl.n_state:
+        notes.append(f"State layout: {layout} (W is the column-major vec of the {ctrl.gains.rbf.n_nodes}×3 "
+                     f"weight matrix). Initial state xc(0) = "
+                     f"`{{{', '.join(f'{v:g}' for v in ctrl.initial_state())}}}`.")
+    else:
+        notes.append("No controller state: `xc` is empty (0×1); pass NULL.")
+    return Group({f.name(): f for f in (ctrl.rate, ctrl.step)}, tuple(notes))
+
+
+#: Group name -> builder. The generated files are ``ansmc_<group>.c`` and ``.h``.
+GROUPS: dict[str, Callable[[Geometry], Group]] = {
+    "model": _model,
+    **{name: partial(_controller, name) for name in CONTROLLER_NAMES},
+}

@@ -1,0 +1,113 @@
+"""A simulation scenario: controller, plant uncertainties, reference, integration.
+
+The defaults are the paper's section IV (SPEC §5): Table II gains, 10 % model
+error, friction, the disturbance from t = 8 s, the circle of eq. (30), ode5
+at h = 1 ms for 20 s, the controller evaluated continuously. Every option is
+validated before any simulation starts.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ansmc import kinematics
+from ansmc.controllers import CONTROLLER_NAMES, default_gains, gains_class
+from ansmc.geometry import Geometry
+from ansmc.sim.integrators import TABLEAUS
+from ansmc.sim.plant import PlantOptions
+from ansmc.sim.trajectory import Circle
+
+__all__ = ["Scenario", "MODES"]
+
+#: ``continuous``: the controller is evaluated in every integrator stage and its
+#: states are integrated with the plant (the paper's Simulink set-up).
+#: ``sampled``: tau held for one step (zero-order hold), controller states
+#: updated once per step by forward Euler (what a microcontroller runs).
+MODES = ("continuous", "sampled")
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One closed-loop simulation.
+
+    Attributes
+    ----------
+    controller : str
+        ``smc``, ``ansmc_pid`` or ``ansmc_itsm``.
+    gains : SMCGains | PIDGains | ITSMGains or None
+        None: Table II.
+    plant : PlantOptions
+    trajectory : Circle
+    duration : float
+        s.
+    h : float
+        Fixed step, s.
+    mode : {"continuous", "sampled"}
+    integrator : {"ode5", "rk4"}
+    """
+
+    controller: str = "ansmc_itsm"
+    gains: Any = None
+    plant: PlantOptions = field(default_factory=PlantOptions)
+    trajectory: Circle = field(default_factory=Circle)
+    duration: float = 20.0
+    h: float = 1e-3
+    mode: str = "continuous"
+    integrator: str = "ode5"
+
+    def __post_init__(self) -> None:
+        if self.controller not in CONTROLLER_NAMES:
+            raise ValueError(f"unknown controller {self.controller!r}; available: {', '.join(CONTROLLER_NAMES)}")
+        if self.gains is None:
+            object.__setattr__(self, "gains", default_gains(self.controller))
+        elif not isinstance(self.gains, gains_class(self.controller)):
+            raise ValueError(f"controller {self.controller!r} needs {gains_class(self.controller).__name__}, "
+                             f"got {type(self.gains).__name__}")
+        if self.mode not in MODES:
+            raise ValueError(f"unknown mode {self.mode!r}; available: {', '.join(MODES)}")
+        if self.integrator not in TABLEAUS:
+            raise ValueError(f"unknown integrator {self.integrator!r}; available: {', '.join(TABLEAUS)}")
+        if not (math.isfinite(self.h) and self.h > 0):
+            raise ValueError(f"step h must be positive and finite, got {self.h}")
+        if not (math.isfinite(self.duration) and self.duration > 0):
+            raise ValueError(f"duration must be positive and finite, got {self.duration}")
+        if abs(self.n_steps * self.h - self.duration) > 1e-9 * self.duration:
+            raise ValueError(f"duration {self.duration} s is not a whole number of steps h = {self.h} s")
+
+    @property
+    def n_steps(self) -> int:
+        return int(round(self.duration / self.h))
+
+    @property
+    def times(self) -> np.ndarray:
+        """Sample times ``k h``, k = 0..n_steps, s."""
+        return np.arange(self.n_steps + 1) * self.h
+
+    def replace(self, **changes: Any) -> "Scenario":
+        """A copy with fields changed (``gains`` reset to defaults when the controller changes)."""
+        if "controller" in changes and "gains" not in changes:
+            changes["gains"] = None
+        return dataclasses.replace(self, **changes)
+
+    def check_workspace(self, geom: Geometry) -> dict[str, float]:
+        """Check that the reference stays in the workspace (see :func:`kinematics.check_path`).
+
+        The reference is sampled at every step and at 4 points within it.
+        """
+        t = np.linspace(0.0, self.duration, 4 * self.n_steps + 1)
+        return kinematics.check_path(geom, self.trajectory.poses(geom, t), t)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready description."""
+        return {
+            "controller": self.controller,
+            "gains": dataclasses.asdict(self.gains),
+            "plant": dataclasses.asdict(self.plant),
+            "trajectory": dataclasses.asdict(self.trajectory),
+            "duration": self.duration, "h": self.h, "mode": self.mode, "integrator": self.integrator,
+        }

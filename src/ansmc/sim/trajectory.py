@@ -1,0 +1,91 @@
+"""Desired trajectories with exact derivatives (SPEC §5, eq. 30).
+
+The paper's reference is a circle of the platform point at constant
+orientation. ``Circle.pose(xp, t)`` returns the pose and its first two time
+derivatives in closed form, over an array namespace ``xp`` (NumPy or CasADi);
+:func:`joint_reference` maps them to the active joints through the closed-form
+IK and the velocity and acceleration maps, so ``dtheta_d`` and ``ddtheta_d``
+are exact (no finite differences).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ansmc import kinematics
+from ansmc.geometry import Geometry
+
+__all__ = ["Circle", "joint_reference", "joint_reference_expr"]
+
+
+@dataclass(frozen=True)
+class Circle:
+    """``x = cx + r cos(w t)``, ``y = cy + r sin(w t)``, ``phi = phi0`` (eq. 30).
+
+    Attributes
+    ----------
+    center : (float, float) or None
+        Centre (cx, cy), m; None takes the robot's home position (the paper's
+        (0.25, sqrt(3)/12) for Table I).
+    radius : float
+        m (paper: 0.03).
+    omega : float
+        Angular rate, rad/s (paper: pi, a 2 s period).
+    phi : float
+        Constant platform orientation, rad (paper: 0).
+    """
+
+    center: tuple[float, float] | None = None
+    radius: float = 0.03
+    omega: float = math.pi
+    phi: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("radius", "omega", "phi"):
+            if not math.isfinite(getattr(self, name)):
+                raise ValueError(f"Circle.{name} must be finite, got {getattr(self, name)}")
+        if self.radius < 0:
+            raise ValueError(f"Circle.radius must be non-negative, got {self.radius}")
+
+    def centre_for(self, geom: Geometry) -> tuple[float, float]:
+        return (geom.home[0], geom.home[1]) if self.center is None else self.center
+
+    def pose(self, xp: Any, geom: Geometry, t: Any) -> tuple[tuple[Any, Any, Any], ...]:
+        """``(X, dX, ddX)``, each a triple (x, y, phi) of xp scalars or arrays."""
+        cx, cy = self.centre_for(geom)
+        r, w = self.radius, self.omega
+        c, s = xp.cos(w * t), xp.sin(w * t)
+        zero = 0.0 * t
+        return ((cx + r * c, cy + r * s, self.phi + zero),
+                (-r * w * s, r * w * c, zero),
+                (-r * w * w * c, -r * w * w * s, zero))
+
+    def poses(self, geom: Geometry, t: np.ndarray) -> np.ndarray:
+        """Poses at times t, (n, 3)."""
+        return np.stack(self.pose(np, geom, np.asarray(t, dtype=float))[0], axis=-1)
+
+
+def joint_reference(geom: Geometry, traj: Circle, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(theta_d, dtheta_d, ddtheta_d)`` at times t, each (n, 3), rad, rad/s, rad/s^2."""
+    X, dX, ddX = (np.stack(v, axis=-1) for v in traj.pose(np, geom, np.asarray(t, dtype=float)))
+    theta_d = kinematics.ik(geom, X)[0]
+    dtheta_d = kinematics.joint_rates(geom, X, dX)[0]
+    ddtheta_d = kinematics.joint_accelerations(geom, X, dX, ddX)[0]
+    return theta_d, dtheta_d, ddtheta_d
+
+
+def joint_reference_expr(geom: Geometry, traj: Circle, t: Any) -> tuple[Any, Any, Any]:
+    """The same as :func:`joint_reference` as CasADi SX column vectors of a symbol t."""
+    import casadi as ca
+
+    X, dX, ddX = traj.pose(ca, geom, t)
+    cos_phi, sin_phi = ca.cos(X[2]), ca.sin(X[2])
+    legs = [kinematics.leg_ik(ca, geom, i, X[0], X[1], cos_phi, sin_phi) for i in range(3)]
+    theta = ca.vertcat(*[kinematics.leg_angles(ca, leg)[0] for leg in legs])
+    dtheta = ca.vertcat(*[kinematics.leg_rates(geom, leg, *dX)[0] for leg in legs])
+    ddtheta = ca.vertcat(*[kinematics.leg_accelerations(geom, leg, dX, ddX)[0] for leg in legs])
+    return theta, dtheta, ddtheta
