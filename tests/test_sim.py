@@ -3,6 +3,8 @@ wiring, the metrics, and the paper's claim (ordering of the three controllers)."
 
 from __future__ import annotations
 
+import json
+
 import casadi as ca
 import numpy as np
 import pytest
@@ -17,6 +19,7 @@ from ansmc.sim.closed_loop import LOG, build_closed_loop, simulate
 from ansmc.sim.plant import PlantOptions, disturbance_expr, friction_expr
 from ansmc.sim.scenario import Scenario
 from ansmc.sim.trajectory import Circle, joint_reference, joint_reference_expr
+from conftest import ROOT
 
 
 def test_reference_derivatives_are_exact(table_i: Geometry) -> None:
@@ -137,3 +140,18 @@ def test_divergence_is_reported(table_i: Geometry) -> None:
                         duration=1.0, h=0.01)
     with pytest.raises(FloatingPointError, match=r"smc: the closed loop diverged before t = "):
         simulate(table_i, scenario)
+
+
+
+def test_committed_reproduction_is_fresh(paper_runs: dict, request: pytest.FixtureRequest) -> None:
+    """docs/reproduction (the source of the README's tables) holds what the code computes now."""
+    mode = request.node.callspec.params["paper_runs"]
+    report = json.loads((ROOT / "docs" / "reproduction" / "report.json").read_text())
+    committed = report["settings"][f"{mode}, friction on"]
+    for name, fresh in paper_runs.items():
+        for key in ("E", "tv", "tau_peak"):
+            assert np.allclose(committed[name][key], fresh[key], rtol=1e-9, atol=0), (mode, name, key)
+    if mode == "continuous":
+        table = json.loads((ROOT / "docs" / "reproduction" / "table3.json").read_text())
+        for name, fresh in paper_runs.items():
+            assert np.allclose(table["controllers"][name]["E"], fresh["E"], rtol=1e-9, atol=0)

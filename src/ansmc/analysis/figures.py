@@ -10,10 +10,10 @@ safe in tests and batch runs. :func:`save_figures` writes all six as PNG files.
 |---|---|---|
 | :func:`fig5_xy` | ``fig5_xy.png`` | desired and actual XY path of the platform, zoom on the reaching phase |
 | :func:`fig6_phi` | ``fig6_phi.png`` | desired and actual platform angle phi(t), zoom on the first second |
-| :func:`fig7_errors` | ``fig7_errors.png`` | joint errors abs(e_i(t)), log scale |
+| :func:`fig7_errors` | ``fig7_errors.png`` | joint errors abs(e_i(t)), log scale, zoom on the first second |
 | :func:`fig8_torques` | ``fig8_torques.png`` | control torques tau_i(t), zoom after the disturbance onset |
 | :func:`fig9_uncertainty` | ``fig9_uncertainty.png`` | network estimate f_hat against the true lumped uncertainty f |
-| :func:`fig10_gains` | ``fig10_gains.png`` | adaptive sliding gains K_hat_i(t) |
+| :func:`fig10_gains` | ``fig10_gains.png`` | adaptive sliding gains K_hat_i(t), and abs(s_i) against lambda_i |
 
 Figs. 9 and 10 exist only for the neural controllers (``ansmc_pid``,
 ``ansmc_itsm``); ``smc`` results passed to them are ignored.
@@ -86,6 +86,10 @@ def _ordered(results: Results, allowed: tuple[str, ...] = ORDER) -> list[tuple[s
     unknown = [name for name in results if name not in ORDER]
     if unknown:
         raise ValueError(f"unknown controller name(s) {', '.join(map(repr, unknown))}; expected some of {', '.join(ORDER)}")
+    for name, result in results.items():
+        actual = getattr(getattr(result, "scenario", None), "controller", None)
+        if actual != name:
+            raise ValueError(f"results[{name!r}] is a run of controller {actual!r}, not {name!r}")
     chosen = [(name, results[name]) for name in allowed if name in results]
     if not chosen:
         raise ValueError(f"no results to plot: need at least one of {', '.join(allowed)}, got "
@@ -148,7 +152,10 @@ def fig5_xy(results: Results, geom: Geometry, reach: float = REACH) -> Figure:
     runs = _ordered(results)
     ref = _reference(runs)
     fig = _new_figure(12.0, 6.6)
-    ax, zoom = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1, 1]})
+    grid = fig.add_gridspec(2, 2, height_ratios=[1.0, 0.1])
+    ax, zoom = fig.add_subplot(grid[0, 0]), fig.add_subplot(grid[0, 1])
+    key = fig.add_subplot(grid[1, :])     # holds the legend: an "outside" figure legend overlaps square axes
+    key.axis("off")
     desired = _desired_poses(ref, geom)
     ticks = np.arange(1, 6) * reach / 5          # equal-time markers in the zoom
     for name, r in runs:
@@ -192,7 +199,7 @@ def fig5_xy(results: Results, geom: Geometry, reach: float = REACH) -> Figure:
     ax.set_ylim(0.5 * (Y0 + Y1) - span / 2, 0.5 * (Y0 + Y1) + span / 2)
     ax.indicate_inset_zoom(zoom, edgecolor="0.3")
     for a in (ax, zoom):
-        a.set_aspect("equal", adjustable="box")
+        a.set_box_aspect(1.0)       # square box and equal x/y spans: equal aspect
         a.set_xlabel("x (m)")
         a.set_ylabel("y (m)")
         a.grid(True, alpha=0.3)
@@ -200,7 +207,7 @@ def fig5_xy(results: Results, geom: Geometry, reach: float = REACH) -> Figure:
     zoom.set_title(f"zoom: reaching phase, 0\u2013{reach:g} s")
     # One legend for both panels, outside them: the home start sits in the middle of the circle.
     handles, labels = zoom.get_legend_handles_labels()
-    fig.legend(handles, labels, loc="outside lower center", ncol=min(len(labels), 4), fontsize=9)
+    key.legend(handles, labels, loc="center", ncol=min(len(labels), 4), fontsize=9)
     _title(fig, 5, "desired and actual XY path of the platform")
     return fig
 
@@ -383,24 +390,52 @@ def fig9_uncertainty(results: Results, geom: Geometry) -> Figure:
 
 # --------------------------------------------------------------------------- Fig. 10
 
-def fig10_gains(results: Results, geom: Geometry) -> Figure:
+def _lambda(result: SimResult) -> np.ndarray | None:
+    """Dead-zone thresholds lambda_i of eq. (19), or None if the gains carry none."""
+    adapt = getattr(result.scenario.gains, "adapt", None)
+    return None if adapt is None else np.asarray(adapt.lam, dtype=float)
+
+
+def fig10_gains(results: Results, geom: Geometry, zoom_end: float = 1.0, floor: float = ERROR_FLOOR) -> Figure:
     """Fig. 10: the adaptive sliding gains K_hat_i(t) of the neural controllers.
 
-    Three stacked panels (joints), one line per controller. Eq. (19) raises
-    K_hat_i only while abs(s_i) > lambda_i, so a gain can stay at its initial
-    value: each line's final value is given in the legend.
+    Left column: K_hat_i(t) over the whole run, three stacked panels (joints),
+    one line per controller, its final value in the legend. Right column: why
+    it moves or not: eq. (19) raises K_hat_i only while abs(s_i) > lambda_i,
+    so abs(s_i) is drawn on a log scale over ``0 <= t <= zoom_end`` against the
+    threshold lambda_i (dotted).
     """
     runs = _ordered(results, NEURAL)
     ref = _reference(runs)
-    fig = _new_figure(11.0, 8.0)
-    axes = fig.subplots(3, 1, sharex=True)
+    fig = _new_figure(12.0, 8.6)
+    axes = fig.subplots(3, 2, sharex="col", gridspec_kw={"width_ratios": [2, 1]})
     onset = _onset(ref)
-    for i, ax in enumerate(axes):
+    for i in range(3):
+        ax, sax = axes[i]
+        lams = set()
         for k, (name, r) in enumerate(runs):
             K = r.controller_state("K")[:, i]
             # The lines may coincide (both at K_hat(0)): the later one dashed so both show.
             ax.plot(r.t, K, color=COLORS[name], linewidth=1.4, linestyle="-" if k == 0 else "--",
-                    label=f"{LABELS[name]}: final {K[-1]:.3g}")
+                    label=f"{LABELS[name]}: final {K[-1]:.3g} N m")
+            w = _window(r.t, 0, zoom_end)
+            sax.plot(r.t[w], np.maximum(np.abs(r.signals["s"][w, i]), floor), color=COLORS[name], linewidth=1.0)
+            lam = _lambda(r)
+            if lam is not None:
+                lams.add(float(lam[i]))
+        sax.set_yscale("log")
+        for lam_i in sorted(lams):
+            sax.axhline(lam_i, color="black", linestyle=":", linewidth=1.2)
+            sax.text(0.98 * zoom_end, lam_i * 1.3, f"\u03bb$_{i + 1}$ = {lam_i:g}", ha="right", va="bottom",
+                     fontsize=8)
+        if lams:
+            lo, hi = sax.get_ylim()
+            sax.set_ylim(lo, max(hi, 20 * max(lams)))
+        sax.set_xlim(0, zoom_end)
+        sax.grid(True, alpha=0.3)
+        sax.set_ylabel(f"|s$_{i + 1}$| (rad/s)")
+        sax.set_title(f"joint {i + 1}: |s$_{i + 1}$| against \u03bb$_{i + 1}$, 0\u2013{zoom_end:g} s",
+                      fontsize=10, loc="left")
         ax.set_ylabel(f"$\\hat{{K}}_{i + 1}$ (N m)")
         ax.set_xlim(0, ref.t[-1])
         ax.grid(True, alpha=0.3)
@@ -410,8 +445,9 @@ def fig10_gains(results: Results, geom: Geometry) -> Figure:
         lo, hi = ax.get_ylim()
         ax.set_ylim(lo, hi + 0.35 * (hi - lo))
         ax.legend(loc="upper right", fontsize=8, framealpha=0.9)
-    axes[-1].set_xlabel("t (s)")
-    _title(fig, 10, "adaptive sliding gains $\\hat{K}_i$ (eq. 19)")
+    axes[-1, 0].set_xlabel("t (s)")
+    axes[-1, 1].set_xlabel("t (s)")
+    _title(fig, 10, "adaptive sliding gains $\\hat{K}_i$ (eq. 19: adapt only while |s$_i$| > \u03bb$_i$)")
     return fig
 
 

@@ -161,12 +161,13 @@ def _explanations(sens: Mapping[str, Mapping[str, Any]]) -> list[str]:
             g = _gmean(_ratios(runs[name]["E"], name))
             moves.append((abs(math.log(g)), label, g, runs[name]["E"]))
         moves.sort()
-        _, best, g_best, E_best = moves[0]
+        (_, best, g_best, E_best), (_, second, g_second, _) = moves[0], moves[1]
         flat = [m for m in moves if abs(math.log(m[2] / _gmean(ratios))) < math.log(1.1)]
         lines.append(
             f"- **{LABELS[name]}**: ours / paper = {', '.join(f'{r:.2g}' for r in ratios)} on the paper's "
             f"scenario (geometric mean {_gmean(ratios):.2g}×). The single change that brings it closest to "
-            f"the paper is *{best}*: E = {', '.join(f'{e:.2e}' for e in E_best)} rad, {g_best:.2g}× the paper. "
+            f"the paper is *{best}*: E = {', '.join(f'{e:.2e}' for e in E_best)} rad, {g_best:.2g}× the paper; "
+            f"next is *{second}* ({g_second:.2g}×). "
             f"Changes that move it by less than 10 %: {', '.join(m[1] for m in flat) or 'none'}.")
     return lines
 
