@@ -42,6 +42,10 @@ class ClosedLoop:
     ----------
     step : casadi.Function
         ``(x, t) -> (x_next, log)``; x (6 + n_state,), log (3 len(LOG),).
+    signals : casadi.Function
+        ``(t, x) -> (theta_a, dtheta_a, theta_d, dtheta_d, tau, s, f_hat, f_true,
+        M_hat, C_hat)``: the signals of :data:`LOG` and the controller's model
+        (3, 3) at one instant, as the controller computes them at a sample.
     rhs : casadi.Function
         Continuous mode: ``(t, x) -> dx/dt``. Sampled mode: the plant alone,
         ``(t, [X; dtheta_a], tau) -> d/dt [X; dtheta_a]``.
@@ -53,6 +57,7 @@ class ClosedLoop:
     scenario: Scenario
     controller: Controller
     step: ca.Function
+    signals: ca.Function
     rhs: ca.Function
     x0: np.ndarray
 
@@ -95,8 +100,11 @@ def build_closed_loop(geom: Geometry, scenario: Scenario) -> ClosedLoop:
         f_true = ca.substitute(f_true, tau_in, tau)
     log = ca.vertcat(m.theta_a, v, theta_d, dtheta_d, tau, s, f_hat, f_true)
     step = ca.Function("closed_loop_step", [x, t], [x_next, log], ["x", "t"], ["x_next", "log"], {"cse": True})
+    signals = ca.Function("closed_loop_signals", [t, x],
+                          [m.theta_a, v, theta_d, dtheta_d, tau, s, f_hat, f_true, control_in[6], control_in[7]],
+                          ["t", "x"], [*LOG, "M_hat", "C_hat"], {"cse": True})
     x0 = np.concatenate([geom.home, np.zeros(3), ctrl.initial_state()])
-    return ClosedLoop(scenario, ctrl, step, rhs, x0)
+    return ClosedLoop(scenario, ctrl, step, signals, rhs, x0)
 
 
 @dataclass(frozen=True)
