@@ -6,11 +6,15 @@ import argparse
 import json
 import sys
 import time
+from functools import partial
 from pathlib import Path
 from typing import Sequence
 
+from ansmc.codegen import register_cli as register_codegen_cli
 from ansmc.controllers import CONTROLLER_NAMES, default_gains, gains_from_toml, with_overrides
 from ansmc.geometry import Geometry, GeometryError
+from ansmc.sim.closed_loop import BACKENDS as SIM_BACKENDS
+from ansmc.sim.closed_loop import simulate
 from ansmc.sim.integrators import TABLEAUS
 from ansmc.sim.plant import PlantOptions
 from ansmc.sim.scenario import MODES, Scenario
@@ -69,6 +73,8 @@ def _add_scenario_options(p: argparse.ArgumentParser, full: bool) -> None:
     p.add_argument("--mode", choices=MODES, default="continuous",
                    help="controller evaluated in every stage (continuous, the paper's) or held per sample")
     p.add_argument("--out", default="results", metavar="DIR", help="output folder (default: results)")
+    p.add_argument("--backend", choices=SIM_BACKENDS, default="casadi",
+                   help="run the closed loop in CasADi's VM or in generated, compiled C (default casadi)")
     if not full:
         return
     p.add_argument("--controller", choices=CONTROLLER_NAMES, default="ansmc_itsm")
@@ -138,7 +144,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     scenario = _scenario(args)
     names = (scenario.controller,) if args.command == "simulate" else CONTROLLER_NAMES
     start = time.perf_counter()
-    results = run_controllers(geom, scenario, names)
+    results = run_controllers(geom, scenario, names,
+                              simulate_fn=partial(simulate, backend=args.backend))
     written = _write_run(results, geom, Path(args.out), figures=True)
     print(table3_markdown(table3(results)))
     _say(f"wrote {len(written)} files to {args.out}/ in {time.perf_counter() - start:.1f} s: "
@@ -192,6 +199,8 @@ def _parser() -> argparse.ArgumentParser:
     p = sub.add_parser("simulate", help="one controller on the paper's scenario with any option changed")
     _add_scenario_options(p, full=True)
     p.set_defaults(run=_cmd_run)
+
+    register_codegen_cli(sub)
 
     p = sub.add_parser("report", help="Table III in four settings and the sensitivities behind every difference")
     p.add_argument("--out", default="results", metavar="DIR", help="output folder (default: results)")

@@ -91,15 +91,17 @@ def leg_ik(xp: Any, geom: Geometry, i: int, x: Any, y: Any, cos_phi: Any, sin_ph
     dx = x + rx - ax
     dy = y + ry - ay
     r2 = dx * dx + dy * dy
-    cos_p = (r2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)
+    cos_p = (r2 - l1 * l1 - l2 * l2) * (0.5 / (l1 * l2))
     sin_p = geom.branch[i] * xp.sqrt(1.0 - cos_p * cos_p)
     # Rotate d by minus the angle of (l1 + l2 cos_p, l2 sin_p): no atan2 needed.
-    k1 = l1 + l2 * cos_p
-    k2 = l2 * sin_p
-    ua_x = (k1 * dx + k2 * dy) / r2
-    ua_y = (k1 * dy - k2 * dx) / r2
-    up_x = (dx - l1 * ua_x) / l2
-    up_y = (dy - l1 * ua_y) / l2
+    # Reciprocals are taken once: divisions are the costly operations in generated code.
+    inv_r2 = 1.0 / r2
+    k1 = (l1 + l2 * cos_p) * inv_r2
+    k2 = l2 * sin_p * inv_r2
+    ua_x = k1 * dx + k2 * dy
+    ua_y = k1 * dy - k2 * dx
+    up_x = (dx - l1 * ua_x) * (1.0 / l2)
+    up_y = (dy - l1 * ua_y) * (1.0 / l2)
     return Leg(rx, ry, cos_p, sin_p, ua_x, ua_y, up_x, up_y)
 
 
@@ -119,8 +121,9 @@ def leg_rates(geom: Geometry, leg: Leg, dx: Any, dy: Any, dphi: Any) -> tuple[An
     """
     l1, l2 = geom.active_link.length, geom.passive_link.length
     vx, vy = _vertex_velocity(leg, dx, dy, dphi)
-    dtheta_a = (leg.up_x * vx + leg.up_y * vy) / (l1 * leg.sin_p)
-    dpsi = -(leg.ua_x * vx + leg.ua_y * vy) / (l2 * leg.sin_p)
+    inv_sp = 1.0 / leg.sin_p
+    dtheta_a = (leg.up_x * vx + leg.up_y * vy) * inv_sp * (1.0 / l1)
+    dpsi = -(leg.ua_x * vx + leg.ua_y * vy) * inv_sp * (1.0 / l2)
     return dtheta_a, dpsi
 
 
@@ -142,10 +145,11 @@ def leg_accelerations(geom: Geometry, leg: Leg, dX: tuple[Any, Any, Any],
     # d/dt u_p = dpsi * E u_p and d/dt u_a = dtheta_a * E u_a, E the 90° rotation.
     up_dot_v = dpsi * (leg.up_x * vy - leg.up_y * vx)
     ua_dot_v = dtheta_a * (leg.ua_x * vy - leg.ua_y * vx)
+    inv_sp = 1.0 / leg.sin_p
     ddtheta_a = (leg.up_x * acc_x + leg.up_y * acc_y + up_dot_v
-                 - l1 * leg.cos_p * dtheta_p * dtheta_a) / (l1 * leg.sin_p)
+                 - l1 * leg.cos_p * dtheta_p * dtheta_a) * inv_sp * (1.0 / l1)
     ddpsi = -(leg.ua_x * acc_x + leg.ua_y * acc_y + ua_dot_v
-              + l2 * leg.cos_p * dtheta_p * dpsi) / (l2 * leg.sin_p)
+              + l2 * leg.cos_p * dtheta_p * dpsi) * inv_sp * (1.0 / l2)
     return ddtheta_a, ddpsi
 
 

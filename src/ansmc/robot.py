@@ -21,9 +21,10 @@ from ansmc.geometry import Geometry
 
 __all__ = ["Robot", "BACKENDS"]
 
-#: Model backends: ``casadi`` (the CasADi functions code is generated from)
-#: and ``numpy`` (the SymPy derivation evaluated with NumPy).
-BACKENDS = ("casadi", "numpy")
+#: Model backends: ``casadi`` (the CasADi functions code is generated from),
+#: ``numpy`` (the SymPy derivation evaluated with NumPy) and ``c`` (the C
+#: generated from the CasADi functions, compiled on demand).
+BACKENDS = ("casadi", "numpy", "c")
 
 
 class _Backend(Protocol):
@@ -57,6 +58,14 @@ class _NumpyBackend:
         return self.model.coriolis_matrix(X, dtheta_a)
 
 
+def _backend(name: str, geom: Geometry) -> _Backend:
+    if name == "c":
+        from ansmc.runtime import CModel
+
+        return CModel(geom)
+    return (_CasadiBackend if name == "casadi" else _NumpyBackend)(geom)
+
+
 class Robot:
     """Kinematics and active-joint dynamics ``M ddtheta_a + C dtheta_a = tau``.
 
@@ -64,8 +73,8 @@ class Robot:
     ----------
     geom : Geometry, optional
         Default :meth:`Geometry.table_i`.
-    backend : {"casadi", "numpy"}
-        Which derivation evaluates the dynamics.
+    backend : {"casadi", "numpy", "c"}
+        What evaluates the dynamics (see :data:`BACKENDS`).
     """
 
     def __init__(self, geom: Geometry | None = None, backend: str = "casadi") -> None:
@@ -73,7 +82,7 @@ class Robot:
             raise ValueError(f"unknown backend {backend!r}; available: {', '.join(BACKENDS)}")
         self.geom = Geometry.table_i() if geom is None else geom
         self.backend = backend
-        self._model: _Backend = (_CasadiBackend if backend == "casadi" else _NumpyBackend)(self.geom)
+        self._model: _Backend = _backend(backend, self.geom)
 
     def __repr__(self) -> str:
         return f"Robot({self.geom.name!r}, backend={self.backend!r})"

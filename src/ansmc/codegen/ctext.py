@@ -19,6 +19,8 @@ _NON_CODE = re.compile(r"/\*.*?\*/|//[^\n]*|\"(?:\\.|[^\"\\\n])*\"|'(?:\\.|[^'\\
 # A top-level function definition: ``<specifiers and type> name(<params>) {`` in column 0.
 _DEFINITION = re.compile(r"^(?:[A-Za-z_]\w*[ \t*]+)+(?P<name>[A-Za-z_]\w*)\((?P<params>[^()]*)\)\s*\{", re.M)
 _IDENTIFIER = re.compile(r"[A-Za-z_]\w*")
+# The declarations opening a body (``casadi_real a00, a01;``): statements go after them.
+_DECLARATIONS = re.compile(r"(?:\n[ \t]+(?!return\b)(?:const[ \t]+)?[A-Za-z_]\w*[ \t*]+[\w \t,*\[\]]*;)*")
 
 
 def map_code(text: str, transform: Callable[[str], str]) -> str:
@@ -96,9 +98,11 @@ def silence_unused_parameters(text: str) -> str:
         body = masked[open_at + 1:_matching_brace(masked, open_at)]
         unused = [p for p in _parameter_names(m.group("params")) if not re.search(rf"\b{p}\b", body)]
         if unused:
-            # Keep CasADi's layout: one statement per line in multi-line bodies.
+            # Keep CasADi's layout (one statement per line in multi-line bodies) and
+            # C89's order (declarations first), which some embedded compilers want.
+            at = open_at + 1 + _DECLARATIONS.match(body).end()
             sep = "\n  " if body.startswith("\n") else " "
-            edits.append((open_at + 1, "".join(f"{sep}(void){p};" for p in unused)))
+            edits.append((at, "".join(f"{sep}(void){p};" for p in unused)))
     for at, insert in reversed(edits):
         text = text[:at] + insert + text[at:]
     return text

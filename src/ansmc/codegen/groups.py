@@ -49,9 +49,9 @@ def _controller(name: str, geom: Geometry) -> Group:
     # The control laws do not depend on the geometry: their model enters as M_hat, C_hat.
     del geom
     ctrl = make_controller(name)
-    layout = ", ".join(f"`{key}` = xc[{sl.start}:{sl.stop}]" for key, sl in ctrl.layout.items())
     notes = [f"Gains compiled in (the Table II defaults): `{ctrl.gains!r}`."]
     if ctrl.n_state:
+        layout = ", ".join(f"`{key}` = xc[{sl.start}:{sl.stop}]" for key, sl in ctrl.layout.items())
         notes.append(f"State layout: {layout} (W is the column-major vec of the {ctrl.gains.rbf.n_nodes}×3 "
                      f"weight matrix). Initial state xc(0) = "
                      f"`{{{', '.join(f'{v:g}' for v in ctrl.initial_state())}}}`.")
@@ -60,8 +60,23 @@ def _controller(name: str, geom: Geometry) -> Group:
     return Group({f.name(): f for f in (ctrl.rate, ctrl.step)}, tuple(notes))
 
 
+def _closed_loop(geom: Geometry) -> Group:
+    # Imported here: the simulation imports the controllers and the model too.
+    from ansmc.sim.closed_loop import LOG, build_closed_loop
+    from ansmc.sim.scenario import Scenario
+
+    loops = {name: build_closed_loop(geom, Scenario(controller=name)) for name in CONTROLLER_NAMES}
+    notes = ("The paper's scenario (SPEC §5) compiled in: reference circle of eq. (30) about the home "
+             "pose, friction (eq. 31), controller model 0.9 M, 0.9 C, disturbance (eq. 32) from t = 8 s, "
+             "ode5 with h = 1 ms, controller evaluated in every stage (continuous mode). Start from "
+             "x(0) = [home; 0; xc(0)] and call with t = k h.",
+             "`log` holds, 3 values each: " + ", ".join(f"`{name}`" for name in LOG) + ".")
+    return Group({f"{name}_closed_loop_step": loop.step for name, loop in loops.items()}, notes)
+
+
 #: Group name -> builder. The generated files are ``ansmc_<group>.c`` and ``.h``.
 GROUPS: dict[str, Callable[[Geometry], Group]] = {
     "model": _model,
     **{name: partial(_controller, name) for name in CONTROLLER_NAMES},
+    "closed_loop": _closed_loop,
 }

@@ -31,7 +31,12 @@ def sigma(x: ca.SX, params: RBFParams) -> ca.SX:
         Activations, dimensionless, in (0, 1].
     """
     inv_b2 = 1.0 / params.width**2
-    return ca.vertcat(*[ca.exp(-ca.sumsqr(x - z) * inv_b2) for z in params.centers])
+    # Each centre is z_j (1, ..., 1), so ||x - z_j||^2 = ||x||^2 - 2 z_j sum(x) + n z_j^2:
+    # the two sums are shared by all nodes (fewer operations in the generated code).
+    n = x.shape[0]
+    norm2, total = ca.sumsqr(x), ca.sum1(x)
+    return ca.vertcat(*[ca.exp((2.0 * z * inv_b2) * total - inv_b2 * norm2 - n * z * z * inv_b2)
+                        for z in params.centers])
 
 
 def output(W: ca.SX, sig: ca.SX) -> ca.SX:

@@ -87,7 +87,12 @@ def itsm(e: ca.SX, de: ca.SX, z: ca.SX, gains: ITSMGains) -> Surface:
     large = abs_e > 1.0
     m = ca.if_else(large, gains.p, gains.q)
     n = ca.if_else(large, gains.l, gains.r)
-    term_m = abs_e**m * sgn_e
+    pow_m = abs_e**m
+    term_m = pow_m * sgn_e
     term_n = abs_e**n * sgn_e
-    slope = m * c * ca.fmax(abs_e, gains.eps) ** (m - 1.0)
+    # max(|e|, eps)^(m-1) without a second pow: |e|^m / |e| above eps; below it
+    # m = q (eps < 1), so the value is the constant eps^(q-1). The division in
+    # the branch not taken (0/0 at e = 0) is discarded by the select.
+    floor = gains.eps ** (gains.q - 1.0)
+    slope = m * c * ca.if_else(abs_e > gains.eps, pow_m / abs_e, floor * ca.DM.ones(abs_e.shape))
     return Surface(rho=c * term_m + beta * z, rho_dot=slope * de + beta * term_n, z_dot=term_n)

@@ -16,8 +16,8 @@ Then ``M = sum_i G_i^T M_i G_i + J_X^T M_P J_X`` and
 ``C_i`` (Christoffel) are the 2x2 leg matrices and ``M_P = diag(m, m, I)``. This
 is exactly ``S^T (M_q dS + C_q S)`` of :mod:`ansmc.derive.symbolic` (the
 Christoffel form is preserved by the constant change ``psi = theta_a + theta_p``),
-so ``dM/dt - 2C`` is skew-symmetric. Time derivatives ``dJ_X``, ``dg_i`` come
-from forward-mode AD along ``dX``.
+so ``dM/dt - 2C`` is skew-symmetric. The time derivatives ``dJ_X``, ``dg_i``
+are written out in closed form.
 
 The configuration argument of every function is the platform pose ``X``: the
 IK is closed form, so functions of X need no iteration; :func:`fk_functions`
@@ -33,7 +33,7 @@ import casadi as ca
 from ansmc.geometry import Geometry
 from ansmc.kinematics import Leg, leg_angles, leg_ik, leg_rates
 
-__all__ = ["ModelTerms", "model_terms", "model_functions", "fk_functions", "time_derivative"]
+__all__ = ["ModelTerms", "model_terms", "model_functions", "fk_functions", "inverse3", "time_derivative"]
 
 
 @dataclass(frozen=True)
@@ -60,24 +60,74 @@ def time_derivative(expr: ca.SX, X: ca.SX, dX: ca.SX) -> ca.SX:
     return ca.reshape(ca.jtimes(ca.vec(expr), X, dX), expr.shape[0], expr.shape[1])
 
 
+def inverse3(A: ca.SX) -> ca.SX:
+    """Inverse of a 3x3 matrix by its adjugate: one division, no pivoting.
+
+    Fine for the well-conditioned matrices here (B away from parallel
+    singularities, M symmetric positive definite).
+    """
+    cof = ca.SX(3, 3)
+    for r in range(3):
+        for c in range(3):
+            r1, r2 = [k for k in range(3) if k != r]
+            c1, c2 = [k for k in range(3) if k != c]
+            cof[r, c] = (-1) ** (r + c) * (A[r1, c1] * A[r2, c2] - A[r1, c2] * A[r2, c1])
+    det = A[0, 0] * cof[0, 0] + A[0, 1] * cof[0, 1] + A[0, 2] * cof[0, 2]
+    return cof.T * (1.0 / det)
+
+
+def _cross_row(leg: Leg, ux: ca.SX, uy: ca.SX) -> ca.SX:
+    """``[u_x, u_y, r x u]``: how the vertex velocity projects on u, per dX."""
+    return ca.horzcat(ux, uy, leg.rx * uy - leg.ry * ux)
+
+
+def _cross_row_rate(leg: Leg, ux: ca.SX, uy: ca.SX, du: ca.SX, dphi: ca.SX) -> ca.SX:
+    """Time derivative of :func:`_cross_row` for u turning at du and r at dphi."""
+    return ca.horzcat(-du * uy, du * ux, (du - dphi) * (leg.rx * ux + leg.ry * uy))
+
+
 def model_terms(geom: Geometry) -> ModelTerms:
-    """Build the SX expressions of the reduced model for one geometry."""
+    """Build the SX expressions of the reduced model for one geometry.
+
+    Time derivatives of the Jacobians are written out (``dJ_X = B^-1 (dA - dB J_X)``
+    and the like) rather than left to AD: that keeps divisions and operations
+    few in the generated code. The tests check them against AD.
+    """
     act, pas, plat = geom.active_link, geom.passive_link, geom.platform
     X = ca.SX.sym("X", 3)
-    dtheta_a = ca.SX.sym("dtheta_a", 3)
+    v = ca.SX.sym("dtheta_a", 3)
     cos_phi, sin_phi = ca.cos(X[2]), ca.sin(X[2])
     legs = tuple(leg_ik(ca, geom, i, X[0], X[1], cos_phi, sin_phi) for i in range(3))
+    inv_sp = [1.0 / leg.sin_p for leg in legs]
 
-    # Velocity map A dtheta_a = B dX (A diagonal)
-    A = ca.diag(ca.vertcat(*[act.length * leg.sin_p for leg in legs]))
-    B = ca.vertcat(*[ca.horzcat(leg.up_x, leg.up_y, leg.rx * leg.up_y - leg.ry * leg.up_x) for leg in legs])
-    J_X = ca.solve(B, A)
-    dX = J_X @ dtheta_a
+    # Velocity map A dtheta_a = B dX, A = diag(l1 sin theta_p): J_X = B^-1 A
+    B = ca.vertcat(*[_cross_row(leg, leg.up_x, leg.up_y) for leg in legs])
+    B_inv = inverse3(B)
+    J_X = B_inv @ ca.diag(ca.vertcat(*[act.length * leg.sin_p for leg in legs]))
+    dX = J_X @ v
+    dphi = dX[2]
+
+    # Passive links: dpsi_i = g_i dtheta_a, g_i = -(u_a . dC_i/dX) J_X / (l2 sin theta_p)
+    a_rows = [_cross_row(leg, leg.ua_x, leg.ua_y) for leg in legs]
+    aJ = [a @ J_X for a in a_rows]
+    g = [-(1.0 / pas.length) * inv_sp[i] * aJ[i] for i in range(3)]
+    dpsi = [g[i] @ v for i in range(3)]
+    dtheta_p = [dpsi[i] - v[i] for i in range(3)]
+
+    # Their time derivatives
+    dA = ca.diag(ca.vertcat(*[act.length * leg.cos_p * dtheta_p[i] for i, leg in enumerate(legs)]))
+    dB = ca.vertcat(*[_cross_row_rate(leg, leg.up_x, leg.up_y, dpsi[i], dphi) for i, leg in enumerate(legs)])
+    dJ_X = B_inv @ (dA - dB @ J_X)
+    dg = []
+    for i, leg in enumerate(legs):
+        da = _cross_row_rate(leg, leg.ua_x, leg.ua_y, v[i], dphi)
+        d_inv_sp = -leg.cos_p * dtheta_p[i] * inv_sp[i] * inv_sp[i]
+        dg.append(-(1.0 / pas.length) * ((da @ J_X + a_rows[i] @ dJ_X) * inv_sp[i] + aJ[i] * d_inv_sp))
 
     # Platform: M_P = diag(m, m, I) in X coordinates, constant
     M_P = ca.diag(ca.DM([plat.mass, plat.mass, plat.inertia]))
     M = J_X.T @ M_P @ J_X
-    C = J_X.T @ M_P @ time_derivative(J_X, X, dX)
+    C = J_X.T @ M_P @ dJ_X
 
     # Legs in (theta_a_i, psi_i): the active link turns about A_i, the passive
     # link is the second link of a 2R arm.
@@ -85,24 +135,24 @@ def model_terms(geom: Geometry) -> ModelTerms:
     m_p_eff = pas.inertia + pas.mass * pas.com ** 2
     coupling = pas.mass * act.length * pas.com
     for i, leg in enumerate(legs):
-        u_a_dC = ca.horzcat(leg.ua_x, leg.ua_y, leg.rx * leg.ua_y - leg.ry * leg.ua_x)
-        g = -(u_a_dC @ J_X) / (pas.length * leg.sin_p)
         e_i = ca.DM.zeros(1, 3)
         e_i[i] = 1.0
-        G = ca.vertcat(e_i, g)
-        dG = ca.vertcat(ca.DM.zeros(1, 3), time_derivative(g, X, dX))
+        G = ca.vertcat(e_i, g[i])
+        dG = ca.vertcat(ca.DM.zeros(1, 3), dg[i])
         M_leg = ca.vertcat(ca.horzcat(m_a_eff, coupling * leg.cos_p),
                            ca.horzcat(coupling * leg.cos_p, m_p_eff))
-        dtheta_ai, dpsi = leg_rates(geom, leg, dX[0], dX[1], dX[2])
         h = coupling * leg.sin_p
-        C_leg = ca.vertcat(ca.horzcat(0, -h * dpsi), ca.horzcat(h * dtheta_ai, 0))
+        C_leg = ca.vertcat(ca.horzcat(0, -h * dpsi[i]), ca.horzcat(h * v[i], 0))
         M += G.T @ M_leg @ G
         C += G.T @ (M_leg @ dG + C_leg @ G)
 
+    # M is symmetric: keep the upper triangle and mirror it, so the lower one is
+    # never computed (and M is symmetric to the bit).
+    M = ca.densify(ca.triu(M) + ca.triu(M, False).T)
     angles = [leg_angles(ca, leg) for leg in legs]
     theta_a = ca.vertcat(*[a[0] for a in angles])
     theta_p = ca.vertcat(*[a[1] for a in angles])
-    return ModelTerms(X, dtheta_a, theta_a, theta_p, J_X, M, C, legs)
+    return ModelTerms(X, v, theta_a, theta_p, J_X, M, C, legs)
 
 
 def model_functions(geom: Geometry, terms: ModelTerms | None = None) -> dict[str, ca.Function]:
@@ -123,7 +173,7 @@ def model_functions(geom: Geometry, terms: ModelTerms | None = None) -> dict[str
         ca.Function("velocity_map", [m.X, m.dtheta_a], [m.J_X @ m.dtheta_a], ["X", "dtheta_a"], ["dX"]),
         ca.Function("mass_matrix", [m.X], [m.M], ["X"], ["M"]),
         ca.Function("coriolis_matrix", [m.X, m.dtheta_a], [m.C], ["X", "dtheta_a"], ["C"]),
-        ca.Function("forward_dynamics", [m.X, m.dtheta_a, tau], [ca.solve(m.M, tau - bias)],
+        ca.Function("forward_dynamics", [m.X, m.dtheta_a, tau], [inverse3(m.M) @ (tau - bias)],
                     ["X", "dtheta_a", "tau"], ["ddtheta_a"]),
         ca.Function("inverse_dynamics", [m.X, m.dtheta_a, ddtheta_a], [m.M @ ddtheta_a + bias],
                     ["X", "dtheta_a", "ddtheta_a"], ["tau"]),

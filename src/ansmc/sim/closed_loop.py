@@ -24,7 +24,7 @@ from ansmc.geometry import Geometry
 from ansmc.sim.integrators import TABLEAUS, rk_step
 from ansmc.sim.plant import disturbance_expr, friction_expr
 from ansmc.sim.scenario import Scenario
-from ansmc.sim.trajectory import joint_reference_expr
+from ansmc.sim.trajectory import reference_legs
 
 __all__ = ["LOG", "ClosedLoop", "SimResult", "build_closed_loop", "simulate"]
 
@@ -71,9 +71,15 @@ def build_closed_loop(geom: Geometry, scenario: Scenario) -> ClosedLoop:
     xc = ca.SX.sym("xc", ctrl.n_state)
     tau_in = ca.SX.sym("tau", 3)
     X, v = m.X, m.dtheta_a
-    theta_d, dtheta_d, ddtheta_d = joint_reference_expr(geom, scenario.trajectory, t)
+    legs_d, dtheta_d, ddtheta_d = reference_legs(geom, scenario.trajectory, t)
+    # e = theta_d - theta_a as the angle between the active links' unit vectors:
+    # one atan2 per joint instead of two, and immune to the wrap at +-pi. The
+    # controllers depend on the angles only through e, so they get (e, 0).
+    e = ca.vertcat(*[ca.atan2(p.ua_x * d.ua_y - p.ua_y * d.ua_x, p.ua_x * d.ua_x + p.ua_y * d.ua_y)
+                     for p, d in zip(m.legs, legs_d)])
+    theta_d = m.theta_a + e
     k_hat = 1.0 - opts.model_error
-    control_in = (xc, theta_d, dtheta_d, ddtheta_d, m.theta_a, v, k_hat * m.M, k_hat * m.C)
+    control_in = (xc, e, dtheta_d, ddtheta_d, ca.SX.zeros(3), v, k_hat * m.M, k_hat * m.C)
 
     def plant(tau: ca.SX) -> tuple[ca.SX, ca.SX]:
         """Accelerations and the true lumped uncertainty for torque tau."""
@@ -160,12 +166,32 @@ def progress_bar(label: str) -> Progress:
     return show
 
 
+#: Where the closed loop runs: CasADi's virtual machine, or C generated from the
+#: same step function and compiled on demand (:class:`ansmc.runtime.CClosedLoop`).
+BACKENDS = ("casadi", "c")
+
+
+def _casadi_runner(step: ca.Function, h: float) -> Callable[[np.ndarray, int, int], tuple[np.ndarray, np.ndarray]]:
+    """``run(x0, k0, n) -> (states (n + 1, n_x), logs (n, n_log))`` in CasADi's VM, t = k h."""
+    chunks: dict[int, ca.Function] = {}
+
+    def run(x0: np.ndarray, k0: int, n: int) -> tuple[np.ndarray, np.ndarray]:
+        chunk = chunks.setdefault(n, step.mapaccum("chunk", n))
+        t = (k0 + np.arange(n)) * h
+        x_all, log_all = chunk(x0, t[None, :])
+        return np.vstack([x0, x_all.full().T]), log_all.full().T
+
+    return run
+
+
 def simulate(geom: Geometry, scenario: Scenario, progress: Progress | None = None,
-             chunk: int = 1000) -> SimResult:
+             chunk: int = 1000, backend: str = "casadi") -> SimResult:
     """Run ``scenario`` on robot ``geom``.
 
     The reference is checked against the workspace first. The step function
-    runs in chunks of ``chunk`` steps (``mapaccum``), reporting progress after each.
+    runs in chunks of ``chunk`` steps, reporting progress after each; with
+    ``backend="c"`` the chunks run in compiled C, with ``"casadi"`` in
+    CasADi's virtual machine (``mapaccum``). Both evaluate the same step.
 
     Raises
     ------
@@ -174,27 +200,32 @@ def simulate(geom: Geometry, scenario: Scenario, progress: Progress | None = Non
     FloatingPointError
         If the state stops being finite (the closed loop diverged).
     """
+    if backend not in BACKENDS:
+        raise ValueError(f"unknown backend {backend!r}; available: {', '.join(BACKENDS)}")
     scenario.check_workspace(geom)
     loop = build_closed_loop(geom, scenario)
+    if backend == "c":
+        from ansmc.runtime import CClosedLoop
+
+        run = CClosedLoop(loop.step, geom, scenario.h).run
+    else:
+        run = _casadi_runner(loop.step, scenario.h)
     n, n_x = scenario.n_steps, loop.x0.size
     t = scenario.times
     xs = np.empty((n + 1, n_x))
     logs = np.empty((n + 1, 3 * len(LOG)))
     xs[0] = loop.x0
-    runners: dict[int, ca.Function] = {}
     k = 0
     while k < n:
         size = min(chunk, n - k)
-        runner = runners.setdefault(size, loop.step.mapaccum("chunk", size))
-        x_all, log_all = runner(xs[k], t[k:k + size][None, :])
-        xs[k + 1:k + size + 1] = x_all.full().T
-        logs[k:k + size] = log_all.full().T
+        x_chunk, logs[k:k + size] = run(xs[k], k, size)
+        xs[k + 1:k + size + 1] = x_chunk[1:]
         if not np.all(np.isfinite(xs[k + size])):
             raise FloatingPointError(f"{scenario.controller}: the closed loop diverged before t = "
                                      f"{t[k + size]:.3f} s (non-finite state)")
         k += size
         if progress is not None:
             progress(k / n)
-    logs[n] = loop.step(xs[n], t[n])[1].full().ravel()
+    logs[n] = run(xs[n], n, 1)[1][0]
     signals = {name: logs[:, 3 * i:3 * i + 3] for i, name in enumerate(LOG)}
     return SimResult(scenario, loop.controller, t, xs, signals)

@@ -19,7 +19,7 @@ import numpy as np
 from ansmc import kinematics
 from ansmc.geometry import Geometry
 
-__all__ = ["Circle", "joint_reference", "joint_reference_expr"]
+__all__ = ["Circle", "joint_reference", "joint_reference_expr", "reference_legs"]
 
 
 @dataclass(frozen=True)
@@ -78,14 +78,21 @@ def joint_reference(geom: Geometry, traj: Circle, t: np.ndarray) -> tuple[np.nda
     return theta_d, dtheta_d, ddtheta_d
 
 
-def joint_reference_expr(geom: Geometry, traj: Circle, t: Any) -> tuple[Any, Any, Any]:
-    """The same as :func:`joint_reference` as CasADi SX column vectors of a symbol t."""
+def reference_legs(geom: Geometry, traj: Circle, t: Any) -> tuple[list[kinematics.Leg], Any, Any]:
+    """The reference's solved legs and ``(dtheta_d, ddtheta_d)`` as CasADi SX of a symbol t."""
     import casadi as ca
 
     X, dX, ddX = traj.pose(ca, geom, t)
     cos_phi, sin_phi = ca.cos(X[2]), ca.sin(X[2])
     legs = [kinematics.leg_ik(ca, geom, i, X[0], X[1], cos_phi, sin_phi) for i in range(3)]
-    theta = ca.vertcat(*[kinematics.leg_angles(ca, leg)[0] for leg in legs])
     dtheta = ca.vertcat(*[kinematics.leg_rates(geom, leg, *dX)[0] for leg in legs])
     ddtheta = ca.vertcat(*[kinematics.leg_accelerations(geom, leg, dX, ddX)[0] for leg in legs])
-    return theta, dtheta, ddtheta
+    return legs, dtheta, ddtheta
+
+
+def joint_reference_expr(geom: Geometry, traj: Circle, t: Any) -> tuple[Any, Any, Any]:
+    """The same as :func:`joint_reference` as CasADi SX column vectors of a symbol t."""
+    import casadi as ca
+
+    legs, dtheta, ddtheta = reference_legs(geom, traj, t)
+    return ca.vertcat(*[kinematics.leg_angles(ca, leg)[0] for leg in legs]), dtheta, ddtheta

@@ -1,0 +1,303 @@
+/*
+ * ansmc_model.h: GENERATED FILE, DO NOT EDIT. Regenerate with `ansmc codegen [--geometry FILE]`.
+ * Generator: ansmc 0.1.0 (ansmc.codegen) with CasADi 3.8.2.
+ * Geometry: table_i, content hash sha256:89efb69c02961a882752f55ed2bb795633bc090c90dc26741dd9eb134636d331.
+ * Precision: double (casadi_real = double, casadi_int = int).
+ *
+ * Group 'model': ansmc_table_i_ik, ansmc_table_i_velocity_map, ansmc_table_i_mass_matrix, ansmc_table_i_coriolis_matrix, ansmc_table_i_forward_dynamics, ansmc_table_i_inverse_dynamics, ansmc_table_i_kinetic_energy, ansmc_table_i_fk_step, ansmc_table_i_fk.
+ *
+ * Calling convention (CasADi's), for every function f below:
+ *   int f(const double** arg, double** res, int* iw, double* w, int mem);
+ * arg[i] points to input i and res[i] to output i, each a dense array; matrices are
+ * column-major (M[i + 3*j] is M_ij). A NULL arg[i] reads as zeros; a NULL res[i] is not
+ * written. arg and res have room for f_SZ_ARG and f_SZ_RES pointers; iw and w are caller-owned
+ * work arrays of f_SZ_IW ints and f_SZ_W reals. mem: pass 0. Returns 0.
+ * No heap, no mutable static state: reentrant, and safe to call from an interrupt.
+ */
+#ifndef ANSMC_TABLE_I_MODEL_DOUBLE_H
+#define ANSMC_TABLE_I_MODEL_DOUBLE_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The real type of this build. One translation unit sees one precision. */
+#ifdef ANSMC_TABLE_I_FLOAT
+#error "ansmc_model.h (double) included together with a float header of table_i"
+#endif
+#define ANSMC_TABLE_I_DOUBLE 1
+#define ANSMC_TABLE_I_REAL double
+
+/* The CasADi version, and sizeof(casadi_int), sizeof(casadi_real) of this file. */
+void ansmc_table_i_model_casadi_version(int* major, int* minor, int* patch);
+int ansmc_table_i_model_casadi_int_size(void);
+int ansmc_table_i_model_casadi_real_size(void);
+
+/*
+ * ansmc_table_i_ik: closed-form inverse kinematics on the geometry's branch.
+ *
+ *   arg[0] X          3x1   platform pose (x, y, phi) [m, m, rad]
+ *   res[0] theta_a    3x1   active joint angles (absolute) [rad]
+ *   res[1] theta_p    3x1   passive joint angles (relative to the active link) [rad]
+ *
+ * Work: SZ_ARG 1, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 19 local reals (152 B).
+ * Operations: 95 = 84 arithmetic (18 add, 6 div, 33 mul, 9 sq, 18 sub) + 11 math (6 atan2, 1 cos, 1 sin, 3 sqrt) + 0 other.
+ */
+#define ansmc_table_i_ik_SZ_ARG 1
+#define ansmc_table_i_ik_SZ_RES 2
+#define ansmc_table_i_ik_SZ_IW 0
+#define ansmc_table_i_ik_SZ_W 0
+int ansmc_table_i_ik(const double** arg, double** res, int* iw, double* w, int mem);
+int ansmc_table_i_ik_work(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_ik_work_bytes(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_ik_n_in(void);
+int ansmc_table_i_ik_n_out(void);
+const char* ansmc_table_i_ik_name_in(int i);
+const char* ansmc_table_i_ik_name_out(int i);
+const int* ansmc_table_i_ik_sparsity_in(int i);
+const int* ansmc_table_i_ik_sparsity_out(int i);
+double ansmc_table_i_ik_default_in(int i);
+int ansmc_table_i_ik_checkout(void);
+void ansmc_table_i_ik_release(int mem);
+void ansmc_table_i_ik_incref(void);
+void ansmc_table_i_ik_decref(void);
+
+/*
+ * ansmc_table_i_velocity_map: platform velocity dX = J_X(X) dtheta_a.
+ *
+ *   arg[0] X          3x1   platform pose (x, y, phi) [m, m, rad]
+ *   arg[1] dtheta_a   3x1   active joint rates [rad/s]
+ *   res[0] dX         3x1   platform velocity (dx, dy, dphi) [m/s, m/s, rad/s]
+ *
+ * Work: SZ_ARG 2, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 27 local reals (216 B).
+ * Operations: 184 = 179 arithmetic (21 add, 15 div, 93 mul, 9 sq, 41 sub) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
+ */
+#define ansmc_table_i_velocity_map_SZ_ARG 2
+#define ansmc_table_i_velocity_map_SZ_RES 1
+#define ansmc_table_i_velocity_map_SZ_IW 0
+#define ansmc_table_i_velocity_map_SZ_W 0
+int ansmc_table_i_velocity_map(const double** arg, double** res, int* iw, double* w, int mem);
+int ansmc_table_i_velocity_map_work(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_velocity_map_work_bytes(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_velocity_map_n_in(void);
+int ansmc_table_i_velocity_map_n_out(void);
+const char* ansmc_table_i_velocity_map_name_in(int i);
+const char* ansmc_table_i_velocity_map_name_out(int i);
+const int* ansmc_table_i_velocity_map_sparsity_in(int i);
+const int* ansmc_table_i_velocity_map_sparsity_out(int i);
+double ansmc_table_i_velocity_map_default_in(int i);
+int ansmc_table_i_velocity_map_checkout(void);
+void ansmc_table_i_velocity_map_release(int mem);
+void ansmc_table_i_velocity_map_incref(void);
+void ansmc_table_i_velocity_map_decref(void);
+
+/*
+ * ansmc_table_i_mass_matrix: mass matrix M(X) of the active-joint dynamics M ddtheta_a + C dtheta_a = tau.
+ *
+ *   arg[0] X          3x1   platform pose (x, y, phi) [m, m, rad]
+ *   res[0] M          3x3   mass matrix, symmetric positive definite [kg m^2, column-major]
+ *
+ * Work: SZ_ARG 1, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 45 local reals (360 B).
+ * Operations: 343 = 338 arithmetic (65 add, 18 div, 192 mul, 9 sq, 54 sub) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
+ */
+#define ansmc_table_i_mass_matrix_SZ_ARG 1
+#define ansmc_table_i_mass_matrix_SZ_RES 1
+#define ansmc_table_i_mass_matrix_SZ_IW 0
+#define ansmc_table_i_mass_matrix_SZ_W 0
+int ansmc_table_i_mass_matrix(const double** arg, double** res, int* iw, double* w, int mem);
+int ansmc_table_i_mass_matrix_work(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_mass_matrix_work_bytes(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_mass_matrix_n_in(void);
+int ansmc_table_i_mass_matrix_n_out(void);
+const char* ansmc_table_i_mass_matrix_name_in(int i);
+const char* ansmc_table_i_mass_matrix_name_out(int i);
+const int* ansmc_table_i_mass_matrix_sparsity_in(int i);
+const int* ansmc_table_i_mass_matrix_sparsity_out(int i);
+double ansmc_table_i_mass_matrix_default_in(int i);
+int ansmc_table_i_mass_matrix_checkout(void);
+void ansmc_table_i_mass_matrix_release(int mem);
+void ansmc_table_i_mass_matrix_incref(void);
+void ansmc_table_i_mass_matrix_decref(void);
+
+/*
+ * ansmc_table_i_coriolis_matrix: Coriolis matrix C(X, dtheta_a).
+ *
+ *   arg[0] X          3x1   platform pose (x, y, phi) [m, m, rad]
+ *   arg[1] dtheta_a   3x1   active joint rates [rad/s]
+ *   res[0] C          3x3   Coriolis matrix; dM/dt - 2C is skew-symmetric [kg m^2/s, column-major]
+ *
+ * Work: SZ_ARG 2, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 98 local reals (784 B).
+ * Operations: 711 = 706 arithmetic (135 add, 33 div, 405 mul, 9 sq, 124 sub) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
+ */
+#define ansmc_table_i_coriolis_matrix_SZ_ARG 2
+#define ansmc_table_i_coriolis_matrix_SZ_RES 1
+#define ansmc_table_i_coriolis_matrix_SZ_IW 0
+#define ansmc_table_i_coriolis_matrix_SZ_W 0
+int ansmc_table_i_coriolis_matrix(const double** arg, double** res, int* iw, double* w, int mem);
+int ansmc_table_i_coriolis_matrix_work(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_coriolis_matrix_work_bytes(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_coriolis_matrix_n_in(void);
+int ansmc_table_i_coriolis_matrix_n_out(void);
+const char* ansmc_table_i_coriolis_matrix_name_in(int i);
+const char* ansmc_table_i_coriolis_matrix_name_out(int i);
+const int* ansmc_table_i_coriolis_matrix_sparsity_in(int i);
+const int* ansmc_table_i_coriolis_matrix_sparsity_out(int i);
+double ansmc_table_i_coriolis_matrix_default_in(int i);
+int ansmc_table_i_coriolis_matrix_checkout(void);
+void ansmc_table_i_coriolis_matrix_release(int mem);
+void ansmc_table_i_coriolis_matrix_incref(void);
+void ansmc_table_i_coriolis_matrix_decref(void);
+
+/*
+ * ansmc_table_i_forward_dynamics: accelerations of the ideal robot M^-1 (tau - C dtheta_a) (3x3 adjugate inverse).
+ *
+ *   arg[0] X          3x1   platform pose (x, y, phi) [m, m, rad]
+ *   arg[1] dtheta_a   3x1   active joint rates [rad/s]
+ *   arg[2] tau        3x1   active joint torques [N m]
+ *   res[0] ddtheta_a  3x1   active joint accelerations [rad/s^2]
+ *
+ * Work: SZ_ARG 3, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 112 local reals (896 B).
+ * Operations: 890 = 885 arithmetic (184 add, 42 div, 504 mul, 12 sq, 143 sub) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
+ */
+#define ansmc_table_i_forward_dynamics_SZ_ARG 3
+#define ansmc_table_i_forward_dynamics_SZ_RES 1
+#define ansmc_table_i_forward_dynamics_SZ_IW 0
+#define ansmc_table_i_forward_dynamics_SZ_W 0
+int ansmc_table_i_forward_dynamics(const double** arg, double** res, int* iw, double* w, int mem);
+int ansmc_table_i_forward_dynamics_work(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_forward_dynamics_work_bytes(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_forward_dynamics_n_in(void);
+int ansmc_table_i_forward_dynamics_n_out(void);
+const char* ansmc_table_i_forward_dynamics_name_in(int i);
+const char* ansmc_table_i_forward_dynamics_name_out(int i);
+const int* ansmc_table_i_forward_dynamics_sparsity_in(int i);
+const int* ansmc_table_i_forward_dynamics_sparsity_out(int i);
+double ansmc_table_i_forward_dynamics_default_in(int i);
+int ansmc_table_i_forward_dynamics_checkout(void);
+void ansmc_table_i_forward_dynamics_release(int mem);
+void ansmc_table_i_forward_dynamics_incref(void);
+void ansmc_table_i_forward_dynamics_decref(void);
+
+/*
+ * ansmc_table_i_inverse_dynamics: torques of the ideal robot M ddtheta_a + C dtheta_a.
+ *
+ *   arg[0] X          3x1   platform pose (x, y, phi) [m, m, rad]
+ *   arg[1] dtheta_a   3x1   active joint rates [rad/s]
+ *   arg[2] ddtheta_a  3x1   active joint accelerations [rad/s^2]
+ *   res[0] tau        3x1   active joint torques [N m]
+ *
+ * Work: SZ_ARG 3, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 111 local reals (888 B).
+ * Operations: 849 = 844 arithmetic (190 add, 33 div, 486 mul, 9 sq, 126 sub) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
+ */
+#define ansmc_table_i_inverse_dynamics_SZ_ARG 3
+#define ansmc_table_i_inverse_dynamics_SZ_RES 1
+#define ansmc_table_i_inverse_dynamics_SZ_IW 0
+#define ansmc_table_i_inverse_dynamics_SZ_W 0
+int ansmc_table_i_inverse_dynamics(const double** arg, double** res, int* iw, double* w, int mem);
+int ansmc_table_i_inverse_dynamics_work(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_inverse_dynamics_work_bytes(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_inverse_dynamics_n_in(void);
+int ansmc_table_i_inverse_dynamics_n_out(void);
+const char* ansmc_table_i_inverse_dynamics_name_in(int i);
+const char* ansmc_table_i_inverse_dynamics_name_out(int i);
+const int* ansmc_table_i_inverse_dynamics_sparsity_in(int i);
+const int* ansmc_table_i_inverse_dynamics_sparsity_out(int i);
+double ansmc_table_i_inverse_dynamics_default_in(int i);
+int ansmc_table_i_inverse_dynamics_checkout(void);
+void ansmc_table_i_inverse_dynamics_release(int mem);
+void ansmc_table_i_inverse_dynamics_incref(void);
+void ansmc_table_i_inverse_dynamics_decref(void);
+
+/*
+ * ansmc_table_i_kinetic_energy: kinetic energy 1/2 dtheta_a' M dtheta_a.
+ *
+ *   arg[0] X          3x1   platform pose (x, y, phi) [m, m, rad]
+ *   arg[1] dtheta_a   3x1   active joint rates [rad/s]
+ *   res[0] T          1x1   kinetic energy 1/2 dtheta_a' M dtheta_a [J]
+ *
+ * Work: SZ_ARG 2, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 52 local reals (416 B).
+ * Operations: 366 = 361 arithmetic (73 add, 18 div, 207 mul, 9 sq, 54 sub) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
+ */
+#define ansmc_table_i_kinetic_energy_SZ_ARG 2
+#define ansmc_table_i_kinetic_energy_SZ_RES 1
+#define ansmc_table_i_kinetic_energy_SZ_IW 0
+#define ansmc_table_i_kinetic_energy_SZ_W 0
+int ansmc_table_i_kinetic_energy(const double** arg, double** res, int* iw, double* w, int mem);
+int ansmc_table_i_kinetic_energy_work(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_kinetic_energy_work_bytes(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_kinetic_energy_n_in(void);
+int ansmc_table_i_kinetic_energy_n_out(void);
+const char* ansmc_table_i_kinetic_energy_name_in(int i);
+const char* ansmc_table_i_kinetic_energy_name_out(int i);
+const int* ansmc_table_i_kinetic_energy_sparsity_in(int i);
+const int* ansmc_table_i_kinetic_energy_sparsity_out(int i);
+double ansmc_table_i_kinetic_energy_default_in(int i);
+int ansmc_table_i_kinetic_energy_checkout(void);
+void ansmc_table_i_kinetic_energy_release(int mem);
+void ansmc_table_i_kinetic_energy_incref(void);
+void ansmc_table_i_kinetic_energy_decref(void);
+
+/*
+ * ansmc_table_i_fk_step: one Newton step of forward kinematics X + J_X(X) wrap(theta_a - IK(X)).
+ *
+ *   arg[0] theta_a    3x1   active joint angles (absolute) [rad]
+ *   arg[1] X          3x1   platform pose (x, y, phi) [m, m, rad]
+ *   res[0] X_next     3x1   pose after one Newton step [m, m, rad]
+ *
+ * Work: SZ_ARG 2, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 30 local reals (240 B).
+ * Operations: 214 = 200 arithmetic (27 add, 15 div, 105 mul, 9 sq, 44 sub) + 14 math (3 atan2, 4 cos, 4 sin, 3 sqrt) + 0 other.
+ */
+#define ansmc_table_i_fk_step_SZ_ARG 2
+#define ansmc_table_i_fk_step_SZ_RES 1
+#define ansmc_table_i_fk_step_SZ_IW 0
+#define ansmc_table_i_fk_step_SZ_W 0
+int ansmc_table_i_fk_step(const double** arg, double** res, int* iw, double* w, int mem);
+int ansmc_table_i_fk_step_work(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_fk_step_work_bytes(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_fk_step_n_in(void);
+int ansmc_table_i_fk_step_n_out(void);
+const char* ansmc_table_i_fk_step_name_in(int i);
+const char* ansmc_table_i_fk_step_name_out(int i);
+const int* ansmc_table_i_fk_step_sparsity_in(int i);
+const int* ansmc_table_i_fk_step_sparsity_out(int i);
+double ansmc_table_i_fk_step_default_in(int i);
+int ansmc_table_i_fk_step_checkout(void);
+void ansmc_table_i_fk_step_release(int mem);
+void ansmc_table_i_fk_step_incref(void);
+void ansmc_table_i_fk_step_decref(void);
+
+/*
+ * ansmc_table_i_fk: forward kinematics: 6 Newton steps from X_guess, and the final residual.
+ *
+ *   arg[0] theta_a    3x1   active joint angles (absolute) [rad]
+ *   arg[1] X_guess    3x1   starting pose of the Newton iteration, e.g. the previous sample's X [m, m, rad]
+ *   res[0] X          3x1   platform pose (x, y, phi) [m, m, rad]
+ *   res[1] residual   1x1   max |wrap(theta_a - IK(X))| at the returned X: reject X if not small [rad]
+ *
+ * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 48 local reals (384 B).
+ * Operations: 1369 = 1302 arithmetic (183 add, 96 div, 675 mul, 63 sq, 285 sub) + 62 math (21 atan2, 10 cos, 10 sin, 21 sqrt) + 5 other (3 fabs, 2 fmax).
+ */
+#define ansmc_table_i_fk_SZ_ARG 2
+#define ansmc_table_i_fk_SZ_RES 2
+#define ansmc_table_i_fk_SZ_IW 0
+#define ansmc_table_i_fk_SZ_W 0
+int ansmc_table_i_fk(const double** arg, double** res, int* iw, double* w, int mem);
+int ansmc_table_i_fk_work(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_fk_work_bytes(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_fk_n_in(void);
+int ansmc_table_i_fk_n_out(void);
+const char* ansmc_table_i_fk_name_in(int i);
+const char* ansmc_table_i_fk_name_out(int i);
+const int* ansmc_table_i_fk_sparsity_in(int i);
+const int* ansmc_table_i_fk_sparsity_out(int i);
+double ansmc_table_i_fk_default_in(int i);
+int ansmc_table_i_fk_checkout(void);
+void ansmc_table_i_fk_release(int mem);
+void ansmc_table_i_fk_incref(void);
+void ansmc_table_i_fk_decref(void);
+
+#ifdef __cplusplus
+} /* extern "C" */
+#endif
+
+#endif /* ANSMC_TABLE_I_MODEL_DOUBLE_H */

@@ -1,0 +1,117 @@
+/*
+ * ansmc_ansmc_pid.h: GENERATED FILE, DO NOT EDIT. Regenerate with `ansmc codegen [--geometry FILE]`.
+ * Generator: ansmc 0.1.0 (ansmc.codegen) with CasADi 3.8.2.
+ * Geometry: table_i, content hash sha256:89efb69c02961a882752f55ed2bb795633bc090c90dc26741dd9eb134636d331.
+ * Precision: float, true single precision (casadi_real = float, casadi_int = int; float math functions sinf, cosf, expf, sqrtf, powf, atan2f... and f-suffixed literals).
+ *
+ * Group 'ansmc_pid': ansmc_table_i_ansmc_pid_rate, ansmc_table_i_ansmc_pid_step.
+ *
+ * Calling convention (CasADi's), for every function f below:
+ *   int f(const float** arg, float** res, int* iw, float* w, int mem);
+ * arg[i] points to input i and res[i] to output i, each a dense array; matrices are
+ * column-major (M[i + 3*j] is M_ij). A NULL arg[i] reads as zeros; a NULL res[i] is not
+ * written. arg and res have room for f_SZ_ARG and f_SZ_RES pointers; iw and w are caller-owned
+ * work arrays of f_SZ_IW ints and f_SZ_W reals. mem: pass 0. Returns 0.
+ * No heap, no mutable static state: reentrant, and safe to call from an interrupt.
+ */
+#ifndef ANSMC_TABLE_I_ANSMC_PID_FLOAT_H
+#define ANSMC_TABLE_I_ANSMC_PID_FLOAT_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The real type of this build. One translation unit sees one precision. */
+#ifdef ANSMC_TABLE_I_DOUBLE
+#error "ansmc_ansmc_pid.h (float) included together with a double header of table_i"
+#endif
+#define ANSMC_TABLE_I_FLOAT 1
+#define ANSMC_TABLE_I_REAL float
+
+/* The CasADi version, and sizeof(casadi_int), sizeof(casadi_real) of this file. */
+void ansmc_table_i_ansmc_pid_casadi_version(int* major, int* minor, int* patch);
+int ansmc_table_i_ansmc_pid_casadi_int_size(void);
+int ansmc_table_i_ansmc_pid_casadi_real_size(void);
+
+/*
+ * ansmc_table_i_ansmc_pid_rate: adaptive neural PID sliding mode control, method [20] (eq. 29), continuous time: torque and controller state rate.
+ *
+ *   arg[0] xc         27x1  controller state (layout: see its group in README.md) [integral: rad s or rad^n s; W, K: N m]
+ *   arg[1] theta_d    3x1   desired joint angles [rad]
+ *   arg[2] dtheta_d   3x1   desired joint rates [rad/s]
+ *   arg[3] ddtheta_d  3x1   desired joint accelerations [rad/s^2]
+ *   arg[4] theta_a    3x1   active joint angles (absolute) [rad]
+ *   arg[5] dtheta_a   3x1   active joint rates [rad/s]
+ *   arg[6] M_hat      3x3   the controller's mass matrix [kg m^2, column-major]
+ *   arg[7] C_hat      3x3   the controller's Coriolis matrix [kg m^2/s, column-major]
+ *   res[0] tau        3x1   active joint torques [N m]
+ *   res[1] dxc        27x1  rate of the controller state [units of xc per s]
+ *   res[2] s          3x1   sliding variable [rad/s]
+ *   res[3] f_hat      3x1   neural network estimate of the lumped uncertainty (zeros for smc) [N m]
+ *
+ * Work: SZ_ARG 8, SZ_RES 4, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 30 local reals (120 B).
+ * Operations: 208 = 189 arithmetic (67 add, 97 mul, 1 neg, 6 sq, 18 sub) + 7 math (7 exp) + 12 other (3 fabs, 3 if_else_zero, 3 lt, 3 sign).
+ */
+#define ansmc_table_i_ansmc_pid_rate_SZ_ARG 8
+#define ansmc_table_i_ansmc_pid_rate_SZ_RES 4
+#define ansmc_table_i_ansmc_pid_rate_SZ_IW 0
+#define ansmc_table_i_ansmc_pid_rate_SZ_W 0
+int ansmc_table_i_ansmc_pid_rate(const float** arg, float** res, int* iw, float* w, int mem);
+int ansmc_table_i_ansmc_pid_rate_work(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_ansmc_pid_rate_work_bytes(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_ansmc_pid_rate_n_in(void);
+int ansmc_table_i_ansmc_pid_rate_n_out(void);
+const char* ansmc_table_i_ansmc_pid_rate_name_in(int i);
+const char* ansmc_table_i_ansmc_pid_rate_name_out(int i);
+const int* ansmc_table_i_ansmc_pid_rate_sparsity_in(int i);
+const int* ansmc_table_i_ansmc_pid_rate_sparsity_out(int i);
+float ansmc_table_i_ansmc_pid_rate_default_in(int i);
+int ansmc_table_i_ansmc_pid_rate_checkout(void);
+void ansmc_table_i_ansmc_pid_rate_release(int mem);
+void ansmc_table_i_ansmc_pid_rate_incref(void);
+void ansmc_table_i_ansmc_pid_rate_decref(void);
+
+/*
+ * ansmc_table_i_ansmc_pid_step: adaptive neural PID sliding mode control, method [20] (eq. 29), sampled: torque and the controller state at the next sample (forward Euler).
+ *
+ *   arg[0] xc         27x1  controller state (layout: see its group in README.md) [integral: rad s or rad^n s; W, K: N m]
+ *   arg[1] theta_d    3x1   desired joint angles [rad]
+ *   arg[2] dtheta_d   3x1   desired joint rates [rad/s]
+ *   arg[3] ddtheta_d  3x1   desired joint accelerations [rad/s^2]
+ *   arg[4] theta_a    3x1   active joint angles (absolute) [rad]
+ *   arg[5] dtheta_a   3x1   active joint rates [rad/s]
+ *   arg[6] M_hat      3x3   the controller's mass matrix [kg m^2, column-major]
+ *   arg[7] C_hat      3x3   the controller's Coriolis matrix [kg m^2/s, column-major]
+ *   arg[8] h          1x1   sample time [s]
+ *   res[0] tau        3x1   active joint torques [N m]
+ *   res[1] xc_next    27x1  controller state at the next sample, xc + h dxc [as xc]
+ *   res[2] s          3x1   sliding variable [rad/s]
+ *   res[3] f_hat      3x1   neural network estimate of the lumped uncertainty (zeros for smc) [N m]
+ *
+ * Work: SZ_ARG 9, SZ_RES 4, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 46 local reals (184 B).
+ * Operations: 262 = 243 arithmetic (94 add, 124 mul, 1 neg, 6 sq, 18 sub) + 7 math (7 exp) + 12 other (3 fabs, 3 if_else_zero, 3 lt, 3 sign).
+ */
+#define ansmc_table_i_ansmc_pid_step_SZ_ARG 9
+#define ansmc_table_i_ansmc_pid_step_SZ_RES 4
+#define ansmc_table_i_ansmc_pid_step_SZ_IW 0
+#define ansmc_table_i_ansmc_pid_step_SZ_W 0
+int ansmc_table_i_ansmc_pid_step(const float** arg, float** res, int* iw, float* w, int mem);
+int ansmc_table_i_ansmc_pid_step_work(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_ansmc_pid_step_work_bytes(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_ansmc_pid_step_n_in(void);
+int ansmc_table_i_ansmc_pid_step_n_out(void);
+const char* ansmc_table_i_ansmc_pid_step_name_in(int i);
+const char* ansmc_table_i_ansmc_pid_step_name_out(int i);
+const int* ansmc_table_i_ansmc_pid_step_sparsity_in(int i);
+const int* ansmc_table_i_ansmc_pid_step_sparsity_out(int i);
+float ansmc_table_i_ansmc_pid_step_default_in(int i);
+int ansmc_table_i_ansmc_pid_step_checkout(void);
+void ansmc_table_i_ansmc_pid_step_release(int mem);
+void ansmc_table_i_ansmc_pid_step_incref(void);
+void ansmc_table_i_ansmc_pid_step_decref(void);
+
+#ifdef __cplusplus
+} /* extern "C" */
+#endif
+
+#endif /* ANSMC_TABLE_I_ANSMC_PID_FLOAT_H */

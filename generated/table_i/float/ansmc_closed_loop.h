@@ -1,0 +1,130 @@
+/*
+ * ansmc_closed_loop.h: GENERATED FILE, DO NOT EDIT. Regenerate with `ansmc codegen [--geometry FILE]`.
+ * Generator: ansmc 0.1.0 (ansmc.codegen) with CasADi 3.8.2.
+ * Geometry: table_i, content hash sha256:89efb69c02961a882752f55ed2bb795633bc090c90dc26741dd9eb134636d331.
+ * Precision: float, true single precision (casadi_real = float, casadi_int = int; float math functions sinf, cosf, expf, sqrtf, powf, atan2f... and f-suffixed literals).
+ *
+ * Group 'closed_loop': ansmc_table_i_smc_closed_loop_step, ansmc_table_i_ansmc_pid_closed_loop_step, ansmc_table_i_ansmc_itsm_closed_loop_step.
+ *
+ * Calling convention (CasADi's), for every function f below:
+ *   int f(const float** arg, float** res, int* iw, float* w, int mem);
+ * arg[i] points to input i and res[i] to output i, each a dense array; matrices are
+ * column-major (M[i + 3*j] is M_ij). A NULL arg[i] reads as zeros; a NULL res[i] is not
+ * written. arg and res have room for f_SZ_ARG and f_SZ_RES pointers; iw and w are caller-owned
+ * work arrays of f_SZ_IW ints and f_SZ_W reals. mem: pass 0. Returns 0.
+ * No heap, no mutable static state: reentrant, and safe to call from an interrupt.
+ */
+#ifndef ANSMC_TABLE_I_CLOSED_LOOP_FLOAT_H
+#define ANSMC_TABLE_I_CLOSED_LOOP_FLOAT_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The real type of this build. One translation unit sees one precision. */
+#ifdef ANSMC_TABLE_I_DOUBLE
+#error "ansmc_closed_loop.h (float) included together with a double header of table_i"
+#endif
+#define ANSMC_TABLE_I_FLOAT 1
+#define ANSMC_TABLE_I_REAL float
+
+/* The CasADi version, and sizeof(casadi_int), sizeof(casadi_real) of this file. */
+void ansmc_table_i_closed_loop_casadi_version(int* major, int* minor, int* patch);
+int ansmc_table_i_closed_loop_casadi_int_size(void);
+int ansmc_table_i_closed_loop_casadi_real_size(void);
+
+/*
+ * ansmc_table_i_smc_closed_loop_step: one ode5 step (h = 1 ms) of the paper's scenario closed by classic sliding mode control (eq. 7): true plant (friction, 10 % model error, disturbance from 8 s) and controller evaluated in every stage.
+ *
+ *   arg[0] x          6x1   closed-loop state [X (3); dtheta_a (3); xc] [m, m, rad; rad/s; as xc]
+ *   arg[1] t          1x1   time of the sample [s]
+ *   res[0] x_next     6x1   closed-loop state one step h later [as x]
+ *   res[1] log        24x1  signals at (t, x), 3 each: theta_a, dtheta_a, theta_d, dtheta_d, tau, s, f_hat, f_true [rad, rad/s, rad, rad/s, N m, rad/s, N m, N m]
+ *
+ * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 280 local reals (1120 B).
+ * Operations: 7370 = 7211 arithmetic (1661 add, 342 div, 3948 mul, 126 sq, 1110 sub, 24 twice) + 99 math (21 atan2, 12 cos, 30 sin, 36 sqrt) + 60 other (18 if_else_zero, 6 le, 36 sign).
+ */
+#define ansmc_table_i_smc_closed_loop_step_SZ_ARG 2
+#define ansmc_table_i_smc_closed_loop_step_SZ_RES 2
+#define ansmc_table_i_smc_closed_loop_step_SZ_IW 0
+#define ansmc_table_i_smc_closed_loop_step_SZ_W 0
+int ansmc_table_i_smc_closed_loop_step(const float** arg, float** res, int* iw, float* w, int mem);
+int ansmc_table_i_smc_closed_loop_step_work(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_smc_closed_loop_step_work_bytes(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_smc_closed_loop_step_n_in(void);
+int ansmc_table_i_smc_closed_loop_step_n_out(void);
+const char* ansmc_table_i_smc_closed_loop_step_name_in(int i);
+const char* ansmc_table_i_smc_closed_loop_step_name_out(int i);
+const int* ansmc_table_i_smc_closed_loop_step_sparsity_in(int i);
+const int* ansmc_table_i_smc_closed_loop_step_sparsity_out(int i);
+float ansmc_table_i_smc_closed_loop_step_default_in(int i);
+int ansmc_table_i_smc_closed_loop_step_checkout(void);
+void ansmc_table_i_smc_closed_loop_step_release(int mem);
+void ansmc_table_i_smc_closed_loop_step_incref(void);
+void ansmc_table_i_smc_closed_loop_step_decref(void);
+
+/*
+ * ansmc_table_i_ansmc_pid_closed_loop_step: one ode5 step (h = 1 ms) of the paper's scenario closed by adaptive neural PID sliding mode control, method [20] (eq. 29): true plant (friction, 10 % model error, disturbance from 8 s) and controller evaluated in every stage.
+ *
+ *   arg[0] x          33x1  closed-loop state [X (3); dtheta_a (3); xc] [m, m, rad; rad/s; as xc]
+ *   arg[1] t          1x1   time of the sample [s]
+ *   res[0] x_next     33x1  closed-loop state one step h later [as x]
+ *   res[1] log        24x1  signals at (t, x), 3 each: theta_a, dtheta_a, theta_d, dtheta_d, tau, s, f_hat, f_true [rad, rad/s, rad, rad/s, N m, rad/s, N m, N m]
+ *
+ * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 423 local reals (1692 B).
+ * Operations: 9299 = 9002 arithmetic (2423 add, 342 div, 4863 mul, 6 neg, 162 sq, 1182 sub, 24 twice) + 141 math (21 atan2, 12 cos, 42 exp, 30 sin, 36 sqrt) + 156 other (18 fabs, 78 if_else_zero, 6 le, 18 lt, 36 sign).
+ */
+#define ansmc_table_i_ansmc_pid_closed_loop_step_SZ_ARG 2
+#define ansmc_table_i_ansmc_pid_closed_loop_step_SZ_RES 2
+#define ansmc_table_i_ansmc_pid_closed_loop_step_SZ_IW 0
+#define ansmc_table_i_ansmc_pid_closed_loop_step_SZ_W 0
+int ansmc_table_i_ansmc_pid_closed_loop_step(const float** arg, float** res, int* iw, float* w, int mem);
+int ansmc_table_i_ansmc_pid_closed_loop_step_work(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_ansmc_pid_closed_loop_step_work_bytes(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_ansmc_pid_closed_loop_step_n_in(void);
+int ansmc_table_i_ansmc_pid_closed_loop_step_n_out(void);
+const char* ansmc_table_i_ansmc_pid_closed_loop_step_name_in(int i);
+const char* ansmc_table_i_ansmc_pid_closed_loop_step_name_out(int i);
+const int* ansmc_table_i_ansmc_pid_closed_loop_step_sparsity_in(int i);
+const int* ansmc_table_i_ansmc_pid_closed_loop_step_sparsity_out(int i);
+float ansmc_table_i_ansmc_pid_closed_loop_step_default_in(int i);
+int ansmc_table_i_ansmc_pid_closed_loop_step_checkout(void);
+void ansmc_table_i_ansmc_pid_closed_loop_step_release(int mem);
+void ansmc_table_i_ansmc_pid_closed_loop_step_incref(void);
+void ansmc_table_i_ansmc_pid_closed_loop_step_decref(void);
+
+/*
+ * ansmc_table_i_ansmc_itsm_closed_loop_step: one ode5 step (h = 1 ms) of the paper's scenario closed by adaptive neural integral terminal sliding mode control (eqs. 9, 18-20): true plant (friction, 10 % model error, disturbance from 8 s) and controller evaluated in every stage.
+ *
+ *   arg[0] x          33x1  closed-loop state [X (3); dtheta_a (3); xc] [m, m, rad; rad/s; as xc]
+ *   arg[1] t          1x1   time of the sample [s]
+ *   res[0] x_next     33x1  closed-loop state one step h later [as x]
+ *   res[1] log        24x1  signals at (t, x), 3 each: theta_a, dtheta_a, theta_d, dtheta_d, tau, s, f_hat, f_true [rad, rad/s, rad, rad/s, N m, rad/s, N m, N m]
+ *
+ * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 433 local reals (1732 B).
+ * Operations: 9605 = 9110 arithmetic (2459 add, 360 div, 4917 mul, 6 neg, 162 sq, 1182 sub, 24 twice) + 159 math (21 atan2, 12 cos, 42 exp, 18 pow, 30 sin, 36 sqrt) + 336 other (36 fabs, 150 if_else_zero, 6 le, 54 lt, 36 not, 54 sign).
+ */
+#define ansmc_table_i_ansmc_itsm_closed_loop_step_SZ_ARG 2
+#define ansmc_table_i_ansmc_itsm_closed_loop_step_SZ_RES 2
+#define ansmc_table_i_ansmc_itsm_closed_loop_step_SZ_IW 0
+#define ansmc_table_i_ansmc_itsm_closed_loop_step_SZ_W 0
+int ansmc_table_i_ansmc_itsm_closed_loop_step(const float** arg, float** res, int* iw, float* w, int mem);
+int ansmc_table_i_ansmc_itsm_closed_loop_step_work(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_ansmc_itsm_closed_loop_step_work_bytes(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_ansmc_itsm_closed_loop_step_n_in(void);
+int ansmc_table_i_ansmc_itsm_closed_loop_step_n_out(void);
+const char* ansmc_table_i_ansmc_itsm_closed_loop_step_name_in(int i);
+const char* ansmc_table_i_ansmc_itsm_closed_loop_step_name_out(int i);
+const int* ansmc_table_i_ansmc_itsm_closed_loop_step_sparsity_in(int i);
+const int* ansmc_table_i_ansmc_itsm_closed_loop_step_sparsity_out(int i);
+float ansmc_table_i_ansmc_itsm_closed_loop_step_default_in(int i);
+int ansmc_table_i_ansmc_itsm_closed_loop_step_checkout(void);
+void ansmc_table_i_ansmc_itsm_closed_loop_step_release(int mem);
+void ansmc_table_i_ansmc_itsm_closed_loop_step_incref(void);
+void ansmc_table_i_ansmc_itsm_closed_loop_step_decref(void);
+
+#ifdef __cplusplus
+} /* extern "C" */
+#endif
+
+#endif /* ANSMC_TABLE_I_CLOSED_LOOP_FLOAT_H */

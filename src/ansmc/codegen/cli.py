@@ -1,0 +1,57 @@
+"""``ansmc codegen``: write the C code of a geometry (wired into :mod:`ansmc.cli`)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from ansmc.geometry import Geometry
+
+from .spec import PRECISIONS
+
+__all__ = ["register_cli"]
+
+
+def _run(args: argparse.Namespace) -> int:
+    from .generate import generate
+
+    geom = Geometry.table_i() if args.geometry is None else Geometry.from_toml(args.geometry)
+    reals = PRECISIONS if args.real == "both" else (args.real,)
+    start = time.perf_counter()
+    for real in reals:
+        folder = generate(geom, args.out, real)
+        print(f"wrote {folder}/: {' '.join(sorted(p.name for p in folder.iterdir()))}")
+    root = Path(args.out) / geom.name
+    shared = sorted(p.name for p in root.iterdir() if p.is_file())
+    print(f"wrote {root}/: {' '.join(shared)}")
+    print(f"generated {geom.name} ({', '.join(reals)}) in {time.perf_counter() - start:.2f} s", file=sys.stderr)
+    return 0
+
+
+def register_cli(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Add the ``codegen`` subcommand to an ``argparse`` subparsers object.
+
+    ``ansmc codegen [--geometry FILE] [--real double|float|both] [--out DIR]``;
+    the parsed namespace's ``run(args)`` generates and returns the exit status 0.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        From ``parser.add_subparsers()``.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The ``codegen`` parser.
+    """
+    p = subparsers.add_parser("codegen", help="generate the C code of the model and controllers",
+                              description="Write generated/<name>/{double,float}/ C sources, headers, "
+                                          "README.md, Makefile and CMakeLists.txt.")
+    p.add_argument("--geometry", metavar="FILE", help="geometry TOML file (default: the paper's Table I robot)")
+    p.add_argument("--real", choices=[*PRECISIONS, "both"], default="both",
+                   help="precision of casadi_real (default: both)")
+    p.add_argument("--out", default="generated", metavar="DIR", help="parent folder (default: generated)")
+    p.set_defaults(run=_run)
+    return p

@@ -1,0 +1,95 @@
+"""Words for the generated documentation: what each function and argument means.
+
+Arguments are documented by name (the CasADi ``name_in``/``name_out``), the same
+meaning wherever the name appears; functions by their CasADi name.
+"""
+
+from __future__ import annotations
+
+__all__ = ["ARGUMENTS", "FUNCTIONS", "argument", "function"]
+
+#: Argument name -> (meaning, units).
+ARGUMENTS: dict[str, tuple[str, str]] = {
+    "X": ("platform pose (x, y, phi)", "m, m, rad"),
+    "X_guess": ("starting pose of the Newton iteration, e.g. the previous sample's X", "m, m, rad"),
+    "X_next": ("pose after one Newton step", "m, m, rad"),
+    "theta_a": ("active joint angles (absolute)", "rad"),
+    "theta_p": ("passive joint angles (relative to the active link)", "rad"),
+    "dtheta_a": ("active joint rates", "rad/s"),
+    "ddtheta_a": ("active joint accelerations", "rad/s^2"),
+    "tau": ("active joint torques", "N m"),
+    "dX": ("platform velocity (dx, dy, dphi)", "m/s, m/s, rad/s"),
+    "M": ("mass matrix, symmetric positive definite", "kg m^2"),
+    "C": ("Coriolis matrix; dM/dt - 2C is skew-symmetric", "kg m^2/s"),
+    "T": ("kinetic energy 1/2 dtheta_a' M dtheta_a", "J"),
+    "residual": ("max |wrap(theta_a - IK(X))| at the returned X: reject X if not small", "rad"),
+    "xc": ("controller state (layout: see its group in README.md)", "integral: rad s or rad^n s; W, K: N m"),
+    "theta_d": ("desired joint angles", "rad"),
+    "dtheta_d": ("desired joint rates", "rad/s"),
+    "ddtheta_d": ("desired joint accelerations", "rad/s^2"),
+    "M_hat": ("the controller's mass matrix", "kg m^2"),
+    "C_hat": ("the controller's Coriolis matrix", "kg m^2/s"),
+    "h": ("sample time", "s"),
+    "dxc": ("rate of the controller state", "units of xc per s"),
+    "xc_next": ("controller state at the next sample, xc + h dxc", "as xc"),
+    "s": ("sliding variable", "rad/s"),
+    "f_hat": ("neural network estimate of the lumped uncertainty (zeros for smc)", "N m"),
+    "x": ("closed-loop state [X (3); dtheta_a (3); xc]", "m, m, rad; rad/s; as xc"),
+    "t": ("time of the sample", "s"),
+    "x_next": ("closed-loop state one step h later", "as x"),
+    "log": ("signals at (t, x), 3 each: theta_a, dtheta_a, theta_d, dtheta_d, tau, s, f_hat, f_true",
+            "rad, rad/s, rad, rad/s, N m, rad/s, N m, N m"),
+}
+
+_CONTROLLERS = {
+    "smc": "classic sliding mode control (eq. 7)",
+    "ansmc_pid": "adaptive neural PID sliding mode control, method [20] (eq. 29)",
+    "ansmc_itsm": "adaptive neural integral terminal sliding mode control (eqs. 9, 18-20)",
+}
+
+#: Function name -> one-line description.
+FUNCTIONS: dict[str, str] = {
+    "ik": "closed-form inverse kinematics on the geometry's branch",
+    "velocity_map": "platform velocity dX = J_X(X) dtheta_a",
+    "mass_matrix": "mass matrix M(X) of the active-joint dynamics M ddtheta_a + C dtheta_a = tau",
+    "coriolis_matrix": "Coriolis matrix C(X, dtheta_a)",
+    "forward_dynamics": "accelerations of the ideal robot M^-1 (tau - C dtheta_a) (3x3 adjugate inverse)",
+    "inverse_dynamics": "torques of the ideal robot M ddtheta_a + C dtheta_a",
+    "kinetic_energy": "kinetic energy 1/2 dtheta_a' M dtheta_a",
+    "fk_step": "one Newton step of forward kinematics X + J_X(X) wrap(theta_a - IK(X))",
+    "fk": "forward kinematics: 6 Newton steps from X_guess, and the final residual",
+    **{f"{name}_rate": f"{law}, continuous time: torque and controller state rate"
+       for name, law in _CONTROLLERS.items()},
+    **{f"{name}_step": f"{law}, sampled: torque and the controller state at the next sample "
+                       "(forward Euler)" for name, law in _CONTROLLERS.items()},
+    **{f"{name}_closed_loop_step": f"one ode5 step (h = 1 ms) of the paper's scenario closed by {law}: "
+                                   "true plant (friction, 10 % model error, disturbance from 8 s) and "
+                                   "controller evaluated in every stage" for name, law in _CONTROLLERS.items()},
+    "closed_loop_step": "one integrator step of a simulation scenario's closed loop",
+}
+
+
+def argument(name: str) -> tuple[str, str]:
+    """Meaning and units of argument ``name``.
+
+    Raises
+    ------
+    KeyError
+        Naming the entry to add to :data:`ARGUMENTS`.
+    """
+    if name not in ARGUMENTS:
+        raise KeyError(f"argument {name!r} is undocumented: add it to ansmc.codegen.docs.ARGUMENTS")
+    return ARGUMENTS[name]
+
+
+def function(name: str) -> str:
+    """One-line description of function ``name``.
+
+    Raises
+    ------
+    KeyError
+        Naming the entry to add to :data:`FUNCTIONS`.
+    """
+    if name not in FUNCTIONS:
+        raise KeyError(f"function {name!r} is undocumented: add it to ansmc.codegen.docs.FUNCTIONS")
+    return FUNCTIONS[name]

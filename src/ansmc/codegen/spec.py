@@ -1,0 +1,122 @@
+"""What a generated group consists of: its functions, their sizes and its C text."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+
+from .opcount import OpCount
+
+__all__ = ["PRECISIONS", "REAL_SIZE", "GeneratedFunction", "GroupCode", "WorkSizes", "file_stem"]
+
+#: The precisions of ``casadi_real``; ``float`` is true single precision.
+PRECISIONS: tuple[str, str] = ("double", "float")
+#: Bytes of one real.
+REAL_SIZE: dict[str, int] = {"double": 8, "float": 4}
+#: ``casadi_int`` of the generated code (NOTES: ``int`` suits an MCU).
+INT_TYPE = "int"
+INT_SIZE_MCU = 4
+POINTER_SIZE_MCU = 4
+
+
+def file_stem(group: str) -> str:
+    """File name of a group's C and header, without extension: ``ansmc_<group>``."""
+    return f"ansmc_{group}"
+
+
+@dataclass(frozen=True)
+class WorkSizes:
+    """Memory of one call.
+
+    Attributes
+    ----------
+    sz_arg, sz_res : int
+        Lengths of the caller's ``arg`` and ``res`` pointer arrays.
+    sz_iw, sz_w : int
+        Lengths of the caller's ``int`` and real work arrays (0 for SX code).
+    n_locals : int
+        Intermediate values the SX algorithm needs (CasADi's ``sz_w()`` of the
+        function); the generated code keeps them in local variables, so they
+        are stack, at most ``n_locals`` reals before register allocation.
+    n_in, n_out : int
+        Reals read from the inputs and written to the outputs.
+    """
+
+    sz_arg: int
+    sz_res: int
+    sz_iw: int
+    sz_w: int
+    n_locals: int
+    n_in: int
+    n_out: int
+
+    def caller_bytes(self, real: str, pointer_size: int = POINTER_SIZE_MCU,
+                     int_size: int = INT_SIZE_MCU) -> int:
+        """Bytes of the caller-owned arrays ``arg``, ``res``, ``iw``, ``w`` (32-bit MCU default)."""
+        return (self.sz_arg + self.sz_res) * pointer_size + self.sz_iw * int_size + self.sz_w * REAL_SIZE[real]
+
+    def stack_bytes(self, real: str) -> int:
+        """Upper bound of the locals' stack, bytes."""
+        return self.n_locals * REAL_SIZE[real]
+
+
+@dataclass(frozen=True)
+class GeneratedFunction:
+    """One function of a group.
+
+    Attributes
+    ----------
+    name : str
+        The CasADi name (``"mass_matrix"``).
+    symbol : str
+        The C name (``"ansmc_table_i_mass_matrix"``).
+    function : casadi.Function
+        The CasADi function the C was generated from (names, shapes).
+    work : WorkSizes
+    ops : OpCount
+    """
+
+    name: str
+    symbol: str
+    function: ca.Function
+    work: WorkSizes
+    ops: OpCount
+
+
+@dataclass(frozen=True)
+class GroupCode:
+    """The generated C of one group in one precision.
+
+    Attributes
+    ----------
+    group : str
+        Group name (``"model"``).
+    real : str
+        ``"double"`` or ``"float"``.
+    prefix : str
+        Prefix of every C symbol (``"ansmc_table_i_"``).
+    functions : tuple of GeneratedFunction
+    notes : tuple of str
+        Markdown paragraphs for the README.
+    source, header : str
+        Text of ``<stem>.c`` and ``<stem>.h``.
+    """
+
+    group: str
+    real: str
+    prefix: str
+    functions: tuple[GeneratedFunction, ...]
+    notes: tuple[str, ...]
+    source: str
+    header: str
+
+    @property
+    def stem(self) -> str:
+        """File name without extension: ``ansmc_<group>``."""
+        return file_stem(self.group)
+
+    @property
+    def info_prefix(self) -> str:
+        """Prefix of the group's CasADi information symbols (``<prefix><group>_casadi_version``)."""
+        return f"{self.prefix}{self.group}_"

@@ -1,0 +1,366 @@
+"""Compile the generated C on demand and call it from Python.
+
+``load_group(geom, "model")`` renders the group's C in memory
+(:func:`ansmc.codegen.render_group`), compiles it with the system C compiler
+into a shared library cached under ``$ANSMC_CACHE`` (default
+``~/.cache/ansmc``) and keyed by the hash of the sources, the compiler and its
+flags, loads it with ctypes and returns one :class:`CFunction` per function.
+A :class:`CFunction` is called like the CasADi function it was generated from,
+on NumPy arrays. :class:`CModel` is the model backend on the C code.
+
+Calls go through ctypes with the argument and work arrays allocated once per
+:class:`CFunction`: about a microsecond of overhead per call (a CasADi
+Function called from Python costs 10-50 µs). A :class:`CFunction` reuses its
+buffers, so one object must not be called from two threads at once.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import hashlib
+import os
+import shlex
+import shutil
+import subprocess
+import tempfile
+from collections.abc import Mapping
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+
+from ansmc.codegen import GeneratedFunction, Group, GroupCode, render_group
+from ansmc.geometry import Geometry
+
+__all__ = [
+    "CFunction",
+    "CModel",
+    "CClosedLoop",
+    "CompilationError",
+    "CompilerNotFoundError",
+    "cache_dir",
+    "compile_library",
+    "find_compiler",
+    "load_group",
+]
+
+#: Flags of the shared library; ISO C mode and no FMA contraction, so the double
+#: build rounds like CasADi's own evaluation.
+#: -march=native is safe here: the library is built for, and cached on, this machine.
+COMPILE_FLAGS: tuple[str, ...] = ("-std=c99", "-O3", "-march=native", "-ffp-contract=off", "-fPIC", "-shared")
+_DTYPES = {"double": np.float64, "float": np.float32}
+
+
+class CompilerNotFoundError(RuntimeError):
+    """No usable C compiler (``$CC``, else ``cc``, ``gcc`` or ``clang`` on PATH)."""
+
+
+class CompilationError(RuntimeError):
+    """The C compiler failed; the message holds its output."""
+
+
+def cache_dir() -> Path:
+    """Folder of compiled libraries: ``$ANSMC_CACHE``, else ``~/.cache/ansmc``."""
+    return Path(os.environ.get("ANSMC_CACHE") or Path.home() / ".cache" / "ansmc")
+
+
+def find_compiler() -> list[str]:
+    """The C compiler command: ``$CC`` (which may carry options), else cc, gcc or clang.
+
+    Returns
+    -------
+    list of str
+        The compiler's absolute path followed by the options given in ``$CC``.
+
+    Raises
+    ------
+    CompilerNotFoundError
+        Saying how to install a compiler or set ``CC``.
+    """
+    cc = os.environ.get("CC")
+    for candidate in [cc] if cc else ["cc", "gcc", "clang"]:
+        argv = shlex.split(candidate)
+        path = shutil.which(argv[0]) if argv else None
+        if path:
+            return [path, *argv[1:]]
+    where = f"CC={cc!r} is not an executable" if cc else "no cc, gcc or clang on PATH"
+    raise CompilerNotFoundError(
+        f"no C compiler found ({where}). Install one (Debian/Ubuntu: `apt-get install gcc`; "
+        "Fedora: `dnf install gcc`; macOS: `xcode-select --install`) or set CC to a C compiler, "
+        "e.g. `export CC=gcc`.")
+
+
+def compile_library(sources: Mapping[str, str], name: str) -> Path:
+    """Compile C sources into a cached shared library.
+
+    Parameters
+    ----------
+    sources : Mapping[str, str]
+        File name -> text; every ``.c`` is compiled, the others (headers) are
+        only written next to them.
+    name : str
+        Stem of the library file (the key is appended).
+
+    Returns
+    -------
+    Path
+        ``<cache_dir>/<name>-<key>.so``, key = hash of the sources, compiler and flags.
+        Written atomically, so parallel processes may compile the same library.
+
+    Raises
+    ------
+    CompilerNotFoundError, CompilationError
+    """
+    compiler = find_compiler()
+    command = [*compiler, *COMPILE_FLAGS]
+    digest = hashlib.sha256("\0".join(command).encode())
+    for file in sorted(sources):
+        digest.update(f"\0{file}\0{sources[file]}".encode())
+    target = cache_dir() / f"{name}-{digest.hexdigest()[:20]}.so"
+    if target.exists():
+        return target
+    target.parent.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(dir=target.parent, prefix=".build-") as tmp:
+        for file, text in sources.items():
+            Path(tmp, file).write_text(text, encoding="utf-8")
+        c_files = sorted(f for f in sources if f.endswith(".c"))
+        built = Path(tmp, target.name)
+        run = subprocess.run([*command, *c_files, "-o", str(built), "-lm"], cwd=tmp,
+                             capture_output=True, text=True)
+        if run.returncode != 0:
+            raise CompilationError(f"{shlex.join(command)} failed for {', '.join(c_files)}:\n{run.stderr}")
+        os.replace(built, target)  # atomic: readers see no library or a complete one
+    return target
+
+
+class CFunction:
+    """A compiled function, called like the CasADi function it was generated from.
+
+    Parameters
+    ----------
+    library : ctypes.CDLL
+        The loaded shared library.
+    generated : GeneratedFunction
+        Its metadata: C symbol and the CasADi function (names, shapes).
+    real : {"double", "float"}
+
+    Attributes
+    ----------
+    name : str
+        The CasADi name (``"mass_matrix"``); ``symbol`` is the C name.
+    n_in, n_out : int
+    name_in, name_out : tuple of str
+    shape_in, shape_out : tuple of (int, int)
+        Shapes of the dense arguments; matrices are passed column-major to C.
+    dtype : numpy.dtype
+        float64 or float32: inputs are converted to it, outputs returned in it.
+    library : ctypes.CDLL
+        The loaded library (also the C functions' companions: ``<symbol>_work``...).
+    """
+
+    def __init__(self, library: ctypes.CDLL, generated: GeneratedFunction, real: str) -> None:
+        f = generated.function
+        self.name, self.symbol, self.real = generated.name, generated.symbol, real
+        self.dtype = np.dtype(_DTYPES[real])
+        self.n_in, self.n_out = f.n_in(), f.n_out()
+        self.name_in, self.name_out = tuple(f.name_in()), tuple(f.name_out())
+        self.shape_in = tuple(f.sparsity_in(i).shape for i in range(self.n_in))
+        self.shape_out = tuple(f.sparsity_out(i).shape for i in range(self.n_out))
+        self.library = library
+        self._fn = getattr(library, self.symbol)
+        self._fn.argtypes = [ctypes.c_void_p] * 4 + [ctypes.c_int]
+        self._fn.restype = ctypes.c_int
+        # Buffers allocated once: a call copies inputs in and outputs out, nothing else.
+        self._in = [np.zeros(r * c, self.dtype) for r, c in self.shape_in]
+        self._out = [np.zeros(r * c, self.dtype) for r, c in self.shape_out]
+        self._out_views = [buf.reshape(shape, order="F") for buf, shape in zip(self._out, self.shape_out)]
+        work = generated.work
+        self._arg = _pointers(self._in, work.sz_arg)
+        self._res = _pointers(self._out, work.sz_res)
+        self._iw = np.zeros(max(work.sz_iw, 1), np.intc)
+        self._w = np.zeros(max(work.sz_w, 1), self.dtype)
+        self._call = (ctypes.addressof(self._arg), ctypes.addressof(self._res),
+                      self._iw.ctypes.data, self._w.ctypes.data, 0)
+
+    def __repr__(self) -> str:
+        ins = ", ".join(f"{n}[{r}x{c}]" for n, (r, c) in zip(self.name_in, self.shape_in))
+        outs = ", ".join(f"{n}[{r}x{c}]" for n, (r, c) in zip(self.name_out, self.shape_out))
+        return f"CFunction({self.symbol}: ({ins}) -> ({outs}), {self.real})"
+
+    def __call__(self, *args: np.ndarray) -> np.ndarray | tuple[np.ndarray, ...]:
+        """Evaluate on dense arrays.
+
+        Parameters
+        ----------
+        *args : array_like
+            One per input, in order: of the input's shape, or for a vector any
+            array of its length, or a scalar for a 1x1 input.
+
+        Returns
+        -------
+        numpy.ndarray or tuple of numpy.ndarray
+            Outputs of shape ``shape_out`` (vectors (n, 1), like CasADi's ``.full()``);
+            one array if the function has one output.
+
+        Raises
+        ------
+        ValueError
+            Wrong number or shape of arguments.
+        """
+        if len(args) != self.n_in:
+            raise ValueError(f"{self.name} takes {self.n_in} arguments ({', '.join(self.name_in)}), got {len(args)}")
+        for i, value in enumerate(args):
+            np.copyto(self._in[i], self._column_major(i, value), casting="same_kind")
+        status = self._fn(*self._call)
+        if status != 0:
+            raise RuntimeError(f"{self.symbol} returned {status}")
+        out = tuple(view.copy() for view in self._out_views)
+        return out[0] if self.n_out == 1 else out
+
+    def _column_major(self, i: int, value: np.ndarray) -> np.ndarray:
+        a = np.asarray(value)
+        rows, cols = self.shape_in[i]
+        vector = rows == 1 or cols == 1
+        if a.shape != (rows, cols) and not (vector and a.size == rows * cols and a.ndim <= 2):
+            raise ValueError(f"{self.name}: argument {self.name_in[i]} must have shape ({rows}, {cols})"
+                             f"{f' or ({rows * cols},)' if vector else ''}, got {a.shape}")
+        return a.ravel(order="F")
+
+
+def _pointers(buffers: list[np.ndarray], size: int) -> ctypes.Array:
+    """A ``casadi_real*`` array of ``size`` entries pointing at ``buffers`` (NULL for empty ones)."""
+    array = (ctypes.c_void_p * max(size, 1))()
+    for i, buf in enumerate(buffers):
+        array[i] = buf.ctypes.data if buf.size else None
+    return array
+
+
+@lru_cache(maxsize=None)
+def _group_code(geom: Geometry, group: str, real: str) -> GroupCode:
+    # Rendering is pure and takes ~0.1 s for the model: once per process.
+    return render_group(geom, group, real)
+
+
+def load_group(geom: Geometry, group: str, real: str = "double") -> dict[str, CFunction]:
+    """Compile (or reuse from the cache) and load one generated group.
+
+    Parameters
+    ----------
+    geom : Geometry
+    group : str
+        ``"model"``, ``"smc"``, ``"ansmc_pid"``, ``"ansmc_itsm"`` (see :data:`ansmc.codegen.GROUPS`).
+    real : {"double", "float"}
+
+    Returns
+    -------
+    dict
+        CasADi function name -> :class:`CFunction`.
+
+    Raises
+    ------
+    CompilerNotFoundError, CompilationError
+        No compiler, or it failed.
+    """
+    code = _group_code(geom, group, real)
+    path = compile_library({f"{code.stem}.c": code.source, f"{code.stem}.h": code.header},
+                           f"{code.info_prefix}{real}")
+    library = ctypes.CDLL(str(path))
+    real_size = getattr(library, f"{code.info_prefix}casadi_real_size")()
+    int_size = getattr(library, f"{code.info_prefix}casadi_int_size")()
+    if (real_size, int_size) != (np.dtype(_DTYPES[real]).itemsize, ctypes.sizeof(ctypes.c_int)):
+        raise CompilationError(f"{path}: built with sizeof(casadi_real) = {real_size}, "
+                               f"sizeof(casadi_int) = {int_size}; expected {real} and int")
+    return {fn.name: CFunction(library, fn, real) for fn in code.functions}
+
+
+class CModel:
+    """The robot model evaluated by the generated C: the backend protocol of :class:`ansmc.Robot`.
+
+    Parameters
+    ----------
+    geom : Geometry
+    real : {"double", "float"}
+        Precision of the build; outputs are float64 or float32 arrays.
+
+    Attributes
+    ----------
+    functions : dict[str, CFunction]
+        All functions of the ``model`` group (ik, mass_matrix, fk...).
+    """
+
+    def __init__(self, geom: Geometry, real: str = "double") -> None:
+        self.geom, self.real = geom, real
+        self.functions = load_group(geom, "model", real)
+
+    def __repr__(self) -> str:
+        return f"CModel({self.geom.name!r}, real={self.real!r})"
+
+    def mass_matrix(self, X: np.ndarray) -> np.ndarray:
+        """M(X), (3, 3), kg m^2, for the pose X = (x, y, phi), (3,), m, m, rad."""
+        return self.functions["mass_matrix"](X)
+
+    def coriolis_matrix(self, X: np.ndarray, dtheta_a: np.ndarray) -> np.ndarray:
+        """C(X, dtheta_a), (3, 3), kg m^2/s; dtheta_a (3,), rad/s."""
+        return self.functions["coriolis_matrix"](X, dtheta_a)
+
+
+# The thin driver that runs many steps in C: Python hands over the start and
+# collects the log, no Python between the steps.
+_DRIVER = """#include "{header}"
+
+/* Run n steps of {step} from x0 at t = (k0 + k) h: xs gets n + 1 states, logs n logs. */
+int {step}_run(const double* x0, int k0, double h, int n, double* xs, double* logs);
+
+int {step}_run(const double* x0, int k0, double h, int n, double* xs, double* logs) {{
+  const double* arg[{step}_SZ_ARG];
+  double* res[{step}_SZ_RES];
+  double t;
+  int k, i;
+  for (i = 0; i < {nx}; ++i) xs[i] = x0[i];
+  for (k = 0; k < n; ++k) {{
+    t = (double)(k0 + k) * h;
+    arg[0] = xs + k * {nx};
+    arg[1] = &t;
+    res[0] = xs + (k + 1) * {nx};
+    res[1] = logs + k * {nlog};
+    if ({step}(arg, res, 0, 0, 0)) return 1;
+  }}
+  return 0;
+}}
+"""
+
+
+class CClosedLoop:
+    """A scenario's closed loop compiled to C, run many steps per call.
+
+    Parameters
+    ----------
+    step : casadi.Function
+        ``(x, t) -> (x_next, log)`` (:func:`ansmc.sim.closed_loop.build_closed_loop`).
+    geom : Geometry
+        Names the generated symbols.
+    h : float
+        The step, s.
+    """
+
+    def __init__(self, step: "ca.Function", geom: Geometry, h: float) -> None:
+        code = render_group(geom, "simulation", "double", Group({"closed_loop_step": step}))
+        (fn,) = code.functions
+        self.n_x, self.n_log = fn.function.size1_in(0), fn.function.size1_out(1)
+        self.h = h
+        driver = _DRIVER.format(header=f"{code.stem}.h", step=fn.symbol, nx=self.n_x, nlog=self.n_log)
+        path = compile_library({f"{code.stem}.c": code.source, f"{code.stem}.h": code.header,
+                                "driver.c": driver}, f"{code.info_prefix}closed_loop")
+        self._run = getattr(ctypes.CDLL(str(path)), f"{fn.symbol}_run")
+        self._run.restype = ctypes.c_int
+        self._run.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_double, ctypes.c_int,
+                              ctypes.c_void_p, ctypes.c_void_p]
+
+    def run(self, x0: np.ndarray, k0: int, n: int) -> tuple[np.ndarray, np.ndarray]:
+        """``n`` steps from ``x0`` at ``t = k0 h``: states (n + 1, n_x) and logs (n, n_log)."""
+        x0 = np.ascontiguousarray(x0, dtype=np.float64)
+        xs = np.empty((n + 1, self.n_x))
+        logs = np.empty((n, self.n_log))
+        if self._run(x0.ctypes.data, k0, self.h, n, xs.ctypes.data, logs.ctypes.data):
+            raise RuntimeError("the generated closed-loop step reported an error")
+        return xs, logs

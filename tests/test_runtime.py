@@ -1,0 +1,254 @@
+"""The compiled C against the CasADi functions it was generated from (ansmc.runtime)."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from ansmc import Geometry
+from ansmc.codegen import GROUPS
+from ansmc.derive.casadi_model import model_functions
+from ansmc.kinematics import ik, sample_workspace
+from ansmc.runtime import (
+    CFunction,
+    CModel,
+    CompilerNotFoundError,
+    cache_dir,
+    compile_library,
+    find_compiler,
+    load_group,
+)
+
+
+def _compiler_missing() -> str | None:
+    try:
+        find_compiler()
+    except CompilerNotFoundError as err:
+        return str(err)
+    return None
+
+
+MISSING = _compiler_missing()
+needs_cc = pytest.mark.skipif(MISSING is not None, reason=f"needs a C compiler: {MISSING}")
+
+N = 1000
+DOUBLE_RTOL = 1e-13
+FLOAT_RTOL = 1e-5
+# A closed-loop step chains model, controller and six ode5 stages: in single precision its
+# torque log differs by up to 1.3e-5 of the log's largest entry (measured over 1000 random
+# states; the model functions alone stay within 2e-6). The embedded functions keep 1e-5.
+FLOAT_RTOL_CLOSED_LOOP = 5e-5
+# fk's residual is a convergence diagnostic at rounding level (1e-16 rad in double,
+# 1e-7 in float): checked absolutely.
+RESIDUAL_ATOL = {"double": 1e-13, "float": 1e-5}
+FUNCTIONS = [(group, name) for group, build in GROUPS.items()
+             for name in build(Geometry.table_i()).functions]
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _private_cache(tmp_path_factory: pytest.TempPathFactory):
+    """Compile into a fresh cache (not the user's), shared by this module's tests."""
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv("ANSMC_CACHE", str(tmp_path_factory.mktemp("ansmc_cache")))
+        yield
+
+
+@pytest.fixture(scope="module")
+def samples(table_i: Geometry) -> dict[str, np.ndarray]:
+    """N random values of every argument name, (N, rows*cols), matrices column-major.
+
+    Poses in the workspace; theta_a = IK(X); X_guess within 1 cm, 0.05 rad of X;
+    controller errors theta_d - theta_a up to ±2 rad; M_hat SPD; random controller states.
+    """
+    rng = np.random.default_rng(20240613)
+    X = sample_workspace(table_i, N, rng)
+    theta_a = np.array([ik(table_i, x)[0] for x in X])
+    A = rng.normal(size=(N, 3, 3))
+    M_hat = 0.01 * A @ A.transpose(0, 2, 1) + 0.03 * np.eye(3)
+    xc = np.hstack([rng.normal(0.0, 0.1, (N, 3)), rng.normal(0.0, 1.0, (N, 21)), rng.uniform(0.0, 2.0, (N, 3))])
+    dtheta_a = rng.normal(0.0, 1.0, (N, 3))
+    return {
+        "X": X,
+        # closed loop: state [X; dtheta_a; xc] (smc uses the first 6 columns), and a time in the
+        # first period of the circle: absolute time in single precision resolves only ~1e-7 t,
+        # and the reference phase pi t carries that error (2e-5 at t = 12 s, measured).
+        "x": np.hstack([X, dtheta_a, xc]),
+        "t": rng.uniform(0.0, 2.0, (N, 1)),
+        "X_guess": X + rng.uniform(-1.0, 1.0, (N, 3)) * (0.01, 0.01, 0.05),
+        "theta_a": theta_a,
+        "dtheta_a": dtheta_a,
+        "ddtheta_a": rng.normal(0.0, 5.0, (N, 3)),
+        "tau": rng.normal(0.0, 0.5, (N, 3)),
+        # integral (3), vec(W) (21), K >= 0 (3); smc uses the first 0 columns
+        "xc": xc,
+        "theta_d": theta_a + rng.uniform(-2.0, 2.0, (N, 3)),
+        "dtheta_d": rng.normal(0.0, 1.0, (N, 3)),
+        "ddtheta_d": rng.normal(0.0, 5.0, (N, 3)),
+        "M_hat": M_hat.transpose(0, 2, 1).reshape(N, 9),
+        "C_hat": rng.normal(0.0, 0.05, (N, 9)),
+        "h": rng.uniform(1e-4, 1e-2, (N, 1)),
+    }
+
+
+def _arguments(f: CFunction, samples: dict[str, np.ndarray]) -> list[np.ndarray]:
+    """Per input, the (N, rows*cols) samples; fk_step starts from X_guess, not the exact X."""
+    columns = []
+    for name, (rows, cols) in zip(f.name_in, f.shape_in):
+        key = "X_guess" if (f.name, name) == ("fk_step", "X") else name
+        columns.append(samples[key][:, :rows * cols])
+    return columns
+
+
+def _relative_errors(mine: list[np.ndarray], ref: list[np.ndarray]) -> np.ndarray:
+    """Per sample, ||mine - ref||_inf / ||ref||_inf (absolute where ref is 0)."""
+    c = np.array([np.ravel(m) for m in mine], dtype=float)
+    r = np.array([np.ravel(x) for x in ref])
+    scale, diff = np.abs(r).max(axis=1), np.abs(c - r).max(axis=1)
+    return np.where(scale > 0, diff / np.where(scale > 0, scale, 1.0), diff)
+
+
+def _outputs(f: CFunction, reference, columns: list[np.ndarray]) -> tuple[list, list]:
+    """Per output, the N results of the C function and of the CasADi function (mapped)."""
+    args = [[col[k].reshape(shape, order="F") for col, shape in zip(columns, f.shape_in)] for k in range(N)]
+    calls = [f(*a) for a in args]
+    mine = [[call[j] if f.n_out > 1 else call for call in calls] for j in range(f.n_out)]
+    batch = reference.map(N)(*[np.hstack([a[i] for a in args]) for i in range(f.n_in)])
+    batch = batch if f.n_out > 1 else [batch]
+    return mine, [np.split(b.full(), N, axis=1) for b in batch]
+
+
+def _compare(group: str, name: str, real: str, samples: dict[str, np.ndarray], record_property) -> None:
+    """Assert the C of ``real`` precision agrees with CasADi; record the worst case."""
+    geom = Geometry.table_i()
+    reference = GROUPS[group](geom).functions[name]
+    f = load_group(geom, group, real)[name]
+    exact = _arguments(f, samples)
+    # The float build rounds its inputs: against the reference at the rounded inputs its
+    # arithmetic alone shows; at the exact inputs, what a caller sees. Both are bounded.
+    cases = {"exact inputs": exact}
+    if real == "float":
+        cases["rounded inputs"] = [col.astype(np.float32).astype(float) for col in exact]
+    tol = DOUBLE_RTOL if real == "double" else (FLOAT_RTOL_CLOSED_LOOP if name.endswith("closed_loop_step")
+                                                 else FLOAT_RTOL)
+    worst = (0.0, "")
+    for label, columns in cases.items():
+        mine, ref = _outputs(f, reference, columns)
+        for out_name, m, r in zip(f.name_out, mine, ref):
+            if out_name == "residual":
+                err = np.abs(np.ravel(m) - np.ravel(r)).max()
+                assert err <= RESIDUAL_ATOL[real], f"{real} {name}.residual differs by {err:.3g} rad"
+                continue
+            if np.size(r[0]) == 0:
+                continue
+            err = _relative_errors(m, r)
+            k = int(np.argmax(err))
+            assert err[k] <= tol, (f"{real} {name}.{out_name}: relative error {err[k]:.3g} at sample {k} "
+                                   f"({label}): inputs {[col[k].tolist() for col in columns]}")
+            if err[k] >= worst[0]:
+                worst = (float(err[k]), f"{out_name}, sample {k}, {label}")
+    record_property(f"worst_{real}_{name}", f"{worst[0]:.3g} ({worst[1]})")
+    print(f"{real} {name}: worst relative error {worst[0]:.3g} at {worst[1]}")
+
+
+@needs_cc
+@pytest.mark.parametrize("group, name", FUNCTIONS, ids=[n for _, n in FUNCTIONS])
+def test_double_c_equals_casadi(group: str, name: str, samples, record_property) -> None:
+    _compare(group, name, "double", samples, record_property)
+
+
+@needs_cc
+@pytest.mark.parametrize("group, name", FUNCTIONS, ids=[n for _, n in FUNCTIONS])
+def test_float_c_within_1e5_of_casadi(group: str, name: str, samples, record_property) -> None:
+    _compare(group, name, "float", samples, record_property)
+
+
+@needs_cc
+@pytest.mark.parametrize("real", ["double", "float"])
+def test_metadata_matches_casadi_and_library(real: str, table_i: Geometry) -> None:
+    import ctypes
+
+    for group, build in GROUPS.items():
+        functions = build(table_i).functions
+        loaded = load_group(table_i, group, real)
+        assert list(loaded) == list(functions)
+        for name, ref in functions.items():
+            f = loaded[name]
+            assert (f.n_in, f.n_out) == (ref.n_in(), ref.n_out())
+            assert f.name_in == tuple(ref.name_in()) and f.name_out == tuple(ref.name_out())
+            assert f.shape_in == tuple(ref.sparsity_in(i).shape for i in range(ref.n_in()))
+            assert f.shape_out == tuple(ref.sparsity_out(i).shape for i in range(ref.n_out()))
+            assert f.dtype == (np.float64 if real == "double" else np.float32)
+            # The library describes itself the same way.
+            name_in = getattr(f.library, f"{f.symbol}_name_in")
+            name_in.restype = ctypes.c_char_p
+            assert getattr(f.library, f"{f.symbol}_n_in")() == f.n_in
+            assert [name_in(i).decode() for i in range(f.n_in)] == list(f.name_in)
+            sizes = [ctypes.c_int() for _ in range(4)]
+            getattr(f.library, f"{f.symbol}_work")(*[ctypes.byref(v) for v in sizes])
+            assert [v.value for v in sizes] == [ref.sz_arg(), ref.sz_res(), 0, 0]
+
+
+@needs_cc
+def test_cmodel_is_a_model_backend(table_i: Geometry) -> None:
+    ref = model_functions(table_i)
+    X, dtheta_a = np.array(table_i.home) + (0.01, -0.02, 0.1), np.array([0.3, -1.0, 0.5])
+    for real, rtol in (("double", 1e-14), ("float", 1e-5)):
+        model = CModel(table_i, real)
+        M, C = model.mass_matrix(X), model.coriolis_matrix(X, dtheta_a)
+        assert M.shape == C.shape == (3, 3)
+        np.testing.assert_allclose(M, ref["mass_matrix"](X).full(), rtol=rtol, atol=rtol * 0.06)
+        np.testing.assert_allclose(C, ref["coriolis_matrix"](X, dtheta_a).full(), rtol=rtol, atol=rtol * 0.06)
+        assert set(model.functions) == set(ref) | {"fk", "fk_step"}
+
+
+@needs_cc
+def test_arguments_are_checked_and_empty_state_works(table_i: Geometry) -> None:
+    f = load_group(table_i, "model")["mass_matrix"]
+    with pytest.raises(ValueError, match="takes 1 arguments"):
+        f()
+    with pytest.raises(ValueError, match=r"X must have shape \(3, 1\)"):
+        f(np.zeros(4))
+    ctrl = load_group(table_i, "smc")["smc_step"]
+    z = np.zeros(3)
+    tau, xc_next, s, f_hat = ctrl(np.zeros((0, 1)), z + 0.1, z, z, z, z, np.eye(3), np.zeros((3, 3)), 0.001)
+    assert xc_next.shape == (0, 1) and tau.shape == (3, 1)
+    np.testing.assert_allclose(s.ravel(), 10 * 0.1)  # s = de + c e with c = 10
+
+
+def test_missing_compiler_is_explained(monkeypatch: pytest.MonkeyPatch, tmp_path: Path, table_i: Geometry) -> None:
+    monkeypatch.setenv("CC", "/nonexistent")
+    monkeypatch.setenv("ANSMC_CACHE", str(tmp_path))
+    with pytest.raises(CompilerNotFoundError, match=r"CC='/nonexistent'.*apt-get install gcc.*CC"):
+        load_group(table_i, "smc")
+
+
+@needs_cc
+def test_cache_is_keyed_by_sources_and_flags(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    monkeypatch.setenv("ANSMC_CACHE", str(tmp_path))
+    assert cache_dir() == tmp_path
+    source = {"f.c": "int f(void) { return 1; }\n"}
+    first = compile_library(source, "t")
+    mtime = first.stat().st_mtime_ns
+    assert compile_library(source, "t") == first and first.stat().st_mtime_ns == mtime
+    assert compile_library({"f.c": "int f(void) { return 2; }\n"}, "t") != first
+    monkeypatch.setenv("CC", f"{find_compiler()[0]} -DUNUSED")
+    assert compile_library(source, "t") != first
+    assert not list(tmp_path.glob(".build-*"))  # temporary folders cleaned
+
+
+@needs_cc
+def test_parallel_processes_share_the_cache(tmp_path: Path) -> None:
+    code = ("from ansmc import Geometry; from ansmc.runtime import load_group; "
+            "print(load_group(Geometry.table_i(), 'smc')['smc_rate'].symbol)")
+    env = {**os.environ, "ANSMC_CACHE": str(tmp_path)}
+    procs = [subprocess.Popen([sys.executable, "-c", code], env=env, stdout=subprocess.PIPE, text=True)
+             for _ in range(3)]
+    outs = [p.communicate(timeout=120)[0].strip() for p in procs]
+    assert [p.returncode for p in procs] == [0, 0, 0]
+    assert outs == ["ansmc_table_i_smc_rate"] * 3
+    assert len(list(tmp_path.glob("*.so"))) == 1
