@@ -155,3 +155,29 @@ def test_committed_reproduction_is_fresh(paper_runs: dict, request: pytest.Fixtu
         table = json.loads((ROOT / "docs" / "reproduction" / "table3.json").read_text())
         for name, fresh in paper_runs.items():
             assert np.allclose(table["controllers"][name]["E"], fresh["E"], rtol=1e-9, atol=0)
+
+
+@pytest.mark.parametrize("controller", ["smc", "ansmc_itsm"])
+def test_numpy_reference_loop_agrees_with_the_compiled_step(table_i: Geometry, controller: str) -> None:
+    """The NumPy loop (SymPy model, NumPy law) and the CasADi/C step share no evaluation code."""
+    from ansmc.sim.reference import simulate_numpy
+
+    scenario = Scenario(controller=controller, duration=0.3)
+    x_numpy = simulate_numpy(table_i, scenario)
+    for backend in ("casadi", "c"):
+        x = simulate(table_i, scenario, backend=backend).x
+        assert np.max(np.abs(x - x_numpy)) < 1e-10, backend
+
+
+@pytest.mark.parametrize("mode", ["continuous", "sampled"])
+def test_c_backend_reproduces_table_iii(table_i: Geometry, mode: str) -> None:
+    """Table III through the compiled loop equals the CasADi path's (docs/reproduction, ≤ 1e-9)."""
+    from functools import partial
+
+    report = json.loads((ROOT / "docs" / "reproduction" / "report.json").read_text())
+    runs = run_controllers(table_i, Scenario(mode=mode), progress=False, simulate_fn=partial(simulate, backend="c"))
+    for name, result in runs.items():
+        fresh = summary(result)
+        for key in ("E", "tv", "tau_peak"):
+            assert np.allclose(fresh[key], report["settings"][f"{mode}, friction on"][name][key],
+                               rtol=1e-9, atol=0), (mode, name, key)

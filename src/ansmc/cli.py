@@ -176,6 +176,18 @@ def _cmd_report(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_bench(args: argparse.Namespace) -> int:
+    from ansmc.bench import markdown, run_benchmarks
+
+    result = run_benchmarks(numpy_duration=args.numpy_duration, say=_say)
+    if args.readme:
+        from ansmc.readme import replace_section
+
+        replace_section(args.readme, "bench-backends", markdown(result))
+    print(json.dumps(result, indent=2) if args.json else markdown(result))
+    return 0
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="ansmc", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -201,6 +213,13 @@ def _parser() -> argparse.ArgumentParser:
     p.set_defaults(run=_cmd_run)
 
     register_codegen_cli(sub)
+
+    p = sub.add_parser("bench", help="time the paper scenario per backend and the generated C functions")
+    p.add_argument("--json", action="store_true", help="print the results as JSON")
+    p.add_argument("--numpy-duration", type=float, default=20.0, metavar="S",
+                   help="simulated seconds of the slow NumPy loop, scaled to 20 s (default 20)")
+    p.add_argument("--readme", metavar="FILE", help="also replace the bench-backends section of FILE")
+    p.set_defaults(run=_cmd_bench)
 
     p = sub.add_parser("report", help="Table III in four settings and the sensitivities behind every difference")
     p.add_argument("--out", default="results", metavar="DIR", help="output folder (default: results)")
