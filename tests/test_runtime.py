@@ -92,6 +92,10 @@ def samples(table_i: Geometry) -> dict[str, np.ndarray]:
         "M_hat": M_hat.transpose(0, 2, 1).reshape(N, 9),
         "C_hat": rng.normal(0.0, 0.05, (N, 9)),
         "h": rng.uniform(1e-4, 1e-2, (N, 1)),
+        # Lyapunov monitor: sliding variable and its rate, dM_hat = C_hat + C_hat'
+        "s": rng.normal(0.0, 0.1, (N, 3)),
+        "ds": rng.normal(0.0, 1.0, (N, 3)),
+        "dM_hat": rng.normal(0.0, 0.05, (N, 9)),
     }
 
 
@@ -122,6 +126,14 @@ def _outputs(f: CFunction, reference, columns: list[np.ndarray]) -> tuple[list, 
     return mine, [np.split(b.full(), N, axis=1) for b in batch]
 
 
+def _sliding_rate_scale(columns: list[np.ndarray]) -> np.ndarray:
+    """|s' M_hat ds| + |1/2 s' dM_hat s| per sample (inputs s, ds, M_hat, dM_hat)."""
+    s, ds, M_hat, dM_hat = columns
+    M_hat, dM_hat = M_hat.reshape(-1, 3, 3), dM_hat.reshape(-1, 3, 3)   # transposes: quadratic forms
+    return (np.abs(np.einsum("ni,nij,nj->n", s, M_hat, ds))
+            + np.abs(0.5 * np.einsum("ni,nij,nj->n", s, dM_hat, s)))
+
+
 def _compare(group: str, name: str, real: str, samples: dict[str, np.ndarray], record_property) -> None:
     """Assert the C of ``real`` precision agrees with CasADi; record the worst case."""
     geom = Geometry.table_i()
@@ -146,6 +158,10 @@ def _compare(group: str, name: str, real: str, samples: dict[str, np.ndarray], r
             if np.size(r[0]) == 0:
                 continue
             err = _relative_errors(m, r)
+            if name == "sliding_energy_rate":
+                # dV_s = s' M_hat ds + 1/2 s' dM_hat s is a sum of terms of either sign: its
+                # rounding is relative to the terms' size, not to a result that may cancel.
+                err = np.abs(np.ravel(m) - np.ravel(r)) / _sliding_rate_scale(columns)
             k = int(np.argmax(err))
             assert err[k] <= tol, (f"{real} {name}.{out_name}: relative error {err[k]:.3g} at sample {k} "
                                    f"({label}): inputs {[col[k].tolist() for col in columns]}")

@@ -95,6 +95,8 @@ def _add_scenario_options(p: argparse.ArgumentParser, full: bool) -> None:
     p.add_argument("--K0", help="initial adaptive gain K̂(0) (shortcut for --set adapt.K0=...)")
     p.add_argument("--W0", help="initial weight scale, Ŵ(0) = W0·eye(7, 3) (shortcut for --set rbf.W0=...)")
     p.add_argument("--eps", help="ε of the ITSM regularisation (shortcut for --set eps=...)")
+    p.add_argument("--lyapunov", action="store_true",
+                   help="also monitor V(t) and dV/dt along the run: lyapunov.json and figures")
 
 
 def _scenario(args: argparse.Namespace) -> Scenario:
@@ -147,6 +149,10 @@ def _cmd_run(args: argparse.Namespace) -> int:
     results = run_controllers(geom, scenario, names,
                               simulate_fn=partial(simulate, backend=args.backend))
     written = _write_run(results, geom, Path(args.out), figures=True)
+    if args.command == "reproduce" or args.lyapunov:
+        from ansmc.analysis.lyapunov import lyapunov_monitor, write_lyapunov
+
+        written += write_lyapunov({n: lyapunov_monitor(geom, r) for n, r in results.items()}, Path(args.out))
     print(table3_markdown(table3(results)))
     _say(f"wrote {len(written)} files to {args.out}/ in {time.perf_counter() - start:.1f} s: "
          + ", ".join(p.name for p in written))
@@ -166,11 +172,18 @@ def _cmd_report(args: argparse.Namespace) -> int:
     out.mkdir(parents=True, exist_ok=True)
     (out / "report.md").write_text(markdown)
     (out / "report.json").write_text(json.dumps(data, indent=2) + "\n")
+    from ansmc.analysis.lyapunov import lyapunov_markdown, lyapunov_monitor
+
+    _say("Lyapunov monitor on the paper's scenario (both neural controllers, both modes) ...")
+    lyapunov = lyapunov_markdown([lyapunov_monitor(geom, Scenario(controller=name, mode=mode))
+                                  for name in ("ansmc_itsm", "ansmc_pid") for mode in MODES])
+    (out / "lyapunov.md").write_text(lyapunov)
     if args.readme:
         from ansmc.readme import replace_section
 
         replace_section(args.readme, "reproduction-report", markdown)
-    print(markdown)
+        replace_section(args.readme, "lyapunov", lyapunov)
+    print(markdown + "\n" + lyapunov)
     _say(f"wrote {out}/report.md and report.json" + (f", updated {args.readme}" if args.readme else "")
          + f" in {time.perf_counter() - start:.0f} s")
     return 0

@@ -73,7 +73,7 @@ Results = Mapping[str, SimResult]
 
 # --------------------------------------------------------------------------- helpers
 
-def _new_figure(width: float, height: float) -> Figure:
+def new_figure(width: float, height: float) -> Figure:
     fig = Figure(figsize=(width, height), layout="constrained")
     FigureCanvasAgg(fig)
     return fig
@@ -102,7 +102,7 @@ def _reference(results: list[tuple[str, SimResult]]) -> SimResult:
     return max((r for _, r in results), key=lambda r: r.t[-1])
 
 
-def _onset(result: SimResult) -> float | None:
+def disturbance_onset(result: SimResult) -> float | None:
     """Disturbance onset of a run, s, or None if it has no disturbance."""
     plant = getattr(result.scenario, "plant", None)
     if plant is None:
@@ -110,7 +110,7 @@ def _onset(result: SimResult) -> float | None:
     return float(plant.disturbance_onset) if plant.disturbance else None
 
 
-def _mark_onset(ax: Axes, onset: float | None, t_end: float, label: bool = False) -> None:
+def mark_onset(ax: Axes, onset: float | None, t_end: float, label: bool = False) -> None:
     if onset is not None and onset <= t_end:
         ax.axvline(onset, color="0.4", linestyle=":", linewidth=1.0,
                    label=f"disturbance onset t = {onset:g} s" if label else None)
@@ -151,7 +151,7 @@ def fig5_xy(results: Results, geom: Geometry, reach: float = REACH) -> Figure:
     """
     runs = _ordered(results)
     ref = _reference(runs)
-    fig = _new_figure(12.0, 6.6)
+    fig = new_figure(12.0, 6.6)
     grid = fig.add_gridspec(2, 2, height_ratios=[1.0, 0.1])
     ax, zoom = fig.add_subplot(grid[0, 0]), fig.add_subplot(grid[0, 1])
     key = fig.add_subplot(grid[1, :])     # holds the legend: an "outside" figure legend overlaps square axes
@@ -218,7 +218,7 @@ def fig6_phi(results: Results, geom: Geometry, zoom_end: float = 1.0) -> Figure:
     """Fig. 6: desired and actual platform angle phi(t), in mrad; bottom: zoom on ``0 <= t <= zoom_end``."""
     runs = _ordered(results)
     ref = _reference(runs)
-    fig = _new_figure(11.0, 7.6)
+    fig = new_figure(11.0, 7.6)
     ax, zoom = fig.subplots(2, 1)
     desired = _desired_poses(ref, geom)[:, 2]
     scale = 1e3     # rad -> mrad: phi stays within a few mrad
@@ -232,7 +232,7 @@ def fig6_phi(results: Results, geom: Geometry, zoom_end: float = 1.0) -> Figure:
         a.set_xlabel("t (s)")
         a.set_ylabel("\u03c6 (mrad)")
         a.grid(True, alpha=0.3)
-    _mark_onset(ax, _onset(ref), ref.t[-1], label=True)
+    mark_onset(ax, disturbance_onset(ref), ref.t[-1], label=True)
     ax.set_title("whole run")
     zoom.set_title(f"zoom: first {zoom_end:g} s (reaching phase)")
     handles, labels = ax.get_legend_handles_labels()
@@ -254,9 +254,9 @@ def fig7_errors(results: Results, geom: Geometry, floor: float = ERROR_FLOOR,
     """
     runs = _ordered(results)
     ref = _reference(runs)
-    fig = _new_figure(12.0, 9.0)
+    fig = new_figure(12.0, 9.0)
     axes = fig.subplots(3, 2, sharex="col", sharey="row", gridspec_kw={"width_ratios": [3, 1]})
-    onset = _onset(ref)
+    onset = disturbance_onset(ref)
     for i in range(3):
         ax, zoom = axes[i]
         for name, r in runs:
@@ -265,7 +265,7 @@ def fig7_errors(results: Results, geom: Geometry, floor: float = ERROR_FLOOR,
             w = _window(r.t, 0, zoom_end)
             zoom.plot(r.t[w], err[w], color=COLORS[name], linewidth=1.0)
         ax.set_yscale("log")
-        _mark_onset(ax, onset, ref.t[-1], label=(i == 0))
+        mark_onset(ax, onset, ref.t[-1], label=(i == 0))
         ax.set_xlim(0, ref.t[-1])
         zoom.set_xlim(0, zoom_end)
         ax.set_ylabel(f"|e$_{i + 1}$| (rad)")
@@ -294,9 +294,9 @@ def fig8_torques(results: Results, geom: Geometry, window: float = CHATTER_WINDO
     runs = _ordered(results)
     ref = _reference(runs)
     n = len(runs)
-    fig = _new_figure(4.6 * n + 1.0, 9.0)
+    fig = new_figure(4.6 * n + 1.0, 9.0)
     axes = np.atleast_2d(fig.subplots(3, n, sharex=True, squeeze=False))
-    onset = _onset(ref)
+    onset = disturbance_onset(ref)
     t_zoom = onset if onset is not None and onset + window <= ref.t[-1] else 0.5 * ref.t[-1]
     for i in range(3):
         steady = [r.signals["tau"][r.t >= min(REACH, 0.5 * r.t[-1]), i] for _, r in runs]
@@ -309,7 +309,7 @@ def fig8_torques(results: Results, geom: Geometry, window: float = CHATTER_WINDO
             ax.set_ylim(lo, hi)
             ax.set_xlim(0, ref.t[-1])
             ax.grid(True, alpha=0.3)
-            _mark_onset(ax, onset, ref.t[-1])
+            mark_onset(ax, onset, ref.t[-1])
             k = int(np.argmax(np.abs(tau)))
             if tau[k] < lo or tau[k] > hi:
                 ax.text(0.015, 0.97, f"reaching peak {tau[k]:.1f} N m\nat t = {r.t[k]:.3f} s (cut)",
@@ -343,9 +343,9 @@ def fig9_uncertainty(results: Results, geom: Geometry) -> Figure:
     runs = _ordered(results, NEURAL)
     ref = _reference(runs)
     n = len(runs)
-    fig = _new_figure(5.6 * n + 0.6, 9.0)
+    fig = new_figure(5.6 * n + 0.6, 9.0)
     axes = np.atleast_2d(fig.subplots(3, n, sharex=True, squeeze=False))
-    onset = _onset(ref)
+    onset = disturbance_onset(ref)
     for i in range(3):
         lo, hi = _limits([r.signals["f_true"][:, i] for _, r in runs]
                          + [r.signals["f_hat"][r.t >= REACH, i] for _, r in runs], pad=0.1)
@@ -362,7 +362,7 @@ def fig9_uncertainty(results: Results, geom: Geometry) -> Figure:
             ax.set_ylim(lo, hi)
             ax.set_xlim(0, ref.t[-1])
             ax.grid(True, alpha=0.3)
-            _mark_onset(ax, onset, ref.t[-1])
+            mark_onset(ax, onset, ref.t[-1])
             cut = bool(np.any((f_hat < lo) | (f_hat > hi)))
             if cut:
                 k = int(np.argmax(np.abs(f_hat)))
@@ -407,9 +407,9 @@ def fig10_gains(results: Results, geom: Geometry, zoom_end: float = 1.0, floor: 
     """
     runs = _ordered(results, NEURAL)
     ref = _reference(runs)
-    fig = _new_figure(12.0, 8.6)
+    fig = new_figure(12.0, 8.6)
     axes = fig.subplots(3, 2, sharex="col", gridspec_kw={"width_ratios": [2, 1]})
-    onset = _onset(ref)
+    onset = disturbance_onset(ref)
     for i in range(3):
         ax, sax = axes[i]
         lams = set()
@@ -440,7 +440,7 @@ def fig10_gains(results: Results, geom: Geometry, zoom_end: float = 1.0, floor: 
         ax.set_xlim(0, ref.t[-1])
         ax.grid(True, alpha=0.3)
         ax.set_title(f"joint {i + 1}", fontsize=10, loc="left")
-        _mark_onset(ax, onset, ref.t[-1])
+        mark_onset(ax, onset, ref.t[-1])
         ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 3), useMathText=True)
         lo, hi = ax.get_ylim()
         ax.set_ylim(lo, hi + 0.35 * (hi - lo))

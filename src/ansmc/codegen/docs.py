@@ -34,6 +34,10 @@ ARGUMENTS: dict[str, tuple[str, str]] = {
     "xc_next": ("controller state at the next sample, xc + h dxc", "as xc"),
     "s": ("sliding variable", "rad/s"),
     "f_hat": ("neural network estimate of the lumped uncertainty (zeros for smc)", "N m"),
+    "ds": ("estimate of ds/dt", "rad/s^2"),
+    "dM_hat": ("time derivative of the controller's mass matrix; C_hat + C_hat' is exact", "kg m^2/s"),
+    "V_s": ("sliding energy 1/2 s' M_hat s", "J"),
+    "dV_s": ("its rate s' M_hat ds + 1/2 s' dM_hat s", "W"),
     "x": ("closed-loop state [X (3); dtheta_a (3); xc]", "m, m, rad; rad/s; as xc"),
     "t": ("time of the sample", "s"),
     "x_next": ("closed-loop state one step h later", "as x"),
@@ -65,6 +69,8 @@ FUNCTIONS: dict[str, str] = {
     **{f"{name}_closed_loop_step": f"one ode5 step (h = 1 ms) of the paper's scenario closed by {law}: "
                                    "true plant (friction, 10 % model error, disturbance from 8 s) and "
                                    "controller evaluated in every stage" for name, law in _CONTROLLERS.items()},
+    "sliding_energy": "the measurable Lyapunov term V_s = 1/2 s' M_hat s (eq. 23)",
+    "sliding_energy_rate": "its rate dV_s/dt = s' M_hat ds + 1/2 s' dM_hat s",
     "closed_loop_step": "one integrator step of a simulation scenario's closed loop",
 }
 

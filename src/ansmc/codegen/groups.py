@@ -74,9 +74,21 @@ def _closed_loop(geom: Geometry) -> Group:
     return Group({f"{name}_closed_loop_step": loop.step for name, loop in loops.items()}, notes)
 
 
+def _lyapunov_monitor(geom: Geometry) -> Group:
+    # The measurable part of the Lyapunov function, for a firmware fault monitor.
+    del geom
+    from ansmc.analysis.lyapunov import monitor_functions
+
+    return Group(monitor_functions(), (
+        "A fault monitor: V_s = 1/2 s' M_hat s must not grow on average while the controller "
+        "works; raise a fault when it does. Pass dM_hat = C_hat + C_hat' when dM_hat/dt is not "
+        "available (exact for the Christoffel-consistent C of this model).",))
+
+
 #: Group name -> builder. The generated files are ``ansmc_<group>.c`` and ``.h``.
 GROUPS: dict[str, Callable[[Geometry], Group]] = {
     "model": _model,
     **{name: partial(_controller, name) for name in CONTROLLER_NAMES},
     "closed_loop": _closed_loop,
+    "lyapunov_monitor": _lyapunov_monitor,
 }

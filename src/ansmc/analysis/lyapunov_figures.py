@@ -1,0 +1,122 @@
+"""Figure of a Lyapunov report (:mod:`ansmc.analysis.lyapunov`).
+
+:func:`lyapunov_figure` draws, for one run, V and its three terms (log scale), V̇ with the
+intervals where V̇ > tol shaded, and the terms of eq. (27) that V̇ is made of. Like
+:mod:`ansmc.analysis.figures` it uses the object-oriented API on the Agg canvas only.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+
+from ansmc.analysis.figures import COLORS, DPI, LABELS, mark_onset, new_figure, disturbance_onset
+from ansmc.analysis.lyapunov import LyapunovReport
+
+__all__ = ["DPI", "lyapunov_figure"]
+
+#: Colours of V's terms and of the eq. (27) terms.
+TERM_COLORS = {"sliding": "#1f77b4", "weights": "#9467bd", "gain": "#8c564b", "residual": "#d62728",
+               "damping": "#2ca02c", "switching": "#ff7f0e"}
+#: Names of the terms in the legends, for the neural controllers and for ``smc`` (no network: ζ = f,
+#: switching gain κ).
+TERM_LABELS = {"sliding": "½ sᵀM̂s", "weights": "½ tr(W̃Φ⁻¹W̃ᵀ)", "gain": "½ K̃ᵀγ⁻¹K̃",
+               "residual": "sᵀζ (network residual)", "damping": "−sᵀHs", "switching": "−K̂ᵀ|s|",
+               "gain_rate": "−K̃ᵀγ⁻¹ dK̂/dt (dead zone)"}
+SMC_LABELS = {**TERM_LABELS, "residual": "sᵀf (lumped uncertainty)", "switching": "−κᵀ|s|"}
+#: The rate equation in the title of the third panel.
+RATE_EQUATION = {True: "V̇ = ½sᵀ(dM̂/dt − 2Ĉ)s + sᵀζ − K̂ᵀ|s| − sᵀHs + W̃ term − K̃ᵀγ⁻¹dK̂/dt",
+                 False: "V̇ = ½sᵀ(dM̂/dt − 2Ĉ)s + sᵀf − κᵀ|s| − sᵀHs"}
+#: Minimum drawn width of a violation interval, as a fraction of the time axis.
+MIN_SPAN = 0.002
+#: The eq. (27) terms that vanish in theory: their size is written, not drawn.
+ROUNDING_TERMS = ("skew", "weights", "regularisation")
+
+
+def _linthresh(*series: np.ndarray) -> float:
+    """Linear range of a symlog axis: a tenth of the smallest median magnitude of the series."""
+    medians = [np.median(np.abs(v[v != 0])) for v in series if np.any(v != 0)]
+    return float(0.1 * min(medians)) if medians else 1.0
+
+
+def _symlog(ax: Axes, linthresh: float, values: list[np.ndarray]) -> None:
+    """Symmetric log y axis with ticks at 0 and at most 5 decades on each side of it."""
+    ax.set_yscale("symlog", linthresh=linthresh)
+    top = max(float(np.max(np.abs(v))) for v in values)
+    low, high = np.ceil(np.log10(linthresh)) + 1, np.ceil(np.log10(top))
+    decades = 10.0 ** np.arange(high, low - 1, -np.ceil((high - low + 1) / 5))[::-1]
+    ax.set_yticks(np.concatenate([-decades[::-1], [0.0], decades]))
+
+
+def _shade(ax: Axes, report: LyapunovReport, label: bool) -> None:
+    """Shade the violation intervals, each at least MIN_SPAN of the time axis wide (to stay visible)."""
+    width = max(report.result.scenario.h, MIN_SPAN * (report.t[-1] - report.t[0]))
+    for i, v in enumerate(report.violations):
+        ax.axvspan(v.start, max(v.end + report.result.scenario.h, v.start + width), color="#d62728", alpha=0.15,
+                   linewidth=0, label="V̇ > tol (shaded)" if label and i == 0 else None)
+
+
+def lyapunov_figure(report: LyapunovReport) -> Figure:
+    """V, V̇ and the terms of eq. (27) along one run.
+
+    Parameters
+    ----------
+    report : LyapunovReport
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Three panels sharing the time axis: V and its terms (J, log scale); V̇ (W, symmetric
+        log scale) with the violation intervals shaded; the non-vanishing terms of eq. (27)
+        (W, symmetric log scale), with the size of the vanishing ones in the legend.
+    """
+    sc = report.result.scenario
+    t = report.t
+    neural = report.W_star is not None
+    labels = TERM_LABELS if neural else SMC_LABELS
+    onset = disturbance_onset(report.result)
+    fig = new_figure(13.0, 9.5)
+    ax_v, ax_dv, ax_terms = fig.subplots(3, 1, sharex=True)
+
+    ax_v.semilogy(t, report.V, color="black", linewidth=1.6, label="V")
+    for name, values in report.V_terms.items():
+        if np.any(values > 0):
+            ax_v.semilogy(t, np.where(values > 0, values, np.nan), color=TERM_COLORS[name], linewidth=1.0,
+                          label=labels[name])
+    ax_v.set_ylabel("V and its terms (J)")
+    ax_v.set_title("Lyapunov function of eq. (23)", loc="left", fontsize=10)
+
+    thresh = _linthresh(report.V_dot)
+    ax_dv.plot(t, report.V_dot, color=COLORS.get(sc.controller, "black"), linewidth=0.8, label="V̇ (AD)")
+    ax_dv.axhline(0.0, color="0.3", linewidth=0.6)
+    _symlog(ax_dv, thresh, [report.V_dot])
+    _shade(ax_dv, report, label=True)
+    ax_dv.set_ylabel("V̇ (W)")
+    ax_dv.set_title(f"V̇ ≤ {report.tol:g} W on {report.fraction_nonpositive:.1%} of the samples; "
+                    f"{len(report.violations)} intervals with V̇ > tol (shaded); linear within ±{thresh:.1g} W",
+                    loc="left", fontsize=10)
+
+    drawn = [name for name in ("residual", "damping", "switching", "gain") if np.any(report.rate_terms[name] != 0)]
+    for name in drawn:
+        ax_terms.plot(t, report.rate_terms[name], color=TERM_COLORS[name], linewidth=0.8,
+                      label=labels["gain_rate" if name == "gain" else name])
+    small = "\n".join(f"  {name}: {np.max(np.abs(report.rate_terms[name])):.0e}" for name in ROUNDING_TERMS
+                      if neural or name != "weights")
+    ax_terms.plot([], [], " ", label=f"not drawn, max |term| (W):\n{small}")
+    ax_terms.axhline(0.0, color="0.3", linewidth=0.6)
+    terms_thresh = _linthresh(*(report.rate_terms[name] for name in drawn))
+    _symlog(ax_terms, terms_thresh, [report.rate_terms[name] for name in drawn])
+    _shade(ax_terms, report, label=False)
+    ax_terms.set_ylabel("terms of eq. (27) (W)")
+    ax_terms.set_xlabel("t (s)")
+    ax_terms.set_title(f"{RATE_EQUATION[neural]}; linear within ±{terms_thresh:.1g} W", loc="left", fontsize=10)
+
+    for i, ax in enumerate((ax_v, ax_dv, ax_terms)):
+        mark_onset(ax, onset, t[-1], label=i == 1)
+        ax.grid(True, which="major", alpha=0.3)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.005, 1.0), fontsize=8, framealpha=0.9)
+    ax_terms.set_xlim(t[0], t[-1])
+    fig.suptitle(f"Lyapunov monitor: {LABELS.get(sc.controller, sc.controller)}, {sc.mode} mode, "
+                 f"ζ_N = [{', '.join(f'{z:.2f}' for z in report.zeta_N)}] N m", fontsize=12)
+    return fig
