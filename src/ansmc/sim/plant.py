@@ -78,5 +78,9 @@ def disturbance_expr(options: PlantOptions, t: Any) -> Any:
     if not options.disturbance:
         return ca.DM.zeros(3)
     k = options.disturbance_scale
-    rho = ca.vertcat(0.4 * ca.sin(2.0 * t), 0.5 * ca.sin(1.5 * t), -0.4 * ca.sin(t))
+    # sin t, sin 1.5t, sin 2t from one sine-cosine pair of t/2 (angle sums): one math
+    # call instead of three in every integrator stage of the generated code.
+    s, c = ca.sin(0.5 * t), ca.cos(0.5 * t)
+    sin_t, cos_t = 2.0 * s * c, c * c - s * s
+    rho = ca.vertcat(0.4 * (2.0 * sin_t * cos_t), 0.5 * (sin_t * c + cos_t * s), -0.4 * sin_t)
     return ca.if_else(t >= options.disturbance_onset, k * rho, ca.DM.zeros(3))
