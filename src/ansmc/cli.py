@@ -201,6 +201,19 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_generate(args: argparse.Namespace) -> int:
+    from ansmc.pipeline import generate_robot
+
+    result = generate_robot(args.geometry, args.out, args.real, say=_say, use_cache=not args.no_cache)
+    width = max(len(c.name) for c in result.checks)
+    for c in result.checks:
+        print(f"{'PASS' if c.passed else 'FAIL'}  {c.name:<{width}}  {c.value:9.2e}  (≤ {c.threshold:g})  {c.detail}")
+    failed = [c.name for c in result.checks if not c.passed]
+    _say(f"{result.out}/: report.md, report.json, derivation/, generated/"
+         + (" (cached)" if result.cached else "") + (f"; FAILED: {', '.join(failed)}" if failed else ""))
+    return 1 if failed else 0
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="ansmc", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -226,6 +239,13 @@ def _parser() -> argparse.ArgumentParser:
     p.set_defaults(run=_cmd_run)
 
     register_codegen_cli(sub)
+
+    p = sub.add_parser("generate", help="from a geometry file to a verified model and compiled C, with a report")
+    p.add_argument("--geometry", metavar="FILE", required=True, help="geometry TOML file (SPEC §3)")
+    p.add_argument("--out", metavar="DIR", help="output folder (default: robots/<name>)")
+    p.add_argument("--real", choices=("double", "float"), default="double", help="precision of the C")
+    p.add_argument("--no-cache", action="store_true", help="rebuild even when the robot is unchanged")
+    p.set_defaults(run=_cmd_generate)
 
     p = sub.add_parser("bench", help="time the paper scenario per backend and the generated C functions")
     p.add_argument("--json", action="store_true", help="print the results as JSON")

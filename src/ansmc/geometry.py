@@ -90,6 +90,11 @@ _SCHEMA: dict[str, dict[str, str]] = {
 }
 
 
+#: Tables a geometry file may hold for other readers: ``[trajectory]`` is the
+#: reference ``ansmc generate`` checks (see :func:`ansmc.sim.trajectory.trajectory_from_toml`).
+_OPTIONAL_TABLES = ("trajectory",)
+
+
 @dataclass(frozen=True)
 class Geometry:
     """Validated, immutable description of one 3-RRR robot.
@@ -237,7 +242,7 @@ def _check_keys(data: Mapping[str, Any], source: str) -> None:
     if not isinstance(data, Mapping):
         raise GeometryError(f"{source}: expected a table of tables, got {type(data).__name__}")
     for table in data:
-        if table != "name" and table not in _SCHEMA:
+        if table not in ("name", *_OPTIONAL_TABLES) and table not in _SCHEMA:
             raise GeometryError(f"{source}: unknown table [{table}]{_suggest(table, _SCHEMA)}")
     for table, keys in _SCHEMA.items():
         if table not in data:

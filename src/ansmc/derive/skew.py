@@ -19,6 +19,7 @@ both sides are built by the chain rule from the same partial derivatives):
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import sympy as sp
 
@@ -59,8 +60,16 @@ def _is_zero(matrix: sp.Matrix) -> bool:
 
 
 def prove_skew_symmetry(model: SymbolicModel | None = None) -> SkewCertificate:
-    """Run both symbolic identities on the derived model."""
-    model = derive() if model is None else model
+    """Run both symbolic identities on ``model`` (default: the derived one, proved once per process)."""
+    return _prove_derived() if model is None else _prove(model)
+
+
+@lru_cache(maxsize=1)
+def _prove_derived() -> SkewCertificate:
+    return _prove(derive())
+
+
+def _prove(model: SymbolicModel) -> SkewCertificate:
     M_q, C_q = model.M_q, model.C_q
     K_q = (M_q.diff(t) - 2 * C_q).applyfunc(sp.expand)
     full_ok = _is_zero(K_q + K_q.T)

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -19,7 +20,7 @@ import numpy as np
 from ansmc import kinematics
 from ansmc.geometry import Geometry
 
-__all__ = ["Circle", "joint_reference", "joint_reference_expr", "reference_legs"]
+__all__ = ["Circle", "joint_reference", "joint_reference_expr", "reference_legs", "trajectory_from_toml"]
 
 
 @dataclass(frozen=True)
@@ -67,6 +68,38 @@ class Circle:
     def poses(self, geom: Geometry, t: np.ndarray) -> np.ndarray:
         """Poses at times t, (n, 3)."""
         return np.stack(self.pose(np, geom, np.asarray(t, dtype=float))[0], axis=-1)
+
+
+def trajectory_from_toml(path: str | Path) -> Circle:
+    """The ``[trajectory]`` table of a geometry file, else the paper's circle about home.
+
+    Keys (all optional): ``center = [x, y]`` (m), ``radius`` (m), ``omega`` (rad/s),
+    ``phi`` (rad).
+
+    Raises
+    ------
+    GeometryError
+        Naming the file and the key, for an unknown key or a value of the wrong type.
+    """
+    import tomllib
+
+    from ansmc.geometry import GeometryError
+
+    table = tomllib.loads(Path(path).read_text(encoding="utf-8")).get("trajectory", {})
+    known = {"center", "radius", "omega", "phi"}
+    for key, value in table.items():
+        if key not in known:
+            raise GeometryError(f"{path}: unknown key [trajectory].{key}; known: {', '.join(sorted(known))}")
+        ok = (isinstance(value, list) and len(value) == 2 and all(isinstance(v, (int, float)) for v in value)
+              if key == "center" else isinstance(value, (int, float)) and not isinstance(value, bool))
+        if not ok or not np.all(np.isfinite(value)):
+            raise GeometryError(f"{path}: [trajectory].{key}: expected "
+                                f"{'[x, y]' if key == 'center' else 'a finite number'}, got {value!r}")
+    try:
+        return Circle(center=tuple(float(v) for v in table["center"]) if "center" in table else None,
+                      **{k: float(table[k]) for k in ("radius", "omega", "phi") if k in table})
+    except ValueError as err:
+        raise GeometryError(f"{path}: [trajectory]: {err}") from None
 
 
 def joint_reference(geom: Geometry, traj: Circle, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
