@@ -110,3 +110,9 @@ def test_refusal_of_a_reference_near_a_singularity(tmp_path: Path, capsys: pytes
 def test_refusal_of_a_malformed_trajectory_table(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
     _refused(tmp_path, TABLE_I + "\n[trajectory]\nradius = \"big\"\n", "[trajectory].radius: expected a finite number",
              capsys)
+
+
+def test_float_build_of_a_mixed_branch_robot(tmp_path: Path) -> None:
+    result = generate_robot(EXAMPLES / "mixed_branch.toml", tmp_path / "out", real="float", use_cache=False)
+    assert result.passed
+    assert (tmp_path / "out" / "generated" / "mixed_branch" / "float" / "ansmc_model.c").is_file()

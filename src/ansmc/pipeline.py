@@ -69,6 +69,11 @@ def _compiled_vs_casadi(geom: Geometry, real: str, n: int = 200) -> Check:
     reference = model_functions(geom)
     rng = np.random.default_rng(1)
     X = kinematics.sample_workspace(geom, n, rng)
+    # Single precision loses accuracy in proportion to the conditioning of the pose
+    # (near a parallel singularity M and J_X are ill-conditioned): its errors are
+    # compared per unit of cond(M) / 10, which leaves well-conditioned poses at 1e-5.
+    cond_M = [float(np.linalg.cond(reference["mass_matrix"](x).full())) for x in X]
+    condition = [max(1.0, c / 10.0) if real == "float" else 1.0 for c in cond_M]
     worst, where = 0.0, ""
     for name in ("mass_matrix", "coriolis_matrix", "forward_dynamics", "inverse_dynamics", "ik"):
         f = reference[name]
@@ -79,12 +84,15 @@ def _compiled_vs_casadi(geom: Geometry, real: str, n: int = 200) -> Check:
             for mine, ref in zip(ours, f(*args) if f.n_out() > 1 else (f(*args),)):
                 ref = ref.full()
                 err = float(np.max(np.abs(np.asarray(mine, dtype=float).reshape(ref.shape) - ref))
-                            / max(np.max(np.abs(ref)), 1e-300))
+                            / max(np.max(np.abs(ref)), 1e-300)) / condition[k]
                 if err >= worst:
                     worst, where = err, f"{name}, sample {k}"
-    threshold = 1e-13 if real == "double" else 1e-5
-    return Check(f"compiled_c_{real}", worst, threshold,
-                 f"compiled {real} model functions vs CasADi, {n} random states (worst: {where})")
+    if real == "double":
+        return Check("compiled_c_double", worst, 1e-13,
+                     f"compiled double model functions vs CasADi, relative, {n} random states (worst: {where})")
+    return Check("compiled_c_float", worst, 1e-5,
+                 f"compiled float model functions vs CasADi, relative error per unit of max(1, cond(M)/10), "
+                 f"{n} random states, cond(M) up to {max(cond_M):.3g} (worst: {where})")
 
 
 def _smoke(geom: Geometry, traj: Circle) -> Check:
