@@ -13,12 +13,14 @@ Steps, each reported as it runs:
 
 Input problems (steps 1) are refused before anything is written. The output
 goes to a temporary folder first and replaces ``DIR`` only when complete. A
-finished run is cached under the geometry's content hash (and the tool
-versions), so regenerating an unchanged robot only copies the result.
+finished run is cached under the geometry's content hash (and the hashes of
+the ansmc sources and the CasADi version), so regenerating an unchanged robot
+only copies the result.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 import shutil
 import tempfile
@@ -52,11 +54,17 @@ class GenerateResult:
         return all(c.passed for c in self.checks)
 
 
-def _cache_key(geom: Geometry, traj: Circle, real: str) -> str:
-    import hashlib
+def _package_digest() -> str:
+    """Hash of the ansmc sources: a cached result is stale once the code that made it changes."""
+    digest = hashlib.sha256()
+    for source in sorted(Path(ansmc.__file__).parent.rglob("*.py")):
+        digest.update(source.read_bytes())
+    return digest.hexdigest()
 
+
+def _cache_key(geom: Geometry, traj: Circle, real: str) -> str:
     text = json.dumps({"geometry": geom.content_hash, "name": geom.name, "trajectory": asdict(traj),
-                       "real": real, "ansmc": ansmc.__version__, "casadi": ca.__version__}, sort_keys=True)
+                       "real": real, "ansmc": _package_digest(), "casadi": ca.__version__}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:24]
 
 
