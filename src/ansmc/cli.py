@@ -75,6 +75,9 @@ def _add_scenario_options(p: argparse.ArgumentParser, full: bool) -> None:
     p.add_argument("--out", default="results", metavar="DIR", help="output folder (default: results)")
     p.add_argument("--backend", choices=SIM_BACKENDS, default="casadi",
                    help="run the closed loop in CasADi's VM or in generated, compiled C (default casadi)")
+    p.add_argument("--plant", choices=("model", "mujoco"), default="model",
+                   help="the rigid model integrated by ode5 (default), or MuJoCo driven by the compiled "
+                        "controllers (sampled mode; needs the mujoco package)")
     if not full:
         return
     p.add_argument("--controller", choices=CONTROLLER_NAMES, default="ansmc_itsm")
@@ -146,10 +149,23 @@ def _cmd_run(args: argparse.Namespace) -> int:
     scenario = _scenario(args)
     names = (scenario.controller,) if args.command == "simulate" else CONTROLLER_NAMES
     start = time.perf_counter()
-    results = run_controllers(geom, scenario, names,
-                              simulate_fn=partial(simulate, backend=args.backend))
+    if args.plant == "mujoco":
+        if scenario.mode != "sampled":
+            raise ValueError("--plant mujoco runs the sampled mode only (the compiled controllers at 1 ms): "
+                             "add --mode sampled")
+        from ansmc.interop.mujoco_plant import draw_mujoco_run, simulate_mujoco
+
+        simulate_fn = simulate_mujoco
+    else:
+        simulate_fn = partial(simulate, backend=args.backend)
+    results = run_controllers(geom, scenario, names, simulate_fn=simulate_fn)
     written = _write_run(results, geom, Path(args.out), figures=True)
-    if args.command == "reproduce" or args.lyapunov:
+    if args.plant == "mujoco":
+        written.append(draw_mujoco_run(results[names[-1]], geom, Path(args.out) / "mujoco_run.png"))
+        closure = {n: float(r.mujoco.loop_closure.max()) for n, r in results.items()}
+        (Path(args.out) / "mujoco.json").write_text(json.dumps({"loop_closure_max_m": closure}, indent=2) + "\n")
+        written.append(Path(args.out) / "mujoco.json")
+    elif args.command == "reproduce" or args.lyapunov:
         from ansmc.analysis.lyapunov import lyapunov_monitor, write_lyapunov
 
         written += write_lyapunov({n: lyapunov_monitor(geom, r) for n, r in results.items()}, Path(args.out))

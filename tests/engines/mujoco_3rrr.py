@@ -17,6 +17,10 @@ KKT solve assembled from MuJoCo's own quantities:
 
 The MJCF model itself is complete (connect equalities, motors), so MuJoCo's soft
 ``qacc`` is available for a loose sanity check of the wiring (:func:`soft_qacc`).
+
+The MJCF text is the project's own (:mod:`ansmc.interop.mjcf`), so these checks also
+cover the model that ``ansmc``'s MuJoCo plant runs; everything this engine computes
+from it (M, bias, loop-closure Jacobians) comes from MuJoCo, not from ``ansmc``.
 """
 
 from __future__ import annotations
@@ -28,7 +32,11 @@ from typing import Any, Mapping
 import mujoco
 import numpy as np
 
-from . import Geometry, parse_geometry
+from ansmc import Geometry as AnsmcGeometry
+from ansmc.interop.mjcf import JOINT_NAMES, MujocoSettings
+from ansmc.interop.mjcf import mjcf_xml as ansmc_mjcf_xml
+
+from . import Geometry
 
 __all__ = [
     "MjRobot",
@@ -40,83 +48,45 @@ __all__ = [
     "soft_qacc",
 ]
 
-#: Joint names in SPEC q order (θa1..3, θp1..3, x, y, φ).
-JOINT_NAMES = ["a1", "a2", "a3", "p1", "p2", "p3", "px", "py", "pphi"]
+
+#: MuJoCo options of this engine (the rigid KKT solve below does not depend on them;
+#: only :func:`soft_qacc` does): stiff but still soft connects, whose time constant is
+#: 2·timestep (MuJoCo silently raises a smaller one).
+SETTINGS = MujocoSettings(timestep=2.5e-4, integrator="Euler", solref=(5e-4, 1.0),
+                          solimp=(0.9999, 0.9999, 0.001, 0.5, 2.0))
 
 
-def _f(x: float) -> str:
-    """Full-precision float for the XML (repr round-trips a double exactly)."""
-    return repr(float(x))
+def _ansmc_geometry(geom: Mapping[str, Any] | Geometry) -> AnsmcGeometry:
+    """The geometry as ``ansmc.Geometry``, which the MJCF builder takes (home pose required)."""
+    if isinstance(geom, Mapping):
+        return AnsmcGeometry.from_dict(geom)
+    g = geom
+    return AnsmcGeometry.from_dict({
+        "base": {"A": g.A.tolist()},
+        "platform": {"circumradius": g.l3, "vertex_angles_deg": np.rad2deg(g.alpha).tolist(),
+                     "mass": g.m3, "inertia": g.I3},
+        "active_link": {"length": g.l1, "mass": g.m1, "com": g.c1, "inertia": g.I1},
+        "passive_link": {"length": g.l2, "mass": g.m2, "com": g.c2, "inertia": g.I2},
+        "kinematics": {"branch": [int(b) for b in g.branch], "home": g.home.tolist()},
+    })
 
 
 def mjcf_xml(geom: Mapping[str, Any] | Geometry) -> str:
-    """MJCF text for the robot.
+    """MJCF text for the robot: :func:`ansmc.interop.mjcf.mjcf_xml` with :data:`SETTINGS`.
 
     Parameters
     ----------
     geom : mapping or Geometry
-        The SPEC §3 geometry dict.
+        The SPEC §3 geometry dict (a :class:`Geometry` needs a finite home pose).
 
     Returns
     -------
     str
-        A self-contained MJCF document. Bodies carry explicit inertials (no geoms, so
-        there can be no contacts); the x/y principal moments equal the z one, which is
-        a valid inertia (triangle inequality) and does not affect planar motion.
+        A self-contained MJCF document. Bodies carry explicit inertials (the geoms are
+        display-only and contacts are off); joint, site and equality names are those of
+        :data:`JOINT_NAMES`, ``tip<i>``, ``vertex<i>``.
     """
-    g = parse_geometry(geom)
-    legs = []
-    for i in range(3):
-        n = i + 1
-        # Body frames start aligned with the world, so hinge qpos = absolute θa for the
-        # active body and relative θp for the passive one (SPEC §2).
-        legs.append(
-            f"""
-    <body name="active{n}" pos="{_f(g.A[i, 0])} {_f(g.A[i, 1])} 0">
-      <joint name="a{n}" type="hinge" axis="0 0 1"/>
-      <inertial pos="{_f(g.c1)} 0 0" mass="{_f(g.m1)}" diaginertia="{_f(g.I1)} {_f(g.I1)} {_f(g.I1)}"/>
-      <body name="passive{n}" pos="{_f(g.l1)} 0 0">
-        <joint name="p{n}" type="hinge" axis="0 0 1"/>
-        <inertial pos="{_f(g.c2)} 0 0" mass="{_f(g.m2)}" diaginertia="{_f(g.I2)} {_f(g.I2)} {_f(g.I2)}"/>
-        <site name="tip{n}" pos="{_f(g.l2)} 0 0"/>
-      </body>
-    </body>"""
-        )
-    vertices = "".join(
-        f"""
-      <site name="vertex{i + 1}" pos="{_f(g.l3 * np.cos(g.alpha[i]))} {_f(g.l3 * np.sin(g.alpha[i]))} 0"/>"""
-        for i in range(3)
-    )
-    # Stiff but still soft connects (MuJoCo has no rigid equality). solref's time
-    # constant must be ≥ 2·timestep or MuJoCo silently stiffens it less, hence dt.
-    connects = "".join(
-        f"""
-    <connect name="loop{i + 1}" site1="tip{i + 1}" site2="vertex{i + 1}" solref="0.0005 1" solimp="0.9999 0.9999 0.001 0.5 2"/>"""
-        for i in range(3)
-    )
-    motors = "".join(
-        f"""
-    <motor name="m{i + 1}" joint="a{i + 1}" gear="1" ctrllimited="false"/>""" for i in range(3)
-    )
-    return f"""<mujoco model="rrr3">
-  <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>
-  <option gravity="0 0 0" timestep="0.00025" jacobian="dense" integrator="Euler">
-    <flag contact="disable"/>
-  </option>
-  <worldbody>{"".join(legs)}
-    <body name="platform" pos="0 0 0">
-      <joint name="px" type="slide" axis="1 0 0"/>
-      <joint name="py" type="slide" axis="0 1 0"/>
-      <joint name="pphi" type="hinge" axis="0 0 1"/>
-      <inertial pos="0 0 0" mass="{_f(g.m3)}" diaginertia="{_f(g.I3)} {_f(g.I3)} {_f(g.I3)}"/>{vertices}
-    </body>
-  </worldbody>
-  <equality>{connects}
-  </equality>
-  <actuator>{motors}
-  </actuator>
-</mujoco>
-"""
+    return ansmc_mjcf_xml(_ansmc_geometry(geom), SETTINGS)
 
 
 @dataclass
@@ -161,8 +131,8 @@ class MjRobot:
         return np.asarray(v_mj)[self.idx_v].copy()
 
 
-def _build(g: Geometry) -> MjRobot:
-    m = mujoco.MjModel.from_xml_string(mjcf_xml(g))
+def _build(geom: AnsmcGeometry) -> MjRobot:
+    m = mujoco.MjModel.from_xml_string(ansmc_mjcf_xml(geom, SETTINGS))
     d = mujoco.MjData(m)
     jid = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n) for n in JOINT_NAMES]
     idx_q = np.array([m.jnt_qposadr[j] for j in jid], dtype=int)
@@ -176,23 +146,9 @@ def _build(g: Geometry) -> MjRobot:
     )
 
 
-def _key(g: Geometry) -> tuple:
-    return tuple(
-        np.concatenate(
-            [g.A.ravel(), [g.l1, g.l2, g.l3], g.alpha, [g.m1, g.c1, g.I1, g.m2, g.c2, g.I2, g.m3, g.I3]]
-        ).tolist()
-    )
-
-
 @lru_cache(maxsize=16)
-def _build_cached(key: tuple) -> MjRobot:
-    k = np.asarray(key)
-    g = Geometry(
-        A=k[0:6].reshape(3, 2), l1=k[6], l2=k[7], l3=k[8], alpha=k[9:12],
-        m1=k[12], c1=k[13], I1=k[14], m2=k[15], c2=k[16], I2=k[17], m3=k[18], I3=k[19],
-        branch=np.ones(3), home=np.full(3, np.nan),
-    )
-    return _build(g)
+def _build_cached(geom: AnsmcGeometry) -> MjRobot:
+    return _build(geom)
 
 
 def build_model(geom: Mapping[str, Any] | Geometry) -> MjRobot:
@@ -206,11 +162,11 @@ def build_model(geom: Mapping[str, Any] | Geometry) -> MjRobot:
     -------
     MjRobot
     """
-    return _build(parse_geometry(geom))
+    return _build(_ansmc_geometry(geom))
 
 
 def _robot(geom: Mapping[str, Any] | Geometry) -> MjRobot:
-    return _build_cached(_key(parse_geometry(geom)))
+    return _build_cached(_ansmc_geometry(geom))
 
 
 def kkt_terms(

@@ -1,0 +1,34 @@
+"""Interoperability: the robot and its controllers in python-control and in MuJoCo.
+
+* :mod:`ansmc.interop.control` — plant, controllers and reference as
+  ``control.NonlinearIOSystem`` blocks, their interconnection, an adaptive-integrator
+  response of the closed loop and the plant's linearisation.
+* :mod:`ansmc.interop.mjcf` — the MJCF (MuJoCo XML) of the closed chain for any
+  geometry, and the MuJoCo options (:class:`MujocoSettings`).
+* :mod:`ansmc.interop.mujoco_plant` — plant in the loop: the compiled controllers
+  drive MuJoCo (:func:`~ansmc.interop.mujoco_plant.simulate_mujoco`, a drop-in for
+  :func:`ansmc.sim.closed_loop.simulate`), and a drawing of the run. It needs the
+  ``mujoco`` package, so it is not imported here.
+"""
+
+from ansmc.interop.control import (
+    closed_loop_response,
+    closed_loop_system,
+    controller_system,
+    linearize_plant,
+    plant_system,
+    reference_system,
+)
+from ansmc.interop.mjcf import MujocoSettings, build_model, mjcf_xml
+
+__all__ = [
+    "MujocoSettings",
+    "build_model",
+    "closed_loop_response",
+    "closed_loop_system",
+    "controller_system",
+    "linearize_plant",
+    "mjcf_xml",
+    "plant_system",
+    "reference_system",
+]

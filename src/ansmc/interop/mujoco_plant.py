@@ -1,0 +1,378 @@
+"""Plant in the loop: the compiled controllers drive the robot simulated by MuJoCo.
+
+The project's own plant (:mod:`ansmc.sim`) is the reduced rigid model integrated by
+ode5. Here the same scenario (:class:`ansmc.sim.scenario.Scenario`, sampled mode) runs
+on a different plant: the MJCF of :mod:`ansmc.interop.mjcf`, a tree of 9 joints whose
+loops are closed by MuJoCo's (soft) ``connect`` constraints, integrated by MuJoCo.
+The controller only sees what a microcontroller would:
+
+* every sample ``t_k = k h`` it reads the active joints (MuJoCo's qpos and qvel of the
+  hinges ``a1..a3``), finds the platform pose by the compiled forward kinematics
+  (warm-started from the previous sample's pose) and evaluates its model
+  ``M_hat = (1 - delta) M``, ``C_hat = (1 - delta) C`` with the compiled model;
+* the compiled controller step (C generated from the scenario's controller, called
+  through :class:`ansmc.runtime.CFunction`) returns tau and the next controller state;
+* tau is held for the sample (zero-order hold) while MuJoCo takes ``h / timestep``
+  steps; friction (eq. 31) and the disturbance (eq. 32) of the scenario's
+  :class:`~ansmc.sim.plant.PlantOptions` act as joint forces (``qfrc_applied``),
+  re-evaluated at the start of every MuJoCo step.
+
+The result is a :class:`MujocoResult`, a :class:`~ansmc.sim.closed_loop.SimResult` with
+the same signals, so :func:`ansmc.analysis.metrics.summary` and
+:func:`ansmc.analysis.table3.table3` apply unchanged, plus a :class:`MujocoLog` of
+MuJoCo's own state and the loop-closure error.
+"""
+
+from __future__ import annotations
+
+import ctypes
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+import casadi as ca
+import numpy as np
+
+try:
+    import mujoco
+except ImportError as err:  # pragma: no cover - depends on the installation
+    raise ImportError("the MuJoCo plant needs the `mujoco` package: pip install 'mujoco>=3.3'") from err
+
+from ansmc.codegen import Group, render_group
+from ansmc.controllers import Controller, make_controller
+from ansmc.geometry import Geometry
+from ansmc.interop.mjcf import MujocoSettings, build_model, spec_indices
+from ansmc.kinematics import FKConvergenceError, wrap_angle
+from ansmc.runtime import CFunction, compile_library, load_group
+from ansmc.sim.closed_loop import LOG, SimResult
+from ansmc.sim.plant import PlantOptions, disturbance_expr, friction_expr
+from ansmc.sim.scenario import Scenario
+from ansmc.sim.trajectory import joint_reference
+
+__all__ = ["FK_TOLERANCE", "MujocoLog", "MujocoResult", "MujocoRobot", "compiled_step", "simulate_mujoco",
+           "draw_mujoco_run"]
+
+#: Largest accepted residual max |wrap(theta_a - IK(X))| of the compiled FK, rad.
+FK_TOLERANCE = 1e-9
+
+
+@dataclass(frozen=True)
+class MujocoLog:
+    """MuJoCo's state along a run, sampled at ``t = k h``.
+
+    Attributes
+    ----------
+    t : numpy.ndarray, shape (n,)
+        s.
+    qpos : numpy.ndarray, shape (n, 9)
+        Full coordinates in SPEC order (theta_a1..3, theta_p1..3, x, y, phi), rad and m.
+    loop_closure : numpy.ndarray, shape (n,)
+        max_i |C_i(leg) - C_i(platform)|: the distance between the leg tip and the
+        platform vertex that the ``connect`` constraint should hold together, m.
+    settings : MujocoSettings
+        The MuJoCo options of the run.
+    """
+
+    t: np.ndarray
+    qpos: np.ndarray
+    loop_closure: np.ndarray
+    settings: MujocoSettings
+
+
+@dataclass(frozen=True)
+class MujocoResult(SimResult):
+    """A :class:`~ansmc.sim.closed_loop.SimResult` of the MuJoCo plant.
+
+    ``x[:, :3]`` is MuJoCo's platform pose (not the controller's FK estimate); the
+    signals are those of :data:`ansmc.sim.closed_loop.LOG`, with ``f_true`` the lumped
+    uncertainty the controller faces, ``tau - M_hat ddtheta_a - C_hat dtheta_a`` from
+    MuJoCo's accelerations.
+
+    Attributes
+    ----------
+    mujoco : MujocoLog
+    """
+
+    mujoco: MujocoLog
+
+
+class MujocoRobot:
+    """The MJCF robot compiled by MuJoCo, with the map to SPEC coordinates.
+
+    Parameters
+    ----------
+    geom : Geometry
+    settings : MujocoSettings
+
+    Attributes
+    ----------
+    model : mujoco.MjModel
+    data : mujoco.MjData
+        Reset to the keyframe ``home`` (assembled at the home pose, at rest).
+    idx_q, idx_v : numpy.ndarray of int, shape (9,)
+        qpos and qvel addresses of the SPEC coordinates.
+    """
+
+    def __init__(self, geom: Geometry, settings: MujocoSettings = MujocoSettings()) -> None:
+        self.model = build_model(geom, settings)
+        self.data = mujoco.MjData(self.model)
+        self.idx_q, self.idx_v = spec_indices(self.model)
+        self._tips = self._ids(mujoco.mjtObj.mjOBJ_SITE, "tip")
+        self._vertices = self._ids(mujoco.mjtObj.mjOBJ_SITE, "vertex")
+        self._active = self._ids(mujoco.mjtObj.mjOBJ_BODY, "active")
+        self._passive = self._ids(mujoco.mjtObj.mjOBJ_BODY, "passive")
+        mujoco.mj_resetDataKeyframe(self.model, self.data, 0)
+        mujoco.mj_forward(self.model, self.data)
+
+    def _ids(self, kind: mujoco.mjtObj, stem: str) -> list[int]:
+        """Ids of the objects ``<stem>1..3`` of one kind."""
+        return [mujoco.mj_name2id(self.model, kind, f"{stem}{i + 1}") for i in range(3)]
+
+    def loop_closure(self) -> float:
+        """max_i |C_i(leg) - C_i(platform)| at the last computed kinematics, m."""
+        x = self.data.site_xpos
+        return float(np.max(np.linalg.norm(x[self._tips] - x[self._vertices], axis=1)))
+
+    def points(self, qpos: np.ndarray) -> dict[str, np.ndarray]:
+        """World positions of the robot's points for a SPEC-ordered qpos, by MuJoCo's kinematics.
+
+        Parameters
+        ----------
+        qpos : numpy.ndarray, shape (9,)
+
+        Returns
+        -------
+        dict
+            ``A``, ``B``, ``C_leg`` (leg tips), ``C_platform`` (platform vertices), each
+            (3, 2), and ``P`` (2,), m. Leaves ``data`` at this configuration.
+        """
+        d = self.data
+        d.qpos[self.idx_q] = qpos
+        mujoco.mj_kinematics(self.model, d)
+        return {"A": d.xpos[self._active, :2].copy(), "B": d.xpos[self._passive, :2].copy(),
+                "C_leg": d.site_xpos[self._tips, :2].copy(), "C_platform": d.site_xpos[self._vertices, :2].copy(),
+                "P": d.qpos[self.idx_q[6:8]].copy()}
+
+
+def compiled_step(geom: Geometry, controller: Controller) -> CFunction:
+    """The controller's sampled step, generated to C and compiled (cached).
+
+    With the Table II gains the C source is the one of ``load_group(geom, name)``, so
+    the same cached library serves both; other gains get their own library.
+
+    Parameters
+    ----------
+    geom : Geometry
+        Names the C symbols.
+    controller : Controller
+        From :func:`ansmc.controllers.make_controller` with the scenario's gains.
+
+    Returns
+    -------
+    CFunction
+        ``(xc, theta_d, dtheta_d, ddtheta_d, theta_a, dtheta_a, M_hat, C_hat, h)
+        -> (tau, xc_next, s, f_hat)``, as :attr:`Controller.step`.
+    """
+    code = render_group(geom, controller.name, "double",
+                        Group({f.name(): f for f in (controller.rate, controller.step)}))
+    path = compile_library({f"{code.stem}.c": code.source, f"{code.stem}.h": code.header},
+                           f"{code.info_prefix}double")
+    library = ctypes.CDLL(str(path))
+    (step,) = [fn for fn in code.functions if fn.name == controller.step.name()]
+    return CFunction(library, step, "double")
+
+
+def _external_torque(options: PlantOptions) -> ca.Function:
+    """``(t, dtheta_a) -> F_a + rho``: friction (eq. 31) plus disturbance (eq. 32), N m."""
+    t, v = ca.SX.sym("t"), ca.SX.sym("dtheta_a", 3)
+    return ca.Function("external_torque", [t, v], [friction_expr(options, v) + disturbance_expr(options, t)])
+
+
+def simulate_mujoco(geom: Geometry, scenario: Scenario, progress: Callable[[float], None] | None = None,
+                    settings: MujocoSettings = MujocoSettings()) -> MujocoResult:
+    """Run ``scenario`` with MuJoCo as the plant (a drop-in for :func:`ansmc.sim.closed_loop.simulate`).
+
+    Parameters
+    ----------
+    geom : Geometry
+    scenario : Scenario
+        Must be in ``sampled`` mode; ``scenario.h`` is the controller's sample time and
+        must be a whole number of MuJoCo timesteps. ``scenario.integrator`` is not used
+        (MuJoCo integrates).
+    progress : callable, optional
+        Called with the fraction done, every 1000 samples and at the end.
+    settings : MujocoSettings
+        MuJoCo's options; the defaults are RK4 at 0.25 ms with the stiffest constraints
+        MuJoCo accepts at that step.
+
+    Returns
+    -------
+    MujocoResult
+        Sampled at ``scenario.times``; ``signals`` as :data:`ansmc.sim.closed_loop.LOG`.
+
+    Raises
+    ------
+    ValueError
+        Continuous mode, or h not a multiple of the MuJoCo timestep.
+    ansmc.kinematics.KinematicsError
+        The reference leaves the workspace, or FK of the measured joints fails
+        (:data:`FK_TOLERANCE`).
+    FloatingPointError
+        MuJoCo's state stopped being finite.
+    """
+    if scenario.mode != "sampled":
+        raise ValueError(f"the MuJoCo plant runs the sampled mode only (the controller at every h, tau held "
+                         f"in between); got mode {scenario.mode!r}")
+    h, dt = scenario.h, settings.timestep
+    substeps = int(round(h / dt))
+    if substeps < 1 or abs(substeps * dt - h) > 1e-9 * h:
+        raise ValueError(f"the sample time h = {h} s is not a whole number of MuJoCo timesteps {dt} s")
+    scenario.check_workspace(geom)
+
+    robot = MujocoRobot(geom, settings)
+    m, d = robot.model, robot.data
+    qa, va = robot.idx_q[:3], robot.idx_v[:3]
+    ctrl = make_controller(scenario.controller, scenario.gains)
+    step = compiled_step(geom, ctrl)
+    model = load_group(geom, "model")
+    fk, mass_matrix, coriolis_matrix = model["fk"], model["mass_matrix"], model["coriolis_matrix"]
+    external = _external_torque(scenario.plant)
+    k_hat = 1.0 - scenario.plant.model_error
+
+    t = scenario.times
+    n = t.size
+    theta_d, dtheta_d, ddtheta_d = joint_reference(geom, scenario.trajectory, t)
+    xs = np.empty((n, 6 + ctrl.n_state))
+    signals = {name: np.empty((n, 3)) for name in LOG}
+    qpos = np.empty((n, 9))
+    closure = np.empty(n)
+    X, xc, zero = np.array(geom.home, dtype=float), ctrl.initial_state(), np.zeros(3)
+
+    for k in range(n):
+        theta_a, v = wrap_angle(d.qpos[qa]), d.qvel[va].copy()
+        X_fk, residual = fk(theta_a, X)
+        if not float(residual[0, 0]) < FK_TOLERANCE:       # also catches NaN
+            raise FKConvergenceError(f"{scenario.controller}: FK of the measured joints failed at t = {t[k]:.3f} s "
+                                     f"(residual {float(residual[0, 0]):.3g} rad from X = {X.tolist()})")
+        X = X_fk[:, 0]
+        M_hat, C_hat = k_hat * mass_matrix(X), k_hat * coriolis_matrix(X, v)
+        e = wrap_angle(theta_d[k] - theta_a)
+        # Like the closed loop, the controller gets (e, 0) for (theta_d, theta_a): immune to the wrap at +-pi.
+        tau, xc_next, s, f_hat = step(xc, e, dtheta_d[k], ddtheta_d[k], zero, v, M_hat, C_hat, h)
+        d.ctrl[:] = tau[:, 0]
+        d.qfrc_applied[va] = -external(t[k], v).full()[:, 0]
+        mujoco.mj_forward(m, d)                             # accelerations and sites at t_k
+        ddtheta = d.qacc[va]
+        xs[k] = np.concatenate([d.qpos[robot.idx_q[6:]], v, xc])
+        for name, value in (("theta_a", theta_a), ("dtheta_a", v), ("theta_d", theta_a + e),
+                            ("dtheta_d", dtheta_d[k]), ("tau", tau[:, 0]), ("s", s[:, 0]), ("f_hat", f_hat[:, 0]),
+                            ("f_true", tau[:, 0] - M_hat @ ddtheta - C_hat @ v)):
+            signals[name][k] = value
+        qpos[k] = d.qpos[robot.idx_q]
+        closure[k] = robot.loop_closure()
+        if k + 1 == n:
+            break
+        for j in range(substeps):
+            if j:
+                d.qfrc_applied[va] = -external(t[k] + j * dt, d.qvel[va]).full()[:, 0]
+            mujoco.mj_step(m, d)
+        if not np.all(np.isfinite(d.qpos)):
+            raise FloatingPointError(f"{scenario.controller}: the MuJoCo plant diverged before t = {t[k + 1]:.3f} s")
+        xc = xc_next[:, 0]
+        if progress is not None and (k + 1) % 1000 == 0:
+            progress((k + 1) / (n - 1))
+    if progress is not None:
+        progress(1.0)
+    return MujocoResult(scenario, ctrl, t, xs, signals, MujocoLog(t, qpos, closure, settings))
+
+
+def draw_mujoco_run(result_or_log: MujocoResult | MujocoLog, geom: Geometry, path: str | Path,
+                    times: tuple[float, ...] = (0.0, 0.5, 1.0, 1.5, 2.0)) -> Path:
+    """Draw the robot from MuJoCo's state log at a few instants, and the loop-closure error.
+
+    Three panels: (a) the whole robot (legs A_i - B_i - C_i, the platform triangle) at
+    each instant; (b) a zoom on the platform with the path of P and the desired circle;
+    (c) max_i |C_i(leg) - C_i(platform)| over the run. Positions come from MuJoCo's
+    kinematics at the logged qpos. The desired circle is drawn when a result (which
+    knows its scenario) is given.
+
+    Parameters
+    ----------
+    result_or_log : MujocoResult or MujocoLog
+    geom : Geometry
+        The robot the log was recorded with.
+    path : str or Path
+        PNG file to write.
+    times : tuple of float
+        Instants to draw, s (the nearest logged samples are used).
+
+    Returns
+    -------
+    Path
+        The file written.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    result = result_or_log if isinstance(result_or_log, MujocoResult) else None
+    log = result.mujoco if result is not None else result_or_log
+    robot = MujocoRobot(geom, log.settings)
+    rows = [int(np.argmin(np.abs(log.t - ti))) for ti in times]
+    snapshots = [(log.t[k], robot.points(log.qpos[k])) for k in rows]
+    colors = [f"C{i}" for i in range(len(rows))]
+
+    fig = Figure(figsize=(13.5, 4.6), layout="constrained")
+    FigureCanvasAgg(fig)
+    ax_robot, ax_zoom, ax_err = fig.subplots(1, 3, gridspec_kw={"width_ratios": [1.15, 1.0, 1.15]})
+    base = np.array(geom.base)
+    for ax in (ax_robot, ax_zoom):
+        ax.fill(base[:, 0], base[:, 1], color="0.93", zorder=0)
+        ax.plot(*base.T, "ks", markersize=7, zorder=4)
+    end = int(np.searchsorted(log.t, max(times) + 1e-9))
+    for (ti, pts), color in zip(snapshots, colors):
+        for ax in (ax_robot, ax_zoom):
+            for i in range(3):
+                leg = np.array([pts["A"][i], pts["B"][i], pts["C_leg"][i]])
+                ax.plot(leg[:, 0], leg[:, 1], "-o", color=color, linewidth=1.8, markersize=3.5)
+            tri = np.vstack([pts["C_platform"], pts["C_platform"][:1]])
+            ax.fill(tri[:, 0], tri[:, 1], color=color, alpha=0.25)
+            ax.plot(tri[:, 0], tri[:, 1], "-", color=color, linewidth=1.8)
+            ax.plot(*pts["P"], "+", color=color, markersize=9, markeredgewidth=1.8)
+        ax_robot.plot([], [], "-", color=color, linewidth=1.8, label=f"t = {ti:.2f} s")
+    path_P = log.qpos[:end, 6:8]
+    ax_zoom.plot(path_P[:, 0], path_P[:, 1], color="0.25", linewidth=1.0, label=f"path of P, 0-{max(times):g} s")
+    if result is not None:
+        circle = result.scenario.trajectory
+        cx, cy = circle.centre_for(geom)
+        a = np.linspace(0.0, 2.0 * np.pi, 200)
+        ax_zoom.plot(cx + circle.radius * np.cos(a), cy + circle.radius * np.sin(a), "k--", linewidth=1.0,
+                     label="desired circle (eq. 30)")
+    ax_robot.set_title("(a) MuJoCo plant: legs A–B–C and the platform")
+    ax_robot.legend(loc="upper right", fontsize=8)
+    centre = np.array(geom.home[:2])
+    margin = 1.05 * (geom.platform.circumradius + float(np.max(np.linalg.norm(log.qpos[:, 6:8] - centre, axis=1))))
+    ax_zoom.set_xlim(centre[0] - margin, centre[0] + margin)
+    ax_zoom.set_ylim(centre[1] - margin, centre[1] + margin)
+    ax_zoom.set_title("(b) zoom on the platform")
+    ax_zoom.legend(loc="upper right", fontsize=8)
+    for ax in (ax_robot, ax_zoom):
+        ax.set_aspect("equal")
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m)")
+        ax.grid(True, linewidth=0.3)
+    # From the first step on: at t = 0 the keyframe is assembled to rounding (~1e-17 m).
+    ax_err.semilogy(log.t[1:], log.loop_closure[1:], color="C3", linewidth=0.8)
+    worst = int(np.argmax(log.loop_closure))
+    ax_err.annotate(f"max {log.loop_closure[worst]:.2g} m at t = {log.t[worst]:.3f} s",
+                    (log.t[worst], log.loop_closure[worst]), xytext=(0.35, 0.92), textcoords="axes fraction",
+                    fontsize=9, arrowprops={"arrowstyle": "->", "color": "0.3"})
+    ax_err.set_xlabel("t (s)")
+    ax_err.set_ylabel("max$_i$ |C$_i$(leg) − C$_i$(platform)| (m)")
+    s = log.settings
+    ax_err.set_title(f"(c) loop-closure error: {s.integrator}, step {s.timestep * 1e3:g} ms,\n"
+                     f"solref ({s.solref[0]:g}, {s.solref[1]:g}), solimp d = {s.solimp[0]:g}", fontsize=10)
+    ax_err.grid(True, which="both", linewidth=0.3)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=130)
+    return path
