@@ -142,6 +142,28 @@ def _write_run(results: dict, geom: Geometry, out: Path, figures: bool) -> list[
     return written
 
 
+def _compare_with_model_plant(geom: Geometry, scenario: Scenario, mujoco: dict, out: Path) -> list[Path]:
+    """Run the model plant on the same scenario; write mujoco.json and mujoco_vs_model.md."""
+    from ansmc.analysis.metrics import summary
+    from ansmc.analysis.table3 import LABELS, run_controllers
+
+    model = run_controllers(geom, scenario, tuple(mujoco), simulate_fn=partial(simulate, backend="c"))
+    rows = ["| controller | E on MuJoCo (rad) | E on the model plant (rad) | MuJoCo / model | max loop closure (m) |",
+            "|---|---|---|---|---|"]
+    data = {}
+    for name, r in mujoco.items():
+        e_mj, e_model = summary(r)["E"], summary(model[name])["E"]
+        closure = float(r.mujoco.loop_closure.max())
+        data[name] = {"E_mujoco": e_mj, "E_model": e_model, "loop_closure_max_m": closure}
+        rows.append(f"| {LABELS[name]} | " + ", ".join(f"{v:.4g}" for v in e_mj) + " | "
+                    + ", ".join(f"{v:.4g}" for v in e_model) + " | "
+                    + ", ".join(f"{a / b:.4f}" for a, b in zip(e_mj, e_model)) + f" | {closure:.2g} |")
+    (out / "mujoco.json").write_text(json.dumps(data, indent=2) + "\n")
+    (out / "mujoco_vs_model.md").write_text(f"### Table III on MuJoCo beside the model plant ({scenario.mode} mode)\n\n"
+                                            + "\n".join(rows) + "\n")
+    return [out / "mujoco.json", out / "mujoco_vs_model.md"]
+
+
 def _cmd_run(args: argparse.Namespace) -> int:
     from ansmc.analysis.table3 import run_controllers, table3_markdown, table3
 
@@ -162,9 +184,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     written = _write_run(results, geom, Path(args.out), figures=True)
     if args.plant == "mujoco":
         written.append(draw_mujoco_run(results[names[-1]], geom, Path(args.out) / "mujoco_run.png"))
-        closure = {n: float(r.mujoco.loop_closure.max()) for n, r in results.items()}
-        (Path(args.out) / "mujoco.json").write_text(json.dumps({"loop_closure_max_m": closure}, indent=2) + "\n")
-        written.append(Path(args.out) / "mujoco.json")
+        written += _compare_with_model_plant(geom, scenario, results, Path(args.out))
     elif args.command == "reproduce" or args.lyapunov:
         from ansmc.analysis.lyapunov import lyapunov_monitor, write_lyapunov
 
