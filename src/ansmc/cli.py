@@ -13,6 +13,7 @@ from typing import Sequence
 from ansmc.codegen import register_cli as register_codegen_cli
 from ansmc.controllers import CONTROLLER_NAMES, default_gains, gains_from_toml, with_overrides
 from ansmc.geometry import Geometry, GeometryError
+from ansmc.mcu import register_cli as register_mcu_cli
 from ansmc.sim.closed_loop import BACKENDS as SIM_BACKENDS
 from ansmc.sim.closed_loop import simulate
 from ansmc.sim.integrators import TABLEAUS
@@ -275,6 +276,7 @@ def _parser() -> argparse.ArgumentParser:
     p.set_defaults(run=_cmd_run)
 
     register_codegen_cli(sub)
+    register_mcu_cli(sub)
 
     p = sub.add_parser("generate", help="from a geometry file to a verified model and compiled C, with a report")
     p.add_argument("--geometry", metavar="FILE", required=True, help="geometry TOML file (SPEC §3)")

@@ -1,0 +1,191 @@
+# firmware/: the control loop on an emulated Cortex-M4F, and the same C on the host.
+#
+#   make            build everything: for each controller (smc ansmc_pid ansmc_itsm) and
+#                   precision (float double) the harness for the host and for the M4
+#                   (QEMU mps2-an386, semihosting) and the stand-alone firmware image
+#   make run        run all harnesses (the M4 ones under QEMU -icount shift=0) and the
+#                   firmware images: build/{host,m4}/<ctrl>_<real>.log, build/m4/<ctrl>_<real>_fw.status
+#   make check      the whole comparison and cost report: `python3 -m ansmc.mcu`, the same as
+#                   `ansmc mcu` (regenerates gen/, runs `make all run`, compares target and host)
+#   make sources    regenerate gen/ only
+#   make clean
+#
+# Options: STEPS (samples per harness run, default 2000 = 2 s), FK_STEPS (Newton steps per
+# sample, default 1), GEN (the generated C of the robot, default ../generated/table_i).
+# Needs gcc-arm-none-eabi, libnewlib-arm-none-eabi, binutils-arm-none-eabi, qemu-system-arm
+# and newlib-source (libm is compiled from its sources for both platforms).
+
+GEN ?= ../generated/table_i
+STEPS ?= 2000
+FK_STEPS ?= 1
+PYTHON ?= python3
+BUILD := build
+CTRLS := smc ansmc_pid ansmc_itsm
+REALS := float double
+
+CC_HOST ?= cc
+CC_M4 ?= arm-none-eabi-gcc
+CC_host = $(CC_HOST)
+CC_m4 = $(CC_M4)
+QEMU ?= qemu-system-arm
+QEMU_FLAGS := -M mps2-an386 -nographic -monitor none -serial none \
+              -semihosting-config enable=on,target=native -icount shift=0
+
+M4_ARCH := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
+WARN := -std=c99 -Wall -Wextra -Werror -pedantic
+WARN_float := -Wdouble-promotion -Wfloat-conversion
+WARN_double :=
+# -ffp-contract=off: no fused multiply-add, so host and target round alike; -fno-math-errno:
+# sqrt is the FPU's instruction (correctly rounded on both), errno is not read.
+OPT := -O2 -ffp-contract=off -fno-math-errno -ffunction-sections -fdata-sections
+CFLAGS_host := $(OPT)
+CFLAGS_m4 := $(M4_ARCH) $(OPT) -fstack-usage -fcallgraph-info=su
+# libgcc 12.2's soft-float double add/subtract misrounds one case: port/m4/dadd_fix.c.
+DADD_FIX := -Wl,--wrap=__aeabi_dadd,--wrap=__aeabi_dsub,--wrap=__aeabi_drsub
+LDFLAGS_m4 := $(M4_ARCH) -nostartfiles -T port/m4/mps2_an386.ld -Wl,--gc-sections $(DADD_FIX)
+
+# ----- libm: newlib 3.3.0's, compiled from its sources for both platforms -----------------
+# The same C with the same flags on host and target, so that the math agrees bit for bit:
+# glibc's functions differ from newlib's in the last bits, and the toolchain's prebuilt M4F
+# libm contracts its single-precision kernels to fused multiply-adds (VFMA), which the host
+# compiler does not reproduce (atan2f differs by one ulp at some arguments). These are the
+# fdlibm routines the prebuilt libm.a of the v7e-m+fp/hard multilib holds (__OBSOLETE_MATH);
+# _IEEE_LIBM: the wrappers do not set errno (no reentrancy structure in RAM).
+NEWLIB_TAR ?= /usr/src/newlib/newlib-3.3.0.tar.xz
+NL_SRC := $(BUILD)/newlib
+NL_MATH := s_sin s_cos k_sin k_cos e_rem_pio2 k_rem_pio2 w_atan2 e_atan2 s_atan w_exp e_exp \
+           w_pow e_pow e_sqrt w_sqrt s_fabs s_floor w_sincos \
+           sf_sin sf_cos kf_sin kf_cos ef_rem_pio2 kf_rem_pio2 wf_atan2 ef_atan2 sf_atan wf_exp \
+           ef_exp wf_pow ef_pow ef_sqrt wf_sqrt sf_fabs sf_floor wf_sincos
+NL_COMMON := s_scalbn s_finite s_copysign s_fmax s_fpclassify s_nan s_lib_ver \
+             sf_scalbn sf_finite sf_copysign sf_fmax sf_fpclassify sf_nan
+NL_FLAGS = -O2 -ffp-contract=off -fno-builtin -ffunction-sections -fdata-sections -nostdinc \
+           -I$(NL_SRC)/libm/common -I$(NL_SRC)/libc/include \
+           $(foreach d,include include-fixed,-I$(shell $(CC_$(1)) $(ARCH_$(1)) -print-file-name=$(d))) -D_IEEE_LIBM -w
+ARCH_host :=
+ARCH_m4 := $(M4_ARCH)
+SU_host :=
+SU_m4 := -fstack-usage -fcallgraph-info=su
+
+$(NL_SRC)/.extracted: $(NEWLIB_TAR)
+	@mkdir -p $(NL_SRC)
+	tar -xJf $< -C $(NL_SRC) --strip-components=2 --wildcards \
+	    '*/newlib/libm/math/*' '*/newlib/libm/common/*' '*/newlib/libc/include/*'
+	touch $@
+
+# $(call libm_rules,PLATFORM)
+define libm_rules
+$(BUILD)/$(1)/newlib/%.o: $(NL_SRC)/.extracted Makefile
+	@mkdir -p $$(@D)
+	$$(CC_$(1)) $(ARCH_$(1)) $(call NL_FLAGS,$(1)) $(SU_$(1)) -c $$(firstword $$(wildcard $(NL_SRC)/libm/math/$$*.c $(NL_SRC)/libm/common/$$*.c)) -o $$@
+$(BUILD)/$(1)/newlib/libm.a: $(NL_MATH:%=$(BUILD)/$(1)/newlib/%.o) $(NL_COMMON:%=$(BUILD)/$(1)/newlib/%.o)
+	$(RM) $$@
+	$(AR_$(1)) rcs $$@ $$^
+endef
+AR_host ?= ar
+AR_m4 ?= arm-none-eabi-ar
+$(eval $(call libm_rules,host))
+$(eval $(call libm_rules,m4))
+
+# ----- Objects -----------------------------------------------------------------------------
+# STEPS and FK_STEPS reach the C through a header that is rewritten only when they change,
+# so that changing them rebuilds what depends on them.
+OPTIONS_H := $(BUILD)/ansmc_options.h
+$(shell mkdir -p $(BUILD) && printf '#define ANSMC_HARNESS_STEPS %s\n#define ANSMC_CTRL_FK_STEPS %s\n' \
+    '$(STEPS)' '$(FK_STEPS)' > $(OPTIONS_H).new && \
+    (cmp -s $(OPTIONS_H).new $(OPTIONS_H) || mv $(OPTIONS_H).new $(OPTIONS_H)); rm -f $(OPTIONS_H).new)
+
+GEN_STEMS := ansmc_model ansmc_smc ansmc_ansmc_pid ansmc_ansmc_itsm
+INC = -Iinclude -Isrc -I$(GEN)/$(1) -Igen/$(1) -Igen
+
+# $(call precision_rules,PLATFORM,REAL): generated model, laws and reference, harness.
+define precision_rules
+$(BUILD)/$(1)/$(2)/%.o: $(GEN)/$(2)/%.c $(GEN)/$(2)/%.h
+	@mkdir -p $$(@D)
+	$$(CC_$(1)) $(WARN) $(WARN_$(2)) $$(CFLAGS_$(1)) -c $$< -o $$@
+$(BUILD)/$(1)/$(2)/ansmc_reference.o: gen/$(2)/ansmc_reference.c gen/$(2)/ansmc_reference.h
+	@mkdir -p $$(@D)
+	$$(CC_$(1)) $(WARN) $(WARN_$(2)) $$(CFLAGS_$(1)) -c $$< -o $$@
+$(BUILD)/$(1)/$(2)/harness.o: src/harness.c include/ansmc_ctrl.h include/port.h src/harness_plant.h $(OPTIONS_H)
+	@mkdir -p $$(@D)
+	$$(CC_$(1)) $(WARN) $(WARN_$(2)) $$(CFLAGS_$(1)) $(call INC,$(2)) -include $(OPTIONS_H) -c $$< -o $$@
+$(1)_$(2)_LIB := $(GEN_STEMS:%=$(BUILD)/$(1)/$(2)/%.o) $(BUILD)/$(1)/$(2)/ansmc_reference.o
+endef
+
+# $(call controller_rules,PLATFORM,REAL,CTRL): the control loop and its harness.
+define controller_rules
+$(BUILD)/$(1)/$(2)/$(3)/ansmc_ctrl.o: src/ansmc_ctrl.c include/ansmc_ctrl.h gen/ansmc_scenario.h $(OPTIONS_H)
+	@mkdir -p $$(@D)
+	$$(CC_$(1)) $(WARN) $(WARN_$(2)) $$(CFLAGS_$(1)) $(call INC,$(2)) -DANSMC_CTRL_$(shell echo $(3) | tr a-z A-Z) \
+	    -include $(OPTIONS_H) -c $$< -o $$@
+HARNESS_$(1) += $(BUILD)/$(1)/$(3)_$(2)$(EXE_$(1))
+LOGS += $(BUILD)/$(1)/$(3)_$(2).log
+$(BUILD)/$(1)/$(3)_$(2)$(EXE_$(1)): $(BUILD)/$(1)/$(2)/$(3)/ansmc_ctrl.o $(BUILD)/$(1)/$(2)/harness.o $$($(1)_$(2)_LIB) \
+        $(PORT_$(1)) $(BUILD)/$(1)/plant/ansmc_plant.o $(BUILD)/$(1)/plant/harness_plant.o $(LIBM_$(1))
+	$$(CC_$(1)) $(LDFLAGS_$(1)) $$(filter %.o,$$^) $(LIBM_$(1)) -o $$@
+endef
+
+EXE_host :=
+EXE_m4 := .elf
+LDFLAGS_host := -Wl,--gc-sections
+LDFLAGS_m4_harness := --specs=rdimon.specs
+LDFLAGS_m4 += $(LDFLAGS_m4_harness)
+LIBM_host := $(BUILD)/host/newlib/libm.a
+LIBM_m4 := $(BUILD)/m4/newlib/libm.a
+PORT_host := $(BUILD)/host/port_host.o
+PORT_m4 := $(BUILD)/m4/startup.o $(BUILD)/m4/port_m4.o $(BUILD)/m4/dadd_fix.o
+
+$(foreach p,host m4,$(foreach r,$(REALS),$(eval $(call precision_rules,$(p),$(r)))))
+$(foreach p,host m4,$(foreach r,$(REALS),$(foreach c,$(CTRLS),$(eval $(call controller_rules,$(p),$(r),$(c))))))
+
+# The plant is double on every build: it is the world, not the firmware.
+$(BUILD)/%/plant/ansmc_plant.o: gen/plant/ansmc_plant.c gen/plant/ansmc_plant.h
+	@mkdir -p $(@D)
+	$(CC_$*) $(WARN) $(CFLAGS_$*) -c $< -o $@
+$(BUILD)/%/plant/harness_plant.o: src/harness_plant.c src/harness_plant.h gen/plant/ansmc_plant.h gen/ansmc_scenario.h
+	@mkdir -p $(@D)
+	$(CC_$*) $(WARN) $(CFLAGS_$*) -Isrc -Igen/plant -Igen -c $< -o $@
+$(BUILD)/host/port_host.o: port/host/port_host.c include/port.h
+	@mkdir -p $(@D)
+	$(CC_host) $(WARN) $(CFLAGS_host) -Iinclude -c $< -o $@
+$(BUILD)/m4/%.o: port/m4/%.c include/port.h
+	@mkdir -p $(@D)
+	$(CC_m4) $(WARN) $(CFLAGS_m4) -Iinclude -c $< -o $@
+
+# ----- The stand-alone firmware image (flash, RAM): no semihosting library, no stdio -------
+define firmware_main_rule
+$(BUILD)/m4/$(1)/firmware_main.o: src/firmware_main.c include/ansmc_ctrl.h gen/ansmc_scenario.h $(OPTIONS_H)
+	@mkdir -p $$(@D)
+	$(CC_M4) $(WARN) $(WARN_$(1)) $(CFLAGS_m4) $(call INC,$(1)) -include $(OPTIONS_H) -c $$< -o $$@
+endef
+define firmware_rules
+FIRMWARE += $(BUILD)/m4/$(2)_$(1)_fw.elf
+FW_STATUS += $(BUILD)/m4/$(2)_$(1)_fw.status
+$(BUILD)/m4/$(2)_$(1)_fw.elf: $(BUILD)/m4/startup.o $(BUILD)/m4/dadd_fix.o $(BUILD)/m4/$(1)/firmware_main.o $(BUILD)/m4/$(1)/$(2)/ansmc_ctrl.o \
+        $(BUILD)/m4/$(1)/ansmc_model.o $(BUILD)/m4/$(1)/ansmc_reference.o $(BUILD)/m4/$(1)/ansmc_$(2).o $(LIBM_m4)
+	$(CC_M4) $(M4_ARCH) -nostartfiles -T port/m4/mps2_an386.ld -Wl,--gc-sections $(DADD_FIX) --specs=nosys.specs \
+	    -Wl,-Map=$$(@:.elf=.map) $$^ -o $$@
+endef
+$(foreach r,$(REALS),$(eval $(call firmware_main_rule,$(r))))
+$(foreach r,$(REALS),$(foreach c,$(CTRLS),$(eval $(call firmware_rules,$(r),$(c)))))
+
+# ----- Runs ----------------------------------------------------------------------------------
+.PHONY: all run check clean sources
+all: $(HARNESS_host) $(HARNESS_m4) $(FIRMWARE)
+run: $(LOGS) $(FW_STATUS)
+
+$(BUILD)/host/%.log: $(BUILD)/host/%
+	./$< > $@.tmp && mv $@.tmp $@
+$(BUILD)/m4/%_fw.status: $(BUILD)/m4/%_fw.elf
+	$(QEMU) $(QEMU_FLAGS) -kernel $< ; echo $$? > $@
+$(BUILD)/m4/%.log: $(BUILD)/m4/%.elf
+	$(QEMU) $(QEMU_FLAGS) -kernel $< > $@.tmp && mv $@.tmp $@
+
+check:
+	$(PYTHON) -m ansmc.mcu --firmware $(CURDIR) --steps $(STEPS) --fk-steps $(FK_STEPS)
+
+sources:
+	$(PYTHON) -m ansmc.mcu --firmware $(CURDIR) --write-sources
+
+clean:
+	$(RM) -r $(BUILD)

@@ -1,0 +1,70 @@
+/*
+ * ansmc_reference.h: GENERATED FILE, DO NOT EDIT. Regenerate with `ansmc mcu --write-sources`.
+ * Generator: ansmc 0.1.0 (ansmc.codegen) with CasADi 3.8.2.
+ * Geometry: table_i, content hash sha256:89efb69c02961a882752f55ed2bb795633bc090c90dc26741dd9eb134636d331.
+ * Precision: double (casadi_real = double, casadi_int = int).
+ *
+ * Group 'reference': ansmc_table_i_reference.
+ *
+ * Calling convention (CasADi's), for every function f below:
+ *   int f(const double** arg, double** res, int* iw, double* w, int mem);
+ * arg[i] points to input i and res[i] to output i, each a dense array; matrices are
+ * column-major (M[i + 3*j] is M_ij). A NULL arg[i] reads as zeros; a NULL res[i] is not
+ * written. arg and res have room for f_SZ_ARG and f_SZ_RES pointers; iw and w are caller-owned
+ * work arrays of f_SZ_IW ints and f_SZ_W reals. mem: pass 0. Returns 0.
+ * No heap, no mutable static state: reentrant, and safe to call from an interrupt.
+ */
+#ifndef ANSMC_TABLE_I_REFERENCE_DOUBLE_H
+#define ANSMC_TABLE_I_REFERENCE_DOUBLE_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The real type of this build. One translation unit sees one precision. */
+#ifdef ANSMC_TABLE_I_FLOAT
+#error "ansmc_reference.h (double) included together with a float header of table_i"
+#endif
+#define ANSMC_TABLE_I_DOUBLE 1
+#define ANSMC_TABLE_I_REAL double
+
+/* The CasADi version, and sizeof(casadi_int), sizeof(casadi_real) of this file. */
+void ansmc_table_i_reference_casadi_version(int* major, int* minor, int* patch);
+int ansmc_table_i_reference_casadi_int_size(void);
+int ansmc_table_i_reference_casadi_real_size(void);
+
+/*
+ * ansmc_table_i_reference: the paper's reference (eq. 30, circle about home) in the active joints, exact derivatives: theta_d(t), dtheta_d(t), ddtheta_d(t).
+ *
+ *   arg[0] t          1x1   time of the sample [s]
+ *   res[0] theta_d    3x1   desired joint angles [rad]
+ *   res[1] dtheta_d   3x1   desired joint rates [rad/s]
+ *   res[2] ddtheta_d  3x1   desired joint accelerations [rad/s^2]
+ *
+ * Work: SZ_ARG 1, SZ_RES 3, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 28 local reals (224 B).
+ * Operations: 173 = 165 arithmetic (32 add, 15 div, 82 mul, 9 sq, 27 sub) + 8 math (3 atan2, 1 cos, 1 sin, 3 sqrt) + 0 other.
+ */
+#define ansmc_table_i_reference_SZ_ARG 1
+#define ansmc_table_i_reference_SZ_RES 3
+#define ansmc_table_i_reference_SZ_IW 0
+#define ansmc_table_i_reference_SZ_W 0
+int ansmc_table_i_reference(const double** arg, double** res, int* iw, double* w, int mem);
+int ansmc_table_i_reference_work(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_reference_work_bytes(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_reference_n_in(void);
+int ansmc_table_i_reference_n_out(void);
+const char* ansmc_table_i_reference_name_in(int i);
+const char* ansmc_table_i_reference_name_out(int i);
+const int* ansmc_table_i_reference_sparsity_in(int i);
+const int* ansmc_table_i_reference_sparsity_out(int i);
+double ansmc_table_i_reference_default_in(int i);
+int ansmc_table_i_reference_checkout(void);
+void ansmc_table_i_reference_release(int mem);
+void ansmc_table_i_reference_incref(void);
+void ansmc_table_i_reference_decref(void);
+
+#ifdef __cplusplus
+} /* extern "C" */
+#endif
+
+#endif /* ANSMC_TABLE_I_REFERENCE_DOUBLE_H */

@@ -1,0 +1,99 @@
+/*
+ * ansmc_plant.h: GENERATED FILE, DO NOT EDIT. Regenerate with `ansmc mcu --write-sources`.
+ * Generator: ansmc 0.1.0 (ansmc.codegen) with CasADi 3.8.2.
+ * Geometry: table_i, content hash sha256:89efb69c02961a882752f55ed2bb795633bc090c90dc26741dd9eb134636d331.
+ * Precision: double (casadi_real = double, casadi_int = int).
+ *
+ * Group 'plant': ansmc_table_i_plant_step, ansmc_table_i_plant_output.
+ *
+ * Calling convention (CasADi's), for every function f below:
+ *   int f(const double** arg, double** res, int* iw, double* w, int mem);
+ * arg[i] points to input i and res[i] to output i, each a dense array; matrices are
+ * column-major (M[i + 3*j] is M_ij). A NULL arg[i] reads as zeros; a NULL res[i] is not
+ * written. arg and res have room for f_SZ_ARG and f_SZ_RES pointers; iw and w are caller-owned
+ * work arrays of f_SZ_IW ints and f_SZ_W reals. mem: pass 0. Returns 0.
+ * No heap, no mutable static state: reentrant, and safe to call from an interrupt.
+ */
+#ifndef ANSMC_TABLE_I_PLANT_DOUBLE_H
+#define ANSMC_TABLE_I_PLANT_DOUBLE_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The real type of this build. One translation unit sees one precision. */
+#ifdef ANSMC_TABLE_I_FLOAT
+#error "ansmc_plant.h (double) included together with a float header of table_i"
+#endif
+#define ANSMC_TABLE_I_DOUBLE 1
+#define ANSMC_TABLE_I_REAL double
+
+/* The CasADi version, and sizeof(casadi_int), sizeof(casadi_real) of this file. */
+void ansmc_table_i_plant_casadi_version(int* major, int* minor, int* patch);
+int ansmc_table_i_plant_casadi_int_size(void);
+int ansmc_table_i_plant_casadi_real_size(void);
+
+/*
+ * ansmc_table_i_plant_step: one ode5 step (h = 1 ms) of the true plant of the paper's scenario with the torque held (zero-order hold): rigid model, friction (eq. 31), disturbance (eq. 32) from 8 s.
+ *
+ *   arg[0] xp         6x1   plant state [X (3); dtheta_a (3)] [m, m, rad; rad/s]
+ *   arg[1] tau        3x1   active joint torques [N m]
+ *   arg[2] t          1x1   time of the sample [s]
+ *   res[0] xp_next    6x1   plant state one step h later [as xp]
+ *
+ * Work: SZ_ARG 3, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 222 local reals (1776 B).
+ * Operations: 5753 = 5669 arithmetic (1259 add, 252 div, 3126 mul, 84 sq, 918 sub, 30 twice) + 42 math (12 cos, 12 sin, 18 sqrt) + 42 other (18 if_else_zero, 6 le, 18 sign).
+ */
+#define ansmc_table_i_plant_step_SZ_ARG 3
+#define ansmc_table_i_plant_step_SZ_RES 1
+#define ansmc_table_i_plant_step_SZ_IW 0
+#define ansmc_table_i_plant_step_SZ_W 0
+int ansmc_table_i_plant_step(const double** arg, double** res, int* iw, double* w, int mem);
+int ansmc_table_i_plant_step_work(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_plant_step_work_bytes(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_plant_step_n_in(void);
+int ansmc_table_i_plant_step_n_out(void);
+const char* ansmc_table_i_plant_step_name_in(int i);
+const char* ansmc_table_i_plant_step_name_out(int i);
+const int* ansmc_table_i_plant_step_sparsity_in(int i);
+const int* ansmc_table_i_plant_step_sparsity_out(int i);
+double ansmc_table_i_plant_step_default_in(int i);
+int ansmc_table_i_plant_step_checkout(void);
+void ansmc_table_i_plant_step_release(int mem);
+void ansmc_table_i_plant_step_incref(void);
+void ansmc_table_i_plant_step_decref(void);
+
+/*
+ * ansmc_table_i_plant_output: the plant's sensors: active joint angles (closed-form IK of the pose) and rates.
+ *
+ *   arg[0] xp         6x1   plant state [X (3); dtheta_a (3)] [m, m, rad; rad/s]
+ *   res[0] theta_a    3x1   active joint angles (absolute) [rad]
+ *   res[1] dtheta_a   3x1   active joint rates [rad/s]
+ *
+ * Work: SZ_ARG 1, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 15 local reals (120 B).
+ * Operations: 92 = 84 arithmetic (18 add, 6 div, 33 mul, 9 sq, 18 sub) + 8 math (3 atan2, 1 cos, 1 sin, 3 sqrt) + 0 other.
+ */
+#define ansmc_table_i_plant_output_SZ_ARG 1
+#define ansmc_table_i_plant_output_SZ_RES 2
+#define ansmc_table_i_plant_output_SZ_IW 0
+#define ansmc_table_i_plant_output_SZ_W 0
+int ansmc_table_i_plant_output(const double** arg, double** res, int* iw, double* w, int mem);
+int ansmc_table_i_plant_output_work(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_plant_output_work_bytes(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_plant_output_n_in(void);
+int ansmc_table_i_plant_output_n_out(void);
+const char* ansmc_table_i_plant_output_name_in(int i);
+const char* ansmc_table_i_plant_output_name_out(int i);
+const int* ansmc_table_i_plant_output_sparsity_in(int i);
+const int* ansmc_table_i_plant_output_sparsity_out(int i);
+double ansmc_table_i_plant_output_default_in(int i);
+int ansmc_table_i_plant_output_checkout(void);
+void ansmc_table_i_plant_output_release(int mem);
+void ansmc_table_i_plant_output_incref(void);
+void ansmc_table_i_plant_output_decref(void);
+
+#ifdef __cplusplus
+} /* extern "C" */
+#endif
+
+#endif /* ANSMC_TABLE_I_PLANT_DOUBLE_H */

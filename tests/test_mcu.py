@@ -1,0 +1,172 @@
+"""The microcontroller target (ansmc.mcu, firmware/): generated sources, parsers, and the
+Cortex-M4F run under QEMU compared with the host build.
+
+The target tests build firmware/ for QEMU mps2-an386 and the host and run 1000 samples
+(the scenario's first 1 s) per controller and precision; they skip, naming the packages,
+when the cross toolchain, QEMU or the newlib sources are missing (CI installs them).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import re
+import struct
+
+import numpy as np
+import pytest
+
+from ansmc import Geometry, kinematics, mcu
+from ansmc.codegen import docs
+
+STEPS = 1000
+MISSING = mcu.missing_tools()
+needs_target = pytest.mark.skipif(
+    bool(MISSING), reason=f"Cortex-M4F toolchain or QEMU not installed (missing {', '.join(MISSING)}): "
+                          f"apt-get install -y {' '.join(mcu.APT_PACKAGES)}")
+
+
+# ----- Generated sources -------------------------------------------------------------------
+
+def test_firmware_sources_are_fresh() -> None:
+    gen = mcu.firmware_dir() / "gen"
+    rendered = mcu.render_firmware_sources()
+    for rel, text in rendered.items():
+        assert (gen / rel).read_text(encoding="utf-8") == text, \
+            f"firmware/gen/{rel} is stale: run 'ansmc mcu --write-sources' and commit it"
+    present = {p.relative_to(gen).as_posix() for p in gen.rglob("*") if p.is_file()}
+    assert present == set(rendered), f"unexpected files in firmware/gen/: {sorted(present - set(rendered))}"
+
+
+def test_rendering_leaves_the_codegen_registries_as_they_were() -> None:
+    before = (dict(docs.FUNCTIONS), dict(docs.ARGUMENTS))
+    mcu.render_firmware_sources()
+    assert (docs.FUNCTIONS, docs.ARGUMENTS) == before
+
+
+def test_scenario_header_holds_the_python_constants() -> None:
+    text = mcu.render_firmware_sources()["ansmc_scenario.h"]
+
+    def values(macro: str) -> np.ndarray:
+        m = re.search(rf"#define {macro} \{{(.*)\}}", text)
+        assert m, macro
+        return np.array([float(v) for v in re.findall(r"ANSMC_R\(([^)]*)\)", m.group(1))])
+
+    geom = Geometry.table_i()
+    np.testing.assert_array_equal(values("ANSMC_SCN_HOME"), geom.home)
+    np.testing.assert_array_equal(values("ANSMC_SCN_THETA_HOME"), kinematics.ik(geom, np.asarray(geom.home))[0])
+    assert "#define ANSMC_SCN_PERIOD_TICKS 2000u" in text       # the circle's 2 s at 1 kHz
+    assert "#define ANSMC_SCN_MODEL_SCALE ANSMC_R(0.9)" in text
+    assert values("ANSMC_SCN_ANSMC_ITSM_XC0").size == 27
+
+
+# ----- Parsers (no toolchain needed) -------------------------------------------------------
+
+def _hex_f(x: float) -> str:
+    return struct.pack(">f", x).hex()
+
+
+def _hex_d(x: float) -> str:
+    return struct.pack(">d", x).hex()
+
+
+def test_parse_log_reads_every_record() -> None:
+    rows = [f"S {k} {_hex_f(1.5 * k)} {_hex_f(-2.0)} {_hex_f(0.25)} {_hex_d(1e-3)} {_hex_d(-2e-3)} "
+            f"{_hex_d(0.0)} {_hex_d(1e-7)} {100 + k}" for k in range(3)]
+    text = "\n".join(["H m4 ansmc_itsm float 3 1 40", f"I 0 {_hex_f(1e-7)}", *rows,
+                      f"R rms {_hex_d(1.0)} {_hex_d(2.0)} {_hex_d(3.0)}", f"R fk {_hex_d(5e-6)} {_hex_d(4e-6)}",
+                      "R stack 420", "B fk_step 108 4", "E 0", ""])
+    run = mcu.parse_log(text)
+    assert (run.platform, run.controller, run.precision, run.steps) == ("m4", "ansmc_itsm", "float", 3)
+    np.testing.assert_array_equal(run.tau[:, 0], [0.0, 1.5, 3.0])
+    np.testing.assert_array_equal(run.instructions(), [4000, 4040, 4080])
+    assert run.block_instructions() == {"fk_step": 108 * 40 / 4}
+    assert run.rms.tolist() == [1.0, 2.0, 3.0] and run.fk_max_error == 5e-6 and run.stack_bytes == 420
+    assert all(not r.endswith(str(100 + k)) for k, r in enumerate(run.raw[1:4]))   # ticks are not compared
+    with pytest.raises(ValueError, match="truncated"):
+        mcu.parse_log(text.replace("E 0", ""))
+
+
+def test_parse_stack_follows_the_deepest_chain() -> None:
+    ci = ('node: { title: "root" label: "root\\nf.c:1:1\\n16 bytes (static)" }\n'
+          'node: { title: "f.c:a" label: "a\\nf.c:2:1\\n100 bytes (static)" }\n'
+          'node: { title: "b" label: "b\\nf.c:3:1\\n40 bytes (static)" }\n'
+          'node: { title: "c" label: "c\\nf.c:4:1\\n8 bytes (static)" }\n'
+          'edge: { sourcename: "root" targetname: "f.c:a" }\n'
+          'edge: { sourcename: "root" targetname: "b" }\n'
+          'edge: { sourcename: "b" targetname: "c" }\n'
+          'edge: { sourcename: "f.c:a" targetname: "memcpy" }\n')
+    assert mcu.parse_stack([ci], root="root") == (116, ["root", "a"], ["memcpy"])
+    wrapped = ci + 'node: { title: "w" label: "w\\nf.c:5:1\\n200 bytes (static)" }\n'
+    assert mcu.parse_stack([wrapped], root="root", aliases={"memcpy": "w"})[0] == 316
+    with pytest.raises(ValueError, match="recursion"):
+        mcu.parse_stack([ci + 'edge: { sourcename: "c" targetname: "b" }\n'], root="root")
+
+
+def test_parse_size_and_map() -> None:
+    assert mcu.parse_size("   text\t   data\t    bss\t    dec\t    hex\tfilename\n  22512\t      0\t    408\t"
+                          "  22920\t   5988\tx.elf\n") == {"text": 22512, "data": 0, "bss": 408}
+    map_text = ("Linker script and memory map\n\n"
+                " .text.ansmc_ctrl_step\n                0x00000268      0x288 build/m4/float/ansmc_itsm/ansmc_ctrl.o\n"
+                " .text          0x00005588       0xb0 build/m4/newlib/libm.a(kf_sin.o)\n"
+                " .rodata.x      0x00006000       0x10 build/m4/float/ansmc_model.o\n")
+    assert mcu.parse_map(map_text) == {"control loop (ansmc_ctrl.c)": 0x288, "libm (newlib 3.3.0, from source)": 0xb0,
+                                       "generated C (FK step, M, C, reference, law)": 0x10}
+
+
+def test_register_cli_adds_mcu() -> None:
+    parser = argparse.ArgumentParser()
+    mcu.register_cli(parser.add_subparsers(dest="command"))
+    args = parser.parse_args(["mcu", "--json", "--steps", "500"])
+    assert args.json and args.steps == 500 and args.fk_steps == 1 and callable(args.run)
+
+
+# ----- The target ---------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def result() -> mcu.McuResult:
+    return mcu.run(steps=STEPS)
+
+
+@needs_target
+def test_target_agrees_with_host(result: mcu.McuResult) -> None:
+    assert len(result.builds) == 6
+    for b in result.builds:
+        assert b.host_status == b.target_status == 0, (b.controller, b.precision)
+        assert b.agrees, (b.controller, b.precision, b.max_rel_err_vs_host)
+        if b.precision == "double":
+            assert b.bit_identical, b.controller
+        assert b.max_rel_err_vs_host <= mcu.FLOAT_TOLERANCE
+
+
+@needs_target
+def test_itsm_float_fits_the_budget(result: mcu.McuResult) -> None:
+    for name, (value, limit, ok) in result.acceptance().items():
+        assert ok, f"{name}: {value} > {limit}"
+    b = result.build("ansmc_itsm", "float")
+    assert 1000 < b.instructions_per_step <= b.instructions_per_step_max
+    assert b.stack_bytes > 0 and b.stack_bytes_measured > 0 and b.flash_bytes > 0
+    assert result.passed
+
+
+@needs_target
+def test_firmware_loop_is_the_python_scenario(result: mcu.McuResult) -> None:
+    for b in result.builds:
+        assert b.firmware_status == 0, (b.controller, b.precision)
+        assert b.fk_max_error < 1e-5 and b.fk_max_residual < 1e-5      # 1 Newton step a sample
+        # The loop against ansmc.sim's sampled mode (double, exact pose): the FK estimate
+        # alone separates them in double; float adds its rounding.
+        assert b.max_rel_err_vs_sim < (1e-5 if b.precision == "double" else 1e-3), (b.controller, b.precision)
+
+
+@needs_target
+def test_cli_json_has_the_figures(result: mcu.McuResult, capsys: pytest.CaptureFixture[str]) -> None:
+    # The fixture built and ran everything: make finds it all up to date.
+    assert mcu.main(["--json", "--steps", str(STEPS)]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["steps"] == STEPS and data["passed"]
+    for ctrl in mcu.CONTROLLERS:
+        for real in mcu.PRECISIONS:
+            entry = data["builds"][ctrl][real]
+            for key in ("instructions_per_step", "flash_bytes", "ram_bytes", "stack_bytes", "max_rel_err_vs_host"):
+                assert entry[key] >= 0, (ctrl, real, key)
