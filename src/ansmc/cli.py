@@ -176,7 +176,11 @@ def _cmd_run(args: argparse.Namespace) -> int:
         if scenario.mode != "sampled":
             raise ValueError("--plant mujoco runs the sampled mode only (the compiled controllers at 1 ms): "
                              "add --mode sampled")
-        from ansmc.interop.mujoco_plant import draw_mujoco_run, simulate_mujoco
+        try:
+            from ansmc.interop.mujoco_plant import draw_mujoco_run, simulate_mujoco
+        except ImportError as err:
+            raise ValueError(f"--plant mujoco needs the mujoco package ({err}): "
+                             "python3 -m pip install -e '.[mujoco]'") from None
 
         simulate_fn = simulate_mujoco
     else:
