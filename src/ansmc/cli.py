@@ -14,6 +14,7 @@ from ansmc.codegen import register_cli as register_codegen_cli
 from ansmc.controllers import CONTROLLER_NAMES, default_gains, gains_from_toml, with_overrides
 from ansmc.geometry import Geometry, GeometryError
 from ansmc.mcu import register_cli as register_mcu_cli
+from ansmc.runtime import CompilerNotFoundError
 from ansmc.sim.closed_loop import BACKENDS as SIM_BACKENDS
 from ansmc.sim.closed_loop import simulate
 from ansmc.sim.integrators import TABLEAUS
@@ -316,6 +317,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
         return args.run(args)
-    except (GeometryError, ValueError) as err:
+    except (GeometryError, ValueError, CompilerNotFoundError) as err:
         _say(f"ansmc {args.command}: error: {err}")
         return 2
