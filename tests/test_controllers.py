@@ -24,7 +24,7 @@ from ansmc.controllers import (
     make_controller,
 )
 from ansmc.controllers import adaptive, rbf
-from ansmc.controllers.reference import ref_law, ref_neural, ref_sigma
+from ansmc.controllers.reference import ref_law, ref_sigma
 
 N_RANDOM = 250
 RTOL = 1e-12

@@ -124,7 +124,7 @@ def _rel(a: np.ndarray, b: np.ndarray) -> float:
 def kinetic_energy(geom: dict[str, Any], q: np.ndarray, dq: np.ndarray) -> float:
     """Kinetic energy of the 7 bodies, from the geometry by hand (no engine involved)."""
     g = parse_geometry(geom)
-    ta, tp, (x, y, phi) = q[0:3], q[3:6], q[6:9]
+    ta, tp = q[0:3], q[3:6]
     wa, wb = dq[0:3], dq[0:3] + dq[3:6]
     T = 0.5 * g.m3 * (dq[6] ** 2 + dq[7] ** 2) + 0.5 * g.I3 * dq[8] ** 2
     for i in range(3):

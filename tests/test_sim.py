@@ -12,7 +12,7 @@ import pytest
 from ansmc import Geometry
 from ansmc.analysis.metrics import convergence_time, rms_errors, summary, total_variation_rate
 from ansmc.analysis.table3 import run_controllers
-from ansmc.controllers import CONTROLLER_NAMES, make_controller, with_overrides
+from ansmc.controllers import make_controller, with_overrides
 from ansmc.derive.casadi_model import model_functions
 from ansmc.kinematics import KinematicsError, ik
 from ansmc.sim.closed_loop import LOG, build_closed_loop, simulate

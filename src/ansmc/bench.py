@@ -29,7 +29,7 @@ from ansmc.codegen import Group, render_group
 from ansmc.codegen.opcount import count_operations
 from ansmc.controllers import CONTROLLER_NAMES, make_controller
 from ansmc.geometry import Geometry
-from ansmc.runtime import COMPILE_FLAGS, CClosedLoop, compile_library
+from ansmc.runtime import COMPILE_FLAGS, CClosedLoop, compile_group
 from ansmc.sim.closed_loop import build_closed_loop, simulate
 from ansmc.sim.reference import simulate_numpy
 from ansmc.sim.scenario import Scenario
@@ -72,9 +72,7 @@ def _ns_per_call(geom: Geometry, name: str, function: Any, inputs: list[np.ndarr
     code = render_group(geom, f"bench_{name}", "double", Group({name: function}))
     (fn,) = code.functions
     timer = _TIMER.format(header=f"{code.stem}.h", symbol=fn.symbol)
-    path = compile_library({f"{code.stem}.c": code.source, f"{code.stem}.h": code.header, "timer.c": timer},
-                           f"{code.info_prefix}bench")
-    bench = getattr(ctypes.CDLL(str(path)), f"{fn.symbol}_bench")
+    bench = getattr(compile_group(code, {"timer.c": timer}, "bench"), f"{fn.symbol}_bench")
     bench.restype = ctypes.c_double
     bench.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int]
     args = [np.asfortranarray(a, dtype=np.float64).ravel(order="F") for a in inputs]

@@ -129,7 +129,7 @@ def _key_value(item: str) -> tuple[str, str]:
     return key.strip(), value.strip()
 
 
-def _write_run(results: dict, geom: Geometry, out: Path, figures: bool) -> list[Path]:
+def _write_run(results: dict, geom: Geometry, out: Path) -> list[Path]:
     from ansmc.analysis.table3 import table3, table3_markdown
 
     out.mkdir(parents=True, exist_ok=True)
@@ -137,10 +137,9 @@ def _write_run(results: dict, geom: Geometry, out: Path, figures: bool) -> list[
     written = [out / "table3.json", out / "table3.md"]
     written[0].write_text(json.dumps(table, indent=2) + "\n")
     written[1].write_text(table3_markdown(table))
-    if figures:
-        from ansmc.analysis.figures import save_figures
+    from ansmc.analysis.figures import save_figures
 
-        written += save_figures(results, geom, out)
+    written += save_figures(results, geom, out)
     return written
 
 
@@ -187,7 +186,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     else:
         simulate_fn = partial(simulate, backend=args.backend)
     results = run_controllers(geom, scenario, names, simulate_fn=simulate_fn)
-    written = _write_run(results, geom, Path(args.out), figures=True)
+    written = _write_run(results, geom, Path(args.out))
     if args.plant == "mujoco":
         written.append(draw_mujoco_run(results[names[-1]], geom, Path(args.out) / "mujoco_run.png"))
         written += _compare_with_model_plant(geom, scenario, results, Path(args.out))

@@ -27,6 +27,7 @@ from collections.abc import Mapping
 from functools import lru_cache
 from pathlib import Path
 
+import casadi as ca
 import numpy as np
 
 from ansmc.codegen import GeneratedFunction, Group, GroupCode, render_group
@@ -39,6 +40,7 @@ __all__ = [
     "CompilationError",
     "CompilerNotFoundError",
     "cache_dir",
+    "compile_group",
     "compile_library",
     "find_compiler",
     "load_group",
@@ -241,15 +243,48 @@ def _group_code(geom: Geometry, group: str, real: str) -> GroupCode:
     return render_group(geom, group, real)
 
 
-def load_group(geom: Geometry, group: str, real: str = "double") -> dict[str, CFunction]:
+def compile_group(code: GroupCode, extra_sources: Mapping[str, str] | None = None,
+                  tag: str | None = None) -> ctypes.CDLL:
+    """Compile (or reuse from the cache) one rendered group, plus extra C files, and load it.
+
+    Parameters
+    ----------
+    code : GroupCode
+        From :func:`ansmc.codegen.render_group`.
+    extra_sources : Mapping[str, str], optional
+        More files compiled into the same library (a driver including the group's header).
+    tag : str, optional
+        Suffix of the library's file name; default the precision.
+
+    Raises
+    ------
+    CompilerNotFoundError, CompilationError
+        No compiler, it failed, or the library's real and int sizes are not the expected ones.
+    """
+    sources = {f"{code.stem}.c": code.source, f"{code.stem}.h": code.header, **(extra_sources or {})}
+    path = compile_library(sources, f"{code.info_prefix}{tag or code.real}")
+    library = ctypes.CDLL(str(path))
+    real_size = getattr(library, f"{code.info_prefix}casadi_real_size")()
+    int_size = getattr(library, f"{code.info_prefix}casadi_int_size")()
+    if (real_size, int_size) != (np.dtype(_DTYPES[code.real]).itemsize, ctypes.sizeof(ctypes.c_int)):
+        raise CompilationError(f"{path}: built with sizeof(casadi_real) = {real_size}, "
+                               f"sizeof(casadi_int) = {int_size}; expected {code.real} and int")
+    return library
+
+
+def load_group(geom: Geometry, group: str, real: str = "double", built: Group | None = None) -> dict[str, CFunction]:
     """Compile (or reuse from the cache) and load one generated group.
 
     Parameters
     ----------
     geom : Geometry
     group : str
-        ``"model"``, ``"smc"``, ``"ansmc_pid"``, ``"ansmc_itsm"`` (see :data:`ansmc.codegen.GROUPS`).
+        ``"model"``, ``"smc"``, ``"ansmc_pid"``, ``"ansmc_itsm"`` (see :data:`ansmc.codegen.GROUPS`),
+        or any name when ``built`` is given.
     real : {"double", "float"}
+    built : Group, optional
+        The functions to generate instead of the registered group (e.g. a
+        controller with other gains).
 
     Returns
     -------
@@ -261,15 +296,8 @@ def load_group(geom: Geometry, group: str, real: str = "double") -> dict[str, CF
     CompilerNotFoundError, CompilationError
         No compiler, or it failed.
     """
-    code = _group_code(geom, group, real)
-    path = compile_library({f"{code.stem}.c": code.source, f"{code.stem}.h": code.header},
-                           f"{code.info_prefix}{real}")
-    library = ctypes.CDLL(str(path))
-    real_size = getattr(library, f"{code.info_prefix}casadi_real_size")()
-    int_size = getattr(library, f"{code.info_prefix}casadi_int_size")()
-    if (real_size, int_size) != (np.dtype(_DTYPES[real]).itemsize, ctypes.sizeof(ctypes.c_int)):
-        raise CompilationError(f"{path}: built with sizeof(casadi_real) = {real_size}, "
-                               f"sizeof(casadi_int) = {int_size}; expected {real} and int")
+    code = _group_code(geom, group, real) if built is None else render_group(geom, group, real, built)
+    library = compile_group(code)
     return {fn.name: CFunction(library, fn, real) for fn in code.functions}
 
 
@@ -343,15 +371,13 @@ class CClosedLoop:
         The step, s.
     """
 
-    def __init__(self, step: "ca.Function", geom: Geometry, h: float) -> None:
+    def __init__(self, step: ca.Function, geom: Geometry, h: float) -> None:
         code = render_group(geom, "simulation", "double", Group({"closed_loop_step": step}))
         (fn,) = code.functions
         self.n_x, self.n_log = fn.function.size1_in(0), fn.function.size1_out(1)
         self.h = h
         driver = _DRIVER.format(header=f"{code.stem}.h", step=fn.symbol, nx=self.n_x, nlog=self.n_log)
-        path = compile_library({f"{code.stem}.c": code.source, f"{code.stem}.h": code.header,
-                                "driver.c": driver}, f"{code.info_prefix}closed_loop")
-        self._run = getattr(ctypes.CDLL(str(path)), f"{fn.symbol}_run")
+        self._run = getattr(compile_group(code, {"driver.c": driver}, "closed_loop"), f"{fn.symbol}_run")
         self._run.restype = ctypes.c_int
         self._run.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_double, ctypes.c_int,
                               ctypes.c_void_p, ctypes.c_void_p]

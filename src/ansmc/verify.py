@@ -72,14 +72,21 @@ def free_motion_energy(geom: Geometry, X0: np.ndarray, dtheta_a0: np.ndarray, du
     return energy.full().ravel()
 
 
-def skew_check(geom: Geometry, n_states: int = 1000, seed: int = 0) -> Check:
+def random_states(geom: Geometry, n_states: int, seed: int) -> tuple[np.ndarray, np.ndarray, np.random.Generator]:
+    """Seeded workspace poses (n, 3) and joint rates (n, 3), and the generator for more draws."""
+    rng = np.random.default_rng(seed)
+    X = kinematics.sample_workspace(geom, n_states, rng)
+    return X, rng.normal(0.0, 1.0, (n_states, 3)), rng
+
+
+def skew_check(geom: Geometry, n_states: int = 1000, seed: int = 0,
+               states: tuple[np.ndarray, np.ndarray] | None = None) -> Check:
     """The numeric skew-symmetry figure over seeded random workspace states.
 
     Evaluated by CasADi alone (no BLAS), so the figure is reproducible to the bit.
+    ``states`` passes the ``(X, V)`` of :func:`random_states` when already drawn.
     """
-    rng = np.random.default_rng(seed)
-    X = kinematics.sample_workspace(geom, n_states, rng)
-    V = rng.normal(0.0, 1.0, (n_states, 3))
+    X, V = random_states(geom, n_states, seed)[:2] if states is None else states
     K = skew_residual_function(geom).map(n_states)(X.T, V.T).full().reshape(3, n_states, 3)
     K = np.moveaxis(K, 1, 0)                                   # (n, 3, 3)
     sym = 0.5 * (K + np.swapaxes(K, 1, 2))
@@ -104,9 +111,7 @@ def _rel(a: np.ndarray, b: np.ndarray) -> float:
 
 def run_checks(geom: Geometry, n_states: int = 1000, seed: int = 0) -> list[Check]:
     """Run every check on ``n_states`` random workspace states (fewer for the slow ones)."""
-    rng = np.random.default_rng(seed)
-    X = kinematics.sample_workspace(geom, n_states, rng)
-    V = rng.normal(0.0, 1.0, (n_states, 3))
+    X, V, rng = random_states(geom, n_states, seed)
     checks: list[Check] = []
 
     cert = prove_skew_symmetry()
@@ -114,7 +119,7 @@ def run_checks(geom: Geometry, n_states: int = 1000, seed: int = 0) -> list[Chec
                         "K_q + K_q^T = 0 and reduction identity expand to zero: "
                         f"{cert.full_symmetric_part_is_zero}, {cert.reduction_identity_holds}"))
 
-    checks.append(skew_check(geom, n_states, seed))
+    checks.append(skew_check(geom, n_states, seed, states=(X, V)))
 
     fns = model_functions(geom)
     M = np.moveaxis(fns["mass_matrix"].map(n_states)(X.T).full().reshape(3, n_states, 3), 1, 0)

@@ -31,7 +31,7 @@ from dataclasses import dataclass
 import casadi as ca
 
 from ansmc.geometry import Geometry
-from ansmc.kinematics import Leg, leg_angles, leg_ik, leg_rates
+from ansmc.kinematics import Leg, leg_angles, leg_ik
 
 __all__ = ["ModelTerms", "model_terms", "model_functions", "fk_functions", "inverse3", "time_derivative"]
 

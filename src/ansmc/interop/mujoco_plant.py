@@ -25,7 +25,6 @@ MuJoCo's own state and the loop-closure error.
 
 from __future__ import annotations
 
-import ctypes
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
@@ -38,12 +37,12 @@ try:
 except ImportError as err:  # pragma: no cover - depends on the installation
     raise ImportError("the MuJoCo plant needs the `mujoco` package: pip install 'mujoco>=3.3'") from err
 
-from ansmc.codegen import Group, render_group
+from ansmc.codegen import Group
 from ansmc.controllers import Controller, make_controller
 from ansmc.geometry import Geometry
 from ansmc.interop.mjcf import MujocoSettings, build_model, spec_indices
 from ansmc.kinematics import FKConvergenceError, wrap_angle
-from ansmc.runtime import CFunction, compile_library, load_group
+from ansmc.runtime import CFunction, load_group
 from ansmc.sim.closed_loop import LOG, SimResult
 from ansmc.sim.plant import PlantOptions, disturbance_expr, friction_expr
 from ansmc.sim.scenario import Scenario
@@ -173,13 +172,8 @@ def compiled_step(geom: Geometry, controller: Controller) -> CFunction:
         ``(xc, theta_d, dtheta_d, ddtheta_d, theta_a, dtheta_a, M_hat, C_hat, h)
         -> (tau, xc_next, s, f_hat)``, as :attr:`Controller.step`.
     """
-    code = render_group(geom, controller.name, "double",
-                        Group({f.name(): f for f in (controller.rate, controller.step)}))
-    path = compile_library({f"{code.stem}.c": code.source, f"{code.stem}.h": code.header},
-                           f"{code.info_prefix}double")
-    library = ctypes.CDLL(str(path))
-    (step,) = [fn for fn in code.functions if fn.name == controller.step.name()]
-    return CFunction(library, step, "double")
+    built = Group({f.name(): f for f in (controller.rate, controller.step)})
+    return load_group(geom, controller.name, "double", built)[controller.step.name()]
 
 
 def _external_torque(options: PlantOptions) -> ca.Function:
