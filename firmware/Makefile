@@ -53,12 +53,12 @@ LDFLAGS_m4 := $(M4_ARCH) -nostartfiles -T port/m4/mps2_an386.ld -Wl,--gc-section
 # _IEEE_LIBM: the wrappers do not set errno (no reentrancy structure in RAM).
 NEWLIB_TAR ?= /usr/src/newlib/newlib-3.3.0.tar.xz
 NL_SRC := $(BUILD)/newlib
-NL_MATH := s_sin s_cos k_sin k_cos e_rem_pio2 k_rem_pio2 w_atan2 e_atan2 s_atan w_exp e_exp \
-           w_pow e_pow e_sqrt w_sqrt s_fabs s_floor w_sincos \
-           sf_sin sf_cos kf_sin kf_cos ef_rem_pio2 kf_rem_pio2 wf_atan2 ef_atan2 sf_atan wf_exp \
-           ef_exp wf_pow ef_pow ef_sqrt wf_sqrt sf_fabs sf_floor wf_sincos
-NL_COMMON := s_scalbn s_finite s_copysign s_fmax s_fpclassify s_nan s_lib_ver \
-             sf_scalbn sf_finite sf_copysign sf_fmax sf_fpclassify sf_nan
+NL_MATH := s_sin s_cos k_sin k_cos e_rem_pio2 k_rem_pio2 s_atan w_exp e_exp w_log e_log \
+           e_sqrt w_sqrt s_fabs s_floor w_sincos \
+           sf_sin sf_cos kf_sin kf_cos ef_rem_pio2 kf_rem_pio2 sf_atan wf_exp wf_log ef_log \
+           ef_exp ef_sqrt wf_sqrt sf_fabs sf_floor wf_sincos
+NL_COMMON := s_scalbn s_finite s_copysign s_fmax s_fmin s_fpclassify s_nan s_lib_ver \
+             sf_scalbn sf_finite sf_copysign sf_fmax sf_fmin sf_fpclassify sf_nan
 NL_FLAGS = -O2 -ffp-contract=off -fno-builtin -ffunction-sections -fdata-sections -nostdinc \
            -I$(NL_SRC)/libm/common -I$(NL_SRC)/libc/include \
            $(foreach d,include include-fixed,-I$(shell $(CC_$(1)) $(ARCH_$(1)) -print-file-name=$(d))) -D_IEEE_LIBM -w

@@ -166,6 +166,29 @@ def test_itsm_exponent_regimes():
 # ---------------------------------------------------------------------------------------------
 
 
+@pytest.mark.parametrize("params, recurrence", [
+    (RBFParams(), True),                                              # Table II: two exp calls
+    (RBFParams(centers=(-1.0, -0.2, 0.0, 0.5, 1.3)), False),           # unequal spacing
+    (RBFParams(width=0.05, centers=(-1.0, -0.5, 0.0, 0.5, 1.0)), False),  # nodes narrower than spacing
+    (RBFParams(width=0.6, centers=tuple(np.linspace(-2.0, 2.0, 9))), True),
+])
+def test_rbf_activations_match_the_definition_on_every_path(params, recurrence):
+    assert rbf._recurrence_applies(params, 6) is recurrence
+    x = ca.SX.sym("x", 6)
+    f = ca.Function("f", [x], [rbf.sigma(x, params)])
+    n_exp = sum(f.instruction_id(k) == ca.OP_EXP for k in range(f.n_instructions()))
+    assert n_exp == (2 if recurrence else params.n_nodes)
+    rng = np.random.default_rng(11)
+    for scale in (0.1, 1.0, 3.0):
+        for _ in range(40):
+            xv = rng.normal(0.0, scale, 6)
+            np.testing.assert_allclose(np.array(f(xv)).ravel(), ref_sigma(xv, params), rtol=1e-12, atol=1e-300)
+    # hostile magnitudes: finite, and zero where the definition underflows
+    for xv in (np.full(6, 1e6), np.full(6, -1e6), np.array([1e300, -1e300, 0, 0, 0, 0])):
+        out = np.array(f(xv)).ravel()
+        assert np.all(np.isfinite(out)) and np.all(out == 0.0)
+
+
 def test_rbf_shapes_and_weight_update():
     p = RBFParams()
     x, s = ca.SX.sym("x", 6), ca.SX.sym("s", 3)
@@ -186,7 +209,8 @@ def test_rbf_shapes_and_weight_update():
         )
     # Gaussian with the minus sign: 1 at a centre, decaying away from it.
     at_centre = np.array(f(np.full(6, p.centers[2]), np.zeros(3), np.zeros((7, 3)))[0]).ravel()
-    assert at_centre[2] == 1.0 and np.all(at_centre <= 1.0)
+    # (the recurrence over equally spaced centres is exact to a few ulp)
+    assert at_centre[2] == pytest.approx(1.0, rel=1e-15) and np.all(at_centre <= 1.0 + 1e-15)
     far = np.array(f(np.full(6, 50.0), np.zeros(3), np.zeros((7, 3)))[0]).ravel()
     assert np.all(far < 1e-100)
 

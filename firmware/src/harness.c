@@ -117,14 +117,13 @@ static void bench_fn(const char* name, casadi_fn f, const ansmc_real** arg, ansm
 }
 
 typedef ansmc_real (*unary_fn)(ansmc_real);
-typedef ansmc_real (*binary_fn)(ansmc_real, ansmc_real);
 
 static void bench_math(void)
 {
     enum { CALLS = 32 };
     static const struct { const char* name; unary_fn f; } unary[] = {
-        {"sin", MATH(sin)}, {"cos", MATH(cos)}, {"exp", MATH(exp)}, {"sqrt", MATH(sqrt)}};
-    static const struct { const char* name; binary_fn f; } binary[] = {{"atan2", MATH(atan2)}, {"pow", MATH(pow)}};
+        {"sin", MATH(sin)}, {"cos", MATH(cos)}, {"atan", MATH(atan)}, {"exp", MATH(exp)}, {"log", MATH(log)},
+        {"sqrt", MATH(sqrt)}};
     volatile ansmc_real sink = 0;
     uint32_t t0, t1;
     unsigned i;
@@ -137,15 +136,6 @@ static void bench_math(void)
         }
         t1 = port_counter_read();
         printf("B math_%s %lu %d\n", unary[i].name, (unsigned long)(port_counter_elapsed(t0, t1) - overhead), CALLS);
-    }
-    for (i = 0; i < sizeof binary / sizeof binary[0]; ++i) {
-        binary_fn volatile f = binary[i].f;
-        t0 = port_counter_read();
-        for (k = 0; k < CALLS; ++k) {
-            sink = f((ansmc_real)0.3 + (ansmc_real)k * (ansmc_real)0.05, (ansmc_real)0.8);
-        }
-        t1 = port_counter_read();
-        printf("B math_%s %lu %d\n", binary[i].name, (unsigned long)(port_counter_elapsed(t0, t1) - overhead), CALLS);
     }
     (void)sink;
 }

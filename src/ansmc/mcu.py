@@ -136,13 +136,10 @@ def _plant_group(geom: Geometry, scenario: Any) -> Any:
     from ansmc.codegen import Group
     from ansmc.derive.casadi_model import model_functions
     from ansmc.sim.closed_loop import build_closed_loop
-    from ansmc.sim.integrators import TABLEAUS, rk_step
 
-    # The sampled mode's plant: the same expression ansmc.sim integrates, torque held over h.
-    rhs = build_closed_loop(geom, scenario.replace(mode="sampled")).rhs
-    t, xp, tau = ca.SX.sym("t"), ca.SX.sym("xp", 6), ca.SX.sym("tau", 3)
-    xp_next = rk_step(lambda tt, xx: rhs(tt, xx, tau), t, xp, scenario.h, TABLEAUS[scenario.integrator])
-    step = ca.Function("plant_step", [xp, tau, t], [xp_next], ["xp", "tau", "t"], ["xp_next"], {"cse": True})
+    # The sampled mode's plant: the same step ansmc.sim integrates, torque held over h.
+    step = build_closed_loop(geom, scenario.replace(mode="sampled")).plant_step
+    xp = ca.SX.sym("xp", 6)
     theta_a = model_functions(geom)["ik"](xp[:3])[0]
     output = ca.Function("plant_output", [xp], [theta_a, xp[3:]], ["xp"], ["theta_a", "dtheta_a"])
     return Group({"plant_step": step, "plant_output": output},
@@ -770,8 +767,8 @@ _BLOCKS = (("fk_step", "one Newton FK step"), ("reference", "reference θd, θ̇
            ("mass_matrix", "M(X)"), ("coriolis_matrix", "C(X, θ̇a)"), ("smc_step", "law: smc"),
            ("ansmc_pid_step", "law: ansmc_pid"), ("ansmc_itsm_step", "law: ansmc_itsm"),
            ("fk_6_newton", "generated `fk` (6 Newton steps; cold start alternative)"),
-           ("math_sin", "sin / sinf"), ("math_cos", "cos / cosf"), ("math_atan2", "atan2 / atan2f"),
-           ("math_exp", "exp / expf"), ("math_pow", "pow / powf"),
+           ("math_sin", "sin / sinf"), ("math_cos", "cos / cosf"), ("math_atan", "atan / atanf"),
+           ("math_exp", "exp / expf"), ("math_log", "log / logf"),
            ("math_sqrt", "sqrt / sqrtf, library call (float code inlines the FPU's vsqrt)"))
 
 

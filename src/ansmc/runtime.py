@@ -47,9 +47,11 @@ __all__ = [
 ]
 
 #: Flags of the shared library; ISO C mode and no FMA contraction, so the double
-#: build rounds like CasADi's own evaluation.
+#: build rounds like CasADi's own evaluation. -fno-math-errno changes no result
+#: (nothing reads errno) and lets sqrt compile to one instruction.
 #: -march=native is safe here: the library is built for, and cached on, this machine.
-COMPILE_FLAGS: tuple[str, ...] = ("-std=c99", "-O3", "-march=native", "-ffp-contract=off", "-fPIC", "-shared")
+COMPILE_FLAGS: tuple[str, ...] = ("-std=c99", "-O3", "-march=native", "-ffp-contract=off", "-fno-math-errno",
+                                  "-fPIC", "-shared")
 _DTYPES = {"double": np.float64, "float": np.float32}
 
 

@@ -42,7 +42,7 @@ int ansmc_table_i_reference_casadi_real_size(void);
  *   res[2] ddtheta_d  3x1   desired joint accelerations [rad/s^2]
  *
  * Work: SZ_ARG 1, SZ_RES 3, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 28 local reals (112 B).
- * Operations: 173 = 165 arithmetic (32 add, 15 div, 82 mul, 9 sq, 27 sub) + 8 math (3 atan2, 1 cos, 1 sin, 3 sqrt) + 0 other.
+ * Operations: 200 = 186 arithmetic (35 add, 9 div, 100 mul, 9 sq, 27 sub, 6 twice) + 8 math (3 atan, 1 cos, 1 sin, 3 sqrt) + 6 other (3 copysign, 3 lt).
  */
 #define ansmc_table_i_reference_SZ_ARG 1
 #define ansmc_table_i_reference_SZ_RES 3

@@ -41,8 +41,8 @@ int ansmc_table_i_plant_casadi_real_size(void);
  *   arg[2] t          1x1   time of the sample [s]
  *   res[0] xp_next    6x1   plant state one step h later [as xp]
  *
- * Work: SZ_ARG 3, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 222 local reals (1776 B).
- * Operations: 5753 = 5669 arithmetic (1259 add, 252 div, 3126 mul, 84 sq, 918 sub, 30 twice) + 42 math (12 cos, 12 sin, 18 sqrt) + 42 other (18 if_else_zero, 6 le, 18 sign).
+ * Work: SZ_ARG 3, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 190 local reals (1520 B).
+ * Operations: 4304 = 4230 arithmetic (898 add, 96 div, 2457 mul, 84 sq, 623 sub, 72 twice) + 32 math (7 cos, 7 sin, 18 sqrt) + 42 other (18 if_else_zero, 6 le, 18 sign).
  */
 #define ansmc_table_i_plant_step_SZ_ARG 3
 #define ansmc_table_i_plant_step_SZ_RES 1
@@ -70,8 +70,8 @@ void ansmc_table_i_plant_step_decref(void);
  *   res[0] theta_a    3x1   active joint angles (absolute) [rad]
  *   res[1] dtheta_a   3x1   active joint rates [rad/s]
  *
- * Work: SZ_ARG 1, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 15 local reals (120 B).
- * Operations: 92 = 84 arithmetic (18 add, 6 div, 33 mul, 9 sq, 18 sub) + 8 math (3 atan2, 1 cos, 1 sin, 3 sqrt) + 0 other.
+ * Work: SZ_ARG 1, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 18 local reals (144 B).
+ * Operations: 113 = 99 arithmetic (21 add, 6 div, 42 mul, 9 sq, 18 sub, 3 twice) + 8 math (3 atan, 1 cos, 1 sin, 3 sqrt) + 6 other (3 copysign, 3 lt).
  */
 #define ansmc_table_i_plant_output_SZ_ARG 1
 #define ansmc_table_i_plant_output_SZ_RES 2

@@ -49,8 +49,8 @@ int ansmc_table_i_ansmc_itsm_casadi_real_size(void);
  *   res[2] s          3x1   sliding variable [rad/s]
  *   res[3] f_hat      3x1   neural network estimate of the lumped uncertainty (zeros for smc) [N m]
  *
- * Work: SZ_ARG 8, SZ_RES 4, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 30 local reals (240 B).
- * Operations: 277 = 213 arithmetic (76 add, 3 div, 109 mul, 1 neg, 6 sq, 18 sub) + 13 math (7 exp, 6 pow) + 51 other (6 fabs, 21 if_else_zero, 9 lt, 9 not, 6 sign).
+ * Work: SZ_ARG 8, SZ_RES 4, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 29 local reals (232 B).
+ * Operations: 274 = 210 arithmetic (76 add, 4 div, 116 mul, 1 neg, 6 sq, 6 sub, 1 twice) + 11 math (8 exp, 3 log) + 53 other (6 fabs, 1 fmax, 1 fmin, 21 if_else_zero, 9 lt, 9 not, 6 sign).
  */
 #define ansmc_table_i_ansmc_itsm_rate_SZ_ARG 8
 #define ansmc_table_i_ansmc_itsm_rate_SZ_RES 4
@@ -88,8 +88,8 @@ void ansmc_table_i_ansmc_itsm_rate_decref(void);
  *   res[2] s          3x1   sliding variable [rad/s]
  *   res[3] f_hat      3x1   neural network estimate of the lumped uncertainty (zeros for smc) [N m]
  *
- * Work: SZ_ARG 9, SZ_RES 4, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 46 local reals (368 B).
- * Operations: 331 = 267 arithmetic (103 add, 3 div, 136 mul, 1 neg, 6 sq, 18 sub) + 13 math (7 exp, 6 pow) + 51 other (6 fabs, 21 if_else_zero, 9 lt, 9 not, 6 sign).
+ * Work: SZ_ARG 9, SZ_RES 4, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 47 local reals (376 B).
+ * Operations: 328 = 264 arithmetic (103 add, 4 div, 143 mul, 1 neg, 6 sq, 6 sub, 1 twice) + 11 math (8 exp, 3 log) + 53 other (6 fabs, 1 fmax, 1 fmin, 21 if_else_zero, 9 lt, 9 not, 6 sign).
  */
 #define ansmc_table_i_ansmc_itsm_step_SZ_ARG 9
 #define ansmc_table_i_ansmc_itsm_step_SZ_RES 4

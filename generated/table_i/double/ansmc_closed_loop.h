@@ -41,8 +41,8 @@ int ansmc_table_i_closed_loop_casadi_real_size(void);
  *   res[0] x_next     6x1   closed-loop state one step h later [as x]
  *   res[1] log        24x1  signals at (t, x), 3 each: theta_a, dtheta_a, theta_d, dtheta_d, tau, s, f_hat, f_true [rad, rad/s, rad, rad/s, N m, rad/s, N m, N m]
  *
- * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 279 local reals (2232 B).
- * Operations: 7418 = 7265 arithmetic (1667 add, 342 div, 3972 mul, 138 sq, 1116 sub, 30 twice) + 93 math (21 atan2, 18 cos, 18 sin, 36 sqrt) + 60 other (18 if_else_zero, 6 le, 36 sign).
+ * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 326 local reals (2608 B).
+ * Operations: 6287 = 6112 arithmetic (1350 add, 153 div, 3483 mul, 138 sq, 880 sub, 108 twice) + 73 math (21 atan, 8 cos, 8 sin, 36 sqrt) + 102 other (21 copysign, 18 if_else_zero, 6 le, 21 lt, 36 sign).
  */
 #define ansmc_table_i_smc_closed_loop_step_SZ_ARG 2
 #define ansmc_table_i_smc_closed_loop_step_SZ_RES 2
@@ -71,8 +71,8 @@ void ansmc_table_i_smc_closed_loop_step_decref(void);
  *   res[0] x_next     33x1  closed-loop state one step h later [as x]
  *   res[1] log        24x1  signals at (t, x), 3 each: theta_a, dtheta_a, theta_d, dtheta_d, tau, s, f_hat, f_true [rad, rad/s, rad, rad/s, N m, rad/s, N m, N m]
  *
- * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 422 local reals (3376 B).
- * Operations: 9347 = 9056 arithmetic (2429 add, 342 div, 4887 mul, 6 neg, 174 sq, 1188 sub, 30 twice) + 135 math (21 atan2, 18 cos, 42 exp, 18 sin, 36 sqrt) + 156 other (18 fabs, 78 if_else_zero, 6 le, 18 lt, 36 sign).
+ * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 493 local reals (3944 B).
+ * Operations: 8180 = 7885 arithmetic (2112 add, 159 div, 4440 mul, 6 neg, 174 sq, 880 sub, 114 twice) + 85 math (21 atan, 8 cos, 12 exp, 8 sin, 36 sqrt) + 210 other (21 copysign, 18 fabs, 6 fmax, 6 fmin, 78 if_else_zero, 6 le, 39 lt, 36 sign).
  */
 #define ansmc_table_i_ansmc_pid_closed_loop_step_SZ_ARG 2
 #define ansmc_table_i_ansmc_pid_closed_loop_step_SZ_RES 2
@@ -101,8 +101,8 @@ void ansmc_table_i_ansmc_pid_closed_loop_step_decref(void);
  *   res[0] x_next     33x1  closed-loop state one step h later [as x]
  *   res[1] log        24x1  signals at (t, x), 3 each: theta_a, dtheta_a, theta_d, dtheta_d, tau, s, f_hat, f_true [rad, rad/s, rad, rad/s, N m, rad/s, N m, N m]
  *
- * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 432 local reals (3456 B).
- * Operations: 9653 = 9164 arithmetic (2465 add, 360 div, 4941 mul, 6 neg, 174 sq, 1188 sub, 30 twice) + 153 math (21 atan2, 18 cos, 42 exp, 18 pow, 18 sin, 36 sqrt) + 336 other (36 fabs, 150 if_else_zero, 6 le, 54 lt, 36 not, 54 sign).
+ * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 506 local reals (4048 B).
+ * Operations: 8522 = 8011 arithmetic (2148 add, 177 div, 4512 mul, 6 neg, 174 sq, 880 sub, 114 twice) + 121 math (21 atan, 8 cos, 30 exp, 18 log, 8 sin, 36 sqrt) + 390 other (21 copysign, 36 fabs, 6 fmax, 6 fmin, 150 if_else_zero, 6 le, 75 lt, 36 not, 54 sign).
  */
 #define ansmc_table_i_ansmc_itsm_closed_loop_step_SZ_ARG 2
 #define ansmc_table_i_ansmc_itsm_closed_loop_step_SZ_RES 2

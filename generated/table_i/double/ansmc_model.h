@@ -40,8 +40,8 @@ int ansmc_table_i_model_casadi_real_size(void);
  *   res[0] theta_a    3x1   active joint angles (absolute) [rad]
  *   res[1] theta_p    3x1   passive joint angles (relative to the active link) [rad]
  *
- * Work: SZ_ARG 1, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 19 local reals (152 B).
- * Operations: 95 = 84 arithmetic (18 add, 6 div, 33 mul, 9 sq, 18 sub) + 11 math (6 atan2, 1 cos, 1 sin, 3 sqrt) + 0 other.
+ * Work: SZ_ARG 1, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 22 local reals (176 B).
+ * Operations: 131 = 108 arithmetic (24 add, 9 div, 45 mul, 9 sq, 18 sub, 3 twice) + 11 math (6 atan, 1 cos, 1 sin, 3 sqrt) + 12 other (6 copysign, 6 lt).
  */
 #define ansmc_table_i_ik_SZ_ARG 1
 #define ansmc_table_i_ik_SZ_RES 2
@@ -69,8 +69,8 @@ void ansmc_table_i_ik_decref(void);
  *   arg[1] dtheta_a   3x1   active joint rates [rad/s]
  *   res[0] dX         3x1   platform velocity (dx, dy, dphi) [m/s, m/s, rad/s]
  *
- * Work: SZ_ARG 2, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 27 local reals (216 B).
- * Operations: 184 = 179 arithmetic (21 add, 15 div, 93 mul, 9 sq, 41 sub) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
+ * Work: SZ_ARG 2, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 28 local reals (224 B).
+ * Operations: 190 = 185 arithmetic (21 add, 12 div, 99 mul, 9 sq, 41 sub, 3 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
  */
 #define ansmc_table_i_velocity_map_SZ_ARG 2
 #define ansmc_table_i_velocity_map_SZ_RES 1
@@ -98,7 +98,7 @@ void ansmc_table_i_velocity_map_decref(void);
  *   res[0] M          3x3   mass matrix, symmetric positive definite [kg m^2, column-major]
  *
  * Work: SZ_ARG 1, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 45 local reals (360 B).
- * Operations: 343 = 338 arithmetic (65 add, 18 div, 192 mul, 9 sq, 54 sub) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
+ * Operations: 355 = 350 arithmetic (65 add, 15 div, 201 mul, 9 sq, 54 sub, 6 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
  */
 #define ansmc_table_i_mass_matrix_SZ_ARG 1
 #define ansmc_table_i_mass_matrix_SZ_RES 1
@@ -126,8 +126,8 @@ void ansmc_table_i_mass_matrix_decref(void);
  *   arg[1] dtheta_a   3x1   active joint rates [rad/s]
  *   res[0] C          3x3   Coriolis matrix; dM/dt - 2C is skew-symmetric [kg m^2/s, column-major]
  *
- * Work: SZ_ARG 2, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 98 local reals (784 B).
- * Operations: 711 = 706 arithmetic (135 add, 33 div, 405 mul, 9 sq, 124 sub) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
+ * Work: SZ_ARG 2, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 93 local reals (744 B).
+ * Operations: 759 = 754 arithmetic (135 add, 15 div, 465 mul, 9 sq, 124 sub, 6 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
  */
 #define ansmc_table_i_coriolis_matrix_SZ_ARG 2
 #define ansmc_table_i_coriolis_matrix_SZ_RES 1
@@ -156,8 +156,8 @@ void ansmc_table_i_coriolis_matrix_decref(void);
  *   arg[2] tau        3x1   active joint torques [N m]
  *   res[0] ddtheta_a  3x1   active joint accelerations [rad/s^2]
  *
- * Work: SZ_ARG 3, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 112 local reals (896 B).
- * Operations: 890 = 885 arithmetic (184 add, 42 div, 504 mul, 12 sq, 143 sub) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
+ * Work: SZ_ARG 3, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 113 local reals (904 B).
+ * Operations: 928 = 923 arithmetic (189 add, 16 div, 564 mul, 12 sq, 135 sub, 7 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
  */
 #define ansmc_table_i_forward_dynamics_SZ_ARG 3
 #define ansmc_table_i_forward_dynamics_SZ_RES 1
@@ -186,8 +186,8 @@ void ansmc_table_i_forward_dynamics_decref(void);
  *   arg[2] ddtheta_a  3x1   active joint accelerations [rad/s^2]
  *   res[0] tau        3x1   active joint torques [N m]
  *
- * Work: SZ_ARG 3, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 111 local reals (888 B).
- * Operations: 849 = 844 arithmetic (190 add, 33 div, 486 mul, 9 sq, 126 sub) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
+ * Work: SZ_ARG 3, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 113 local reals (904 B).
+ * Operations: 900 = 895 arithmetic (190 add, 15 div, 549 mul, 9 sq, 126 sub, 6 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
  */
 #define ansmc_table_i_inverse_dynamics_SZ_ARG 3
 #define ansmc_table_i_inverse_dynamics_SZ_RES 1
@@ -216,7 +216,7 @@ void ansmc_table_i_inverse_dynamics_decref(void);
  *   res[0] T          1x1   kinetic energy 1/2 dtheta_a' M dtheta_a [J]
  *
  * Work: SZ_ARG 2, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 52 local reals (416 B).
- * Operations: 366 = 361 arithmetic (73 add, 18 div, 207 mul, 9 sq, 54 sub) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
+ * Operations: 378 = 373 arithmetic (73 add, 15 div, 216 mul, 9 sq, 54 sub, 6 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
  */
 #define ansmc_table_i_kinetic_energy_SZ_ARG 2
 #define ansmc_table_i_kinetic_energy_SZ_RES 1
@@ -244,8 +244,8 @@ void ansmc_table_i_kinetic_energy_decref(void);
  *   arg[1] X          3x1   platform pose (x, y, phi) [m, m, rad]
  *   res[0] X_next     3x1   pose after one Newton step [m, m, rad]
  *
- * Work: SZ_ARG 2, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 30 local reals (240 B).
- * Operations: 214 = 200 arithmetic (27 add, 15 div, 105 mul, 9 sq, 44 sub) + 14 math (3 atan2, 4 cos, 4 sin, 3 sqrt) + 0 other.
+ * Work: SZ_ARG 2, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 32 local reals (256 B).
+ * Operations: 235 = 215 arithmetic (30 add, 15 div, 114 mul, 9 sq, 44 sub, 3 twice) + 14 math (3 atan, 4 cos, 4 sin, 3 sqrt) + 6 other (3 copysign, 3 lt).
  */
 #define ansmc_table_i_fk_step_SZ_ARG 2
 #define ansmc_table_i_fk_step_SZ_RES 1
@@ -274,8 +274,8 @@ void ansmc_table_i_fk_step_decref(void);
  *   res[0] X          3x1   platform pose (x, y, phi) [m, m, rad]
  *   res[1] residual   1x1   max |wrap(theta_a - IK(X))| at the returned X: reject X if not small [rad]
  *
- * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 48 local reals (384 B).
- * Operations: 1369 = 1302 arithmetic (183 add, 96 div, 675 mul, 63 sq, 285 sub) + 62 math (21 atan2, 10 cos, 10 sin, 21 sqrt) + 5 other (3 fabs, 2 fmax).
+ * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 51 local reals (408 B).
+ * Operations: 1516 = 1407 arithmetic (204 add, 96 div, 738 mul, 63 sq, 285 sub, 21 twice) + 62 math (21 atan, 10 cos, 10 sin, 21 sqrt) + 47 other (21 copysign, 3 fabs, 2 fmax, 21 lt).
  */
 #define ansmc_table_i_fk_SZ_ARG 2
 #define ansmc_table_i_fk_SZ_RES 2

@@ -49,8 +49,8 @@ int ansmc_table_i_ansmc_pid_casadi_real_size(void);
  *   res[2] s          3x1   sliding variable [rad/s]
  *   res[3] f_hat      3x1   neural network estimate of the lumped uncertainty (zeros for smc) [N m]
  *
- * Work: SZ_ARG 8, SZ_RES 4, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 30 local reals (120 B).
- * Operations: 208 = 189 arithmetic (67 add, 97 mul, 1 neg, 6 sq, 18 sub) + 7 math (7 exp) + 12 other (3 fabs, 3 if_else_zero, 3 lt, 3 sign).
+ * Work: SZ_ARG 8, SZ_RES 4, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 28 local reals (112 B).
+ * Operations: 196 = 180 arithmetic (67 add, 1 div, 98 mul, 1 neg, 6 sq, 6 sub, 1 twice) + 2 math (2 exp) + 14 other (3 fabs, 1 fmax, 1 fmin, 3 if_else_zero, 3 lt, 3 sign).
  */
 #define ansmc_table_i_ansmc_pid_rate_SZ_ARG 8
 #define ansmc_table_i_ansmc_pid_rate_SZ_RES 4
@@ -88,8 +88,8 @@ void ansmc_table_i_ansmc_pid_rate_decref(void);
  *   res[2] s          3x1   sliding variable [rad/s]
  *   res[3] f_hat      3x1   neural network estimate of the lumped uncertainty (zeros for smc) [N m]
  *
- * Work: SZ_ARG 9, SZ_RES 4, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 46 local reals (184 B).
- * Operations: 262 = 243 arithmetic (94 add, 124 mul, 1 neg, 6 sq, 18 sub) + 7 math (7 exp) + 12 other (3 fabs, 3 if_else_zero, 3 lt, 3 sign).
+ * Work: SZ_ARG 9, SZ_RES 4, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 47 local reals (188 B).
+ * Operations: 250 = 234 arithmetic (94 add, 1 div, 125 mul, 1 neg, 6 sq, 6 sub, 1 twice) + 2 math (2 exp) + 14 other (3 fabs, 1 fmax, 1 fmin, 3 if_else_zero, 3 lt, 3 sign).
  */
 #define ansmc_table_i_ansmc_pid_step_SZ_ARG 9
 #define ansmc_table_i_ansmc_pid_step_SZ_RES 4

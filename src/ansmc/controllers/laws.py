@@ -15,8 +15,9 @@ Only SX operations are used, so the same functions can be code-generated to C.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from functools import partial
 from types import MappingProxyType
 
 import casadi as ca
@@ -31,6 +32,8 @@ INPUT_NAMES: tuple[str, ...] = (
     "xc", "theta_d", "dtheta_d", "ddtheta_d", "theta_a", "dtheta_a", "M_hat", "C_hat",
 )
 OUTPUT_NAMES: tuple[str, ...] = ("tau", "dxc", "s", "f_hat")
+#: How a law sees the controller's model: ``a -> M_hat a`` or ``b -> C_hat b``, (3,) -> (3,).
+Product = Callable[[ca.SX], ca.SX]
 
 
 @dataclass(frozen=True, eq=False)
@@ -57,6 +60,11 @@ class Controller:
     step : casadi.Function
         Same inputs plus the sample time ``h`` (s) -> ``(tau, xc_next, s, f_hat)`` with
         xc_next = xc + h·dxc.
+    law : callable
+        The SX expressions behind ``rate``, with the model entering as products:
+        ``law(xc, theta_d, dtheta_d, ddtheta_d, theta_a, dtheta_a, M_hat_times, C_hat_times)
+        -> (tau, dxc, s, f_hat)`` with ``M_hat_times(a) = M_hat a`` (:data:`Product`). A closed
+        loop that forms ``C_hat b`` more cheaply than ``C_hat`` itself builds on this.
     """
 
     name: str
@@ -65,6 +73,7 @@ class Controller:
     layout: Mapping[str, slice]
     rate: ca.Function
     step: ca.Function
+    law: Callable[..., tuple[ca.SX, ca.SX, ca.SX, ca.SX]]
 
     def initial_state(self) -> NDArray[np.float64]:
         """Controller state at t = 0: integrals 0, Ŵ(0) = W0·eye(L, 3), K̂(0) = K0.
@@ -115,6 +124,38 @@ def _surface(gains: Gains, e: ca.SX, de: ca.SX, z: ca.SX) -> surfaces.Surface:
     return surfaces.linear(e, de, gains)
 
 
+def _law(gains: Gains, layout: Mapping[str, slice], xc: ca.SX, theta_d: ca.SX, dtheta_d: ca.SX,
+         ddtheta_d: ca.SX, theta_a: ca.SX, dtheta_a: ca.SX, M_hat_times: Product,
+         C_hat_times: Product) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
+    """``(tau, dxc, s, f_hat)`` of the control law as SX, the model entering as products."""
+    e, de = theta_d - theta_a, dtheta_d - dtheta_a
+    integral = xc[layout["integral"]] if layout else ca.SX(0, 1)
+    surf = _surface(gains, e, de, integral)
+    s = de + surf.rho
+
+    if layout:  # neural controllers: f̂ = Ŵᵀσ, adaptive K̂ (eqs. 17-20)
+        W = ca.reshape(xc[layout["W"]], gains.rbf.n_nodes, _N)
+        K = xc[layout["K"]]
+        sig = rbf.sigma(ca.vertcat(e, de), gains.rbf)
+        f_hat = rbf.output(W, sig)
+        W_dot = rbf.weight_rate(sig, s, gains.rbf)
+        dxc = ca.vertcat(surf.z_dot, ca.vec(W_dot), adaptive.gain_rate(s, gains.adapt))
+        switching = K * ca.sign(s)
+    else:
+        f_hat = ca.SX.zeros(_N, 1)
+        dxc = ca.SX(0, 1)
+        switching = ca.DM(gains.kappa) * ca.sign(s)
+
+    tau = (
+        M_hat_times(ddtheta_d + surf.rho_dot)
+        + C_hat_times(dtheta_d + surf.rho)
+        + f_hat
+        + switching
+        + ca.DM(gains.H) * s
+    )
+    return tau, dxc, s, f_hat
+
+
 def make_controller(name: str, gains: Gains | None = None) -> Controller:
     """Build controller ``name`` with ``gains`` (Table II defaults when None).
 
@@ -142,39 +183,14 @@ def make_controller(name: str, gains: Gains | None = None) -> Controller:
     layout = _layout(gains)
     n_state = sum(sl.stop - sl.start for sl in layout.values())
 
+    law = partial(_law, gains, layout)
     xc = ca.SX.sym("xc", n_state, 1)
     theta_d, dtheta_d, ddtheta_d, theta_a, dtheta_a = (
         ca.SX.sym(key, _N) for key in INPUT_NAMES[1:6]
     )
     M_hat, C_hat = ca.SX.sym("M_hat", _N, _N), ca.SX.sym("C_hat", _N, _N)
-    e, de = theta_d - theta_a, dtheta_d - dtheta_a
-
-    integral = xc[layout["integral"]] if layout else ca.SX(0, 1)
-    surf = _surface(gains, e, de, integral)
-    s = de + surf.rho
-
-    if layout:  # neural controllers: f̂ = Ŵᵀσ, adaptive K̂ (eqs. 17-20)
-        W = ca.reshape(xc[layout["W"]], gains.rbf.n_nodes, _N)
-        K = xc[layout["K"]]
-        sig = rbf.sigma(ca.vertcat(e, de), gains.rbf)
-        f_hat = rbf.output(W, sig)
-        W_dot = rbf.weight_rate(sig, s, gains.rbf)
-        dxc = ca.vertcat(surf.z_dot, ca.vec(W_dot), adaptive.gain_rate(s, gains.adapt))
-        switching = K * ca.sign(s)
-    else:
-        f_hat = ca.SX.zeros(_N, 1)
-        dxc = ca.SX(0, 1)
-        switching = ca.DM(gains.kappa) * ca.sign(s)
-
-    tau = (
-        ca.mtimes(M_hat, ddtheta_d + surf.rho_dot)
-        + ca.mtimes(C_hat, dtheta_d + surf.rho)
-        + f_hat
-        + switching
-        + ca.DM(gains.H) * s
-    )
-
     inputs = [xc, theta_d, dtheta_d, ddtheta_d, theta_a, dtheta_a, M_hat, C_hat]
+    tau, dxc, s, f_hat = law(*inputs[:6], lambda a: ca.mtimes(M_hat, a), lambda b: ca.mtimes(C_hat, b))
     rate = ca.Function(
         f"{name}_rate", inputs, [tau, dxc, s, f_hat], list(INPUT_NAMES), list(OUTPUT_NAMES)
     )
@@ -186,4 +202,4 @@ def make_controller(name: str, gains: Gains | None = None) -> Controller:
         [*INPUT_NAMES, "h"],
         ["tau", "xc_next", "s", "f_hat"],
     )
-    return Controller(name, gains, n_state, MappingProxyType(layout), rate, step)
+    return Controller(name, gains, n_state, MappingProxyType(layout), rate, step, law)

@@ -8,9 +8,13 @@ least-squares fit of W* on σ(x(t)) over a run, SPEC §8).
 
 from __future__ import annotations
 
+import math
+
 import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from ansmc.leanmath import reciprocal
 
 from .gains import RBFParams
 
@@ -28,15 +32,58 @@ def sigma(x: ca.SX, params: RBFParams) -> ca.SX:
     Returns
     -------
     casadi.SX, shape (L, 1)
-        Activations, dimensionless, in (0, 1].
+        Activations, dimensionless, in (0, 1] (to within a few ulp).
     """
     inv_b2 = 1.0 / params.width**2
     # Each centre is z_j (1, ..., 1), so ||x - z_j||^2 = ||x||^2 - 2 z_j sum(x) + n z_j^2:
     # the two sums are shared by all nodes (fewer operations in the generated code).
     n = x.shape[0]
     norm2, total = ca.sumsqr(x), ca.sum1(x)
-    return ca.vertcat(*[ca.exp((2.0 * z * inv_b2) * total - inv_b2 * norm2 - n * z * z * inv_b2)
-                        for z in params.centers])
+    z = params.centers
+
+    def exponent(j: int) -> ca.SX:
+        return (2.0 * z[j] * inv_b2) * total - inv_b2 * norm2 - n * z[j] * z[j] * inv_b2
+
+    if not _recurrence_applies(params, n):
+        return ca.vertcat(*[ca.exp(exponent(j)) for j in range(len(z))])
+    # Equally spaced centres: neighbours differ by the factor exp(2 dz sum(x) / b^2) times a
+    # constant, so two exp calls serve all L nodes. Walking out from the middle node keeps
+    # every product within range; the clamp (inactive unless every activation underflows
+    # anyway, see _recurrence_applies) keeps the factor finite.
+    mid, dz = len(z) // 2, z[1] - z[0]
+    up = ca.exp(ca.fmax(ca.fmin((2.0 * dz * inv_b2) * total, _CLAMP), -_CLAMP))
+    down = reciprocal(up)
+    sig: list[ca.SX] = [ca.SX(0)] * len(z)
+    sig[mid] = ca.exp(exponent(mid))
+    for j in range(mid + 1, len(z)):
+        sig[j] = sig[j - 1] * up * math.exp(-n * inv_b2 * (z[j] ** 2 - z[j - 1] ** 2))
+    for j in range(mid - 1, -1, -1):
+        sig[j] = sig[j + 1] * down * math.exp(-n * inv_b2 * (z[j] ** 2 - z[j + 1] ** 2))
+    return ca.vertcat(*sig)
+
+
+#: |exponent| of the neighbour factor beyond which it is clamped (exp(700) is finite).
+_CLAMP = 700.0
+
+
+def _recurrence_applies(params: RBFParams, n: int) -> bool:
+    """Whether :func:`sigma` may use the two-exp recurrence for these parameters.
+
+    It needs equally spaced centres, a middle node that does not underflow while
+    an input sits on the farthest centre (half span <= 10 b sqrt(6/n): exponent
+    >= -600), and a clamp that only bites when every activation is below the
+    smallest double (b >= |dz|: then the clamped sum(x) >= 350 b^2/|dz| puts each
+    exponent below -350^2/n).
+    """
+    z = params.centers
+    if len(z) < 3:
+        return False
+    dz = z[1] - z[0]
+    scale = max(abs(v) for v in z)
+    uniform = all(abs((z[j + 1] - z[j]) - dz) <= 1e-15 * scale for j in range(len(z) - 1))
+    half_span = abs(dz) * (len(z) // 2)
+    b = params.width
+    return uniform and dz != 0.0 and half_span <= 10.0 * b * math.sqrt(6.0 / n) and b >= abs(dz)
 
 
 def output(W: ca.SX, sig: ca.SX) -> ca.SX:

@@ -87,9 +87,12 @@ def itsm(e: ca.SX, de: ca.SX, z: ca.SX, gains: ITSMGains) -> Surface:
     large = abs_e > 1.0
     m = ca.if_else(large, gains.p, gains.q)
     n = ca.if_else(large, gains.l, gains.r)
-    pow_m = abs_e**m
+    # |e|^k as exp(k log|e|): one log shared by both powers, and log + exp cost
+    # less than pow in the generated code; log 0 = -inf gives exactly 0.
+    log_e = ca.log(abs_e)
+    pow_m = ca.exp(m * log_e)
     term_m = pow_m * sgn_e
-    term_n = abs_e**n * sgn_e
+    term_n = ca.exp(n * log_e) * sgn_e
     # max(|e|, eps)^(m-1) without a second pow: |e|^m / |e| above eps; below it
     # m = q (eps < 1), so the value is the constant eps^(q-1). The division in
     # the branch not taken (0/0 at e = 0) is discarded by the select.

@@ -27,13 +27,17 @@ provides the Newton FK that maps measured joint angles to X.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable
 
 import casadi as ca
 
 from ansmc.geometry import Geometry
 from ansmc.kinematics import Leg, leg_angles, leg_ik
+from ansmc import leanmath
+from ansmc.leanmath import reciprocal
 
-__all__ = ["ModelTerms", "model_terms", "model_functions", "fk_functions", "inverse3", "time_derivative"]
+__all__ = ["ModelTerms", "model_terms", "model_functions", "fk_functions", "inverse3", "solve_symmetric3",
+           "time_derivative"]
 
 
 @dataclass(frozen=True)
@@ -42,7 +46,8 @@ class ModelTerms:
 
     Attributes: ``X`` (3), ``dtheta_a`` (3) symbols; ``theta_a``, ``theta_p`` (3);
     ``J_X`` (3, 3) with ``dX = J_X dtheta_a``; ``M`` (3, 3), kg m^2; ``C`` (3, 3),
-    kg m^2/s; ``legs``: closed-form IK of each leg.
+    kg m^2/s; ``coriolis_times(w)``: ``C w`` (3,) for any (3,) w, cheaper than
+    ``C @ w``; ``legs``: closed-form IK of each leg.
     """
 
     X: ca.SX
@@ -52,6 +57,7 @@ class ModelTerms:
     J_X: ca.SX
     M: ca.SX
     C: ca.SX
+    coriolis_times: Callable[[ca.SX], ca.SX]
     legs: tuple[Leg, ...]
 
 
@@ -73,7 +79,27 @@ def inverse3(A: ca.SX) -> ca.SX:
             c1, c2 = [k for k in range(3) if k != c]
             cof[r, c] = (-1) ** (r + c) * (A[r1, c1] * A[r2, c2] - A[r1, c2] * A[r2, c1])
     det = A[0, 0] * cof[0, 0] + A[0, 1] * cof[0, 1] + A[0, 2] * cof[0, 2]
+    # cof / det entry by entry (CasADi turns the product into divisions): near a parallel
+    # singularity this keeps B^-1 within 0.5 ulp, which the float build needs.
     return cof.T * (1.0 / det)
+
+
+def solve_symmetric3(A: ca.SX, b: ca.SX) -> ca.SX:
+    """``A^-1 b`` for a symmetric 3x3 A by its adjugate: six cofactors, one division.
+
+    For the mass matrix (symmetric positive definite, well conditioned away from
+    singular poses); cheaper than ``casadi.solve``, which divides by every pivot.
+    """
+    c00 = A[1, 1] * A[2, 2] - A[1, 2] * A[1, 2]
+    c01 = A[0, 2] * A[1, 2] - A[0, 1] * A[2, 2]
+    c02 = A[0, 1] * A[1, 2] - A[0, 2] * A[1, 1]
+    c11 = A[0, 0] * A[2, 2] - A[0, 2] * A[0, 2]
+    c12 = A[0, 1] * A[0, 2] - A[0, 0] * A[1, 2]
+    c22 = A[0, 0] * A[1, 1] - A[0, 1] * A[0, 1]
+    inv_det = reciprocal(A[0, 0] * c00 + A[0, 1] * c01 + A[0, 2] * c02)
+    return ca.vertcat(c00 * b[0] + c01 * b[1] + c02 * b[2],
+                      c01 * b[0] + c11 * b[1] + c12 * b[2],
+                      c02 * b[0] + c12 * b[1] + c22 * b[2]) * inv_det
 
 
 def _cross_row(leg: Leg, ux: ca.SX, uy: ca.SX) -> ca.SX:
@@ -98,7 +124,7 @@ def model_terms(geom: Geometry) -> ModelTerms:
     v = ca.SX.sym("dtheta_a", 3)
     cos_phi, sin_phi = ca.cos(X[2]), ca.sin(X[2])
     legs = tuple(leg_ik(ca, geom, i, X[0], X[1], cos_phi, sin_phi) for i in range(3))
-    inv_sp = [1.0 / leg.sin_p for leg in legs]
+    inv_sp = [reciprocal(leg.sin_p) for leg in legs]
 
     # Velocity map A dtheta_a = B dX, A = diag(l1 sin theta_p): J_X = B^-1 A
     B = ca.vertcat(*[_cross_row(leg, leg.up_x, leg.up_y) for leg in legs])
@@ -114,37 +140,48 @@ def model_terms(geom: Geometry) -> ModelTerms:
     dpsi = [g[i] @ v for i in range(3)]
     dtheta_p = [dpsi[i] - v[i] for i in range(3)]
 
-    # Their time derivatives
-    dA = ca.diag(ca.vertcat(*[act.length * leg.cos_p * dtheta_p[i] for i, leg in enumerate(legs)]))
+    # Their time derivatives, as products with a vector w: C is only ever needed
+    # as C w (plant and controllers), and forming it costs twice as much.
+    dA = ca.vertcat(*[act.length * leg.cos_p * dtheta_p[i] for i, leg in enumerate(legs)])
     dB = ca.vertcat(*[_cross_row_rate(leg, leg.up_x, leg.up_y, dpsi[i], dphi) for i, leg in enumerate(legs)])
-    dJ_X = B_inv @ (dA - dB @ J_X)
-    dg = []
-    for i, leg in enumerate(legs):
-        da = _cross_row_rate(leg, leg.ua_x, leg.ua_y, v[i], dphi)
-        d_inv_sp = -leg.cos_p * dtheta_p[i] * inv_sp[i] * inv_sp[i]
-        dg.append(-(1.0 / pas.length) * ((da @ J_X + a_rows[i] @ dJ_X) * inv_sp[i] + aJ[i] * d_inv_sp))
+    da = [_cross_row_rate(leg, leg.ua_x, leg.ua_y, v[i], dphi) for i, leg in enumerate(legs)]
+    d_inv_sp = [-leg.cos_p * dtheta_p[i] * inv_sp[i] * inv_sp[i] for i, leg in enumerate(legs)]
 
-    # Platform: M_P = diag(m, m, I) in X coordinates, constant
+    # Platform: M_P = diag(m, m, I) in X coordinates, constant.
     M_P = ca.diag(ca.DM([plat.mass, plat.mass, plat.inertia]))
-    M = J_X.T @ M_P @ J_X
-    C = J_X.T @ M_P @ dJ_X
-
     # Legs in (theta_a_i, psi_i): the active link turns about A_i, the passive
     # link is the second link of a 2R arm.
     m_a_eff = act.inertia + act.mass * act.com ** 2 + pas.mass * act.length ** 2
     m_p_eff = pas.inertia + pas.mass * pas.com ** 2
     coupling = pas.mass * act.length * pas.com
+    M = J_X.T @ M_P @ J_X
     for i, leg in enumerate(legs):
         e_i = ca.DM.zeros(1, 3)
         e_i[i] = 1.0
         G = ca.vertcat(e_i, g[i])
-        dG = ca.vertcat(ca.DM.zeros(1, 3), dg[i])
         M_leg = ca.vertcat(ca.horzcat(m_a_eff, coupling * leg.cos_p),
                            ca.horzcat(coupling * leg.cos_p, m_p_eff))
-        h = coupling * leg.sin_p
-        C_leg = ca.vertcat(ca.horzcat(0, -h * dpsi[i]), ca.horzcat(h * v[i], 0))
         M += G.T @ M_leg @ G
-        C += G.T @ (M_leg @ dG + C_leg @ G)
+
+    def coriolis_times(w: ca.SX) -> ca.SX:
+        """``C w`` without forming C: dJ_X w = B^-1 (dA w - dB J_X w), and so on."""
+        Jw = J_X @ w
+        dJw = B_inv @ (dA * w - dB @ Jw)
+        out = J_X.T @ (M_P @ dJw)
+        for i, leg in enumerate(legs):
+            gw = g[i] @ w
+            # (a_i J_X) w = -l2 sin(theta_p) g_i w
+            aJw = -pas.length * leg.sin_p * gw
+            dgw = -(1.0 / pas.length) * ((da[i] @ Jw + a_rows[i] @ dJw) * inv_sp[i] + aJw * d_inv_sp[i])
+            h = coupling * leg.sin_p
+            # M_leg dG w + C_leg G w, with G w = [w_i; g_i w] and dG w = [0; dg_i w]
+            y0 = coupling * leg.cos_p * dgw - h * dpsi[i] * gw
+            y1 = m_p_eff * dgw + h * v[i] * w[i]
+            out[i] += y0
+            out += g[i].T * y1
+        return out
+
+    C = ca.horzcat(*[coriolis_times(ca.DM.eye(3)[:, j]) for j in range(3)])
 
     # M is symmetric: keep the upper triangle and mirror it, so the lower one is
     # never computed (and M is symmetric to the bit).
@@ -152,7 +189,7 @@ def model_terms(geom: Geometry) -> ModelTerms:
     angles = [leg_angles(ca, leg) for leg in legs]
     theta_a = ca.vertcat(*[a[0] for a in angles])
     theta_p = ca.vertcat(*[a[1] for a in angles])
-    return ModelTerms(X, v, theta_a, theta_p, J_X, M, C, legs)
+    return ModelTerms(X, v, theta_a, theta_p, J_X, M, C, coriolis_times, legs)
 
 
 def model_functions(geom: Geometry, terms: ModelTerms | None = None) -> dict[str, ca.Function]:
@@ -173,7 +210,7 @@ def model_functions(geom: Geometry, terms: ModelTerms | None = None) -> dict[str
         ca.Function("velocity_map", [m.X, m.dtheta_a], [m.J_X @ m.dtheta_a], ["X", "dtheta_a"], ["dX"]),
         ca.Function("mass_matrix", [m.X], [m.M], ["X"], ["M"]),
         ca.Function("coriolis_matrix", [m.X, m.dtheta_a], [m.C], ["X", "dtheta_a"], ["C"]),
-        ca.Function("forward_dynamics", [m.X, m.dtheta_a, tau], [inverse3(m.M) @ (tau - bias)],
+        ca.Function("forward_dynamics", [m.X, m.dtheta_a, tau], [solve_symmetric3(m.M, tau - bias)],
                     ["X", "dtheta_a", "tau"], ["ddtheta_a"]),
         ca.Function("inverse_dynamics", [m.X, m.dtheta_a, ddtheta_a], [m.M @ ddtheta_a + bias],
                     ["X", "dtheta_a", "ddtheta_a"], ["tau"]),
@@ -195,7 +232,7 @@ def fk_functions(geom: Geometry, iterations: int = 6, terms: ModelTerms | None =
     theta_a = ca.SX.sym("theta_a", 3)
     # Angle difference wrapped to (-pi, pi] without evaluating IK's atan2.
     c, s = ca.cos(theta_a), ca.sin(theta_a)
-    diff = ca.vertcat(*[ca.atan2(s[i] * leg.ua_x - c[i] * leg.ua_y, c[i] * leg.ua_x + s[i] * leg.ua_y)
+    diff = ca.vertcat(*[leanmath.atan2(s[i] * leg.ua_x - c[i] * leg.ua_y, c[i] * leg.ua_x + s[i] * leg.ua_y)
                         for i, leg in enumerate(m.legs)])
     step = ca.Function("fk_step", [theta_a, m.X], [m.X + m.J_X @ diff], ["theta_a", "X"], ["X_next"])
     residual = ca.Function("fk_residual", [theta_a, m.X], [ca.mmax(ca.fabs(diff))])

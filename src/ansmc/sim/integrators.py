@@ -14,7 +14,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-__all__ = ["Tableau", "ODE5", "RK4", "TABLEAUS", "rk_step", "integrate"]
+__all__ = ["Tableau", "ODE5", "RK4", "TABLEAUS", "rk_step", "rk_step_offsets", "integrate"]
 
 
 @dataclass(frozen=True)
@@ -51,13 +51,22 @@ TABLEAUS = {"ode5": ODE5, "rk4": RK4}
 
 def rk_step(f: Callable[[Any, Any], Any], t: Any, x: Any, h: Any, tableau: Tableau = ODE5) -> Any:
     """One step ``x(t) -> x(t + h)`` of ``dx/dt = f(t, x)``."""
+    return rk_step_offsets(lambda dt, x_i: f(t + dt, x_i), x, h, tableau)
+
+
+def rk_step_offsets(f: Callable[[Any, Any], Any], x: Any, h: Any, tableau: Tableau = ODE5) -> Any:
+    """:func:`rk_step` with ``f(dt, x)`` called at the stage offsets ``dt = c_i h`` from t.
+
+    For right-hand sides that treat the offsets, constants when h is a number,
+    in their own way (:class:`ansmc.sim.harmonics.Harmonics`).
+    """
     k: list[Any] = []
     for c_i, a_i in zip(tableau.c, tableau.a):
         x_i = x
         for a_ij, k_j in zip(a_i, k):
             if a_ij != 0.0:
                 x_i = x_i + (h * a_ij) * k_j
-        k.append(f(t + c_i * h, x_i))
+        k.append(f(c_i * h, x_i))
     increment = 0.0
     for b_i, k_i in zip(tableau.b, k):
         if b_i != 0.0:

@@ -19,6 +19,7 @@ import numpy as np
 
 from ansmc import kinematics
 from ansmc.geometry import Geometry
+from ansmc.sim.harmonics import Harmonics
 
 __all__ = ["Circle", "joint_reference", "joint_reference_expr", "reference_legs", "trajectory_from_toml"]
 
@@ -55,11 +56,15 @@ class Circle:
     def centre_for(self, geom: Geometry) -> tuple[float, float]:
         return (geom.home[0], geom.home[1]) if self.center is None else self.center
 
-    def pose(self, xp: Any, geom: Geometry, t: Any) -> tuple[tuple[Any, Any, Any], ...]:
-        """``(X, dX, ddX)``, each a triple (x, y, phi) of xp scalars or arrays."""
+    def pose(self, xp: Any, geom: Geometry, t: Any,
+             harmonics: Harmonics | None = None) -> tuple[tuple[Any, Any, Any], ...]:
+        """``(X, dX, ddX)``, each a triple (x, y, phi) of xp scalars or arrays.
+
+        With ``harmonics`` (CasADi only), ``cos(w t)`` and ``sin(w t)`` are its symbols.
+        """
         cx, cy = self.centre_for(geom)
         r, w = self.radius, self.omega
-        c, s = xp.cos(w * t), xp.sin(w * t)
+        c, s = harmonics.cos_sin(w) if harmonics is not None else (xp.cos(w * t), xp.sin(w * t))
         zero = 0.0 * t
         return ((cx + r * c, cy + r * s, self.phi + zero),
                 (-r * w * s, r * w * c, zero),
@@ -111,11 +116,13 @@ def joint_reference(geom: Geometry, traj: Circle, t: np.ndarray) -> tuple[np.nda
     return theta_d, dtheta_d, ddtheta_d
 
 
-def reference_legs(geom: Geometry, traj: Circle, t: Any) -> tuple[list[kinematics.Leg], Any, Any]:
-    """The reference's solved legs and ``(dtheta_d, ddtheta_d)`` as CasADi SX of a symbol t."""
+def reference_legs(geom: Geometry, traj: Circle, t: Any,
+                   harmonics: Harmonics | None = None) -> tuple[list[kinematics.Leg], Any, Any]:
+    """The reference's solved legs and ``(dtheta_d, ddtheta_d)`` as CasADi SX of a symbol t
+    (and of the ``harmonics`` symbols when given)."""
     import casadi as ca
 
-    X, dX, ddX = traj.pose(ca, geom, t)
+    X, dX, ddX = traj.pose(ca, geom, t, harmonics)
     cos_phi, sin_phi = ca.cos(X[2]), ca.sin(X[2])
     legs = [kinematics.leg_ik(ca, geom, i, X[0], X[1], cos_phi, sin_phi) for i in range(3)]
     dtheta = ca.vertcat(*[kinematics.leg_rates(geom, leg, *dX)[0] for leg in legs])
