@@ -3,10 +3,17 @@
 Per integrator stage the model is evaluated once at the plant state
 ``(X, dtheta_a)`` (the platform pose keeps the plant on its loop closure; the
 joint angles follow by closed-form IK), and plant and controller share it:
-the plant uses ``M``, ``C``, the controller ``(1 - delta) M``, ``(1 - delta) C``.
+the plant uses ``M``, ``C``, the controller ``(1 - delta) M``, ``(1 - delta) C``,
+C only in products ``C w`` (``ModelTerms.coriolis_times``). In continuous mode the
+controller's and the plant's Coriolis terms merge into one such product per stage.
 
 State ``x = [X (3); dtheta_a (3); xc (n)]``. ``step(x, t) -> (x_next, log)``
 advances one step h; ``log`` holds the signals at ``(t, x)``, see :data:`LOG`.
+
+``build_closed_loop(..., parametric=True)`` (sampled mode only) builds the same
+loop with the scenario's numbers of :data:`PARAMS` as a runtime input ``p`` and
+the controller fed measured signals, for :mod:`ansmc.sweep`: one compiled
+library serves every run of a study.
 """
 
 from __future__ import annotations
@@ -18,20 +25,28 @@ from typing import Callable
 import casadi as ca
 import numpy as np
 
+from ansmc import leanmath
 from ansmc.controllers import Controller, make_controller
-from ansmc.derive.casadi_model import model_terms
+from ansmc.derive.casadi_model import model_terms, solve_symmetric3
 from ansmc.geometry import Geometry
-from ansmc.sim.integrators import TABLEAUS, rk_step
+from ansmc.sim.harmonics import Harmonics
+from ansmc.sim.integrators import TABLEAUS, rk_step_offsets
 from ansmc.sim.plant import disturbance_expr, friction_expr
 from ansmc.sim.scenario import Scenario
 from ansmc.sim.trajectory import reference_legs
 
-__all__ = ["LOG", "ClosedLoop", "SimResult", "build_closed_loop", "simulate"]
+__all__ = ["LOG", "PARAMS", "ClosedLoop", "SimResult", "build_closed_loop", "simulate"]
 
 #: Logged signals, each (3,): joint angles and rates, reference, torque,
 #: sliding variable, the network's estimate f_hat and the true lumped
 #: uncertainty f = Delta M ddtheta + Delta C dtheta + F_a + rho (eq. 2).
 LOG = ("theta_a", "dtheta_a", "theta_d", "dtheta_d", "tau", "s", "f_hat", "f_true")
+
+#: Runtime parameters ``p`` of a parametric loop, in order: the controller's model
+#: is ``(1 - delta_M) M``, ``(1 - delta_C) C``; ``payload`` (kg) is a point mass at
+#: the platform centre, in the plant only; the last three replace the
+#: :class:`~ansmc.sim.plant.PlantOptions` fields of the same names.
+PARAMS = ("delta_M", "delta_C", "payload", "friction_scale", "disturbance_scale", "disturbance_onset")
 
 
 @dataclass(frozen=True)
@@ -49,9 +64,19 @@ class ClosedLoop:
     rhs : casadi.Function
         Continuous mode: ``(t, x) -> dx/dt``. Sampled mode: the plant alone,
         ``(t, [X; dtheta_a], tau) -> d/dt [X; dtheta_a]``.
+    plant_step : casadi.Function or None
+        Sampled mode: the plant over one step with tau held,
+        ``([X; dtheta_a], tau, t) -> [X; dtheta_a](t + h)``; None in continuous mode.
     controller : Controller
     x0 : ndarray
         Initial state: at rest at home, controller state of SPEC §5.
+    control, tracking_error : casadi.Function or None
+        Parametric loops only (else None). ``control(t, x, p, eps, dtheta_m) ->
+        (tau, dxc)``: the law at a sample, fed ``theta_a + eps`` and the measured
+        rates ``dtheta_m``. ``tracking_error(t, X) -> (e, theta_a)``: the true
+        error and the joint angles. In a
+        parametric loop ``step``, ``signals`` and ``plant_step`` take ``p`` last
+        (``step`` and ``signals`` with exact measurements).
     """
 
     scenario: Scenario
@@ -59,58 +84,143 @@ class ClosedLoop:
     step: ca.Function
     signals: ca.Function
     rhs: ca.Function
+    plant_step: ca.Function | None
     x0: np.ndarray
+    control: ca.Function | None = None
+    tracking_error: ca.Function | None = None
 
 
-def build_closed_loop(geom: Geometry, scenario: Scenario) -> ClosedLoop:
-    """Build the step function of ``scenario`` for robot ``geom``."""
+def build_closed_loop(geom: Geometry, scenario: Scenario, parametric: bool = False) -> ClosedLoop:
+    """Build the step function of ``scenario`` for robot ``geom``.
+
+    With ``parametric`` (sampled mode only) the numbers of :data:`PARAMS` are an
+    input ``p`` (``scenario.plant.model_error`` and the scales and onset are then
+    unused) and the functions ``control`` and ``tracking_error`` are built too.
+    The plant with a payload m: ``M + m Jᵀ J`` and ``C w + m Jᵀ (dJ w)``, J the
+    first two rows of ``J_X`` (the velocity of the platform centre), ``dJ w`` by
+    forward AD along ``dX = J_X dtheta_a``.
+    """
+    if parametric and scenario.mode != "sampled":
+        raise ValueError("a parametric closed loop runs the sampled mode only")
     ctrl = make_controller(scenario.controller, scenario.gains)
     opts = scenario.plant
     m = model_terms(geom)
     t = ca.SX.sym("t")
+    # The time-varying terms see cos/sin of t through these symbols, so the
+    # integrator stages get them by angle sums rather than new math calls.
+    harmonics = Harmonics()
     xc = ca.SX.sym("xc", ctrl.n_state)
     tau_in = ca.SX.sym("tau", 3)
     X, v = m.X, m.dtheta_a
-    legs_d, dtheta_d, ddtheta_d = reference_legs(geom, scenario.trajectory, t)
+    legs_d, dtheta_d, ddtheta_d = reference_legs(geom, scenario.trajectory, t, harmonics)
     # e = theta_d - theta_a as the angle between the active links' unit vectors:
     # one atan2 per joint instead of two, and immune to the wrap at +-pi. The
     # controllers depend on the angles only through e, so they get (e, 0).
-    e = ca.vertcat(*[ca.atan2(p.ua_x * d.ua_y - p.ua_y * d.ua_x, p.ua_x * d.ua_x + p.ua_y * d.ua_y)
+    e = ca.vertcat(*[leanmath.atan2(p.ua_x * d.ua_y - p.ua_y * d.ua_x, p.ua_x * d.ua_x + p.ua_y * d.ua_y)
                      for p, d in zip(m.legs, legs_d)])
     theta_d = m.theta_a + e
     k_hat = 1.0 - opts.model_error
-    control_in = (xc, e, dtheta_d, ddtheta_d, ca.SX.zeros(3), v, k_hat * m.M, k_hat * m.C)
+    if parametric:
+        p = ca.SX.sym("p", len(PARAMS))
+        eps, v_meas = ca.SX.sym("eps", 3), ca.SX.sym("dtheta_m", 3)
+        e_ctrl, v_ctrl = e - eps, v_meas
+        k_M, k_C, payload = 1.0 - p[0], 1.0 - p[1], p[2]
+        load = friction_expr(opts, v, p[3]) + disturbance_expr(opts, t, harmonics, p[4], p[5])
+    else:
+        e_ctrl, v_ctrl, k_M, k_C = e, v, k_hat, k_hat
+        load = friction_expr(opts, v) + disturbance_expr(opts, t, harmonics)     # F_a + rho
+    at_t = harmonics.values(t)                  # every harmonic is in use by now
 
-    def plant(tau: ca.SX) -> tuple[ca.SX, ca.SX]:
-        """Accelerations and the true lumped uncertainty for torque tau."""
-        friction, rho = friction_expr(opts, v), disturbance_expr(opts, t)
-        ddtheta = ca.solve(m.M, tau - m.C @ v - friction - rho)
-        f_true = opts.model_error * (m.M @ ddtheta + m.C @ v) + friction + rho
-        return ddtheta, f_true
+    # The law sees its model only through M_hat a and C_hat b; with the two products
+    # as symbols P, tau = P_M + P_C + tau_rest.
+    products = ca.SX.sym("model_products", 6)
+    factors: dict[str, ca.SX] = {}
+
+    def product(name: str, part: slice) -> Callable[[ca.SX], ca.SX]:
+        def times(w: ca.SX) -> ca.SX:
+            factors[name] = w
+            return products[part]
+        return times
+
+    tau_p, dxc, s, f_hat = ctrl.law(xc, e_ctrl, dtheta_d, ddtheta_d, ca.SX.zeros(3), v_ctrl,
+                                    product("a", slice(0, 3)), product("b", slice(3, 6)))
+    _check_unit_products(tau_p, products)
+    tau_rest = ca.substitute(tau_p, products, ca.SX.zeros(6))
+    a, b = factors["a"], factors["b"]
+    coriolis_hat_b = ca.substitute(m.coriolis_times(b), v, v_meas) if parametric else m.coriolis_times(b)
+    tau = tau_rest + k_M * (m.M @ a) + k_C * coriolis_hat_b
+    if parametric:
+        J = m.J_X[0:2, :]
+        M_plant = m.M + payload * (J.T @ J)
+
+        def coriolis_plant(w: ca.SX) -> ca.SX:
+            return m.coriolis_times(w) + payload * (J.T @ ca.jtimes(J @ w, X, m.J_X @ v))
+
+        # f = tau - M_hat ddtheta - C_hat dtheta at the plant's ddtheta
+        f_true = tau - k_M * (m.M @ solve_symmetric3(M_plant, tau - coriolis_plant(v) - load)) \
+            - k_C * m.coriolis_times(v)
+    else:
+        M_plant, coriolis_plant = m.M, m.coriolis_times
+        # eq. (2): f = delta (M ddtheta + C dtheta) + F_a + rho, and M ddtheta + C dtheta = tau - F_a - rho
+        f_true = opts.model_error * (tau - load) + load
 
     tableau = TABLEAUS[scenario.integrator]
     h = scenario.h
     x = ca.vertcat(X, v, xc)
+    xp = ca.vertcat(X, v)
+    plant_step = None
+    pp = [p] if parametric else []              # the parameters, last input of a parametric loop's functions
     if scenario.mode == "continuous":
-        tau, dxc, s, f_hat = ctrl.rate(*control_in)
-        ddtheta, f_true = plant(tau)
-        rhs = ca.Function("closed_loop_rhs", [t, x], [ca.vertcat(m.J_X @ v, ddtheta, dxc)], ["t", "x"], ["dx"])
-        x_next = rk_step(lambda tt, xx: rhs(tt, xx), t, x, h, tableau)
+        # M ddtheta = tau - C v - F_a - rho with tau = k (M a + C b) + tau_rest: the
+        # controller's and the plant's Coriolis terms are one product per stage.
+        ddtheta = k_hat * a + solve_symmetric3(m.M, tau_rest + m.coriolis_times(k_hat * b - v) - load)
+        core = ca.Function("closed_loop_rhs_core", [t, harmonics.symbols, x], [ca.vertcat(m.J_X @ v, ddtheta, dxc)])
+        rhs = ca.Function("closed_loop_rhs", [t, x], [core(t, at_t, x)], ["t", "x"], ["dx"])
+        x_next = rk_step_offsets(lambda dt, xx: core(t + dt, harmonics.shifted(at_t, dt), xx), x, h, tableau)
     else:
-        tau, xc_next, s, f_hat = ctrl.step(*control_in, h)
-        ddtheta, f_true = plant(tau_in)
-        xp = ca.vertcat(X, v)
-        rhs = ca.Function("plant_rhs", [t, xp, tau_in], [ca.vertcat(m.J_X @ v, ddtheta)], ["t", "xp", "tau"], ["dxp"])
-        xp_next = rk_step(lambda tt, xx: rhs(tt, xx, tau), t, xp, h, tableau)
-        x_next = ca.vertcat(xp_next, xc_next)
-        f_true = ca.substitute(f_true, tau_in, tau)
+        xc_next = xc + h * dxc                  # forward Euler, as Controller.step
+        ddtheta = solve_symmetric3(M_plant, tau_in - coriolis_plant(v) - load)
+        core = ca.Function("plant_rhs_core", [t, harmonics.symbols, xp, tau_in, *pp],
+                           [ca.vertcat(m.J_X @ v, ddtheta)])
+        rhs = ca.Function("plant_rhs", [t, xp, tau_in, *pp], [core(t, at_t, xp, tau_in, *pp)],
+                          ["t", "xp", "tau", *(["p"] if pp else [])], ["dxp"])
+        xp_next = rk_step_offsets(lambda dt, xx: core(t + dt, harmonics.shifted(at_t, dt), xx, tau_in, *pp),
+                                  xp, h, tableau)
+        plant_step = ca.Function("plant_step", [xp, tau_in, t, *pp], [xp_next],
+                                 ["xp", "tau", "t", *(["p"] if pp else [])], ["xp_next"], {"cse": True})
+        x_next = ca.vertcat(plant_step(xp, tau, t, *pp), xc_next)
     log = ca.vertcat(m.theta_a, v, theta_d, dtheta_d, tau, s, f_hat, f_true)
-    step = ca.Function("closed_loop_step", [x, t], [x_next, log], ["x", "t"], ["x_next", "log"], {"cse": True})
-    signals = ca.Function("closed_loop_signals", [t, x],
-                          [m.theta_a, v, theta_d, dtheta_d, tau, s, f_hat, f_true, control_in[6], control_in[7]],
-                          ["t", "x"], [*LOG, "M_hat", "C_hat"], {"cse": True})
+    signals_out = [m.theta_a, v, theta_d, dtheta_d, tau, s, f_hat, f_true, k_hat * m.M, k_hat * m.C]
     x0 = np.concatenate([geom.home, np.zeros(3), ctrl.initial_state()])
-    return ClosedLoop(scenario, ctrl, step, signals, rhs, x0)
+    if parametric:
+        signals_out[-2:] = [k_M * m.M, k_C * m.C]
+        # step and signals measure exactly; control gets the measurements as inputs
+        x_next, log, *signals_out = ca.substitute([x_next, log, *signals_out], [ca.vertcat(eps, v_meas)],
+                                                  [ca.vertcat(ca.SX.zeros(3), v)])
+        x_next, log, tau, dxc, e, *signals_out = ca.substitute([x_next, log, tau, dxc, e, *signals_out],
+                                                               [harmonics.symbols], [at_t])
+    else:
+        # What the controller and the log see at t itself: the harmonics' values there.
+        x_next, log, *signals_out = ca.substitute([x_next, log, *signals_out], [harmonics.symbols], [at_t])
+    pn = ["p"] if parametric else []
+    step = ca.Function("closed_loop_step", [x, t, *pp], [x_next, log], ["x", "t", *pn], ["x_next", "log"],
+                       {"cse": True})
+    signals = ca.Function("closed_loop_signals", [t, x, *pp], signals_out, ["t", "x", *pn],
+                          [*LOG, "M_hat", "C_hat"], {"cse": True})
+    if not parametric:
+        return ClosedLoop(scenario, ctrl, step, signals, rhs, plant_step, x0)
+    control = ca.Function("control", [t, x, p, eps, v_meas], [tau, dxc], ["t", "x", "p", "eps", "dtheta_m"],
+                          ["tau", "dxc"], {"cse": True})
+    tracking_error = ca.Function("tracking_error", [t, X], [e, m.theta_a], ["t", "X"], ["e", "theta_a"],
+                                 {"cse": True})
+    return ClosedLoop(scenario, ctrl, step, signals, rhs, plant_step, x0, control, tracking_error)
+
+
+def _check_unit_products(tau: ca.SX, products: ca.SX) -> None:
+    """The closed loop relies on a law adding ``M_hat a`` and ``C_hat b`` to tau as they are."""
+    jac = ca.jacobian(tau, products)
+    if not (jac.is_constant() and np.array_equal(np.array(ca.DM(jac)), np.hstack([np.eye(3)] * 2))):
+        raise RuntimeError("control law: tau must be M_hat_times(a) + C_hat_times(b) + terms free of the model")
 
 
 @dataclass(frozen=True)

@@ -16,6 +16,8 @@ from typing import Any
 
 import casadi as ca
 
+from ansmc.sim.harmonics import Harmonics
+
 __all__ = ["PlantOptions", "friction_expr", "disturbance_expr"]
 
 
@@ -64,23 +66,32 @@ class PlantOptions:
                 raise ValueError(f"PlantOptions.{name} must be 3 finite non-negative values, got {value}")
 
 
-def friction_expr(options: PlantOptions, dtheta_a: Any) -> Any:
-    """Joint friction torque (3,), N m, with sgn(0) = 0."""
+def friction_expr(options: PlantOptions, dtheta_a: Any, scale: Any = None) -> Any:
+    """Joint friction torque (3,), N m, with sgn(0) = 0.
+
+    ``scale`` (a number or an SX symbol) replaces ``options.friction_scale``.
+    """
     if not options.friction:
         return ca.DM.zeros(3)
-    k = options.friction_scale
+    k = options.friction_scale if scale is None else scale
     return ca.vertcat(*[k * (options.viscous[i] * dtheta_a[i] + options.coulomb[i] * ca.sign(dtheta_a[i]))
                         for i in range(3)])
 
 
-def disturbance_expr(options: PlantOptions, t: Any) -> Any:
-    """External disturbance torque (3,), N m: eq. (32) for t >= onset, else 0."""
+def disturbance_expr(options: PlantOptions, t: Any, harmonics: Harmonics | None = None,
+                     scale: Any = None, onset: Any = None) -> Any:
+    """External disturbance torque (3,), N m: eq. (32) for t >= onset, else 0.
+
+    With ``harmonics``, ``cos(t/2)`` and ``sin(t/2)`` are its symbols. ``scale``
+    and ``onset`` (numbers or SX symbols) replace the options' values.
+    """
     if not options.disturbance:
         return ca.DM.zeros(3)
-    k = options.disturbance_scale
+    k = options.disturbance_scale if scale is None else scale
+    onset = options.disturbance_onset if onset is None else onset
     # sin t, sin 1.5t, sin 2t from one sine-cosine pair of t/2 (angle sums): one math
-    # call instead of three in every integrator stage of the generated code.
-    s, c = ca.sin(0.5 * t), ca.cos(0.5 * t)
+    # call instead of three in the generated code.
+    c, s = harmonics.cos_sin(0.5) if harmonics is not None else (ca.cos(0.5 * t), ca.sin(0.5 * t))
     sin_t, cos_t = 2.0 * s * c, c * c - s * s
     rho = ca.vertcat(0.4 * (2.0 * sin_t * cos_t), 0.5 * (sin_t * c + cos_t * s), -0.4 * sin_t)
-    return ca.if_else(t >= options.disturbance_onset, k * rho, ca.DM.zeros(3))
+    return ca.if_else(t >= onset, k * rho, ca.DM.zeros(3))
