@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 import time
@@ -21,6 +22,7 @@ from ansmc.sim.integrators import TABLEAUS
 from ansmc.sim.plant import PlantOptions
 from ansmc.sim.scenario import MODES, Scenario
 from ansmc.sim.trajectory import Circle
+from ansmc.sweep.params import PRESETS as SWEEP_PRESETS
 
 __all__ = ["main"]
 
@@ -242,6 +244,30 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    from ansmc.sim.closed_loop import progress_bar
+    from ansmc.sweep import load_study, markdown, preset, run_sweep
+
+    study = load_study(args.study) if args.study else preset(args.preset)
+    if args.controllers:
+        study = dataclasses.replace(study, controllers=tuple(args.controllers))
+    engine = "dask" if (args.dask or args.scheduler) else "local"
+    _say(f"sweep {study.name}: {args.runs} runs on the {engine} engine ...")
+    output = run_sweep(_geometry(args.geometry), study, args.runs, Path(args.out), engine=engine,
+                       workers=args.workers, scheduler=args.scheduler, progress=progress_bar(f"sweep {study.name}"))
+    if args.readme:
+        from ansmc.readme import replace_section
+
+        figures = [p.name for p in output.files if p.suffix == ".png"]
+        prefix = Path(args.out).as_posix().rstrip("/") + "/"
+        replace_section(args.readme, "robustness", markdown(output.summary, figures, prefix))
+    print((Path(args.out) / "summary.md").read_text())
+    s = output.summary
+    _say(f"wrote {', '.join(p.name for p in output.files)} to {args.out}/: {s['stable']}/{s['runs']} stable, "
+         f"{s['wall_time']:.1f} s ({s['runs_per_second']:.1f} runs/s)" + (f", updated {args.readme}" if args.readme else ""))
+    return 0
+
+
 def _cmd_generate(args: argparse.Namespace) -> int:
     from ansmc.pipeline import generate_robot
 
@@ -295,6 +321,22 @@ def _parser() -> argparse.ArgumentParser:
                    help="simulated seconds of the slow NumPy loop, scaled to 20 s (default 20)")
     p.add_argument("--readme", metavar="FILE", help="also replace the bench-backends section of FILE")
     p.set_defaults(run=_cmd_bench)
+
+    p = sub.add_parser("sweep", help="Monte Carlo and grid robustness studies of the digital loop, in compiled C")
+    p.add_argument("--preset", default="robustness", choices=SWEEP_PRESETS,
+                   help="study preset (default robustness; see ansmc.sweep.params.PRESETS)")
+    p.add_argument("--study", metavar="FILE", help="study TOML file (name, controllers, seed, [grid], [random], "
+                   "[fixed]) instead of a preset")
+    p.add_argument("--runs", type=_positive_int, default=1000, metavar="N", help="number of runs (default 1000)")
+    p.add_argument("--out", default="results/sweep", metavar="DIR",
+                   help="output folder: runs.parquet (or .csv), summary.json, summary.md, heat maps")
+    p.add_argument("--controllers", nargs="+", choices=CONTROLLER_NAMES, help="restrict the study's controllers")
+    p.add_argument("--geometry", metavar="FILE", help="geometry TOML file (default: Table I)")
+    p.add_argument("--workers", type=_positive_int, default=None, help="processes (default: all cores)")
+    p.add_argument("--dask", action="store_true", help="run on Dask distributed (a LocalCluster)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="run on the Dask scheduler at ADDRESS (implies --dask)")
+    p.add_argument("--readme", metavar="FILE", help="also replace the robustness section of FILE")
+    p.set_defaults(run=_cmd_sweep)
 
     p = sub.add_parser("report", help="Table III in four settings and the sensitivities behind every difference")
     p.add_argument("--out", default="results", metavar="DIR", help="output folder (default: results)")

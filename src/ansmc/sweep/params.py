@@ -1,0 +1,248 @@
+"""Parameters of one sweep run, and studies: grids and Monte Carlo draws of them.
+
+A run is the paper's 20 s scenario in the digital (sampled) loop, the plant by
+ode5 at h = 1 ms, with the numbers of :class:`RunParams` changed. A study
+(:class:`Study`) is a list of controllers, grid axes (every combination is a
+cell) and random draws (uniform or a choice, per run); run ``i`` falls in cell
+``i mod n_cells`` and draws its random parameters from
+``numpy.random.default_rng([seed, i])``, so a run's parameters depend on its id
+alone. The first run of each controller is the paper's nominal point.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+
+from ansmc.controllers import CONTROLLER_NAMES
+
+__all__ = ["RunParams", "Study", "PRESETS", "MODEL_ERROR_RANGE", "load_study", "preset"]
+
+#: delta_M and delta_C: -0.5 (the model 50 % too large) to 1.0 (no model).
+MODEL_ERROR_RANGE = (-0.5, 1.0)
+
+
+@dataclass(frozen=True)
+class RunParams:
+    """One run.
+
+    Attributes
+    ----------
+    run : int
+        Run id (row of the table; also seeds the measurement noise).
+    controller : str
+    delta_M, delta_C : float
+        The controller's model is ``(1 - delta_M) M``, ``(1 - delta_C) C``, in
+        :data:`MODEL_ERROR_RANGE` (paper: 0.1, 0.1).
+    payload : float
+        kg, a point mass at the platform centre (the controller does not know it).
+    friction_scale, disturbance_scale : float
+        Multiply eq. (31)'s friction and eq. (32)'s disturbance amplitudes (paper: 1).
+    disturbance_onset : float
+        s (paper: 8).
+    noise_theta, noise_omega : float
+        Standard deviations of white Gaussian noise on the measured joint angles
+        (rad) and rates (rad/s), drawn per sample.
+    encoder_cpr : int
+        Encoder counts per revolution of the angle measurement, 0 = exact;
+        the count is ``floor(theta / q)``, q = 2 pi / cpr.
+    tau_max : float
+        N m, actuator saturation ``|tau_i| <= tau_max`` (inf: none).
+    sample_ratio : int
+        Controller period as a multiple of the 1 ms plant step.
+    delay : int
+        Control delay in controller samples: tau computed at sample j acts from j + delay.
+    """
+
+    run: int = 0
+    controller: str = "ansmc_itsm"
+    delta_M: float = 0.1
+    delta_C: float = 0.1
+    payload: float = 0.0
+    friction_scale: float = 1.0
+    disturbance_scale: float = 1.0
+    disturbance_onset: float = 8.0
+    noise_theta: float = 0.0
+    noise_omega: float = 0.0
+    encoder_cpr: int = 0
+    tau_max: float = math.inf
+    sample_ratio: int = 1
+    delay: int = 0
+
+    def __post_init__(self) -> None:
+        if self.controller not in CONTROLLER_NAMES:
+            raise ValueError(f"unknown controller {self.controller!r}; available: {', '.join(CONTROLLER_NAMES)}")
+        lo, hi = MODEL_ERROR_RANGE
+        for name in ("delta_M", "delta_C"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and lo <= value <= hi):
+                raise ValueError(f"{name} must be in [{lo}, {hi}], got {value}")
+        for name in ("payload", "friction_scale", "disturbance_scale", "disturbance_onset",
+                     "noise_theta", "noise_omega"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0):
+                raise ValueError(f"{name} must be finite and non-negative, got {value}")
+        if not (self.tau_max > 0 and not math.isnan(self.tau_max)):
+            raise ValueError(f"tau_max must be positive (inf: no saturation), got {self.tau_max}")
+        for name, least in (("encoder_cpr", 0), ("sample_ratio", 1), ("delay", 0), ("run", 0)):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < least:
+                raise ValueError(f"{name} must be an integer >= {least}, got {value!r}")
+            object.__setattr__(self, name, int(value))
+        if self.encoder_cpr == 1:
+            raise ValueError("encoder_cpr must be 0 (exact) or at least 2")
+
+    @property
+    def model_params(self) -> list[float]:
+        """``p`` of the parametric loop (:data:`ansmc.sim.closed_loop.PARAMS`)."""
+        return [self.delta_M, self.delta_C, self.payload, self.friction_scale,
+                self.disturbance_scale, self.disturbance_onset]
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+
+#: Parameters a study may set; ``model_error`` sets delta_M and delta_C together.
+_FIELDS = {f.name for f in dataclasses.fields(RunParams)} - {"run", "controller"}
+STUDY_KEYS = _FIELDS | {"model_error"}
+
+
+def _expand(values: Mapping[str, Any]) -> dict[str, Any]:
+    out = dict(values)
+    if "model_error" in out:
+        out["delta_M"] = out["delta_C"] = out.pop("model_error")
+    return out
+
+
+@dataclass(frozen=True)
+class Study:
+    """A grid (every combination of ``grid`` levels) times Monte Carlo draws.
+
+    Attributes
+    ----------
+    controllers : tuple of str
+    grid : dict
+        Parameter -> levels; the first two are the heat maps' axes.
+    random : dict
+        Parameter -> ``["uniform", lo, hi]`` or ``["choice", [values]]``, drawn per run.
+    fixed : dict
+        Parameter -> value for every run (besides the nominal runs).
+    seed : int
+    """
+
+    name: str = "custom"
+    controllers: tuple[str, ...] = CONTROLLER_NAMES
+    grid: dict[str, list[Any]] = field(default_factory=dict)
+    random: dict[str, list[Any]] = field(default_factory=dict)
+    fixed: dict[str, Any] = field(default_factory=dict)
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "controllers", tuple(self.controllers))
+        for c in self.controllers:
+            if c not in CONTROLLER_NAMES:
+                raise ValueError(f"unknown controller {c!r}; available: {', '.join(CONTROLLER_NAMES)}")
+        if not self.controllers:
+            raise ValueError("a study needs at least one controller")
+        for part in ("grid", "random", "fixed"):
+            for key in getattr(self, part):
+                if key not in STUDY_KEYS:
+                    raise ValueError(f"study {part}: unknown parameter {key!r}; known: {', '.join(sorted(STUDY_KEYS))}")
+        for key, levels in self.grid.items():
+            if not isinstance(levels, (list, tuple)) or not levels:
+                raise ValueError(f"study grid: {key} needs a non-empty list of levels")
+        for key, spec in self.random.items():
+            ok = (isinstance(spec, (list, tuple)) and len(spec) >= 2 and
+                  ((spec[0] == "uniform" and len(spec) == 3 and spec[1] <= spec[2]) or
+                   (spec[0] == "choice" and isinstance(spec[1], (list, tuple)) and spec[1])))
+            if not ok:
+                raise ValueError(f"study random: {key} must be ['uniform', lo, hi] or ['choice', [values]], got {spec!r}")
+        self.cells()                # validates every level's parameters once
+
+    @property
+    def axes(self) -> list[str]:
+        return list(self.grid)
+
+    def cells(self) -> list[tuple[str, dict[str, Any]]]:
+        """(controller, grid values) of every cell, controller-major."""
+        levels = list(itertools.product(*self.grid.values()))
+        cells = [(c, dict(zip(self.grid, combo))) for c in self.controllers for combo in levels]
+        for c, values in cells[:1]:
+            RunParams(controller=c, **_expand({**self.fixed, **values}))
+        return cells
+
+    def runs(self, n: int) -> list[RunParams]:
+        """``n`` runs: first the nominal point per controller, then the cells round-robin."""
+        if n < len(self.controllers):
+            raise ValueError(f"--runs must be at least {len(self.controllers)} (one nominal run per controller)")
+        runs = [RunParams(run=i, controller=c) for i, c in enumerate(self.controllers)]
+        cells = self.cells()
+        for i in range(len(runs), n):
+            controller, values = cells[(i - len(self.controllers)) % len(cells)]
+            rng = np.random.default_rng([self.seed, i])
+            drawn = {}
+            for key, spec in sorted(self.random.items()):
+                if spec[0] == "uniform":
+                    drawn[key] = float(rng.uniform(spec[1], spec[2]))
+                else:
+                    drawn[key] = spec[1][int(rng.integers(len(spec[1])))]
+            runs.append(RunParams(run=i, controller=controller, **_expand({**self.fixed, **drawn, **values})))
+        return runs
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+
+#: ``robustness``, the README's study: Delta M x disturbance amplitude per
+#: controller, Delta C drawn over its whole range and the rest around the paper's
+#: point (payload, friction, onset, encoder, rate noise). ``paper``: every run the
+#: nominal point (the benchmark's 20 s runs). ``quick``: a small smoke study.
+#: ``digital``: sample period x control delay.
+PRESETS: dict[str, Study] = {
+    "robustness": Study(
+        name="robustness",
+        grid={"delta_M": [-0.5, -0.25, 0.0, 0.1, 0.25, 0.5, 0.75, 0.9, 1.0],
+              "disturbance_scale": [0.0, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0]},
+        random={"delta_C": ["uniform", -0.5, 1.0], "payload": ["uniform", 0.0, 0.5], "friction_scale": ["uniform", 0.5, 1.5],
+                "disturbance_onset": ["uniform", 4.0, 12.0], "encoder_cpr": ["choice", [0, 65536, 1048576]],
+                "noise_omega": ["uniform", 0.0, 1e-3]},
+    ),
+    "paper": Study(name="paper"),
+    "quick": Study(
+        name="quick",
+        grid={"model_error": [0.0, 0.5, 1.0], "disturbance_scale": [1.0, 10.0]},
+        random={"payload": ["uniform", 0.0, 0.5]},
+    ),
+    "digital": Study(
+        name="digital",
+        grid={"sample_ratio": [1, 2, 5, 10], "delay": [0, 1, 2, 5]},
+        random={"encoder_cpr": ["choice", [4096, 65536, 1048576]], "noise_omega": ["uniform", 0.0, 1e-2]},
+    ),
+}
+
+
+def preset(name: str) -> Study:
+    if name not in PRESETS:
+        raise ValueError(f"unknown preset {name!r}; available: {', '.join(PRESETS)}")
+    return PRESETS[name]
+
+
+def load_study(path: str | Path) -> Study:
+    """A study from a TOML file: ``name``, ``controllers``, ``seed`` and tables
+    ``[grid]``, ``[random]``, ``[fixed]`` as in :class:`Study`."""
+    try:
+        data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
+    except (OSError, tomllib.TOMLDecodeError) as err:
+        raise ValueError(f"{path}: {err}") from None
+    unknown = set(data) - {"name", "controllers", "seed", "grid", "random", "fixed"}
+    if unknown:
+        raise ValueError(f"{path}: unknown keys {', '.join(sorted(unknown))}")
+    data.setdefault("name", Path(path).stem)
+    return Study(**data)

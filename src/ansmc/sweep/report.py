@@ -1,0 +1,129 @@
+"""A sweep's outputs end to end: run, table, summary, heat maps, markdown (and the README section)."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+from ansmc.geometry import Geometry
+from ansmc.sweep.execute import execute
+from ansmc.sweep.figures import heat_maps
+from ansmc.sweep.loop import CRITERION
+from ansmc.sweep.params import Study
+from ansmc.sweep.table import summarize, write_summary, write_table
+
+__all__ = ["SweepOutput", "run_sweep", "markdown"]
+
+
+@dataclass(frozen=True)
+class SweepOutput:
+    rows: list[dict[str, Any]]
+    summary: dict[str, Any]
+    files: list[Path]
+
+
+def run_sweep(geom: Geometry, study: Study, n_runs: int, out: Path, engine: str = "local",
+              workers: int | None = None, scheduler: str | None = None,
+              progress: Callable[[float], None] | None = None) -> SweepOutput:
+    """Run ``n_runs`` of ``study`` and write ``out/runs.parquet`` (or .csv), ``summary.json``,
+    ``summary.md`` and the heat maps (when the study has two grid axes)."""
+    import os
+
+    runs = study.runs(n_runs)
+    start = time.perf_counter()
+    rows = execute(geom, runs, engine=engine, workers=workers, scheduler=scheduler, progress=progress)
+    wall = time.perf_counter() - start
+    summary = summarize(rows, study, wall, "dask" if scheduler else engine, workers or os.cpu_count() or 1)
+    out = Path(out)
+    files = [write_table(rows, out), write_summary(summary, out)]
+    if len(study.axes) >= 2:
+        axes = (study.axes[0], study.axes[1])
+        files += heat_maps(rows, study.controllers, axes, (study.grid[axes[0]], study.grid[axes[1]]), out,
+                           "heatmap")
+    (out / "summary.md").write_text(markdown(summary, [p.name for p in files if p.suffix == ".png"]))
+    files.append(out / "summary.md")
+    return SweepOutput(rows, summary, files)
+
+
+def _range(tol: dict[str, Any] | None, unit: str = "") -> str:
+    if not tol:
+        return "– (not a grid axis)"
+    if tol["max"] is None:
+        return "none (fails at the reference level)"
+    return f"{tol['min']:g} … {tol['max']:g}{unit}"
+
+
+def markdown(summary: dict[str, Any], figures: list[str], figure_dir: str = "",
+             benchmark: dict[str, Any] | None = None) -> str:
+    """The summary as Markdown: tolerances per controller, counts, the criterion, the figures,
+    and the result of ``benchmarks/sweep.py`` when given."""
+    study = summary["study"]
+    grid = ", ".join(f"`{k}` ∈ {{{', '.join(f'{v:g}' for v in lv)}}}" for k, lv in study["grid"].items())
+    drawn = ", ".join(f"`{k}` {spec[0]} {spec[1:]}" for k, spec in study["random"].items()) or "none"
+    model = next((e["model_error"]["axis"] for e in summary["controllers"].values() if "model_error" in e),
+                 "model error")
+    model = {"delta_M": "δ_M (ΔM = δ_M M)", "model_error": "δ (ΔM = δ M, ΔC = δ C)"}.get(model, model)
+    lines = [
+        "`ansmc sweep` runs Monte Carlo and grid studies of the digital loop (the controller at its sample "
+        "rate with zero-order hold, the plant by ode5 at 1 ms) compiled to C once per controller, the run's "
+        "numbers being runtime inputs: ΔM and ΔC (δ_M, δ_C from −0.5 to 1; 1 = no model), a payload at the "
+        "platform centre, friction and disturbance amplitude and onset, noise on the measured angles and "
+        "rates, encoder counts per revolution, torque saturation, sample period and control delay. "
+        "`ansmc sweep --preset robustness --runs N --out DIR` writes `DIR/runs.parquet` (one row per run: "
+        "parameters, RMS error and chattering per joint, max |e|, stable flag, divergence time, wall time), "
+        "`summary.json`, `summary.md` and the heat maps; `--dask` or `--scheduler ADDRESS` runs the same "
+        "study on Dask distributed, `--study FILE.toml` any grid. The paper's nominal point is run 0–2; "
+        "it equals `ansmc simulate --mode sampled` (same torques, errors to 1e-16 rad).",
+        "",
+        f"Study `{study['name']}`: {summary['runs']} runs of the 20 s paper scenario in the digital loop "
+        f"(controller at its sample rate, zero-order hold, plant ode5 at 1 ms); grid {grid}; per run drawn: "
+        f"{drawn}. The first run of each controller is the paper's nominal point.",
+        "",
+        f"| controller | {model} tolerated (disturbance ≤ 1×) | disturbance × eq. (32) "
+        f"tolerated (0 ≤ {model} ≤ 0.25) | stable / runs | nominal RMS error, rad | median RMS (stable runs), rad |",
+        "|---|---|---|---|---|---|",
+    ]
+    for c, entry in summary["controllers"].items():
+        nominal = entry["nominal"]["rms"]
+        median = entry["median_rms_stable"]
+        lines.append(f"| `{c}` | {_range(entry.get('model_error'))} | "
+                     f"{_range(entry.get('disturbance_scale'), '×')} | {entry['stable']} / {entry['runs']} | "
+                     f"{nominal:.3g} | {median:.3g} |" if median is not None else
+                     f"| `{c}` | {_range(entry.get('model_error'))} | {_range(entry.get('disturbance_scale'), '×')} "
+                     f"| {entry['stable']} / {entry['runs']} | {nominal:.3g} | – |")
+    m = summary["machine"]
+    words = []
+    for c, entry in summary["controllers"].items():
+        tol_m, tol_d = entry.get("model_error"), entry.get("disturbance_scale")
+        if tol_m and tol_d and tol_m["max"] is not None and tol_d["max"] is not None:
+            symbol = "δ_M" if tol_m.get("axis") == "delta_M" else "δ"
+            words.append(f"`{c}` stays stable for {symbol} from {tol_m['min']:g} to {tol_m['max']:g} and up to "
+                         f"{tol_d['max']:g}× the paper's disturbance")
+    if words:
+        lines += ["", "In words: " + "; ".join(words) + " (ΔC drawn over its whole range where the study "
+                  "draws it). Beyond that, see the hatched cells of the heat maps."]
+    lines += [
+        "",
+        "A level is *tolerated* when every run in its bin is stable; the range is the levels reached from the "
+        "paper's point (δ = 0.1, disturbance 1×) through tolerated levels only. Stability criterion: "
+        f"{CRITERION}.",
+        "",
+        f"{summary['runs']} runs in {summary['wall_time']:.1f} s ({summary['runs_per_second']:.1f} runs/s, "
+        f"{summary['engine']} engine, {summary['workers']} workers) on {m}, {summary['date']}.",
+    ]
+    if benchmark:
+        times = ", ".join(f"{t:.1f}" for t in benchmark["end_to_end_s"])
+        lines += ["", f"**Benchmark** (`python benchmarks/sweep.py`, {benchmark['date']}, {benchmark['machine']}): "
+                  f"`ansmc sweep --preset robustness --runs {benchmark['runs']}` as a fresh process, end to end "
+                  f"(start-up, cached libraries, runs on all cores, table and figures): {times} s in "
+                  f"{benchmark['repeat']} repeats, median {benchmark['median_end_to_end_s']:.1f} s "
+                  f"({benchmark['runs_per_second']:.0f} runs/s; the target is ≤ 60 s). The machine was "
+                  "shared with other jobs while measuring. The same sweep through Dask distributed "
+                  f"(LocalCluster, `--dask`): {benchmark['dask_end_to_end_s']:.1f} s, table "
+                  + ("identical to the local one in every column but wall time." if benchmark["dask_identical"]
+                     else "**different** from the local one.")]
+    if figures:
+        lines += [""] + [f"![{name}]({figure_dir}{name})" for name in figures]
+    return "\n".join(lines) + "\n"
