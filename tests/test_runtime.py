@@ -219,7 +219,7 @@ def test_cmodel_is_a_model_backend(table_i: Geometry) -> None:
         assert M.shape == C.shape == (3, 3)
         np.testing.assert_allclose(M, ref["mass_matrix"](X).full(), rtol=rtol, atol=rtol * 0.06)
         np.testing.assert_allclose(C, ref["coriolis_matrix"](X, dtheta_a).full(), rtol=rtol, atol=rtol * 0.06)
-        assert set(model.functions) == set(ref) | {"fk", "fk_step"}
+        assert set(model.functions) == set(ref) | {"fk", "fk_step", "pose_margins"}
 
 
 @needs_cc

@@ -12,6 +12,15 @@ Calls go through ctypes with the argument and work arrays allocated once per
 :class:`CFunction`: about a microsecond of overhead per call (a CasADi
 Function called from Python costs 10-50 µs). A :class:`CFunction` reuses its
 buffers, so one object must not be called from two threads at once.
+
+Every generated function returns a status (:data:`ansmc.codegen.guards.STATUSES`):
+a :class:`CFunction` raises on a nonzero one, with a message naming the function,
+the argument and the problem: :class:`NonFiniteInputError` (NaN or an infinity in
+an input), :class:`~ansmc.kinematics.UnreachablePoseError` and
+:class:`~ansmc.kinematics.SingularPoseError` (the pose X), :class:`~ansmc.kinematics.FKConvergenceError`
+(fk's residual) and :class:`NonFiniteOutputError`. Each carries ``status``
+(the code), ``status_name`` and ``function``. :meth:`CFunction.evaluate` returns
+the status instead of raising.
 """
 
 from __future__ import annotations
@@ -31,7 +40,10 @@ import casadi as ca
 import numpy as np
 
 from ansmc.codegen import GeneratedFunction, Group, GroupCode, render_group
+from ansmc.codegen.guards import FK_TOLERANCE, POSE_INPUT, POSE_MARGINS, STATUSES
 from ansmc.geometry import Geometry
+from ansmc.kinematics import (PARALLEL_THRESHOLD, SERIAL_THRESHOLD, FKConvergenceError, SingularPoseError,
+                              UnreachablePoseError)
 
 __all__ = [
     "CFunction",
@@ -39,6 +51,9 @@ __all__ = [
     "CClosedLoop",
     "CompilationError",
     "CompilerNotFoundError",
+    "NonFiniteInputError",
+    "NonFiniteOutputError",
+    "STATUS_ERRORS",
     "cache_dir",
     "compile_group",
     "compile_library",
@@ -61,6 +76,32 @@ class CompilerNotFoundError(RuntimeError):
 
 class CompilationError(RuntimeError):
     """The C compiler failed; the message holds its output."""
+
+
+class NonFiniteInputError(ValueError):
+    """An input of a generated function holds NaN or an infinity (``ANSMC_STATUS_NONFINITE_INPUT``)."""
+
+
+class NonFiniteOutputError(FloatingPointError):
+    """A generated function computed NaN or an infinity from finite inputs (``ANSMC_STATUS_NONFINITE_OUTPUT``)."""
+
+
+#: Status code -> (its name, the exception raised for it).
+STATUS_ERRORS: dict[int, tuple[str, type[Exception]]] = {
+    s.code: (s.name, cls) for s, cls in zip(STATUSES[1:], (
+        NonFiniteInputError, UnreachablePoseError, SingularPoseError, FKConvergenceError, NonFiniteOutputError))}
+
+
+def _status_error(status: int, function: str, message: str) -> Exception:
+    """The exception of a nonzero status, with ``status``, ``status_name`` and ``function`` set."""
+    name, cls = STATUS_ERRORS.get(status, (f"unknown status {status}", RuntimeError))
+    err = cls(message)
+    err.status, err.status_name, err.function = status, name, function  # type: ignore[attr-defined]
+    return err
+
+
+def _values(a: np.ndarray) -> list[float]:
+    return [float(v) for v in np.ravel(a)]
 
 
 def cache_dir() -> Path:
@@ -185,6 +226,8 @@ class CFunction:
         self._w = np.zeros(max(work.sz_w, 1), self.dtype)
         self._call = (ctypes.addressof(self._arg), ctypes.addressof(self._res),
                       self._iw.ctypes.data, self._w.ctypes.data, 0)
+        #: The group's pose_margins, for the messages of rejected poses (set by load_group).
+        self.margins: CFunction | None = None
 
     def __repr__(self) -> str:
         ins = ", ".join(f"{n}[{r}x{c}]" for n, (r, c) in zip(self.name_in, self.shape_in))
@@ -210,16 +253,74 @@ class CFunction:
         ------
         ValueError
             Wrong number or shape of arguments.
+        NonFiniteInputError, UnreachablePoseError, SingularPoseError, FKConvergenceError, NonFiniteOutputError
+            The function's nonzero status (see the module's doc), naming the argument and the problem.
+        """
+        status, out = self.evaluate(*args)
+        if status != 0:
+            raise self._error(status, args)
+        return out
+
+    def evaluate(self, *args: np.ndarray) -> tuple[int, np.ndarray | tuple[np.ndarray, ...]]:
+        """Evaluate without raising on the status: ``(status, outputs)``, outputs as ``__call__``'s.
+
+        On a nonzero status the outputs are what the C wrote: NaN when it rejected the inputs.
         """
         if len(args) != self.n_in:
             raise ValueError(f"{self.name} takes {self.n_in} arguments ({', '.join(self.name_in)}), got {len(args)}")
-        for i, value in enumerate(args):
-            np.copyto(self._in[i], self._column_major(i, value), casting="same_kind")
+        with np.errstate(over="ignore"):  # a double beyond float's range becomes inf: the C rejects it
+            for i, value in enumerate(args):
+                np.copyto(self._in[i], self._column_major(i, value), casting="same_kind")
         status = self._fn(*self._call)
-        if status != 0:
-            raise RuntimeError(f"{self.symbol} returned {status}")
         out = tuple(view.copy() for view in self._out_views)
-        return out[0] if self.n_out == 1 else out
+        return status, out[0] if self.n_out == 1 else out
+
+    def _error(self, status: int, args: tuple[np.ndarray, ...]) -> Exception:
+        """The exception of a nonzero status after a call, its message read from the buffers."""
+        name = self.name
+        if status == 1:
+            i = next((k for k, buf in enumerate(self._in) if not np.all(np.isfinite(buf))), 0)
+            j = int(np.flatnonzero(~np.isfinite(self._in[i]))[0]) if self._in[i].size else 0
+            given = float(np.ravel(np.asarray(args[i], dtype=float), order="F")[j])
+            why = f"{given!r} overflows {self.real}" if np.isfinite(given) else f"is {float(self._in[i][j])!r}"
+            message = (f"{name}: argument {self.name_in[i]}[{j}] {why}; every input must be finite "
+                       f"({self.name_in[i]} = {_values(self._in[i])})")
+        elif status in (2, 3):
+            message = f"{name}: argument {POSE_INPUT} = {_values(self._in[self.name_in.index(POSE_INPUT)])} " \
+                      + self._pose_problem(status)
+        elif status == 4:
+            residual = self._out[self.name_out.index("residual")]
+            message = (f"{name}: forward kinematics did not converge for {self.name_in[0]} = {_values(self._in[0])} "
+                       f"from {self.name_in[1]} = {_values(self._in[1])}: residual {float(residual[0]):.3g} rad > "
+                       f"tolerance {FK_TOLERANCE[self.real]:g} (the joints may be outside the workspace, near a "
+                       "singularity, or in another assembly mode than the guess)")
+        elif status == 5:
+            k = next((k for k, buf in enumerate(self._out) if not np.all(np.isfinite(buf))), 0)
+            message = (f"{name}: output {self.name_out[k]} is not finite for finite inputs "
+                       f"{dict(zip(self.name_in, map(_values, self._in)))}: overflow, or a state outside the "
+                       "model's domain")
+        else:
+            message = f"{self.symbol} returned the unknown status {status}"
+        return _status_error(status, name, message)
+
+    def _pose_problem(self, status: int) -> str:
+        """Which leg or singularity rejected the pose in the input buffer, from pose_margins."""
+        if self.margins is None:
+            return "is unreachable" if status == 2 else "is near a singularity"
+        X = self._in[self.name_in.index(POSE_INPUT)]
+        _, (cos_p, parallel) = self.margins.evaluate(X)
+        cos_p, parallel = np.ravel(cos_p).astype(float), float(np.ravel(parallel)[0])
+        if status == 2:
+            i = int(np.argmax(np.abs(cos_p)))
+            return (f"is unreachable: leg {i + 1} has cos theta_p = {cos_p[i]:.4g}, outside [-1, 1] "
+                    f"(the distance A{i + 1}-C{i + 1} is outside [|l1 - l2|, l1 + l2])")
+        serial = np.sqrt(np.maximum(1.0 - cos_p * cos_p, 0.0))
+        i = int(np.argmin(serial))
+        if serial[i] < SERIAL_THRESHOLD:
+            return (f"is near a serial singularity: leg {i + 1} has |sin theta_p| = {serial[i]:.3g} < threshold "
+                    f"{SERIAL_THRESHOLD} (the leg is almost straight or folded)")
+        return (f"is near a parallel singularity: inverse condition number of the dimensionless platform "
+                f"Jacobian = {parallel:.3g} < threshold {PARALLEL_THRESHOLD}")
 
     def _column_major(self, i: int, value: np.ndarray) -> np.ndarray:
         a = np.asarray(value)
@@ -297,10 +398,16 @@ def load_group(geom: Geometry, group: str, real: str = "double", built: Group | 
     ------
     CompilerNotFoundError, CompilationError
         No compiler, or it failed.
+
+    Each function's errors name the problem; those of a function with a pose
+    input name the leg or the singularity, from the group's ``pose_margins``.
     """
     code = _group_code(geom, group, real) if built is None else render_group(geom, group, real, built)
     library = compile_group(code)
-    return {fn.name: CFunction(library, fn, real) for fn in code.functions}
+    functions = {fn.name: CFunction(library, fn, real) for fn in code.functions}
+    for f in functions.values():
+        f.margins = functions.get(POSE_MARGINS)
+    return functions
 
 
 class CModel:
@@ -338,14 +445,15 @@ class CModel:
 # collects the log, no Python between the steps.
 _DRIVER = """#include "{header}"
 
-/* Run n steps of {step} from x0 at t = (k0 + k) h: xs gets n + 1 states, logs n logs. */
-int {step}_run(const double* x0, int k0, double h, int n, double* xs, double* logs);
+/* Run n steps of {step} from x0 at t = (k0 + k) h: xs gets n + 1 states, logs n logs.
+   Returns 0, or the first nonzero status, with the step k that returned it in *failed. */
+int {step}_run(const double* x0, int k0, double h, int n, double* xs, double* logs, int* failed);
 
-int {step}_run(const double* x0, int k0, double h, int n, double* xs, double* logs) {{
+int {step}_run(const double* x0, int k0, double h, int n, double* xs, double* logs, int* failed) {{
   const double* arg[{step}_SZ_ARG];
   double* res[{step}_SZ_RES];
   double t;
-  int k, i;
+  int k, i, status;
   for (i = 0; i < {nx}; ++i) xs[i] = x0[i];
   for (k = 0; k < n; ++k) {{
     t = (double)(k0 + k) * h;
@@ -353,7 +461,11 @@ int {step}_run(const double* x0, int k0, double h, int n, double* xs, double* lo
     arg[1] = &t;
     res[0] = xs + (k + 1) * {nx};
     res[1] = logs + k * {nlog};
-    if ({step}(arg, res, 0, 0, 0)) return 1;
+    status = {step}(arg, res, 0, 0, 0);
+    if (status) {{
+      *failed = k;
+      return status;
+    }}
   }}
   return 0;
 }}
@@ -382,13 +494,38 @@ class CClosedLoop:
         self._run = getattr(compile_group(code, {"driver.c": driver}, "closed_loop"), f"{fn.symbol}_run")
         self._run.restype = ctypes.c_int
         self._run.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_double, ctypes.c_int,
-                              ctypes.c_void_p, ctypes.c_void_p]
+                              ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p]
+        self._failed = ctypes.c_int(-1)
 
     def run(self, x0: np.ndarray, k0: int, n: int) -> tuple[np.ndarray, np.ndarray]:
-        """``n`` steps from ``x0`` at ``t = k0 h``: states (n + 1, n_x) and logs (n, n_log)."""
+        """``n`` steps from ``x0`` at ``t = k0 h``: states (n + 1, n_x) and logs (n, n_log).
+
+        Raises
+        ------
+        ValueError
+            ``x0`` of the wrong length.
+        NonFiniteInputError
+            ``x0`` (or the time) is not finite.
+        NonFiniteOutputError
+            A step computed NaN or an infinity: the run diverged. The exception's
+            ``step`` is the index k of that step (t = (k0 + k) h), ``states`` the
+            k + 1 states before it and ``logs`` the k logs.
+        """
         x0 = np.ascontiguousarray(x0, dtype=np.float64)
+        if x0.shape != (self.n_x,):
+            raise ValueError(f"x0 must have shape ({self.n_x},), got {x0.shape}")
         xs = np.empty((n + 1, self.n_x))
         logs = np.empty((n, self.n_log))
-        if self._run(x0.ctypes.data, k0, self.h, n, xs.ctypes.data, logs.ctypes.data):
-            raise RuntimeError("the generated closed-loop step reported an error")
+        status = self._run(x0.ctypes.data, k0, self.h, n, xs.ctypes.data, logs.ctypes.data,
+                           ctypes.addressof(self._failed))
+        if status:
+            k = self._failed.value
+            t = (k0 + k) * self.h
+            what = {1: f"the state is not finite ({_values(xs[k])})",
+                    5: "the next state or the log is not finite: the run diverged"}.get(status, "")
+            err = _status_error(status, "closed_loop_step",
+                                f"closed-loop step {k} (t = {t:.6g} s) returned status {status} "
+                                f"({STATUS_ERRORS.get(status, ('?',))[0]}): {what}")
+            err.step, err.states, err.logs = k, xs[:k + 1].copy(), logs[:k].copy()  # type: ignore[attr-defined]
+            raise err
         return xs, logs

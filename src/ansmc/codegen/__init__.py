@@ -5,6 +5,9 @@ and ``.h`` for every group of :data:`GROUPS` (``model``, ``smc``, ``ansmc_pid``,
 ``ansmc_itsm``), plus the shared ``README.md``, ``Makefile``, ``CMakeLists.txt``
 and ``example.c`` in ``generated/<name>/``. Every C symbol is prefixed
 ``ansmc_<name>_`` (:func:`symbol_prefix`); ``float`` is true single precision.
+Every exported function is a checked entry point that returns a status
+(:mod:`ansmc.codegen.guards`: non-finite inputs, unreachable or singular poses,
+FK non-convergence, non-finite outputs).
 :func:`render` / :func:`render_group` give the same text in memory
 (:mod:`ansmc.runtime` compiles it). :func:`register_cli` adds ``ansmc codegen``.
 """

@@ -38,6 +38,10 @@ ARGUMENTS: dict[str, tuple[str, str]] = {
     "dM_hat": ("time derivative of the controller's mass matrix; C_hat + C_hat' is exact", "kg m^2/s"),
     "V_s": ("sliding energy 1/2 s' M_hat s", "J"),
     "dV_s": ("its rate s' M_hat ds + 1/2 s' dM_hat s", "W"),
+    "cos_p": ("cos theta_p of each leg: reachable iff all lie in [-1, 1]; |sin theta_p| = sqrt(1 - cos_p^2) "
+              "is the serial singularity measure", "1"),
+    "parallel": ("inverse condition number of the dimensionless platform Jacobian B diag(1, 1, 1/l3): "
+                 "0 at a parallel singularity, 1 at best", "1"),
     "x": ("closed-loop state [X (3); dtheta_a (3); xc]", "m, m, rad; rad/s; as xc"),
     "t": ("time of the sample", "s"),
     "x_next": ("closed-loop state one step h later", "as x"),
@@ -62,6 +66,8 @@ FUNCTIONS: dict[str, str] = {
     "kinetic_energy": "kinetic energy 1/2 dtheta_a' M dtheta_a",
     "fk_step": "one Newton step of forward kinematics X + J_X(X) wrap(theta_a - IK(X))",
     "fk": "forward kinematics: 6 Newton steps from X_guess, and the final residual",
+    "pose_margins": "what decides whether a pose X is usable: cos theta_p of each leg and the parallel "
+                    "singularity measure (the checks of the functions of X)",
     **{f"{name}_rate": f"{law}, continuous time: torque and controller state rate"
        for name, law in _CONTROLLERS.items()},
     **{f"{name}_step": f"{law}, sampled: torque and the controller state at the next sample "

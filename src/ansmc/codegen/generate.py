@@ -3,7 +3,8 @@
 Pipeline per group: rename each function with the geometry prefix, let CasADi
 write the C (``casadi_int = int``, static auxiliaries, no header), then edit
 its text: our banner, the group header included (so the compiler checks the
-declarations), unused parameters silenced, and for ``float`` the conversion to
+declarations), every exported function turned into a checked entry point that
+returns a status (:mod:`ansmc.codegen.guards`), unused parameters silenced, and for ``float`` the conversion to
 true single precision (:mod:`ansmc.codegen.cfloat`). Nothing depends on time,
 paths or hash seeds, so the output is reproducible byte for byte.
 """
@@ -18,10 +19,12 @@ from pathlib import Path
 
 import casadi as ca
 
+from ansmc.derive.casadi_model import model_terms
 from ansmc.geometry import Geometry
 
 from . import templates
 from .cfloat import to_single_precision
+from .guards import POSE_MARGINS, add_guards, checks_pose, pose_margins
 from .ctext import silence_unused_parameters, strip_trailing_space
 from .groups import GROUPS, Group
 from .opcount import count_operations
@@ -80,6 +83,18 @@ def _edit(text: str, geom: Geometry, code_stem: str, real: str) -> str:
     return strip_trailing_space(text)
 
 
+def _with_pose_margins(geom: Geometry, group: str, built: Group) -> Group:
+    """``built``, plus ``pose_margins`` when a function takes a pose and the group has none.
+
+    The checked entry points of functions of a pose call it (:mod:`ansmc.codegen.guards`);
+    outside the model group its C name is ``<prefix><group>_pose_margins``, so that
+    groups linked together define distinct symbols.
+    """
+    if POSE_MARGINS in built.functions or not any(checks_pose(f) for f in built.functions.values()):
+        return built
+    return replace(built, functions={**built.functions, POSE_MARGINS: pose_margins(geom, model_terms(geom))})
+
+
 def render_group(geom: Geometry, group: str, real: str = "double", built: Group | None = None) -> GroupCode:
     """Generate the C of one group in one precision, in memory.
 
@@ -111,7 +126,7 @@ def render_group(geom: Geometry, group: str, real: str = "double", built: Group 
     if real not in PRECISIONS:
         raise ValueError(f"unknown precision {real!r}; available: {', '.join(PRECISIONS)}")
     prefix = symbol_prefix(geom)
-    built = GROUPS[group](geom) if built is None else built
+    built = _with_pose_margins(geom, group, GROUPS[group](geom) if built is None else built)
     stem = file_stem(group)
     gen = ca.CodeGenerator(stem, {
         "casadi_real": real, "casadi_int": INT_TYPE, "with_header": False,
@@ -119,7 +134,9 @@ def render_group(geom: Geometry, group: str, real: str = "double", built: Group 
         # group's information functions (<prefix><group>_casadi_version…) get distinct names.
         "static_aux": True, "prefix": f"{prefix}{group}",
     })
-    renamed = {name: _renamed(f, prefix + name) for name, f in built.functions.items()}
+    renamed = {name: _renamed(f, prefix + (name if f.name() != POSE_MARGINS or group == "model"
+                                           else f"{group}_{name}"))
+               for name, f in built.functions.items()}
     for f in renamed.values():
         gen.add(f)
     with tempfile.TemporaryDirectory() as tmp:
@@ -128,7 +145,12 @@ def render_group(geom: Geometry, group: str, real: str = "double", built: Group 
     functions = tuple(
         GeneratedFunction(name, f.name(), built.functions[name], _work_sizes(raw, f.name(), f), count_operations(f))
         for name, f in renamed.items())
-    code = GroupCode(group, real, prefix, functions, built.notes, _edit(raw, geom, stem, real), header="")
+    try:
+        checked = add_guards(raw, {fn.symbol: fn.function for fn in functions},
+                             {fn.symbol: fn.work.sz_res for fn in functions})
+    except ValueError as err:
+        raise GenerationError(f"group {group!r}: {err}") from None
+    code = GroupCode(group, real, prefix, functions, built.notes, _edit(checked, geom, stem, real), header="")
     return replace(code, header=templates.header(geom, code))
 
 

@@ -21,6 +21,8 @@ from ansmc.controllers import CONTROLLER_NAMES, make_controller
 from ansmc.derive.casadi_model import fk_functions, model_functions, model_terms
 from ansmc.geometry import Geometry
 
+from .guards import POSE_MARGINS, pose_margins
+
 __all__ = ["GROUPS", "Group"]
 
 
@@ -42,7 +44,8 @@ class Group:
 
 def _model(geom: Geometry) -> Group:
     terms = model_terms(geom)
-    return Group({**model_functions(geom, terms), **fk_functions(geom, terms=terms)})
+    return Group({**model_functions(geom, terms), **fk_functions(geom, terms=terms),
+                  POSE_MARGINS: pose_margins(geom, terms)})
 
 
 def _controller(name: str, geom: Geometry) -> Group:

@@ -6,8 +6,9 @@ import casadi as ca
 
 from ansmc import __version__
 from ansmc.geometry import Geometry
+from ansmc.kinematics import PARALLEL_THRESHOLD, SERIAL_THRESHOLD
 
-from . import docs
+from . import docs, guards
 from .spec import INT_TYPE, POINTER_SIZE_MCU, PRECISIONS, REAL_SIZE, GeneratedFunction, GroupCode
 
 __all__ = ["banner", "c_comment", "header", "readme", "makefile", "cmake", "example", "hash_comment"]
@@ -76,10 +77,15 @@ def _work(fn: GeneratedFunction, real: str) -> str:
             f"stack: at most {w.n_locals} local reals ({w.stack_bytes(real)} B).")
 
 
+def _statuses(fn: GeneratedFunction, quote: str = "") -> str:
+    """The statuses one function can return."""
+    return ", ".join(f"{quote}{s.macro}{quote}" for s in guards.statuses_of(fn.function))
+
+
 def _function_block(fn: GeneratedFunction, real: str) -> str:
     s, t = fn.symbol, real
     lines = [f"{s}: {docs.function(fn.name)}.", "", *_arguments(fn), "", _work(fn, real),
-             f"Operations: {fn.ops.summary()}."]
+             f"Operations: {fn.ops.summary()}.", f"Returns: {_statuses(fn)}."]
     w = fn.work
     decl = [
         f"#define {s}_SZ_ARG {w.sz_arg}",
@@ -123,7 +129,12 @@ def header(geom: Geometry, code: GroupCode) -> str:
         "arg[i] points to input i and res[i] to output i, each a dense array; matrices are",
         "column-major (M[i + 3*j] is M_ij). A NULL arg[i] reads as zeros; a NULL res[i] is not",
         "written. arg and res have room for f_SZ_ARG and f_SZ_RES pointers; iw and w are caller-owned",
-        "work arrays of f_SZ_IW ints and f_SZ_W reals. mem: pass 0. Returns 0.",
+        "work arrays of f_SZ_IW ints and f_SZ_W reals. mem: pass 0.",
+        "Returns a status, ANSMC_STATUS_OK (0) on success (codes below). Each f checks, in order:",
+        "its inputs finite; an input X (platform pose; not fk_step's iterate) reachable and clear",
+        "of both singularities; fk's residual at most ANSMC_FK_TOLERANCE; its outputs finite. When",
+        "the inputs are rejected nothing is evaluated and every output is NaN; otherwise the",
+        "outputs are as computed.",
         "No heap, no mutable static state: reentrant, and safe to call from an interrupt.",
     ]
     parts = [
@@ -136,6 +147,7 @@ def header(geom: Geometry, code: GroupCode) -> str:
         "#endif\n",
         f"#define {code.prefix.upper()}{t.upper()} 1\n",
         f"#define {real_macro(code.prefix)} {t}\n\n",
+        guards.status_block(t), "\n",
         "/* The CasADi version, and sizeof(casadi_int), sizeof(casadi_real) of this file. */\n",
         f"void {ip}casadi_version(int* major, int* minor, int* patch);\n",
         f"int {ip}casadi_int_size(void);\n",
@@ -248,8 +260,30 @@ def readme(geom: Geometry, codes: list[GroupCode], with_example: bool) -> str:
         "zeros; a NULL output is skipped. `arg` and `res` need room for `f_SZ_ARG` and `f_SZ_RES` "
         "pointers; `iw` and `w` are work arrays of `f_SZ_IW` ints and `f_SZ_W` reals, owned by the "
         "caller (all zero here: the SX code keeps its intermediate values in local variables, listed "
-        "below as stack). `mem` is 0; the return value is 0. Each header documents its functions: "
-        "arguments, shapes, units, work sizes and operation counts.",
+        "below as stack). `mem` is 0; the return value is a status (next section). Each header documents "
+        "its functions: arguments, shapes, units, work sizes, operation counts and statuses.",
+        "",
+        "## Status codes",
+        "",
+        "Every function checks its inputs and outputs and returns `ANSMC_STATUS_OK` (0) or the first "
+        "problem found, in this order: its inputs finite; an input `X` (a platform pose; not "
+        "`fk_step`'s, a Newton iterate) reachable and "
+        "clear of both singularity types (by the model's `pose_margins`, the thresholds of "
+        "`ansmc.kinematics.check_pose`); `fk`'s residual at most `ANSMC_FK_TOLERANCE`; its outputs "
+        "finite. When the inputs are rejected nothing is evaluated and every output is set to NaN; "
+        "otherwise the outputs are as computed. The controller and closed-loop steps take matrices "
+        "and states, not poses: they check finiteness only (a comparison per real). Every header "
+        "defines the codes, the thresholds and `ansmc_status_string(status)` (one include guard, "
+        "`ANSMC_STATUS_H`).",
+        "",
+        "| code | macro | meaning |",
+        "|---|---|---|",
+        *[f"| {st.code} | `{st.macro}` | {st.meaning.replace('|', chr(92) + '|')} |" for st in guards.STATUSES],
+        "",
+        f"Thresholds: `ANSMC_SERIAL_THRESHOLD` = {SERIAL_THRESHOLD} (min \\|sin θp\\| of a leg), "
+        f"`ANSMC_PARALLEL_THRESHOLD` = {PARALLEL_THRESHOLD} (min inverse condition number of the "
+        "dimensionless platform Jacobian), `ANSMC_FK_TOLERANCE` = "
+        + " / ".join(f"{guards.FK_TOLERANCE[r]:g}" for r in PRECISIONS) + " rad (double / float).",
         "",
         *example_call,
         "",
@@ -279,7 +313,8 @@ def readme(geom: Geometry, codes: list[GroupCode], with_example: bool) -> str:
         lines += [f"### Group `{code.group}` (`{code.stem}.h`)", "", *_table(code), ""]
         for note in code.notes:
             lines += [note, ""]
-        lines += [f"- `{fn.symbol}`: {docs.function(fn.name)}." for fn in code.functions]
+        lines += [f"- `{fn.symbol}`: {docs.function(fn.name)}. Returns {_statuses(fn, '`')}."
+                  for fn in code.functions]
         lines.append("")
     lines += ["## Arguments", "", *_argument_list(codes), ""]
     return "\n".join(lines)
