@@ -34,8 +34,10 @@ typedef ANSMC_TABLE_I_REAL ansmc_real;
 /* Fault codes (ansmc_ctrl_telemetry_t.fault); a faulted controller outputs zero torque. */
 enum {
     ANSMC_CTRL_OK = 0,
-    ANSMC_CTRL_FAULT_FK = 1,      /* cold-start FK did not converge */
-    ANSMC_CTRL_FAULT_NONFINITE = 2 /* a torque or the pose estimate is not finite */
+    ANSMC_CTRL_FAULT_FK = 1,        /* cold-start FK did not converge */
+    ANSMC_CTRL_FAULT_NONFINITE = 2, /* a torque or the pose estimate is not finite */
+    ANSMC_CTRL_FAULT_MODEL = 3      /* a generated function returned a nonzero status
+                                       (ansmc_ctrl_telemetry_t.status says which) */
 };
 
 /* Read-only view of the loop's signals after the last step, for telemetry. */
@@ -50,6 +52,8 @@ typedef struct {
     ansmc_real s[3];          /* sliding variable, rad/s */
     ansmc_real f_hat[3];      /* network estimate of the lumped uncertainty, N m */
     ansmc_real tau[3];        /* the torques returned, N m */
+    int status;               /* the first nonzero ANSMC_STATUS_ code a generated function
+                                 returned (ansmc_status_string() names it), else 0; latched */
 } ansmc_ctrl_telemetry_t;
 
 /* Name of the compiled-in controller ("smc", "ansmc_pid", "ansmc_itsm"). */
@@ -58,15 +62,18 @@ extern const char ansmc_ctrl_name[];
 /*
  * Reset the loop: pose by a cold-start FK (Newton from home until the correction is at the
  * precision's rounding level), controller state xc(0), time 0. Returns ANSMC_CTRL_OK or
- * ANSMC_CTRL_FAULT_FK.
+ * ANSMC_CTRL_FAULT_FK (Newton did not converge, or a step was rejected: telemetry .status).
  */
 int ansmc_ctrl_init(const ansmc_real theta_a[3]);
 
 /*
  * One control sample: joint angles (rad) and rates (rad/s) in, joint torques (N m) out.
- * Call at the rate 1 / ANSMC_SCN_H from the timer interrupt.
+ * Call at the rate 1 / ANSMC_SCN_H from the timer interrupt. Returns the (latched) fault:
+ * ANSMC_CTRL_OK, or a fault code and zero torque. ANSMC_CTRL_FAULT_MODEL when a generated
+ * function rejected its inputs or outputs (NaN or infinite angles or rates, a pose estimate
+ * unreachable or near a singularity...): telemetry .status holds its ANSMC_STATUS_ code.
  */
-void ansmc_ctrl_step(const ansmc_real theta_a[3], const ansmc_real dtheta_a[3], ansmc_real tau[3]);
+int ansmc_ctrl_step(const ansmc_real theta_a[3], const ansmc_real dtheta_a[3], ansmc_real tau[3]);
 
 /* The signals of the last step. */
 const ansmc_ctrl_telemetry_t* ansmc_ctrl_telemetry(void);

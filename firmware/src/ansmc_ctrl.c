@@ -97,6 +97,15 @@ static int all_finite(const ansmc_real* v, int n)
     return 1;
 }
 
+/* A generated function's status: the first nonzero one of a run is kept in the telemetry. */
+static int check(int status)
+{
+    if (status != ANSMC_STATUS_OK && g.tm.status == ANSMC_STATUS_OK) {
+        g.tm.status = status;
+    }
+    return status;
+}
+
 /* One Newton step of FK from the current estimate; returns the size of the correction, m. */
 static ansmc_real newton_step(const ansmc_real theta_a[3])
 {
@@ -108,7 +117,7 @@ static ansmc_real newton_step(const ansmc_real theta_a[3])
     arg[0] = theta_a;
     arg[1] = g.tm.X;
     res[0] = X_next;
-    ansmc_table_i_fk_step(arg, res, NULL, NULL, 0);
+    check(ansmc_table_i_fk_step(arg, res, NULL, NULL, 0));
     for (j = 0; j < 3; ++j) {
         const ansmc_real d = fabs_r(X_next[j] - g.tm.X[j]);
         size = d > size ? d : size;
@@ -129,7 +138,9 @@ int ansmc_ctrl_init(const ansmc_real theta_a[3])
         g.tm.X[i] = home[i];
     }
     g.tm.fk_correction = FK_CONVERGED + 1;
-    for (i = 0; i < FK_COLD_STEPS && !(g.tm.fk_correction <= FK_CONVERGED); ++i) {
+    g.tm.status = ANSMC_STATUS_OK;
+    for (i = 0; i < FK_COLD_STEPS && !(g.tm.fk_correction <= FK_CONVERGED) && g.tm.status == ANSMC_STATUS_OK;
+         ++i) {
         g.tm.fk_correction = newton_step(theta_a);
     }
     for (i = 0; i < CTRL_NXC_ALLOC; ++i) {
@@ -138,8 +149,9 @@ int ansmc_ctrl_init(const ansmc_real theta_a[3])
     g.cur = 0u;
     g.phase = 0u;
     g.tm.tick = 0u;
-    g.tm.fault = (g.tm.fk_correction <= FK_CONVERGED && all_finite(g.tm.X, 3)) ? ANSMC_CTRL_OK
-                                                                              : ANSMC_CTRL_FAULT_FK;
+    g.tm.fault = (g.tm.fk_correction <= FK_CONVERGED && g.tm.status == ANSMC_STATUS_OK && all_finite(g.tm.X, 3))
+                     ? ANSMC_CTRL_OK
+                     : ANSMC_CTRL_FAULT_FK;
     return g.tm.fault;
 }
 
@@ -163,7 +175,7 @@ static void reference(void)
     res[0] = g.tm.theta_d;
     res[1] = g.tm.dtheta_d;
     res[2] = g.ddtheta_d;
-    ansmc_table_i_reference(arg, res, NULL, NULL, 0);
+    check(ansmc_table_i_reference(arg, res, NULL, NULL, 0));
 }
 
 /* The controller's model (1 - delta) M, (1 - delta) C at the estimated pose. */
@@ -177,9 +189,9 @@ static void model(const ansmc_real dtheta_a[3])
     arg[0] = g.tm.X;
     arg[1] = dtheta_a;
     res[0] = g.M_hat;
-    ansmc_table_i_mass_matrix(arg, res, NULL, NULL, 0);
+    check(ansmc_table_i_mass_matrix(arg, res, NULL, NULL, 0));
     res[0] = g.C_hat;
-    ansmc_table_i_coriolis_matrix(arg, res, NULL, NULL, 0);
+    check(ansmc_table_i_coriolis_matrix(arg, res, NULL, NULL, 0));
     for (i = 0; i < 9; ++i) {
         g.M_hat[i] *= ANSMC_SCN_MODEL_SCALE;
         g.C_hat[i] *= ANSMC_SCN_MODEL_SCALE;
@@ -212,11 +224,11 @@ static void law(const ansmc_real theta_a[3], const ansmc_real dtheta_a[3])
     res[1] = CTRL_NXC > 0 ? g.xc[g.cur ^ 1u] : NULL;
     res[2] = g.tm.s;
     res[3] = g.tm.f_hat;
-    CTRL_LAW(arg, res, NULL, NULL, 0);
+    check(CTRL_LAW(arg, res, NULL, NULL, 0));
     g.cur ^= 1u;
 }
 
-void ansmc_ctrl_step(const ansmc_real theta_a[3], const ansmc_real dtheta_a[3], ansmc_real tau[3])
+int ansmc_ctrl_step(const ansmc_real theta_a[3], const ansmc_real dtheta_a[3], ansmc_real tau[3])
 {
     int i;
 
@@ -225,7 +237,9 @@ void ansmc_ctrl_step(const ansmc_real theta_a[3], const ansmc_real dtheta_a[3], 
         reference();
         model(dtheta_a);
         law(theta_a, dtheta_a);
-        if (!all_finite(g.tm.tau, 3) || !all_finite(g.tm.X, 3)) {
+        if (g.tm.status != ANSMC_STATUS_OK) {
+            g.tm.fault = ANSMC_CTRL_FAULT_MODEL;
+        } else if (!all_finite(g.tm.tau, 3) || !all_finite(g.tm.X, 3)) {
             g.tm.fault = ANSMC_CTRL_FAULT_NONFINITE;
         }
     }
@@ -241,6 +255,7 @@ void ansmc_ctrl_step(const ansmc_real theta_a[3], const ansmc_real dtheta_a[3], 
     if (++g.phase == ANSMC_SCN_PERIOD_TICKS) {
         g.phase = 0u;
     }
+    return g.tm.fault;
 }
 
 const ansmc_ctrl_telemetry_t* ansmc_ctrl_telemetry(void)
