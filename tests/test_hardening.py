@@ -295,3 +295,47 @@ def test_every_function_documents_its_statuses() -> None:
     fk = next(fn for fn in render_group(GEOM, "model", "double").functions if fn.name == "fk")
     assert [s.name for s in statuses_of(fk.function)] == ["OK", "NONFINITE_INPUT", "FK_NOT_CONVERGED",
                                                          "NONFINITE_OUTPUT"]
+
+
+# ----------------------------------------------------------------- firmware
+_FIRMWARE_MAIN = """#include <math.h>
+#include <stdio.h>
+#include "ansmc_ctrl.h"
+
+/* Start at home, run 5 good samples, then feed one bad rate and 5 more good samples. */
+int main(void) {
+  const ansmc_ctrl_telemetry_t* tm = ansmc_ctrl_telemetry();
+  ansmc_real theta_a[3] = THETA_HOME, dtheta_a[3] = {0, 0, 0}, tau[3];
+  int k, fault = ansmc_ctrl_init(theta_a), first = -1;
+  for (k = 0; k < 11; ++k) {
+    dtheta_a[1] = k == 5 ? (ansmc_real)NAN : 0;
+    fault = ansmc_ctrl_step(theta_a, dtheta_a, tau);
+    if (fault && first < 0) first = k;
+  }
+  printf("%d %d %d %g %g %g\\n", fault, first, tm->status, (double)tau[0], (double)tau[1], (double)tau[2]);
+  return 0;
+}
+"""
+
+
+@pytest.mark.parametrize("real_", ["double", "float"])
+def test_firmware_step_returns_the_status_of_a_rejected_input(tmp_path, real_: str) -> None:
+    """ansmc_ctrl_step latches ANSMC_CTRL_FAULT_MODEL with the generated function's status, and zero torque."""
+    from ansmc.mcu import firmware_dir
+
+    fw = firmware_dir()
+    gen = fw.parent / "generated" / "table_i" / real_
+    home = ", ".join(f"(ansmc_real){float(v)!r}" for v in ik(GEOM, HOME)[0])
+    main = tmp_path / "main.c"
+    main.write_text(_FIRMWARE_MAIN.replace("THETA_HOME", f"{{{home}}}"))
+    sources = [main, fw / "src" / "ansmc_ctrl.c", gen / "ansmc_model.c", gen / "ansmc_ansmc_itsm.c",
+               fw / "gen" / real_ / "ansmc_reference.c"]
+    build = subprocess.run([*CC, "-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O1",
+                            f"-I{fw / 'include'}", f"-I{fw / 'src'}", f"-I{gen}", f"-I{fw / 'gen' / real_}",
+                            f"-I{fw / 'gen'}", *map(str, sources), "-lm", "-o", str(tmp_path / "fw")],
+                           capture_output=True, text=True)
+    assert build.returncode == 0, build.stderr
+    out = subprocess.run([str(tmp_path / "fw")], capture_output=True, text=True, check=True).stdout.split()
+    fault, first, status = map(int, out[:3])
+    assert (fault, first, status) == (3, 5, NONFINITE_INPUT)   # ANSMC_CTRL_FAULT_MODEL at the bad sample
+    assert [float(v) for v in out[3:]] == [0.0, 0.0, 0.0]
