@@ -405,8 +405,10 @@ def load_group(geom: Geometry, group: str, real: str = "double", built: Group | 
     code = _group_code(geom, group, real) if built is None else render_group(geom, group, real, built)
     library = compile_group(code)
     functions = {fn.name: CFunction(library, fn, real) for fn in code.functions}
+    margins = functions.get(POSE_MARGINS) or next(
+        (CFunction(library, fn, real) for fn in code.support if fn.name == POSE_MARGINS), None)
     for f in functions.values():
-        f.margins = functions.get(POSE_MARGINS)
+        f.margins = margins
     return functions
 
 

@@ -83,16 +83,14 @@ def _edit(text: str, geom: Geometry, code_stem: str, real: str) -> str:
     return strip_trailing_space(text)
 
 
-def _with_pose_margins(geom: Geometry, group: str, built: Group) -> Group:
-    """``built``, plus ``pose_margins`` when a function takes a pose and the group has none.
+def _support(geom: Geometry, built: Group) -> dict[str, ca.Function]:
+    """Functions the checks of ``built`` need and it lacks: ``pose_margins`` for a pose input.
 
-    The checked entry points of functions of a pose call it (:mod:`ansmc.codegen.guards`);
-    outside the model group its C name is ``<prefix><group>_pose_margins``, so that
-    groups linked together define distinct symbols.
+    The checked entry points of functions of a pose call it (:mod:`ansmc.codegen.guards`).
     """
     if POSE_MARGINS in built.functions or not any(checks_pose(f) for f in built.functions.values()):
-        return built
-    return replace(built, functions={**built.functions, POSE_MARGINS: pose_margins(geom, model_terms(geom))})
+        return {}
+    return {POSE_MARGINS: pose_margins(geom, model_terms(geom))}
 
 
 def render_group(geom: Geometry, group: str, real: str = "double", built: Group | None = None) -> GroupCode:
@@ -126,7 +124,8 @@ def render_group(geom: Geometry, group: str, real: str = "double", built: Group 
     if real not in PRECISIONS:
         raise ValueError(f"unknown precision {real!r}; available: {', '.join(PRECISIONS)}")
     prefix = symbol_prefix(geom)
-    built = _with_pose_margins(geom, group, GROUPS[group](geom) if built is None else built)
+    built = GROUPS[group](geom) if built is None else built
+    support = _support(geom, built)
     stem = file_stem(group)
     gen = ca.CodeGenerator(stem, {
         "casadi_real": real, "casadi_int": INT_TYPE, "with_header": False,
@@ -134,23 +133,25 @@ def render_group(geom: Geometry, group: str, real: str = "double", built: Group 
         # group's information functions (<prefix><group>_casadi_version…) get distinct names.
         "static_aux": True, "prefix": f"{prefix}{group}",
     })
-    renamed = {name: _renamed(f, prefix + (name if f.name() != POSE_MARGINS or group == "model"
-                                           else f"{group}_{name}"))
-               for name, f in built.functions.items()}
+    # Support functions are named after the group: groups linked together define distinct symbols.
+    everything = {**{(name, prefix + name): f for name, f in built.functions.items()},
+                  **{(name, f"{prefix}{group}_{name}"): f for name, f in support.items()}}
+    renamed = {key: _renamed(f, key[1]) for key, f in everything.items()}
     for f in renamed.values():
         gen.add(f)
     with tempfile.TemporaryDirectory() as tmp:
         # generate() writes CasADi's complete file (license note, extern "C"); dump() does not.
         raw = Path(gen.generate(tmp + "/")).read_text(encoding="utf-8")
-    functions = tuple(
-        GeneratedFunction(name, f.name(), built.functions[name], _work_sizes(raw, f.name(), f), count_operations(f))
-        for name, f in renamed.items())
+    generated = [GeneratedFunction(name, symbol, everything[name, symbol], _work_sizes(raw, symbol, f),
+                                   count_operations(f)) for (name, symbol), f in renamed.items()]
     try:
-        checked = add_guards(raw, {fn.symbol: fn.function for fn in functions},
-                             {fn.symbol: fn.work.sz_res for fn in functions})
+        checked = add_guards(raw, {fn.symbol: fn.function for fn in generated},
+                             {fn.symbol: fn.work.sz_res for fn in generated})
     except ValueError as err:
         raise GenerationError(f"group {group!r}: {err}") from None
-    code = GroupCode(group, real, prefix, functions, built.notes, _edit(checked, geom, stem, real), header="")
+    n = len(built.functions)
+    code = GroupCode(group, real, prefix, tuple(generated[:n]), built.notes, _edit(checked, geom, stem, real),
+                     header="", support=tuple(generated[n:]))
     return replace(code, header=templates.header(geom, code))
 
 

@@ -101,6 +101,10 @@ class GroupCode:
         Markdown paragraphs for the README.
     source, header : str
         Text of ``<stem>.c`` and ``<stem>.h``.
+    support : tuple of GeneratedFunction
+        Functions generated for the checks of the others, not part of the group
+        (``pose_margins`` when the group takes a pose but does not define it;
+        C name ``<prefix><group>_pose_margins``); declared in the header too.
     """
 
     group: str
@@ -110,6 +114,7 @@ class GroupCode:
     notes: tuple[str, ...]
     source: str
     header: str
+    support: tuple[GeneratedFunction, ...] = ()
 
     @property
     def stem(self) -> str:

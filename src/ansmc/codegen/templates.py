@@ -153,7 +153,7 @@ def header(geom: Geometry, code: GroupCode) -> str:
         f"int {ip}casadi_int_size(void);\n",
         f"int {ip}casadi_real_size(void);\n",
     ]
-    parts += ["\n" + _function_block(fn, t) for fn in code.functions]
+    parts += ["\n" + _function_block(fn, t) for fn in (*code.functions, *code.support)]
     parts.append(f"\n#ifdef __cplusplus\n}} /* extern \"C\" */\n#endif\n\n#endif /* {guard} */\n")
     return "".join(parts)
 
