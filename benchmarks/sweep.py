@@ -1,7 +1,8 @@
 """Benchmark: ``ansmc sweep --preset robustness --runs 1000`` on this machine, and Dask equality.
 
 Run on demand (``python benchmarks/sweep.py [--runs 1000] [--repeat 3] [--readme]``).
-Each repeat is a fresh ``ansmc sweep`` process, timed end to end (start-up, the
+Each repeat is a fresh ``ansmc sweep`` process (presets ``robustness``, whose
+diverged runs stop early, and ``paper``, every run the nominal 20 s), timed end to end (start-up, the
 compiled libraries loaded from the cache, the runs on all cores, table, summary
 and heat maps written); the runs alone are the summary's ``wall_time``. Then the
 same sweep runs once more through Dask distributed (a LocalCluster) and its table
@@ -26,14 +27,15 @@ from pathlib import Path
 from ansmc.bench import machine
 from ansmc.readme import replace_section
 from ansmc.sweep import markdown
+from ansmc.sweep.figures import METRICS
 from ansmc.sweep.table import read_table
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def sweep(out: Path, runs: int, *extra: str) -> float:
+def sweep(out: Path, runs: int, *extra: str, preset: str = "robustness") -> float:
     start = time.perf_counter()
-    subprocess.run([sys.executable, "-m", "ansmc", "sweep", "--preset", "robustness", "--runs", str(runs),
+    subprocess.run([sys.executable, "-m", "ansmc", "sweep", "--preset", preset, "--runs", str(runs),
                     "--out", str(out), *extra], check=True, capture_output=True, text=True)
     return time.perf_counter() - start
 
@@ -66,9 +68,13 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         dask_total = sweep(Path(tmp), args.runs, "--dask")
         identical = same_tables(table_path(out), table_path(Path(tmp)))
+        # Every run the paper's nominal point: all 1000 go the full 20 s (no early stops).
+        paper = [sweep(Path(tmp), args.runs, preset="paper") for _ in range(args.repeat)]
+        print(f"paper preset: {', '.join(f'{t:.1f}' for t in paper)} s", file=sys.stderr)
     result = {
         "runs": args.runs, "repeat": args.repeat, "end_to_end_s": totals, "runs_s": runs_only,
         "median_end_to_end_s": statistics.median(totals), "runs_per_second": args.runs / statistics.median(totals),
+        "paper_end_to_end_s": paper, "median_paper_end_to_end_s": statistics.median(paper),
         "dask_end_to_end_s": dask_total, "dask_identical": identical, "machine": machine(),
         "date": datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
     }
@@ -76,7 +82,7 @@ def main() -> None:
     print(json.dumps(result, indent=2))
     if args.readme:
         summary = json.loads((out / "summary.json").read_text())
-        figures = sorted(p.name for p in out.glob("heatmap_*.png"))
+        figures = [f"heatmap_{metric}.png" for metric in METRICS]
         prefix = out.resolve().relative_to(ROOT).as_posix() + "/"
         replace_section(ROOT / "README.md", "robustness", markdown(summary, figures, prefix, benchmark=result))
 

@@ -61,9 +61,12 @@ def markdown(summary: dict[str, Any], figures: list[str], figure_dir: str = "",
     and the result of ``benchmarks/sweep.py`` when given."""
     study = summary["study"]
     grid = ", ".join(f"`{k}` ∈ {{{', '.join(f'{v:g}' for v in lv)}}}" for k, lv in study["grid"].items())
-    drawn = ", ".join(f"`{k}` {spec[0]} {spec[1:]}" for k, spec in study["random"].items()) or "none"
+    drawn = ", ".join(f"`{k}` uniform in [{spec[1]:g}, {spec[2]:g}]" if spec[0] == "uniform" else
+                      f"`{k}` one of {{{', '.join(f'{v:g}' for v in spec[1])}}}"
+                      for k, spec in study["random"].items()) or "none"
     model = next((e["model_error"]["axis"] for e in summary["controllers"].values() if "model_error" in e),
                  "model error")
+    symbol = {"delta_M": "δ_M", "model_error": "δ"}.get(model, model)
     model = {"delta_M": "δ_M (ΔM = δ_M M)", "model_error": "δ (ΔM = δ M, ΔC = δ C)"}.get(model, model)
     lines = [
         "`ansmc sweep` runs Monte Carlo and grid studies of the digital loop (the controller at its sample "
@@ -82,7 +85,7 @@ def markdown(summary: dict[str, Any], figures: list[str], figure_dir: str = "",
         f"{drawn}. The first run of each controller is the paper's nominal point.",
         "",
         f"| controller | {model} tolerated (disturbance ≤ 1×) | disturbance × eq. (32) "
-        f"tolerated (0 ≤ {model} ≤ 0.25) | stable / runs | nominal RMS error, rad | median RMS (stable runs), rad |",
+        f"tolerated (0 ≤ {symbol} ≤ 0.25) | stable / runs | nominal RMS error, rad | median RMS (stable runs), rad |",
         "|---|---|---|---|---|---|",
     ]
     for c, entry in summary["controllers"].items():
@@ -98,12 +101,11 @@ def markdown(summary: dict[str, Any], figures: list[str], figure_dir: str = "",
     for c, entry in summary["controllers"].items():
         tol_m, tol_d = entry.get("model_error"), entry.get("disturbance_scale")
         if tol_m and tol_d and tol_m["max"] is not None and tol_d["max"] is not None:
-            symbol = "δ_M" if tol_m.get("axis") == "delta_M" else "δ"
+            why = ", ".join(f"{n} × {r}" for r, n in entry["reasons"].items())
             words.append(f"`{c}` stays stable for {symbol} from {tol_m['min']:g} to {tol_m['max']:g} and up to "
-                         f"{tol_d['max']:g}× the paper's disturbance")
+                         f"{tol_d['max']:g}× the paper's disturbance" + (f" (diverged runs: {why})" if why else ""))
     if words:
-        lines += ["", "In words: " + "; ".join(words) + " (ΔC drawn over its whole range where the study "
-                  "draws it). Beyond that, see the hatched cells of the heat maps."]
+        lines += ["", "In words: " + "; ".join(words) + ". Beyond that, see the hatched cells of the heat maps."]
     lines += [
         "",
         "A level is *tolerated* when every run in its bin is stable; the range is the levels reached from the "
@@ -119,7 +121,9 @@ def markdown(summary: dict[str, Any], figures: list[str], figure_dir: str = "",
                   f"`ansmc sweep --preset robustness --runs {benchmark['runs']}` as a fresh process, end to end "
                   f"(start-up, cached libraries, runs on all cores, table and figures): {times} s in "
                   f"{benchmark['repeat']} repeats, median {benchmark['median_end_to_end_s']:.1f} s "
-                  f"({benchmark['runs_per_second']:.0f} runs/s; the target is ≤ 60 s). The machine was "
+                  f"({benchmark['runs_per_second']:.0f} runs/s; the target is ≤ 60 s); "
+                  f"`--preset paper`, every run the nominal 20 s to the end: median "
+                  f"{benchmark['median_paper_end_to_end_s']:.1f} s. The machine was "
                   "shared with other jobs while measuring. The same sweep through Dask distributed "
                   f"(LocalCluster, `--dask`): {benchmark['dask_end_to_end_s']:.1f} s, table "
                   + ("identical to the local one in every column but wall time." if benchmark["dask_identical"]

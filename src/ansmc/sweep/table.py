@@ -132,6 +132,8 @@ def summarize(rows: Sequence[dict[str, Any]], study: Study, wall_time: float, en
             "runs": len(mine), "stable": len(stable), "diverged": len(mine) - len(stable),
             "nominal": {k: nominal[k] for k in ("rms_1", "rms_2", "rms_3", "rms", "chattering", "stable")},
             "median_rms_stable": float(np.median([r["rms"] for r in stable])) if stable else None,
+            "reasons": {why: sum(1 for r in mine if r["reason"] == why)
+                        for why in sorted({r["reason"] for r in mine if not r["stable"]})},
         }
         model = next((a for a in ("model_error", "delta_M") if a in study.grid), None)
         if model and mine_grid:
