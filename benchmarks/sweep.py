@@ -80,11 +80,29 @@ def main() -> None:
     }
     (out / "benchmark.json").write_text(json.dumps(result, indent=2) + "\n")
     print(json.dumps(result, indent=2))
+    # The digital loop's own study (sample period x control delay), for the README's last paragraph.
+    sweep(out / "digital", args.runs, preset="digital")
     if args.readme:
         summary = json.loads((out / "summary.json").read_text())
         figures = [f"heatmap_{metric}.png" for metric in METRICS]
         prefix = out.resolve().relative_to(ROOT).as_posix() + "/"
-        replace_section(ROOT / "README.md", "robustness", markdown(summary, figures, prefix, benchmark=result))
+        digital = json.loads((out / "digital" / "summary.json").read_text())
+        text = markdown(summary, figures, prefix, benchmark=result)
+        text += "\n" + digital_paragraph(digital, prefix + "digital/")
+        replace_section(ROOT / "README.md", "robustness", text)
+
+
+def digital_paragraph(summary: dict, where: str) -> str:
+    """One paragraph on the ``digital`` study: tolerated sample period and delay per controller."""
+    parts = []
+    for c, entry in summary["controllers"].items():
+        period, delay = entry["axes"]["sample_ratio"], entry["axes"]["delay"]
+        ends = ["≥ " if t["max"] == t["levels"][-1] else "" for t in (period, delay)]
+        parts.append(f"`{c}` up to {ends[0]}{period['max']} ms (no delay) and {ends[1]}{delay['max']} samples of "
+                     "delay (at 1 ms)")
+    return (f"**Sample period and delay** (`ansmc sweep --preset digital`, {summary['runs']} runs; encoder counts "
+            f"and rate noise drawn per run; every run in a bin stable): " + "; ".join(parts)
+            + f". Table, summary and heat maps: [{where}]({where}summary.md).\n")
 
 
 if __name__ == "__main__":

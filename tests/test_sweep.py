@@ -143,3 +143,22 @@ def test_cli_writes_table_and_summary(tmp_path, capsys):
     bad.write_text("[grid]\ndelta_M = [3.0]\n")
     assert main(["sweep", "--study", str(bad), "--out", str(tmp_path)]) == 2
     assert "delta_M must be in" in capsys.readouterr().err
+
+
+def test_payload_plant_conserves_energy(table_i):
+    """Free motion (no torque, friction or disturbance) of the plant with a payload m keeps
+    T = 1/2 v'(M + m J'J) v: the payload's Coriolis term m J'(dJ v) is the matching one."""
+    import casadi as ca
+
+    from ansmc.derive.casadi_model import model_terms
+
+    loop = build_closed_loop(table_i, Scenario(controller="smc", mode="sampled"), parametric=True)
+    m = model_terms(table_i)
+    J = m.J_X[0:2, :]
+    energy = ca.Function("T", [m.X, m.dtheta_a], [0.5 * m.dtheta_a.T @ (m.M + 1.0 * J.T @ J) @ m.dtheta_a])
+    xp = np.concatenate([table_i.home, [0.3, -0.2, 0.25]])
+    start = float(energy(xp[:3], xp[3:]))
+    for k in range(300):
+        xp = np.array(loop.plant_step(xp, np.zeros(3), k * 1e-3, [0.1, 0.1, 1.0, 0.0, 0.0, 8.0])).ravel()
+    assert abs(float(energy(xp[:3], xp[3:])) - start) < 1e-12 * start
+    assert np.max(np.abs(xp[3:] - [0.3, -0.2, 0.25])) > 1e-3        # it did move

@@ -52,7 +52,8 @@ def _range(tol: dict[str, Any] | None, unit: str = "") -> str:
         return "– (not a grid axis)"
     if tol["max"] is None:
         return "none (fails at the reference level)"
-    return f"{tol['min']:g} … {tol['max']:g}{unit}"
+    whole = " (the whole grid)" if [tol["min"], tol["max"]] == [tol["levels"][0], tol["levels"][-1]] else ""
+    return f"{tol['min']:g} … {tol['max']:g}{unit}{whole}"
 
 
 def markdown(summary: dict[str, Any], figures: list[str], figure_dir: str = "",
@@ -104,6 +105,12 @@ def markdown(summary: dict[str, Any], figures: list[str], figure_dir: str = "",
             why = ", ".join(f"{n} × {r}" for r, n in entry["reasons"].items())
             words.append(f"`{c}` stays stable for {symbol} from {tol_m['min']:g} to {tol_m['max']:g} and up to "
                          f"{tol_d['max']:g}× the paper's disturbance" + (f" (diverged runs: {why})" if why else ""))
+    other = [f"`{c}`: " + ", ".join(f"{a} {_range(t)}" for a, t in entry["axes"].items())
+             for c, entry in summary["controllers"].items()
+             if entry.get("axes") and not ({"model_error", "delta_M", "disturbance_scale"} & set(entry["axes"]))]
+    if other:
+        lines += ["", "Tolerated range of each grid axis, the other axes at their nominal levels: "
+                  + "; ".join(other) + "."]
     if words:
         lines += ["", "In words: " + "; ".join(words) + ". Beyond that, see the hatched cells of the heat maps."]
     lines += [

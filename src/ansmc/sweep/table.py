@@ -107,7 +107,7 @@ def tolerance(rows: Sequence[dict[str, Any]], axis: str, within: dict[str, tuple
             last = lv
         return last
 
-    return {"max": reach(up), "min": reach(down), "failed": [lv for lv in levels if not ok[lv]],
+    return {"max": reach(up), "min": reach(down), "levels": levels, "failed": [lv for lv in levels if not ok[lv]],
             "runs_per_level": {str(lv): counts[lv] for lv in levels}}
 
 
@@ -119,7 +119,9 @@ def summarize(rows: Sequence[dict[str, Any]], study: Study, wall_time: float, en
     (``delta_M = delta_C``) or ``delta_M`` axis, with the disturbance at most the
     paper's (scale <= 1); tolerated disturbance: over the disturbance-scale bins
     with that axis in ``[0, 0.25]`` (around the paper's 10 %). Only grid runs
-    count (not the nominal ones).
+    count (not the nominal ones). ``axes``: for every grid axis, the same reach
+    from its nominal level (the :class:`RunParams` default) with the other grid
+    axes at theirs.
     """
     grid = [r for r in rows if r["run"] >= len(study.controllers)]
     per: dict[str, Any] = {}
@@ -142,6 +144,9 @@ def summarize(rows: Sequence[dict[str, Any]], study: Study, wall_time: float, en
         if "disturbance_scale" in study.grid and mine_grid:
             within = {model: (0.0, 0.25)} if model else {}
             entry["disturbance_scale"] = tolerance(mine_grid, "disturbance_scale", within, 1.0)
+        nominal_level = {a: 0.1 if a == "model_error" else getattr(RunParams(), a) for a in study.grid}
+        entry["axes"] = {a: tolerance(mine_grid, a, {b: (nominal_level[b],) * 2 for b in study.grid if b != a},
+                                      nominal_level[a]) for a in study.grid} if mine_grid else {}
         per[c] = entry
     times = [r["wall_time"] for r in rows]
     return {
