@@ -264,7 +264,8 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     print((Path(args.out) / "summary.md").read_text())
     s = output.summary
     _say(f"wrote {', '.join(p.name for p in output.files)} to {args.out}/: {s['stable']}/{s['runs']} stable, "
-         f"{s['wall_time']:.1f} s ({s['runs_per_second']:.1f} runs/s)" + (f", updated {args.readme}" if args.readme else ""))
+         f"{s['wall_time']:.1f} s ({s['runs_per_second']:.1f} runs/s)"
+         + (f", updated {args.readme}" if args.readme else ""))
     return 0
 
 

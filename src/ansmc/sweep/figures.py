@@ -19,7 +19,8 @@ __all__ = ["heat_maps", "METRICS"]
 
 #: Column -> colour bar label.
 METRICS = {"rms": "median RMS joint error, rad", "chattering": "median chattering (TV of tau per s), N m/s"}
-_LABELS = {"model_error": "model error δ (ΔM = δM, ΔC = δC)", "delta_M": "mass-matrix error δ_M (ΔM = δ_M M)", "disturbance_scale": "disturbance amplitude × eq. (32)",
+_LABELS = {"model_error": "model error δ (ΔM = δM, ΔC = δC)", "delta_M": "mass-matrix error δ_M (ΔM = δ_M M)",
+           "disturbance_scale": "disturbance amplitude × eq. (32)",
            "sample_ratio": "controller period, ms", "delay": "control delay, samples"}
 
 

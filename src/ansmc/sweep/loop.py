@@ -37,8 +37,7 @@ import numpy as np
 from ansmc.analysis.metrics import WINDOW, rms_errors, total_variation_rate
 from ansmc.codegen import Group, docs, render_group
 from ansmc.geometry import Geometry
-from ansmc.codegen.guards import POSE_MARGINS, STATUSES, pose_margins
-from ansmc.derive.casadi_model import model_terms
+from ansmc.codegen.guards import STATUSES
 from ansmc.kinematics import PARALLEL_THRESHOLD, SERIAL_THRESHOLD
 from ansmc.runtime import compile_group
 from ansmc.sim.closed_loop import build_closed_loop
@@ -174,8 +173,9 @@ class LoopLibrary:
 def _build(geom: Geometry, controller: str) -> tuple[LoopLibrary, ctypes.CDLL]:
     scenario = paper_scenario(controller)
     loop = build_closed_loop(geom, scenario, parametric=True)
+    # tracking_error takes the pose X: render_group adds the pose_margins its check calls.
     fns = {"sweep_control": loop.control, "sweep_plant_step": loop.plant_step,
-           "sweep_tracking_error": loop.tracking_error, POSE_MARGINS: pose_margins(geom, model_terms(geom))}
+           "sweep_tracking_error": loop.tracking_error}
     code = render_group(geom, f"sweep_{controller}", "double", Group(fns))
     sym = {fn.name: fn.symbol for fn in code.functions}
     prefix = sym["sweep_control"][:-len("sweep_control")]

@@ -163,7 +163,8 @@ class Study:
                   ((spec[0] == "uniform" and len(spec) == 3 and spec[1] <= spec[2]) or
                    (spec[0] == "choice" and isinstance(spec[1], (list, tuple)) and spec[1])))
             if not ok:
-                raise ValueError(f"study random: {key} must be ['uniform', lo, hi] or ['choice', [values]], got {spec!r}")
+                raise ValueError(f"study random: {key} must be ['uniform', lo, hi] or ['choice', [values]], "
+                                 f"got {spec!r}")
         self.cells()                # validates every level's parameters once
 
     @property
@@ -210,7 +211,8 @@ PRESETS: dict[str, Study] = {
         name="robustness",
         grid={"delta_M": [-0.5, -0.25, 0.0, 0.1, 0.25, 0.5, 0.75, 0.9, 1.0],
               "disturbance_scale": [0.0, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0]},
-        random={"delta_C": ["uniform", -0.5, 1.0], "payload": ["uniform", 0.0, 0.5], "friction_scale": ["uniform", 0.5, 1.5],
+        random={"delta_C": ["uniform", -0.5, 1.0], "payload": ["uniform", 0.0, 0.5],
+                "friction_scale": ["uniform", 0.5, 1.5],
                 "disturbance_onset": ["uniform", 4.0, 12.0], "encoder_cpr": ["choice", [0, 65536, 1048576]],
                 "noise_omega": ["uniform", 0.0, 1e-3]},
     ),

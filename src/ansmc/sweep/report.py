@@ -86,7 +86,8 @@ def markdown(summary: dict[str, Any], figures: list[str], figure_dir: str = "",
         f"{drawn}. The first run of each controller is the paper's nominal point.",
         "",
         f"| controller | {model} tolerated (disturbance ≤ 1×) | disturbance × eq. (32) "
-        f"tolerated (0 ≤ {symbol} ≤ 0.25) | stable / runs | nominal RMS error, rad | median RMS (stable runs), rad |",
+        f"tolerated (0 ≤ {symbol} ≤ 0.25) | stable / runs | nominal RMS error, rad | "
+        "median RMS (stable runs), rad |",
         "|---|---|---|---|---|---|",
     ]
     for c, entry in summary["controllers"].items():
