@@ -47,6 +47,14 @@ ARGUMENTS: dict[str, tuple[str, str]] = {
     "x_next": ("closed-loop state one step h later", "as x"),
     "log": ("signals at (t, x), 3 each: theta_a, dtheta_a, theta_d, dtheta_d, tau, s, f_hat, f_true",
             "rad, rad/s, rad, rad/s, N m, rad/s, N m, N m"),
+    # the parametric digital loop of ansmc.sweep
+    "p": ("run parameters delta_M, delta_C, payload, friction_scale, disturbance_scale, disturbance_onset",
+          "1, 1, kg, 1, 1, s"),
+    "eps": ("measured minus true joint angles", "rad"),
+    "dtheta_m": ("measured joint rates", "rad/s"),
+    "xp": ("plant state [X (3); dtheta_a (3)]", "m, m, rad; rad/s"),
+    "xp_next": ("plant state one step h later", "as xp"),
+    "e": ("tracking error theta_d - theta_a", "rad"),
 }
 
 _CONTROLLERS = {
@@ -78,6 +86,9 @@ FUNCTIONS: dict[str, str] = {
     "sliding_energy": "the measurable Lyapunov term V_s = 1/2 s' M_hat s (eq. 23)",
     "sliding_energy_rate": "its rate dV_s/dt = s' M_hat ds + 1/2 s' dM_hat s",
     "closed_loop_step": "one integrator step of a simulation scenario's closed loop",
+    "sweep_control": "the control law at a sample of the parametric digital loop, fed measured signals",
+    "sweep_plant_step": "one ode5 step (h = 1 ms) of the parametric plant with tau held",
+    "sweep_tracking_error": "the true tracking error and the joint angles",
 }
 
 

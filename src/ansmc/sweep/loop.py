@@ -35,7 +35,7 @@ from typing import Any
 import numpy as np
 
 from ansmc.analysis.metrics import WINDOW, rms_errors, total_variation_rate
-from ansmc.codegen import Group, docs, render_group
+from ansmc.codegen import Group, render_group
 from ansmc.geometry import Geometry
 from ansmc.codegen.guards import STATUSES
 from ansmc.kinematics import PARALLEL_THRESHOLD, SERIAL_THRESHOLD
@@ -133,23 +133,6 @@ int {prefix}sweep_run(const double* x0, const double* p, int n, int ratio, int d
 }}
 """
 MAX_DELAY = 63
-
-# The generated header documents every function and argument; the sweep's are
-# registered here (owned by this module, not by ansmc.codegen).
-for _name, _text in {
-        "sweep_control": "the control law at a sample of the parametric digital loop, fed measured signals",
-        "sweep_plant_step": "one ode5 step (h = 1 ms) of the parametric plant with tau held",
-        "sweep_tracking_error": "the true tracking error and the joint angles"}.items():
-    docs.FUNCTIONS.setdefault(_name, _text)
-for _name, _meaning in {
-        "p": ("run parameters delta_M, delta_C, payload, friction_scale, disturbance_scale, disturbance_onset",
-              "1, 1, kg, 1, 1, s"),
-        "eps": ("measured minus true joint angles", "rad"),
-        "dtheta_m": ("measured joint rates", "rad/s"),
-        "xp": ("plant state [X (3); dtheta_a (3)]", "m, m, rad; rad/s"),
-        "xp_next": ("plant state one step h later", "as xp"),
-        "e": ("tracking error theta_d - theta_a", "rad")}.items():
-    docs.ARGUMENTS.setdefault(_name, _meaning)
 
 
 def paper_scenario(controller: str) -> Scenario:
