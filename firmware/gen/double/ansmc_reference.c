@@ -72,6 +72,43 @@ CASADI_SYMBOL_EXPORT int ansmc_table_i_reference_casadi_real_size(void) { return
 static const casadi_int casadi_s0[3] = {1, 1, 1};
 static const casadi_int casadi_s1[3] = {3, 1, 1};
 
+/* ansmc: checks of the exported functions' inputs and outputs (statuses: see the header). */
+/* IEEE arithmetic assumed: -ffast-math or -ffinite-math-only would compile isfinite() to 1. */
+static int ansmc_guard_finite(const casadi_real* x, int n) {
+  int i;
+  if (x == 0) return 1;
+  for (i = 0; i < n; ++i) {
+    if (!isfinite(x[i])) return 0;
+  }
+  return 1;
+}
+
+static int ansmc_guard_inputs(const casadi_real** arg, const int* nnz, int n) {
+  int i;
+  for (i = 0; i < n; ++i) {
+    if (!ansmc_guard_finite(arg[i], nnz[i])) return ANSMC_STATUS_NONFINITE_INPUT;
+  }
+  return ANSMC_STATUS_OK;
+}
+
+static int ansmc_guard_outputs(casadi_real** res, const int* nnz, int n) {
+  int i;
+  for (i = 0; i < n; ++i) {
+    if (!ansmc_guard_finite(res[i], nnz[i])) return ANSMC_STATUS_NONFINITE_OUTPUT;
+  }
+  return ANSMC_STATUS_OK;
+}
+
+/* Rejected inputs: every output NaN, and the status passed through. */
+static int ansmc_guard_reject(casadi_real** res, const int* nnz, int n, int status) {
+  int i, k;
+  for (i = 0; i < n; ++i) {
+    if (res[i] == 0) continue;
+    for (k = 0; k < nnz[i]; ++k) res[i][k] = (casadi_real)NAN;
+  }
+  return status;
+}
+
 /* ansmc_table_i_reference:(t)->(theta_d[3],dtheta_d[3],ddtheta_d[3]) */
 static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
@@ -316,8 +353,13 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT int ansmc_table_i_reference(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f0(arg, res, iw, w, mem);
+CASADI_SYMBOL_EXPORT int ansmc_table_i_reference(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  static const int nnz_in[1] = {1};
+  static const int nnz_out[3] = {3, 3, 3};
+  int status = ansmc_guard_inputs(arg, nnz_in, 1);
+  if (status != ANSMC_STATUS_OK) return ansmc_guard_reject(res, nnz_out, 3, status);
+  casadi_f0(arg, res, iw, w, mem);
+  return ansmc_guard_outputs(res, nnz_out, 3);
 }
 
 CASADI_SYMBOL_EXPORT int ansmc_table_i_reference_checkout(void) {

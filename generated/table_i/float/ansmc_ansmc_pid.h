@@ -11,7 +11,12 @@
  * arg[i] points to input i and res[i] to output i, each a dense array; matrices are
  * column-major (M[i + 3*j] is M_ij). A NULL arg[i] reads as zeros; a NULL res[i] is not
  * written. arg and res have room for f_SZ_ARG and f_SZ_RES pointers; iw and w are caller-owned
- * work arrays of f_SZ_IW ints and f_SZ_W reals. mem: pass 0. Returns 0.
+ * work arrays of f_SZ_IW ints and f_SZ_W reals. mem: pass 0.
+ * Returns a status, ANSMC_STATUS_OK (0) on success (codes below). Each f checks, in order:
+ * its inputs finite; an input X (platform pose; not fk_step's iterate) reachable and clear
+ * of both singularities; fk's residual at most ANSMC_FK_TOLERANCE; its outputs finite. When
+ * the inputs are rejected nothing is evaluated and every output is NaN; otherwise the
+ * outputs are as computed.
  * No heap, no mutable static state: reentrant, and safe to call from an interrupt.
  */
 #ifndef ANSMC_TABLE_I_ANSMC_PID_FLOAT_H
@@ -27,6 +32,43 @@ extern "C" {
 #endif
 #define ANSMC_TABLE_I_FLOAT 1
 #define ANSMC_TABLE_I_REAL float
+
+/*
+ * Status of every generated function (its return value). Shared by all groups and
+ * robots of one precision: defined once, whichever header comes first.
+ *   0 ANSMC_STATUS_OK: success: every output written and finite.
+ *   1 ANSMC_STATUS_NONFINITE_INPUT: an input holds NaN or an infinity: not evaluated, outputs set to NaN.
+ *   2 ANSMC_STATUS_UNREACHABLE: the pose X is outside the workspace (a leg's cos theta_p is outside [-1, 1]): not evaluated, outputs set to NaN.
+ *   3 ANSMC_STATUS_SINGULAR: the pose X is near a singularity (a leg's |sin theta_p| < ANSMC_SERIAL_THRESHOLD, or the parallel measure < ANSMC_PARALLEL_THRESHOLD): not evaluated, outputs set to NaN.
+ *   4 ANSMC_STATUS_FK_NOT_CONVERGED: forward kinematics did not converge (residual > ANSMC_FK_TOLERANCE or not finite): outputs as computed, X is not a solution.
+ *   5 ANSMC_STATUS_NONFINITE_OUTPUT: an output is NaN or infinite (overflow, or a state outside the model's domain): outputs as computed.
+ * Thresholds: those of ansmc.kinematics.check_pose; ANSMC_FK_TOLERANCE in rad.
+ */
+#ifndef ANSMC_STATUS_H
+#define ANSMC_STATUS_H
+#define ANSMC_STATUS_OK 0
+#define ANSMC_STATUS_NONFINITE_INPUT 1
+#define ANSMC_STATUS_UNREACHABLE 2
+#define ANSMC_STATUS_SINGULAR 3
+#define ANSMC_STATUS_FK_NOT_CONVERGED 4
+#define ANSMC_STATUS_NONFINITE_OUTPUT 5
+#define ANSMC_SERIAL_THRESHOLD 0.1f
+#define ANSMC_PARALLEL_THRESHOLD 0.05f
+#define ANSMC_FK_TOLERANCE 0.0001f
+
+/* A constant string naming a status ("ANSMC_STATUS_SINGULAR: ..."). */
+static inline const char* ansmc_status_string(int status) {
+  switch (status) {
+    case ANSMC_STATUS_OK: return "ANSMC_STATUS_OK: success: every output written and finite";
+    case ANSMC_STATUS_NONFINITE_INPUT: return "ANSMC_STATUS_NONFINITE_INPUT: an input holds NaN or an infinity: not evaluated, outputs set to NaN";
+    case ANSMC_STATUS_UNREACHABLE: return "ANSMC_STATUS_UNREACHABLE: the pose X is outside the workspace (a leg's cos theta_p is outside [-1, 1]): not evaluated, outputs set to NaN";
+    case ANSMC_STATUS_SINGULAR: return "ANSMC_STATUS_SINGULAR: the pose X is near a singularity (a leg's |sin theta_p| < ANSMC_SERIAL_THRESHOLD, or the parallel measure < ANSMC_PARALLEL_THRESHOLD): not evaluated, outputs set to NaN";
+    case ANSMC_STATUS_FK_NOT_CONVERGED: return "ANSMC_STATUS_FK_NOT_CONVERGED: forward kinematics did not converge (residual > ANSMC_FK_TOLERANCE or not finite): outputs as computed, X is not a solution";
+    case ANSMC_STATUS_NONFINITE_OUTPUT: return "ANSMC_STATUS_NONFINITE_OUTPUT: an output is NaN or infinite (overflow, or a state outside the model's domain): outputs as computed";
+    default: return "unknown status";
+  }
+}
+#endif /* ANSMC_STATUS_H */
 
 /* The CasADi version, and sizeof(casadi_int), sizeof(casadi_real) of this file. */
 void ansmc_table_i_ansmc_pid_casadi_version(int* major, int* minor, int* patch);
@@ -51,6 +93,7 @@ int ansmc_table_i_ansmc_pid_casadi_real_size(void);
  *
  * Work: SZ_ARG 8, SZ_RES 4, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 28 local reals (112 B).
  * Operations: 196 = 180 arithmetic (67 add, 1 div, 98 mul, 1 neg, 6 sq, 6 sub, 1 twice) + 2 math (2 exp) + 14 other (3 fabs, 1 fmax, 1 fmin, 3 if_else_zero, 3 lt, 3 sign).
+ * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
 #define ansmc_table_i_ansmc_pid_rate_SZ_ARG 8
 #define ansmc_table_i_ansmc_pid_rate_SZ_RES 4
@@ -90,6 +133,7 @@ void ansmc_table_i_ansmc_pid_rate_decref(void);
  *
  * Work: SZ_ARG 9, SZ_RES 4, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 47 local reals (188 B).
  * Operations: 250 = 234 arithmetic (94 add, 1 div, 125 mul, 1 neg, 6 sq, 6 sub, 1 twice) + 2 math (2 exp) + 14 other (3 fabs, 1 fmax, 1 fmin, 3 if_else_zero, 3 lt, 3 sign).
+ * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
 #define ansmc_table_i_ansmc_pid_step_SZ_ARG 9
 #define ansmc_table_i_ansmc_pid_step_SZ_RES 4

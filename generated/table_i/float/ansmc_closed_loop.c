@@ -111,6 +111,43 @@ static const casadi_int casadi_s1[3] = {1, 1, 1};
 static const casadi_int casadi_s2[3] = {24, 1, 1};
 static const casadi_int casadi_s3[3] = {33, 1, 1};
 
+/* ansmc: checks of the exported functions' inputs and outputs (statuses: see the header). */
+/* IEEE arithmetic assumed: -ffast-math or -ffinite-math-only would compile isfinite() to 1. */
+static int ansmc_guard_finite(const casadi_real* x, int n) {
+  int i;
+  if (x == 0) return 1;
+  for (i = 0; i < n; ++i) {
+    if (!isfinite(x[i])) return 0;
+  }
+  return 1;
+}
+
+static int ansmc_guard_inputs(const casadi_real** arg, const int* nnz, int n) {
+  int i;
+  for (i = 0; i < n; ++i) {
+    if (!ansmc_guard_finite(arg[i], nnz[i])) return ANSMC_STATUS_NONFINITE_INPUT;
+  }
+  return ANSMC_STATUS_OK;
+}
+
+static int ansmc_guard_outputs(casadi_real** res, const int* nnz, int n) {
+  int i;
+  for (i = 0; i < n; ++i) {
+    if (!ansmc_guard_finite(res[i], nnz[i])) return ANSMC_STATUS_NONFINITE_OUTPUT;
+  }
+  return ANSMC_STATUS_OK;
+}
+
+/* Rejected inputs: every output NaN, and the status passed through. */
+static int ansmc_guard_reject(casadi_real** res, const int* nnz, int n, int status) {
+  int i, k;
+  for (i = 0; i < n; ++i) {
+    if (res[i] == 0) continue;
+    for (k = 0; k < nnz[i]; ++k) res[i][k] = (casadi_real)NAN;
+  }
+  return status;
+}
+
 /* ansmc_table_i_smc_closed_loop_step:(x[6],t)->(x_next[6],log[24]) */
 static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a000, a001, a002, a003, a004, a005, a006, a007, a008, a009, a010, a011;
@@ -6554,8 +6591,13 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT int ansmc_table_i_smc_closed_loop_step(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f0(arg, res, iw, w, mem);
+CASADI_SYMBOL_EXPORT int ansmc_table_i_smc_closed_loop_step(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  static const int nnz_in[2] = {6, 1};
+  static const int nnz_out[2] = {6, 24};
+  int status = ansmc_guard_inputs(arg, nnz_in, 2);
+  if (status != ANSMC_STATUS_OK) return ansmc_guard_reject(res, nnz_out, 2, status);
+  casadi_f0(arg, res, iw, w, mem);
+  return ansmc_guard_outputs(res, nnz_out, 2);
 }
 
 CASADI_SYMBOL_EXPORT int ansmc_table_i_smc_closed_loop_step_checkout(void) {
@@ -15062,8 +15104,13 @@ static int casadi_f1(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT int ansmc_table_i_ansmc_pid_closed_loop_step(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f1(arg, res, iw, w, mem);
+CASADI_SYMBOL_EXPORT int ansmc_table_i_ansmc_pid_closed_loop_step(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  static const int nnz_in[2] = {33, 1};
+  static const int nnz_out[2] = {33, 24};
+  int status = ansmc_guard_inputs(arg, nnz_in, 2);
+  if (status != ANSMC_STATUS_OK) return ansmc_guard_reject(res, nnz_out, 2, status);
+  casadi_f1(arg, res, iw, w, mem);
+  return ansmc_guard_outputs(res, nnz_out, 2);
 }
 
 CASADI_SYMBOL_EXPORT int ansmc_table_i_ansmc_pid_closed_loop_step_checkout(void) {
@@ -23917,8 +23964,13 @@ static int casadi_f2(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT int ansmc_table_i_ansmc_itsm_closed_loop_step(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f2(arg, res, iw, w, mem);
+CASADI_SYMBOL_EXPORT int ansmc_table_i_ansmc_itsm_closed_loop_step(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  static const int nnz_in[2] = {33, 1};
+  static const int nnz_out[2] = {33, 24};
+  int status = ansmc_guard_inputs(arg, nnz_in, 2);
+  if (status != ANSMC_STATUS_OK) return ansmc_guard_reject(res, nnz_out, 2, status);
+  casadi_f2(arg, res, iw, w, mem);
+  return ansmc_guard_outputs(res, nnz_out, 2);
 }
 
 CASADI_SYMBOL_EXPORT int ansmc_table_i_ansmc_itsm_closed_loop_step_checkout(void) {

@@ -47,8 +47,10 @@ extern "C" {
 #define casadi_f6 CASADI_PREFIX(f6)
 #define casadi_f7 CASADI_PREFIX(f7)
 #define casadi_f8 CASADI_PREFIX(f8)
+#define casadi_f9 CASADI_PREFIX(f9)
 #define casadi_fabs CASADI_PREFIX(fabs)
 #define casadi_fmax CASADI_PREFIX(fmax)
+#define casadi_fmin CASADI_PREFIX(fmin)
 #define casadi_s0 CASADI_PREFIX(s0)
 #define casadi_s1 CASADI_PREFIX(s1)
 #define casadi_s2 CASADI_PREFIX(s2)
@@ -89,6 +91,15 @@ static casadi_real casadi_fmax(casadi_real x, casadi_real y) {
 #endif
 }
 
+static casadi_real casadi_fmin(casadi_real x, casadi_real y) {
+/* Pre-c99 compatibility */
+#if __STDC_VERSION__ < 199901L
+  return x<y ? x : y;
+#else
+  return fminf(x, y);
+#endif
+}
+
 /* Configuration this file was compiled with */
 CASADI_SYMBOL_EXPORT void ansmc_table_i_model_casadi_version(int* major, int* minor, int* patch) {
   *major = 3;
@@ -101,6 +112,63 @@ CASADI_SYMBOL_EXPORT int ansmc_table_i_model_casadi_real_size(void) { return (in
 static const casadi_int casadi_s0[3] = {3, 1, 1};
 static const casadi_int casadi_s1[3] = {3, 3, 1};
 static const casadi_int casadi_s2[3] = {1, 1, 1};
+
+/* ansmc: checks of the exported functions' inputs and outputs (statuses: see the header). */
+/* IEEE arithmetic assumed: -ffast-math or -ffinite-math-only would compile isfinite() to 1. */
+static int ansmc_guard_finite(const casadi_real* x, int n) {
+  int i;
+  if (x == 0) return 1;
+  for (i = 0; i < n; ++i) {
+    if (!isfinite(x[i])) return 0;
+  }
+  return 1;
+}
+
+static int ansmc_guard_inputs(const casadi_real** arg, const int* nnz, int n) {
+  int i;
+  for (i = 0; i < n; ++i) {
+    if (!ansmc_guard_finite(arg[i], nnz[i])) return ANSMC_STATUS_NONFINITE_INPUT;
+  }
+  return ANSMC_STATUS_OK;
+}
+
+static int ansmc_guard_outputs(casadi_real** res, const int* nnz, int n) {
+  int i;
+  for (i = 0; i < n; ++i) {
+    if (!ansmc_guard_finite(res[i], nnz[i])) return ANSMC_STATUS_NONFINITE_OUTPUT;
+  }
+  return ANSMC_STATUS_OK;
+}
+
+/* Rejected inputs: every output NaN, and the status passed through. */
+static int ansmc_guard_reject(casadi_real** res, const int* nnz, int n, int status) {
+  int i, k;
+  for (i = 0; i < n; ++i) {
+    if (res[i] == 0) continue;
+    for (k = 0; k < nnz[i]; ++k) res[i][k] = (casadi_real)NAN;
+  }
+  return status;
+}
+
+/* The pose X (NULL: zeros) reachable and clear of both singularities, by ansmc_table_i_pose_margins. */
+static int casadi_f9(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+static int ansmc_guard_pose(const casadi_real* X) {
+  const casadi_real* arg[1];
+  casadi_real* res[2];
+  casadi_real cos_p[3], parallel;
+  int i;
+  arg[0] = X;
+  res[0] = cos_p;
+  res[1] = &parallel;
+  casadi_f9(arg, res, 0, 0, 0);
+  for (i = 0; i < 3; ++i) {
+    if (!(cos_p[i] >= -1.0f && cos_p[i] <= 1.0f)) return ANSMC_STATUS_UNREACHABLE;
+  }
+  for (i = 0; i < 3; ++i) {
+    if (1.0f - cos_p[i] * cos_p[i] < ANSMC_SERIAL_THRESHOLD * ANSMC_SERIAL_THRESHOLD) return ANSMC_STATUS_SINGULAR;
+  }
+  return parallel >= ANSMC_PARALLEL_THRESHOLD ? ANSMC_STATUS_OK : ANSMC_STATUS_SINGULAR;
+}
 
 /* ansmc_table_i_ik:(X[3])->(theta_a[3],theta_p[3]) */
 static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
@@ -269,8 +337,14 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT int ansmc_table_i_ik(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f0(arg, res, iw, w, mem);
+CASADI_SYMBOL_EXPORT int ansmc_table_i_ik(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  static const int nnz_in[1] = {3};
+  static const int nnz_out[2] = {3, 3};
+  int status = ansmc_guard_inputs(arg, nnz_in, 1);
+  if (status == ANSMC_STATUS_OK) status = ansmc_guard_pose(arg[0]);
+  if (status != ANSMC_STATUS_OK) return ansmc_guard_reject(res, nnz_out, 2, status);
+  casadi_f0(arg, res, iw, w, mem);
+  return ansmc_guard_outputs(res, nnz_out, 2);
 }
 
 CASADI_SYMBOL_EXPORT int ansmc_table_i_ik_checkout(void) {
@@ -569,8 +643,14 @@ static int casadi_f1(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT int ansmc_table_i_velocity_map(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f1(arg, res, iw, w, mem);
+CASADI_SYMBOL_EXPORT int ansmc_table_i_velocity_map(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  static const int nnz_in[2] = {3, 3};
+  static const int nnz_out[1] = {3};
+  int status = ansmc_guard_inputs(arg, nnz_in, 2);
+  if (status == ANSMC_STATUS_OK) status = ansmc_guard_pose(arg[0]);
+  if (status != ANSMC_STATUS_OK) return ansmc_guard_reject(res, nnz_out, 1, status);
+  casadi_f1(arg, res, iw, w, mem);
+  return ansmc_guard_outputs(res, nnz_out, 1);
 }
 
 CASADI_SYMBOL_EXPORT int ansmc_table_i_velocity_map_checkout(void) {
@@ -1044,8 +1124,14 @@ static int casadi_f2(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT int ansmc_table_i_mass_matrix(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f2(arg, res, iw, w, mem);
+CASADI_SYMBOL_EXPORT int ansmc_table_i_mass_matrix(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  static const int nnz_in[1] = {3};
+  static const int nnz_out[1] = {9};
+  int status = ansmc_guard_inputs(arg, nnz_in, 1);
+  if (status == ANSMC_STATUS_OK) status = ansmc_guard_pose(arg[0]);
+  if (status != ANSMC_STATUS_OK) return ansmc_guard_reject(res, nnz_out, 1, status);
+  casadi_f2(arg, res, iw, w, mem);
+  return ansmc_guard_outputs(res, nnz_out, 1);
 }
 
 CASADI_SYMBOL_EXPORT int ansmc_table_i_mass_matrix_checkout(void) {
@@ -1929,8 +2015,14 @@ static int casadi_f3(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT int ansmc_table_i_coriolis_matrix(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f3(arg, res, iw, w, mem);
+CASADI_SYMBOL_EXPORT int ansmc_table_i_coriolis_matrix(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  static const int nnz_in[2] = {3, 3};
+  static const int nnz_out[1] = {9};
+  int status = ansmc_guard_inputs(arg, nnz_in, 2);
+  if (status == ANSMC_STATUS_OK) status = ansmc_guard_pose(arg[0]);
+  if (status != ANSMC_STATUS_OK) return ansmc_guard_reject(res, nnz_out, 1, status);
+  casadi_f3(arg, res, iw, w, mem);
+  return ansmc_guard_outputs(res, nnz_out, 1);
 }
 
 CASADI_SYMBOL_EXPORT int ansmc_table_i_coriolis_matrix_checkout(void) {
@@ -2986,8 +3078,14 @@ static int casadi_f4(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT int ansmc_table_i_forward_dynamics(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f4(arg, res, iw, w, mem);
+CASADI_SYMBOL_EXPORT int ansmc_table_i_forward_dynamics(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  static const int nnz_in[3] = {3, 3, 3};
+  static const int nnz_out[1] = {3};
+  int status = ansmc_guard_inputs(arg, nnz_in, 3);
+  if (status == ANSMC_STATUS_OK) status = ansmc_guard_pose(arg[0]);
+  if (status != ANSMC_STATUS_OK) return ansmc_guard_reject(res, nnz_out, 1, status);
+  casadi_f4(arg, res, iw, w, mem);
+  return ansmc_guard_outputs(res, nnz_out, 1);
 }
 
 CASADI_SYMBOL_EXPORT int ansmc_table_i_forward_dynamics_checkout(void) {
@@ -4017,8 +4115,14 @@ static int casadi_f5(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT int ansmc_table_i_inverse_dynamics(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f5(arg, res, iw, w, mem);
+CASADI_SYMBOL_EXPORT int ansmc_table_i_inverse_dynamics(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  static const int nnz_in[3] = {3, 3, 3};
+  static const int nnz_out[1] = {3};
+  int status = ansmc_guard_inputs(arg, nnz_in, 3);
+  if (status == ANSMC_STATUS_OK) status = ansmc_guard_pose(arg[0]);
+  if (status != ANSMC_STATUS_OK) return ansmc_guard_reject(res, nnz_out, 1, status);
+  casadi_f5(arg, res, iw, w, mem);
+  return ansmc_guard_outputs(res, nnz_out, 1);
 }
 
 CASADI_SYMBOL_EXPORT int ansmc_table_i_inverse_dynamics_checkout(void) {
@@ -4513,8 +4617,14 @@ static int casadi_f6(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT int ansmc_table_i_kinetic_energy(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f6(arg, res, iw, w, mem);
+CASADI_SYMBOL_EXPORT int ansmc_table_i_kinetic_energy(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  static const int nnz_in[2] = {3, 3};
+  static const int nnz_out[1] = {1};
+  int status = ansmc_guard_inputs(arg, nnz_in, 2);
+  if (status == ANSMC_STATUS_OK) status = ansmc_guard_pose(arg[0]);
+  if (status != ANSMC_STATUS_OK) return ansmc_guard_reject(res, nnz_out, 1, status);
+  casadi_f6(arg, res, iw, w, mem);
+  return ansmc_guard_outputs(res, nnz_out, 1);
 }
 
 CASADI_SYMBOL_EXPORT int ansmc_table_i_kinetic_energy_checkout(void) {
@@ -4860,8 +4970,13 @@ static int casadi_f7(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT int ansmc_table_i_fk_step(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f7(arg, res, iw, w, mem);
+CASADI_SYMBOL_EXPORT int ansmc_table_i_fk_step(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  static const int nnz_in[2] = {3, 3};
+  static const int nnz_out[1] = {3};
+  int status = ansmc_guard_inputs(arg, nnz_in, 2);
+  if (status != ANSMC_STATUS_OK) return ansmc_guard_reject(res, nnz_out, 1, status);
+  casadi_f7(arg, res, iw, w, mem);
+  return ansmc_guard_outputs(res, nnz_out, 1);
 }
 
 CASADI_SYMBOL_EXPORT int ansmc_table_i_fk_step_checkout(void) {
@@ -6491,8 +6606,19 @@ static int casadi_f8(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT int ansmc_table_i_fk(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f8(arg, res, iw, w, mem);
+CASADI_SYMBOL_EXPORT int ansmc_table_i_fk(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  static const int nnz_in[2] = {3, 3};
+  static const int nnz_out[2] = {3, 1};
+  casadi_real* out[2];
+  casadi_real residual;
+  int i;
+  int status = ansmc_guard_inputs(arg, nnz_in, 2);
+  if (status != ANSMC_STATUS_OK) return ansmc_guard_reject(res, nnz_out, 2, status);
+  for (i = 0; i < 2; ++i) out[i] = res[i];
+  if (out[1] == 0) out[1] = &residual;  /* read even if not wanted */
+  casadi_f8(arg, out, iw, w, mem);
+  if (!(out[1][0] <= ANSMC_FK_TOLERANCE)) return ANSMC_STATUS_FK_NOT_CONVERGED;
+  return ansmc_guard_outputs(res, nnz_out, 2);
 }
 
 CASADI_SYMBOL_EXPORT int ansmc_table_i_fk_checkout(void) {
@@ -6561,6 +6687,378 @@ CASADI_SYMBOL_EXPORT int ansmc_table_i_fk_work(casadi_int *sz_arg, casadi_int* s
 
 CASADI_SYMBOL_EXPORT int ansmc_table_i_fk_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   if (sz_arg) *sz_arg = 2*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 2*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* ansmc_table_i_pose_margins:(X[3])->(cos_p[3],parallel) */
+static int casadi_f9(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26;
+  (void)iw;
+  (void)w;
+  (void)mem;
+  a00=12.5f;
+  a01=arg[0]? arg[0][0] : 0;
+  a02=-0.06235383f;
+  a03=arg[0]? arg[0][2] : 0;
+  a04=cosf(a03);
+  a05=(a02*a04);
+  a06=-0.036f;
+  a03=sinf(a03);
+  a07=(a06*a03);
+  a05=(a05-a07);
+  a07=(a01+a05);
+  a08=casadi_sq(a07);
+  a09=arg[0]? arg[0][1] : 0;
+  a02=(a02*a03);
+  a06=(a06*a04);
+  a02=(a02+a06);
+  a06=(a09+a02);
+  a10=casadi_sq(a06);
+  a08=(a08+a10);
+  a10=0.04f;
+  a11=(a08-a10);
+  a11=(a11-a10);
+  a12=(a00*a11);
+  if (res[0]!=0) res[0][0]=a12;
+  a13=0.06235383f;
+  a14=(a13*a04);
+  a15=-0.036f;
+  a16=(a15*a03);
+  a14=(a14-a16);
+  a16=(a01+a14);
+  a17=0.5f;
+  a16=(a16-a17);
+  a17=casadi_sq(a16);
+  a13=(a13*a03);
+  a15=(a15*a04);
+  a13=(a13+a15);
+  a15=(a09+a13);
+  a18=casadi_sq(a15);
+  a17=(a17+a18);
+  a18=(a17-a10);
+  a18=(a18-a10);
+  a19=(a00*a18);
+  if (res[0]!=0) res[0][1]=a19;
+  a20=4.4087283e-18f;
+  a21=(a20*a04);
+  a22=0.072f;
+  a23=(a22*a03);
+  a21=(a21-a23);
+  a01=(a01+a21);
+  a23=0.25f;
+  a01=(a01-a23);
+  a23=casadi_sq(a01);
+  a20=(a20*a03);
+  a22=(a22*a04);
+  a20=(a20+a22);
+  a09=(a09+a20);
+  a22=0.4330127f;
+  a09=(a09-a22);
+  a22=casadi_sq(a09);
+  a23=(a23+a22);
+  a22=(a23-a10);
+  a22=(a22-a10);
+  a00=(a00*a22);
+  if (res[0]!=0) res[0][2]=a00;
+  a10=5.0f;
+  a04=0.2f;
+  a03=2.5f;
+  a11=(a03*a11);
+  a11=(a04+a11);
+  a24=2.0f;
+  a08=(2.0f*a08);
+  a08=(a24/a08);
+  a11=(a11*a08);
+  a25=(a11*a07);
+  a26=1.0f;
+  a12=casadi_sq(a12);
+  a12=(a26-a12);
+  a12=sqrtf(a12);
+  a12=(a04*a12);
+  a12=(a12*a08);
+  a08=(a12*a06);
+  a25=(a25+a08);
+  a25=(a04*a25);
+  a25=(a07-a25);
+  a25=(a10*a25);
+  a18=(a03*a18);
+  a18=(a04+a18);
+  a17=(2.0f*a17);
+  a17=(a24/a17);
+  a18=(a18*a17);
+  a08=(a18*a15);
+  a19=casadi_sq(a19);
+  a19=(a26-a19);
+  a19=sqrtf(a19);
+  a19=(a04*a19);
+  a19=(a19*a17);
+  a17=(a19*a16);
+  a08=(a08-a17);
+  a08=(a04*a08);
+  a08=(a15-a08);
+  a08=(a10*a08);
+  a17=13.888889f;
+  a03=(a03*a22);
+  a03=(a04+a03);
+  a23=(2.0f*a23);
+  a24=(a24/a23);
+  a03=(a03*a24);
+  a23=(a03*a09);
+  a00=casadi_sq(a00);
+  a00=(a26-a00);
+  a00=sqrtf(a00);
+  a00=(a04*a00);
+  a00=(a00*a24);
+  a24=(a00*a01);
+  a23=(a23-a24);
+  a23=(a04*a23);
+  a23=(a09-a23);
+  a23=(a10*a23);
+  a21=(a21*a23);
+  a03=(a03*a01);
+  a00=(a00*a09);
+  a03=(a03+a00);
+  a03=(a04*a03);
+  a01=(a01-a03);
+  a01=(a10*a01);
+  a20=(a20*a01);
+  a21=(a21-a20);
+  a21=(a17*a21);
+  a20=(a08*a21);
+  a14=(a14*a08);
+  a18=(a18*a16);
+  a19=(a19*a15);
+  a18=(a18+a19);
+  a18=(a04*a18);
+  a16=(a16-a18);
+  a16=(a10*a16);
+  a13=(a13*a16);
+  a14=(a14-a13);
+  a14=(a17*a14);
+  a13=(a14*a23);
+  a20=(a20-a13);
+  a20=(a25*a20);
+  a11=(a11*a06);
+  a12=(a12*a07);
+  a11=(a11-a12);
+  a04=(a04*a11);
+  a06=(a06-a04);
+  a10=(a10*a06);
+  a06=(a16*a21);
+  a04=(a14*a01);
+  a06=(a06-a04);
+  a06=(a10*a06);
+  a20=(a20-a06);
+  a05=(a05*a10);
+  a02=(a02*a25);
+  a05=(a05-a02);
+  a17=(a17*a05);
+  a05=(a16*a23);
+  a02=(a08*a01);
+  a05=(a05-a02);
+  a05=(a17*a05);
+  a20=(a20+a05);
+  a20=casadi_sq(a20);
+  a05=casadi_sq(a25);
+  a02=casadi_sq(a10);
+  a05=(a05+a02);
+  a02=casadi_sq(a17);
+  a05=(a05+a02);
+  a02=casadi_sq(a16);
+  a06=casadi_sq(a08);
+  a02=(a02+a06);
+  a06=casadi_sq(a14);
+  a02=(a02+a06);
+  a06=(a05+a02);
+  a04=casadi_sq(a01);
+  a11=casadi_sq(a23);
+  a04=(a04+a11);
+  a11=casadi_sq(a21);
+  a04=(a04+a11);
+  a06=(a06+a04);
+  a11=3.0f;
+  a12=(a06/a11);
+  a07=(a05-a12);
+  a07=casadi_sq(a07);
+  a13=(a02-a12);
+  a13=casadi_sq(a13);
+  a07=(a07+a13);
+  a13=(a04-a12);
+  a13=casadi_sq(a13);
+  a07=(a07+a13);
+  a13=(a25*a16);
+  a18=(a10*a08);
+  a13=(a13+a18);
+  a18=(a17*a14);
+  a13=(a13+a18);
+  a18=casadi_sq(a13);
+  a19=(a25*a01);
+  a15=(a10*a23);
+  a19=(a19+a15);
+  a15=(a17*a21);
+  a19=(a19+a15);
+  a15=casadi_sq(a19);
+  a18=(a18+a15);
+  a15=(a16*a01);
+  a03=(a08*a23);
+  a15=(a15+a03);
+  a03=(a14*a21);
+  a15=(a15+a03);
+  a03=casadi_sq(a15);
+  a18=(a18+a03);
+  a18=(2.0f*a18);
+  a07=(a07+a18);
+  a18=6.0f;
+  a07=(a07/a18);
+  a07=sqrtf(a07);
+  a18=(2.0f*a07);
+  a05=(a05-a12);
+  a02=(a02-a12);
+  a04=(a04-a12);
+  a03=(a02*a04);
+  a00=(a01*a16);
+  a09=(a23*a08);
+  a00=(a00+a09);
+  a09=(a21*a14);
+  a00=(a00+a09);
+  a09=(a15*a00);
+  a03=(a03-a09);
+  a05=(a05*a03);
+  a16=(a16*a25);
+  a08=(a08*a10);
+  a16=(a16+a08);
+  a14=(a14*a17);
+  a16=(a16+a14);
+  a04=(a16*a04);
+  a01=(a01*a25);
+  a23=(a23*a10);
+  a01=(a01+a23);
+  a21=(a21*a17);
+  a01=(a01+a21);
+  a15=(a15*a01);
+  a04=(a04-a15);
+  a13=(a13*a04);
+  a05=(a05-a13);
+  a16=(a16*a00);
+  a02=(a02*a01);
+  a16=(a16-a02);
+  a19=(a19*a16);
+  a05=(a05+a19);
+  a19=1.0e-15f;
+  a07=casadi_fmax(a07,a19);
+  a19=casadi_sq(a07);
+  a07=(a07*a19);
+  a07=(2.0f*a07);
+  a05=(a05/a07);
+  a07=-1.0f;
+  a05=casadi_fmax(a05,a07);
+  a05=casadi_fmin(a05,a26);
+  a07=(a26-a05);
+  a26=(a26+a05);
+  a07=(a07/a26);
+  a07=sqrtf(a07);
+  a07=atanf(a07);
+  a07=(2.0f*a07);
+  a07=(a07/a11);
+  a07=cosf(a07);
+  a18=(a18*a07);
+  a12=(a12+a18);
+  a20=(a20/a12);
+  a18=(2.0f*a20);
+  a06=(a06-a12);
+  a07=casadi_sq(a06);
+  a11=4.0f;
+  a11=(a11*a20);
+  a07=(a07-a11);
+  a11=0.0f;
+  a07=casadi_fmax(a07,a11);
+  a07=sqrtf(a07);
+  a06=(a06+a07);
+  a18=(a18/a06);
+  a18=(a18/a12);
+  a18=sqrtf(a18);
+  if (res[1]!=0) res[1][0]=a18;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int ansmc_table_i_pose_margins(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  static const int nnz_in[1] = {3};
+  static const int nnz_out[2] = {3, 1};
+  int status = ansmc_guard_inputs(arg, nnz_in, 1);
+  if (status != ANSMC_STATUS_OK) return ansmc_guard_reject(res, nnz_out, 2, status);
+  casadi_f9(arg, res, iw, w, mem);
+  return ansmc_guard_outputs(res, nnz_out, 2);
+}
+
+CASADI_SYMBOL_EXPORT int ansmc_table_i_pose_margins_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void ansmc_table_i_pose_margins_release(int mem) {
+  (void)mem;
+}
+
+CASADI_SYMBOL_EXPORT void ansmc_table_i_pose_margins_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void ansmc_table_i_pose_margins_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int ansmc_table_i_pose_margins_n_in(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_int ansmc_table_i_pose_margins_n_out(void) { return 2;}
+
+CASADI_SYMBOL_EXPORT casadi_real ansmc_table_i_pose_margins_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* ansmc_table_i_pose_margins_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "X";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* ansmc_table_i_pose_margins_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "cos_p";
+    case 1: return "parallel";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* ansmc_table_i_pose_margins_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* ansmc_table_i_pose_margins_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s2;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int ansmc_table_i_pose_margins_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 1;
+  if (sz_res) *sz_res = 2;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int ansmc_table_i_pose_margins_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 1*sizeof(const casadi_real*);
   if (sz_res) *sz_res = 2*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
   if (sz_w) *sz_w = 0*sizeof(casadi_real);

@@ -4,14 +4,19 @@
  * Geometry: table_i, content hash sha256:89efb69c02961a882752f55ed2bb795633bc090c90dc26741dd9eb134636d331.
  * Precision: float, true single precision (casadi_real = float, casadi_int = int; float math functions sinf, cosf, expf, sqrtf, powf, atan2f... and f-suffixed literals).
  *
- * Group 'model': ansmc_table_i_ik, ansmc_table_i_velocity_map, ansmc_table_i_mass_matrix, ansmc_table_i_coriolis_matrix, ansmc_table_i_forward_dynamics, ansmc_table_i_inverse_dynamics, ansmc_table_i_kinetic_energy, ansmc_table_i_fk_step, ansmc_table_i_fk.
+ * Group 'model': ansmc_table_i_ik, ansmc_table_i_velocity_map, ansmc_table_i_mass_matrix, ansmc_table_i_coriolis_matrix, ansmc_table_i_forward_dynamics, ansmc_table_i_inverse_dynamics, ansmc_table_i_kinetic_energy, ansmc_table_i_fk_step, ansmc_table_i_fk, ansmc_table_i_pose_margins.
  *
  * Calling convention (CasADi's), for every function f below:
  *   int f(const float** arg, float** res, int* iw, float* w, int mem);
  * arg[i] points to input i and res[i] to output i, each a dense array; matrices are
  * column-major (M[i + 3*j] is M_ij). A NULL arg[i] reads as zeros; a NULL res[i] is not
  * written. arg and res have room for f_SZ_ARG and f_SZ_RES pointers; iw and w are caller-owned
- * work arrays of f_SZ_IW ints and f_SZ_W reals. mem: pass 0. Returns 0.
+ * work arrays of f_SZ_IW ints and f_SZ_W reals. mem: pass 0.
+ * Returns a status, ANSMC_STATUS_OK (0) on success (codes below). Each f checks, in order:
+ * its inputs finite; an input X (platform pose; not fk_step's iterate) reachable and clear
+ * of both singularities; fk's residual at most ANSMC_FK_TOLERANCE; its outputs finite. When
+ * the inputs are rejected nothing is evaluated and every output is NaN; otherwise the
+ * outputs are as computed.
  * No heap, no mutable static state: reentrant, and safe to call from an interrupt.
  */
 #ifndef ANSMC_TABLE_I_MODEL_FLOAT_H
@@ -28,6 +33,43 @@ extern "C" {
 #define ANSMC_TABLE_I_FLOAT 1
 #define ANSMC_TABLE_I_REAL float
 
+/*
+ * Status of every generated function (its return value). Shared by all groups and
+ * robots of one precision: defined once, whichever header comes first.
+ *   0 ANSMC_STATUS_OK: success: every output written and finite.
+ *   1 ANSMC_STATUS_NONFINITE_INPUT: an input holds NaN or an infinity: not evaluated, outputs set to NaN.
+ *   2 ANSMC_STATUS_UNREACHABLE: the pose X is outside the workspace (a leg's cos theta_p is outside [-1, 1]): not evaluated, outputs set to NaN.
+ *   3 ANSMC_STATUS_SINGULAR: the pose X is near a singularity (a leg's |sin theta_p| < ANSMC_SERIAL_THRESHOLD, or the parallel measure < ANSMC_PARALLEL_THRESHOLD): not evaluated, outputs set to NaN.
+ *   4 ANSMC_STATUS_FK_NOT_CONVERGED: forward kinematics did not converge (residual > ANSMC_FK_TOLERANCE or not finite): outputs as computed, X is not a solution.
+ *   5 ANSMC_STATUS_NONFINITE_OUTPUT: an output is NaN or infinite (overflow, or a state outside the model's domain): outputs as computed.
+ * Thresholds: those of ansmc.kinematics.check_pose; ANSMC_FK_TOLERANCE in rad.
+ */
+#ifndef ANSMC_STATUS_H
+#define ANSMC_STATUS_H
+#define ANSMC_STATUS_OK 0
+#define ANSMC_STATUS_NONFINITE_INPUT 1
+#define ANSMC_STATUS_UNREACHABLE 2
+#define ANSMC_STATUS_SINGULAR 3
+#define ANSMC_STATUS_FK_NOT_CONVERGED 4
+#define ANSMC_STATUS_NONFINITE_OUTPUT 5
+#define ANSMC_SERIAL_THRESHOLD 0.1f
+#define ANSMC_PARALLEL_THRESHOLD 0.05f
+#define ANSMC_FK_TOLERANCE 0.0001f
+
+/* A constant string naming a status ("ANSMC_STATUS_SINGULAR: ..."). */
+static inline const char* ansmc_status_string(int status) {
+  switch (status) {
+    case ANSMC_STATUS_OK: return "ANSMC_STATUS_OK: success: every output written and finite";
+    case ANSMC_STATUS_NONFINITE_INPUT: return "ANSMC_STATUS_NONFINITE_INPUT: an input holds NaN or an infinity: not evaluated, outputs set to NaN";
+    case ANSMC_STATUS_UNREACHABLE: return "ANSMC_STATUS_UNREACHABLE: the pose X is outside the workspace (a leg's cos theta_p is outside [-1, 1]): not evaluated, outputs set to NaN";
+    case ANSMC_STATUS_SINGULAR: return "ANSMC_STATUS_SINGULAR: the pose X is near a singularity (a leg's |sin theta_p| < ANSMC_SERIAL_THRESHOLD, or the parallel measure < ANSMC_PARALLEL_THRESHOLD): not evaluated, outputs set to NaN";
+    case ANSMC_STATUS_FK_NOT_CONVERGED: return "ANSMC_STATUS_FK_NOT_CONVERGED: forward kinematics did not converge (residual > ANSMC_FK_TOLERANCE or not finite): outputs as computed, X is not a solution";
+    case ANSMC_STATUS_NONFINITE_OUTPUT: return "ANSMC_STATUS_NONFINITE_OUTPUT: an output is NaN or infinite (overflow, or a state outside the model's domain): outputs as computed";
+    default: return "unknown status";
+  }
+}
+#endif /* ANSMC_STATUS_H */
+
 /* The CasADi version, and sizeof(casadi_int), sizeof(casadi_real) of this file. */
 void ansmc_table_i_model_casadi_version(int* major, int* minor, int* patch);
 int ansmc_table_i_model_casadi_int_size(void);
@@ -42,6 +84,7 @@ int ansmc_table_i_model_casadi_real_size(void);
  *
  * Work: SZ_ARG 1, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 22 local reals (88 B).
  * Operations: 131 = 108 arithmetic (24 add, 9 div, 45 mul, 9 sq, 18 sub, 3 twice) + 11 math (6 atan, 1 cos, 1 sin, 3 sqrt) + 12 other (6 copysign, 6 lt).
+ * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_UNREACHABLE, ANSMC_STATUS_SINGULAR, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
 #define ansmc_table_i_ik_SZ_ARG 1
 #define ansmc_table_i_ik_SZ_RES 2
@@ -71,6 +114,7 @@ void ansmc_table_i_ik_decref(void);
  *
  * Work: SZ_ARG 2, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 28 local reals (112 B).
  * Operations: 190 = 185 arithmetic (21 add, 12 div, 99 mul, 9 sq, 41 sub, 3 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
+ * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_UNREACHABLE, ANSMC_STATUS_SINGULAR, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
 #define ansmc_table_i_velocity_map_SZ_ARG 2
 #define ansmc_table_i_velocity_map_SZ_RES 1
@@ -99,6 +143,7 @@ void ansmc_table_i_velocity_map_decref(void);
  *
  * Work: SZ_ARG 1, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 45 local reals (180 B).
  * Operations: 355 = 350 arithmetic (65 add, 15 div, 201 mul, 9 sq, 54 sub, 6 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
+ * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_UNREACHABLE, ANSMC_STATUS_SINGULAR, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
 #define ansmc_table_i_mass_matrix_SZ_ARG 1
 #define ansmc_table_i_mass_matrix_SZ_RES 1
@@ -128,6 +173,7 @@ void ansmc_table_i_mass_matrix_decref(void);
  *
  * Work: SZ_ARG 2, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 93 local reals (372 B).
  * Operations: 759 = 754 arithmetic (135 add, 15 div, 465 mul, 9 sq, 124 sub, 6 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
+ * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_UNREACHABLE, ANSMC_STATUS_SINGULAR, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
 #define ansmc_table_i_coriolis_matrix_SZ_ARG 2
 #define ansmc_table_i_coriolis_matrix_SZ_RES 1
@@ -158,6 +204,7 @@ void ansmc_table_i_coriolis_matrix_decref(void);
  *
  * Work: SZ_ARG 3, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 113 local reals (452 B).
  * Operations: 928 = 923 arithmetic (189 add, 16 div, 564 mul, 12 sq, 135 sub, 7 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
+ * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_UNREACHABLE, ANSMC_STATUS_SINGULAR, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
 #define ansmc_table_i_forward_dynamics_SZ_ARG 3
 #define ansmc_table_i_forward_dynamics_SZ_RES 1
@@ -188,6 +235,7 @@ void ansmc_table_i_forward_dynamics_decref(void);
  *
  * Work: SZ_ARG 3, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 113 local reals (452 B).
  * Operations: 900 = 895 arithmetic (190 add, 15 div, 549 mul, 9 sq, 126 sub, 6 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
+ * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_UNREACHABLE, ANSMC_STATUS_SINGULAR, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
 #define ansmc_table_i_inverse_dynamics_SZ_ARG 3
 #define ansmc_table_i_inverse_dynamics_SZ_RES 1
@@ -217,6 +265,7 @@ void ansmc_table_i_inverse_dynamics_decref(void);
  *
  * Work: SZ_ARG 2, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 52 local reals (208 B).
  * Operations: 378 = 373 arithmetic (73 add, 15 div, 216 mul, 9 sq, 54 sub, 6 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
+ * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_UNREACHABLE, ANSMC_STATUS_SINGULAR, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
 #define ansmc_table_i_kinetic_energy_SZ_ARG 2
 #define ansmc_table_i_kinetic_energy_SZ_RES 1
@@ -246,6 +295,7 @@ void ansmc_table_i_kinetic_energy_decref(void);
  *
  * Work: SZ_ARG 2, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 32 local reals (128 B).
  * Operations: 235 = 215 arithmetic (30 add, 15 div, 114 mul, 9 sq, 44 sub, 3 twice) + 14 math (3 atan, 4 cos, 4 sin, 3 sqrt) + 6 other (3 copysign, 3 lt).
+ * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
 #define ansmc_table_i_fk_step_SZ_ARG 2
 #define ansmc_table_i_fk_step_SZ_RES 1
@@ -276,6 +326,7 @@ void ansmc_table_i_fk_step_decref(void);
  *
  * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 51 local reals (204 B).
  * Operations: 1516 = 1407 arithmetic (204 add, 96 div, 738 mul, 63 sq, 285 sub, 21 twice) + 62 math (21 atan, 10 cos, 10 sin, 21 sqrt) + 47 other (21 copysign, 3 fabs, 2 fmax, 21 lt).
+ * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_FK_NOT_CONVERGED, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
 #define ansmc_table_i_fk_SZ_ARG 2
 #define ansmc_table_i_fk_SZ_RES 2
@@ -295,6 +346,36 @@ int ansmc_table_i_fk_checkout(void);
 void ansmc_table_i_fk_release(int mem);
 void ansmc_table_i_fk_incref(void);
 void ansmc_table_i_fk_decref(void);
+
+/*
+ * ansmc_table_i_pose_margins: what decides whether a pose X is usable: cos theta_p of each leg and the parallel singularity measure (the checks of the functions of X).
+ *
+ *   arg[0] X          3x1   platform pose (x, y, phi) [m, m, rad]
+ *   res[0] cos_p      3x1   cos theta_p of each leg: reachable iff all lie in [-1, 1]; |sin theta_p| = sqrt(1 - cos_p^2) is the serial singularity measure [1]
+ *   res[1] parallel   1x1   inverse condition number of the dimensionless platform Jacobian B diag(1, 1, 1/l3): 0 at a parallel singularity, 1 at best [1]
+ *
+ * Work: SZ_ARG 1, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 27 local reals (108 B).
+ * Operations: 252 = 237 arithmetic (48 add, 11 div, 99 mul, 27 sq, 44 sub, 8 twice) + 11 math (1 atan, 2 cos, 1 sin, 7 sqrt) + 4 other (3 fmax, 1 fmin).
+ * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_NONFINITE_OUTPUT.
+ */
+#define ansmc_table_i_pose_margins_SZ_ARG 1
+#define ansmc_table_i_pose_margins_SZ_RES 2
+#define ansmc_table_i_pose_margins_SZ_IW 0
+#define ansmc_table_i_pose_margins_SZ_W 0
+int ansmc_table_i_pose_margins(const float** arg, float** res, int* iw, float* w, int mem);
+int ansmc_table_i_pose_margins_work(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_pose_margins_work_bytes(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_pose_margins_n_in(void);
+int ansmc_table_i_pose_margins_n_out(void);
+const char* ansmc_table_i_pose_margins_name_in(int i);
+const char* ansmc_table_i_pose_margins_name_out(int i);
+const int* ansmc_table_i_pose_margins_sparsity_in(int i);
+const int* ansmc_table_i_pose_margins_sparsity_out(int i);
+float ansmc_table_i_pose_margins_default_in(int i);
+int ansmc_table_i_pose_margins_checkout(void);
+void ansmc_table_i_pose_margins_release(int mem);
+void ansmc_table_i_pose_margins_incref(void);
+void ansmc_table_i_pose_margins_decref(void);
 
 #ifdef __cplusplus
 } /* extern "C" */
