@@ -14,7 +14,7 @@ from ansmc.sim.closed_loop import build_closed_loop, simulate
 from ansmc.sim.scenario import Scenario
 from ansmc.sweep import RunParams, Study, preset
 from ansmc.sweep.execute import execute
-from ansmc.sweep.loop import E_ABORT, SweepLoop, library_for, run_one
+from ansmc.sweep.loop import E_ABORT, E_FINAL, SweepLoop, library_for, run_one
 from ansmc.sweep.table import read_table, tolerance
 
 
@@ -105,11 +105,11 @@ def test_saturation_delay_and_period_act(table_i):
 def test_divergence_is_detected_and_stops_the_run(table_i):
     row = run_one(library_for(table_i, "ansmc_itsm"),
                   RunParams(controller="ansmc_itsm", disturbance_scale=1000.0))
-    assert not row["stable"] and row["reason"] == "error above E_ABORT"
+    assert not row["stable"] and row["reason"] == f"|e| above {E_ABORT} rad"
     assert 8.0 <= row["t_diverged"] < 9.0                 # soon after the onset at 8 s
     assert math.isnan(row["rms"])
     row = run_one(library_for(table_i, "smc"), RunParams(controller="smc", disturbance_scale=5.0))
-    assert not row["stable"] and row["reason"] == "final error above E_FINAL" and row["e_final"] < E_ABORT
+    assert not row["stable"] and row["reason"] == f"final |e| above {E_FINAL} rad" and row["e_final"] < E_ABORT
 
 
 def test_tolerance_is_the_reach_through_stable_bins():

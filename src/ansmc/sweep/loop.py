@@ -59,8 +59,8 @@ CRITERION = (f"diverged if at any 1 ms step the state or e becomes non-finite, a
              f"code's status) - the run stops there - or if max |e_i| over the last {FINAL_WINDOW:g} s > "
              f"{E_FINAL} rad; else stable")
 #: The driver's stop reasons; ``STATUS_BASE + s``: a generated function returned status s.
-REASONS = {0: "", 1: "non-finite", 2: "error above E_ABORT", 4: "final error above E_FINAL",
-           **{STATUS_BASE + st.code: st.name.lower() for st in STATUSES if st.code}}
+REASONS = {0: "", 1: "non-finite", 2: f"|e| above {E_ABORT} rad", 4: f"final |e| above {E_FINAL} rad",
+           **{STATUS_BASE + st.code: st.name.lower().replace("_", " ") for st in STATUSES if st.code}}
 
 DRIVER = """#include <math.h>
 #include "{header}"
