@@ -12,7 +12,7 @@ import pytest
 from ansmc.cli import main
 from ansmc.sim.closed_loop import build_closed_loop, simulate
 from ansmc.sim.scenario import Scenario
-from ansmc.sweep import RunParams, Study, preset
+from ansmc.sweep import RunParams, Study, load_study, preset
 from ansmc.sweep.execute import execute
 from ansmc.sweep.loop import E_ABORT, E_FINAL, SweepLoop, library_for, run_one
 from ansmc.sweep.table import read_table, tolerance
@@ -30,7 +30,8 @@ def _same(a: list[dict], b: list[dict]) -> bool:
     ({"payload": -1.0}, "payload must be"), ({"noise_theta": math.nan}, "noise_theta must be"),
     ({"encoder_cpr": 1}, "encoder_cpr"), ({"sample_ratio": 0}, "sample_ratio must be an integer >= 1"),
     ({"delay": 1.5}, "delay must be an integer"), ({"tau_max": 0.0}, "tau_max must be positive"),
-    ({"controller": "pid"}, "unknown controller"),
+    ({"controller": "pid"}, "unknown controller"), ({"payload": "0.1"}, "payload must be a number"),
+    ({"delta_M": True}, "delta_M must be a number"),
 ])
 def test_run_params_are_validated(change, message):
     with pytest.raises(ValueError, match=message):
@@ -50,6 +51,19 @@ def test_studies_are_validated():
         preset("nope")
     with pytest.raises(ValueError, match="sampled mode only"):
         build_closed_loop(None, Scenario(mode="continuous"), parametric=True)
+
+
+@pytest.mark.parametrize("text, message", [
+    ('[grid]\ndelta_M = [0.1, "x"]\n', "delta_M must be a number"),
+    ('[random]\npayload = ["uniform", 0, "a"]\n', "payload must be"),
+    ("[grid]\ndelta_M = = 1\n", "bad.toml"),
+    ('colour = "red"\n', "unknown keys colour"),
+])
+def test_malformed_study_files_are_refused_by_name(tmp_path, text, message):
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    with pytest.raises(ValueError, match=message):
+        load_study(path)
 
 
 def test_runs_depend_on_their_id_only():

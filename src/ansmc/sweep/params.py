@@ -29,6 +29,15 @@ __all__ = ["RunParams", "Study", "PRESETS", "MODEL_ERROR_RANGE", "load_study", "
 MODEL_ERROR_RANGE = (-0.5, 1.0)
 
 
+def _is_number(value: Any) -> bool:
+    return not isinstance(value, bool) and isinstance(value, (int, float, np.integer, np.floating))
+
+
+#: The real-valued fields of RunParams (the others are integers or names).
+_REAL_FIELDS = ("delta_M", "delta_C", "payload", "friction_scale", "disturbance_scale", "disturbance_onset",
+                "noise_theta", "noise_omega", "tau_max")
+
+
 @dataclass(frozen=True)
 class RunParams:
     """One run.
@@ -79,6 +88,11 @@ class RunParams:
     def __post_init__(self) -> None:
         if self.controller not in CONTROLLER_NAMES:
             raise ValueError(f"unknown controller {self.controller!r}; available: {', '.join(CONTROLLER_NAMES)}")
+        for name in _REAL_FIELDS:
+            value = getattr(self, name)
+            if not _is_number(value):
+                raise ValueError(f"{name} must be a number, got {value!r}")
+            object.__setattr__(self, name, float(value))
         lo, hi = MODEL_ERROR_RANGE
         for name in ("delta_M", "delta_C"):
             value = getattr(self, name)
@@ -160,12 +174,15 @@ class Study:
                 raise ValueError(f"study grid: {key} needs a non-empty list of levels")
         for key, spec in self.random.items():
             ok = (isinstance(spec, (list, tuple)) and len(spec) >= 2 and
-                  ((spec[0] == "uniform" and len(spec) == 3 and spec[1] <= spec[2]) or
+                  ((spec[0] == "uniform" and len(spec) == 3 and all(_is_number(v) for v in spec[1:])
+                    and spec[1] <= spec[2]) or
                    (spec[0] == "choice" and isinstance(spec[1], (list, tuple)) and spec[1])))
             if not ok:
                 raise ValueError(f"study random: {key} must be ['uniform', lo, hi] or ['choice', [values]], "
                                  f"got {spec!r}")
-        self.cells()                # validates every level's parameters once
+        for key, levels in self.grid.items():       # every level of every axis is a valid run
+            for level in levels:
+                RunParams(controller=self.controllers[0], **_expand({**self.fixed, key: level}))
 
     @property
     def axes(self) -> list[str]:
@@ -174,10 +191,7 @@ class Study:
     def cells(self) -> list[tuple[str, dict[str, Any]]]:
         """(controller, grid values) of every cell, controller-major."""
         levels = list(itertools.product(*self.grid.values()))
-        cells = [(c, dict(zip(self.grid, combo))) for c in self.controllers for combo in levels]
-        for c, values in cells[:1]:
-            RunParams(controller=c, **_expand({**self.fixed, **values}))
-        return cells
+        return [(c, dict(zip(self.grid, combo))) for c in self.controllers for combo in levels]
 
     def runs(self, n: int) -> list[RunParams]:
         """``n`` runs: first the nominal point per controller, then the cells round-robin."""
