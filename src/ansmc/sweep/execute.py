@@ -92,7 +92,11 @@ def _run_dask(libraries: dict[str, LoopLibrary], batches: list[list[RunParams]],
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                dashboard_address=None)
     try:
-        with Client(scheduler or cluster) as client:
+        try:
+            client = Client(scheduler or cluster)
+        except OSError as err:
+            raise ValueError(f"cannot reach the Dask scheduler at {scheduler}: {err}") from None
+        with client:
             futures = [client.submit(run_batch, libraries, b, pure=False) for b in batches]
             for future in dask_completed(futures):
                 collect(future.result())
