@@ -27,7 +27,7 @@ import pytest
 
 from ansmc.runtime import CompilerNotFoundError, find_compiler
 
-CALLS_PER_FUNCTION = 5000          # x 36 functions = 180,000 calls
+CALLS_PER_FUNCTION = 5000          # x 38 functions = 190,000 calls
 GROUPS = ("model", "smc", "ansmc_pid", "ansmc_itsm", "lyapunov_monitor")
 SPECIAL = np.array([np.nan, np.inf, -np.inf, 0.0, -0.0, 1e308, -1e308, 5e-324, 1e-310, -2.2e-308, 3.5e38, -1e39,
                     1.4e-45, 1e-40, 1e15, -1e30, np.pi, 1e-300])

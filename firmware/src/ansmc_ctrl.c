@@ -181,17 +181,16 @@ static void reference(void)
 /* The controller's model (1 - delta) M, (1 - delta) C at the estimated pose. */
 static void model(const ansmc_real dtheta_a[3])
 {
-    /* mass_matrix needs 1 and 1, coriolis_matrix 2 and 1: one pair of arrays serves both. */
-    const ansmc_real* arg[ansmc_table_i_coriolis_matrix_SZ_ARG];
-    ansmc_real* res[ansmc_table_i_coriolis_matrix_SZ_RES];
+    /* One call for both: the kinematics and the pose check are shared. */
+    const ansmc_real* arg[ansmc_table_i_mass_and_coriolis_SZ_ARG];
+    ansmc_real* res[ansmc_table_i_mass_and_coriolis_SZ_RES];
     int i;
 
     arg[0] = g.tm.X;
     arg[1] = dtheta_a;
     res[0] = g.M_hat;
-    check(ansmc_table_i_mass_matrix(arg, res, NULL, NULL, 0));
-    res[0] = g.C_hat;
-    check(ansmc_table_i_coriolis_matrix(arg, res, NULL, NULL, 0));
+    res[1] = g.C_hat;
+    check(ansmc_table_i_mass_and_coriolis(arg, res, NULL, NULL, 0));
     for (i = 0; i < 9; ++i) {
         g.M_hat[i] *= ANSMC_SCN_MODEL_SCALE;
         g.C_hat[i] *= ANSMC_SCN_MODEL_SCALE;

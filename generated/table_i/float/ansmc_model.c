@@ -40,6 +40,7 @@ extern "C" {
 /* Add prefix to internal symbols */
 #define casadi_f0 CASADI_PREFIX(f0)
 #define casadi_f1 CASADI_PREFIX(f1)
+#define casadi_f10 CASADI_PREFIX(f10)
 #define casadi_f2 CASADI_PREFIX(f2)
 #define casadi_f3 CASADI_PREFIX(f3)
 #define casadi_f4 CASADI_PREFIX(f4)
@@ -151,7 +152,7 @@ static int ansmc_guard_reject(casadi_real** res, const int* nnz, int n, int stat
 }
 
 /* The pose X (NULL: zeros) reachable and clear of both singularities, by ansmc_table_i_pose_margins. */
-static int casadi_f9(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+static int casadi_f10(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
 static int ansmc_guard_pose(const casadi_real* X) {
   const casadi_real* arg[1];
   casadi_real* res[2];
@@ -160,7 +161,7 @@ static int ansmc_guard_pose(const casadi_real* X) {
   arg[0] = X;
   res[0] = cos_p;
   res[1] = &parallel;
-  casadi_f9(arg, res, 0, 0, 0);
+  casadi_f10(arg, res, 0, 0, 0);
   for (i = 0; i < 3; ++i) {
     if (!(cos_p[i] >= -1.0f && cos_p[i] <= 1.0f)) return ANSMC_STATUS_UNREACHABLE;
   }
@@ -2095,8 +2096,1022 @@ CASADI_SYMBOL_EXPORT int ansmc_table_i_coriolis_matrix_work_bytes(casadi_int *sz
   return 0;
 }
 
-/* ansmc_table_i_forward_dynamics:(X[3],dtheta_a[3],tau[3])->(ddtheta_a[3]) */
+/* ansmc_table_i_mass_and_coriolis:(X[3],dtheta_a[3])->(M[3x3],C[3x3]) */
 static int casadi_f4(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
+  casadi_real a36, a37, a38, a39, a40, a41, a42, a43, a44, a45, a46, a47;
+  casadi_real a48, a49, a50, a51, a52, a53, a54, a55, a56, a57, a58, a59;
+  casadi_real a60, a61, a62, a63, a64, a65, a66, a67, a68, a69, a70, a71;
+  casadi_real a72, a73, a74, a75, a76, a77, a78, a79, a80, a81, a82, a83;
+  casadi_real a84, a85, a86, a87, a88, a89, a90, a91, a92;
+  (void)iw;
+  (void)w;
+  (void)mem;
+  a00=1.1985f;
+  a01=5.0f;
+  a02=arg[0]? arg[0][1] : 0;
+  a03=0.06235383f;
+  a04=arg[0]? arg[0][2] : 0;
+  a05=sinf(a04);
+  a06=(a03*a05);
+  a07=-0.036f;
+  a04=cosf(a04);
+  a08=(a07*a04);
+  a06=(a06+a08);
+  a08=(a02+a06);
+  a09=0.2f;
+  a10=2.5f;
+  a11=arg[0]? arg[0][0] : 0;
+  a03=(a03*a04);
+  a07=(a07*a05);
+  a03=(a03-a07);
+  a07=(a11+a03);
+  a12=0.5f;
+  a07=(a07-a12);
+  a12=casadi_sq(a07);
+  a13=casadi_sq(a08);
+  a12=(a12+a13);
+  a13=0.04f;
+  a14=(a12-a13);
+  a14=(a14-a13);
+  a15=(a10*a14);
+  a15=(a09+a15);
+  a16=2.0f;
+  a12=(2.0f*a12);
+  a12=(a16/a12);
+  a15=(a15*a12);
+  a17=(a15*a08);
+  a18=1.0f;
+  a19=12.5f;
+  a20=(a19*a14);
+  a21=casadi_sq(a20);
+  a21=(a18-a21);
+  a21=sqrtf(a21);
+  a22=(a09*a21);
+  a22=(a22*a12);
+  a12=(a22*a07);
+  a17=(a17-a12);
+  a12=(a09*a17);
+  a12=(a08-a12);
+  a12=(a01*a12);
+  a23=4.4087283e-18f;
+  a24=(a23*a04);
+  a25=0.072f;
+  a26=(a25*a05);
+  a24=(a24-a26);
+  a23=(a23*a05);
+  a25=(a25*a04);
+  a23=(a23+a25);
+  a25=(a02+a23);
+  a26=0.4330127f;
+  a25=(a25-a26);
+  a26=(a11+a24);
+  a27=0.25f;
+  a26=(a26-a27);
+  a27=casadi_sq(a26);
+  a28=casadi_sq(a25);
+  a27=(a27+a28);
+  a28=(a27-a13);
+  a28=(a28-a13);
+  a29=(a10*a28);
+  a29=(a09+a29);
+  a27=(2.0f*a27);
+  a27=(a16/a27);
+  a29=(a29*a27);
+  a30=(a29*a25);
+  a31=(a19*a28);
+  a32=casadi_sq(a31);
+  a32=(a18-a32);
+  a32=sqrtf(a32);
+  a33=(a09*a32);
+  a33=(a33*a27);
+  a27=(a33*a26);
+  a30=(a30-a27);
+  a27=(a09*a30);
+  a27=(a25-a27);
+  a27=(a01*a27);
+  a34=(a24*a27);
+  a29=(a29*a26);
+  a33=(a33*a25);
+  a29=(a29+a33);
+  a33=(a09*a29);
+  a26=(a26-a33);
+  a26=(a01*a26);
+  a33=(a23*a26);
+  a34=(a34-a33);
+  a33=(a12*a34);
+  a25=(a03*a12);
+  a15=(a15*a07);
+  a22=(a22*a08);
+  a15=(a15+a22);
+  a22=(a09*a15);
+  a07=(a07-a22);
+  a07=(a01*a07);
+  a22=(a06*a07);
+  a25=(a25-a22);
+  a22=(a25*a27);
+  a33=(a33-a22);
+  a22=-0.06235383f;
+  a08=(a22*a04);
+  a35=-0.036f;
+  a36=(a35*a05);
+  a08=(a08-a36);
+  a11=(a11+a08);
+  a36=casadi_sq(a11);
+  a22=(a22*a05);
+  a35=(a35*a04);
+  a22=(a22+a35);
+  a02=(a02+a22);
+  a35=casadi_sq(a02);
+  a36=(a36+a35);
+  a35=(a36-a13);
+  a35=(a35-a13);
+  a13=(a10*a35);
+  a13=(a09+a13);
+  a36=(2.0f*a36);
+  a36=(a16/a36);
+  a13=(a13*a36);
+  a04=(a13*a11);
+  a19=(a19*a35);
+  a05=casadi_sq(a19);
+  a18=(a18-a05);
+  a18=sqrtf(a18);
+  a05=(a09*a18);
+  a05=(a05*a36);
+  a36=(a05*a02);
+  a04=(a04+a36);
+  a36=(a09*a04);
+  a36=(a11-a36);
+  a36=(a01*a36);
+  a37=(a36*a33);
+  a13=(a13*a02);
+  a05=(a05*a11);
+  a13=(a13-a05);
+  a05=(a09*a13);
+  a02=(a02-a05);
+  a01=(a01*a02);
+  a02=(a07*a34);
+  a05=(a25*a26);
+  a02=(a02-a05);
+  a05=(a01*a02);
+  a37=(a37-a05);
+  a05=(a08*a01);
+  a11=(a22*a36);
+  a05=(a05-a11);
+  a11=(a07*a27);
+  a38=(a12*a26);
+  a11=(a11-a38);
+  a38=(a05*a11);
+  a37=(a37+a38);
+  a33=(a33/a37);
+  a38=(a09*a18);
+  a39=(a33*a38);
+  a40=(a00*a39);
+  a41=(a40*a39);
+  a02=(a02/a37);
+  a42=(a02*a38);
+  a43=(a00*a42);
+  a44=(a43*a42);
+  a41=(a41+a44);
+  a44=0.0060742f;
+  a11=(a11/a37);
+  a38=(a11*a38);
+  a45=(a44*a38);
+  a46=(a45*a38);
+  a41=(a41+a46);
+  a46=0.0290731f;
+  a47=-5.0f;
+  a48=(2.0f*a18);
+  a48=(a16/a48);
+  a49=(a47*a48);
+  a50=(a04*a39);
+  a51=(a13*a42);
+  a50=(a50-a51);
+  a51=(a08*a13);
+  a52=(a22*a04);
+  a51=(a51-a52);
+  a52=(a51*a38);
+  a50=(a50+a52);
+  a50=(a49*a50);
+  a52=0.1378f;
+  a53=(a52*a35);
+  a53=(a50*a53);
+  a53=(a46+a53);
+  a54=(a52*a35);
+  a55=0.0079943f;
+  a56=(a55*a50);
+  a54=(a54+a56);
+  a56=(a54*a50);
+  a53=(a53+a56);
+  a41=(a41+a53);
+  a53=(2.0f*a21);
+  a53=(a16/a53);
+  a56=(a47*a53);
+  a57=(a15*a39);
+  a58=(a17*a42);
+  a57=(a57-a58);
+  a58=(a03*a17);
+  a59=(a06*a15);
+  a58=(a58-a59);
+  a59=(a58*a38);
+  a57=(a57+a59);
+  a57=(a56*a57);
+  a59=(a55*a57);
+  a60=(a59*a57);
+  a41=(a41+a60);
+  a60=(2.0f*a32);
+  a16=(a16/a60);
+  a60=(a47*a16);
+  a61=(a29*a39);
+  a62=(a30*a42);
+  a61=(a61-a62);
+  a62=(a24*a30);
+  a63=(a23*a29);
+  a62=(a62-a63);
+  a63=(a62*a38);
+  a61=(a61+a63);
+  a61=(a60*a61);
+  a63=(a55*a61);
+  a64=(a63*a61);
+  a41=(a41+a64);
+  if (res[0]!=0) res[0][0]=a41;
+  a41=(a36*a34);
+  a64=(a05*a26);
+  a41=(a41-a64);
+  a41=(a41/a37);
+  a64=(a09*a21);
+  a65=(a41*a64);
+  a66=(a13*a65);
+  a34=(a01*a34);
+  a67=(a05*a27);
+  a34=(a34-a67);
+  a34=(a34/a37);
+  a67=(a34*a64);
+  a68=(a04*a67);
+  a66=(a66-a68);
+  a68=(a36*a27);
+  a69=(a01*a26);
+  a68=(a68-a69);
+  a68=(a68/a37);
+  a64=(a68*a64);
+  a69=(a51*a64);
+  a66=(a66-a69);
+  a66=(a49*a66);
+  a69=(a54*a66);
+  a70=(a40*a67);
+  a71=(a43*a65);
+  a70=(a70+a71);
+  a71=(a45*a64);
+  a70=(a70+a71);
+  a69=(a69-a70);
+  a70=(a52*a14);
+  a71=(a57*a70);
+  a72=(a17*a65);
+  a73=(a15*a67);
+  a72=(a72-a73);
+  a73=(a58*a64);
+  a72=(a72-a73);
+  a72=(a56*a72);
+  a73=(a59*a72);
+  a71=(a71+a73);
+  a69=(a69+a71);
+  a71=(a30*a65);
+  a73=(a29*a67);
+  a71=(a71-a73);
+  a73=(a62*a64);
+  a71=(a71-a73);
+  a71=(a60*a71);
+  a73=(a63*a71);
+  a69=(a69+a73);
+  if (res[0]!=0) res[0][1]=a69;
+  a73=(a01*a25);
+  a74=(a05*a12);
+  a73=(a73-a74);
+  a73=(a73/a37);
+  a09=(a09*a32);
+  a74=(a73*a09);
+  a40=(a40*a74);
+  a25=(a36*a25);
+  a05=(a05*a07);
+  a25=(a25-a05);
+  a25=(a25/a37);
+  a05=(a25*a09);
+  a43=(a43*a05);
+  a40=(a40+a43);
+  a43=(a36*a12);
+  a75=(a01*a07);
+  a43=(a43-a75);
+  a43=(a43/a37);
+  a09=(a43*a09);
+  a45=(a45*a09);
+  a40=(a40+a45);
+  a45=(a04*a74);
+  a37=(a13*a05);
+  a45=(a45-a37);
+  a37=(a51*a09);
+  a45=(a45+a37);
+  a49=(a49*a45);
+  a54=(a54*a49);
+  a40=(a40+a54);
+  a54=(a15*a74);
+  a45=(a17*a05);
+  a54=(a54-a45);
+  a45=(a58*a09);
+  a54=(a54+a45);
+  a56=(a56*a54);
+  a59=(a59*a56);
+  a40=(a40+a59);
+  a59=(a52*a28);
+  a54=(a61*a59);
+  a45=(a29*a74);
+  a37=(a30*a05);
+  a45=(a45-a37);
+  a37=(a62*a09);
+  a45=(a45+a37);
+  a60=(a60*a45);
+  a63=(a63*a60);
+  a54=(a54+a63);
+  a40=(a40+a54);
+  if (res[0]!=0) res[0][2]=a40;
+  if (res[0]!=0) res[0][3]=a69;
+  a69=(a00*a67);
+  a54=(a69*a67);
+  a63=(a00*a65);
+  a45=(a63*a65);
+  a54=(a54+a45);
+  a45=(a44*a64);
+  a37=(a45*a64);
+  a54=(a54+a37);
+  a37=(a55*a66);
+  a75=(a37*a66);
+  a54=(a54+a75);
+  a70=(a72*a70);
+  a70=(a46+a70);
+  a75=(a52*a14);
+  a76=(a55*a72);
+  a75=(a75+a76);
+  a76=(a75*a72);
+  a70=(a70+a76);
+  a54=(a54+a70);
+  a70=(a55*a71);
+  a76=(a70*a71);
+  a54=(a54+a76);
+  if (res[0]!=0) res[0][4]=a54;
+  a37=(a37*a49);
+  a69=(a69*a74);
+  a63=(a63*a05);
+  a69=(a69+a63);
+  a45=(a45*a09);
+  a69=(a69+a45);
+  a37=(a37-a69);
+  a75=(a75*a56);
+  a37=(a37+a75);
+  a75=(a71*a59);
+  a70=(a70*a60);
+  a75=(a75+a70);
+  a37=(a37+a75);
+  if (res[0]!=0) res[0][5]=a37;
+  if (res[0]!=0) res[0][6]=a40;
+  if (res[0]!=0) res[0][7]=a37;
+  a37=(a00*a74);
+  a37=(a37*a74);
+  a40=(a00*a05);
+  a40=(a40*a05);
+  a37=(a37+a40);
+  a40=(a44*a09);
+  a40=(a40*a09);
+  a37=(a37+a40);
+  a40=(a55*a49);
+  a40=(a40*a49);
+  a37=(a37+a40);
+  a40=(a55*a56);
+  a40=(a40*a56);
+  a37=(a37+a40);
+  a59=(a60*a59);
+  a46=(a46+a59);
+  a59=(a52*a28);
+  a55=(a55*a60);
+  a59=(a59+a55);
+  a59=(a59*a60);
+  a46=(a46+a59);
+  a37=(a37+a46);
+  if (res[0]!=0) res[0][8]=a37;
+  a37=(a10*a35);
+  a46=arg[1]? arg[1][0] : 0;
+  a59=(a50*a46);
+  a55=arg[1]? arg[1][1] : 0;
+  a40=(a66*a55);
+  a59=(a59+a40);
+  a40=arg[1]? arg[1][2] : 0;
+  a75=(a49*a40);
+  a59=(a59+a75);
+  a75=(a59-a46);
+  a37=(a37*a75);
+  a70=(a38*a46);
+  a69=(a64*a55);
+  a70=(a70-a69);
+  a69=(a09*a40);
+  a70=(a70+a69);
+  a69=(a59-a70);
+  a45=(a08*a36);
+  a63=(a22*a01);
+  a45=(a45+a63);
+  a69=(a69*a45);
+  a45=(a69*a38);
+  a01=(a59*a01);
+  a63=(a01*a39);
+  a36=(a59*a36);
+  a54=(a36*a42);
+  a63=(a63+a54);
+  a45=(a45-a63);
+  a37=(a37-a45);
+  a45=(a33*a37);
+  a63=(a57*a46);
+  a54=(a72*a55);
+  a63=(a63+a54);
+  a54=(a56*a40);
+  a63=(a63+a54);
+  a54=(a63-a70);
+  a76=(a03*a07);
+  a77=(a06*a12);
+  a76=(a76+a77);
+  a54=(a54*a76);
+  a76=(a54*a38);
+  a12=(a63*a12);
+  a77=(a12*a39);
+  a07=(a63*a07);
+  a78=(a07*a42);
+  a77=(a77+a78);
+  a76=(a76-a77);
+  a77=(a34*a76);
+  a45=(a45+a77);
+  a77=(a61*a46);
+  a78=(a71*a55);
+  a77=(a77+a78);
+  a78=(a60*a40);
+  a77=(a77+a78);
+  a78=(a77-a70);
+  a79=(a24*a26);
+  a80=(a23*a27);
+  a79=(a79+a80);
+  a78=(a78*a79);
+  a79=(a78*a38);
+  a27=(a77*a27);
+  a80=(a27*a39);
+  a26=(a77*a26);
+  a81=(a26*a42);
+  a80=(a80+a81);
+  a79=(a79-a80);
+  a80=(a73*a79);
+  a45=(a45-a80);
+  a80=(a00*a45);
+  a81=(a39*a80);
+  a82=(a25*a79);
+  a83=(a02*a37);
+  a84=(a41*a76);
+  a83=(a83+a84);
+  a82=(a82-a83);
+  a83=(a00*a82);
+  a84=(a42*a83);
+  a81=(a81-a84);
+  a37=(a11*a37);
+  a76=(a68*a76);
+  a37=(a37+a76);
+  a79=(a43*a79);
+  a37=(a37-a79);
+  a79=(a44*a37);
+  a76=(a38*a79);
+  a81=(a81+a76);
+  a76=(a52*a35);
+  a84=(a46-a70);
+  a08=(a08*a04);
+  a22=(a22*a13);
+  a08=(a08+a22);
+  a84=(a84*a08);
+  a08=(a84*a38);
+  a22=(a46*a13);
+  a85=(a22*a39);
+  a86=(a46*a04);
+  a87=(a86*a42);
+  a85=(a85+a87);
+  a08=(a08-a85);
+  a85=(a04*a45);
+  a87=(a13*a82);
+  a85=(a85+a87);
+  a87=(a51*a37);
+  a85=(a85+a87);
+  a08=(a08+a85);
+  a08=(a08*a48);
+  a85=-0.2f;
+  a87=(a85*a18);
+  a87=(a87*a50);
+  a19=(a19*a75);
+  a19=(a19*a48);
+  a19=(a19*a48);
+  a87=(a87*a19);
+  a08=(a08-a87);
+  a87=(a47*a08);
+  a76=(a76*a87);
+  a87=0.011024f;
+  a75=(a87*a18);
+  a88=(a75*a59);
+  a88=(a88*a50);
+  a76=(a76-a88);
+  a81=(a81+a76);
+  a76=-0.0399715f;
+  a08=(a76*a08);
+  a75=(a75*a46);
+  a08=(a08+a75);
+  a75=(a50*a08);
+  a81=(a81+a75);
+  a75=(a55-a70);
+  a03=(a03*a15);
+  a06=(a06*a17);
+  a03=(a03+a06);
+  a75=(a75*a03);
+  a03=(a75*a38);
+  a06=(a55*a17);
+  a46=(a06*a39);
+  a88=(a55*a15);
+  a89=(a88*a42);
+  a46=(a46+a89);
+  a03=(a03-a46);
+  a46=(a15*a45);
+  a89=(a17*a82);
+  a46=(a46+a89);
+  a89=(a58*a37);
+  a46=(a46+a89);
+  a03=(a03+a46);
+  a03=(a03*a53);
+  a46=(a85*a21);
+  a46=(a46*a57);
+  a89=(a63-a55);
+  a20=(a20*a89);
+  a20=(a20*a53);
+  a20=(a20*a53);
+  a46=(a46*a20);
+  a03=(a03-a46);
+  a46=(a76*a03);
+  a90=(a57*a46);
+  a81=(a81+a90);
+  a70=(a40-a70);
+  a24=(a24*a29);
+  a23=(a23*a30);
+  a24=(a24+a23);
+  a70=(a70*a24);
+  a24=(a70*a38);
+  a23=(a40*a30);
+  a90=(a23*a39);
+  a91=(a40*a29);
+  a92=(a91*a42);
+  a90=(a90+a92);
+  a24=(a24-a90);
+  a45=(a29*a45);
+  a82=(a30*a82);
+  a45=(a45+a82);
+  a37=(a62*a37);
+  a45=(a45+a37);
+  a24=(a24+a45);
+  a24=(a24*a16);
+  a45=(a85*a32);
+  a45=(a45*a61);
+  a37=(a77-a40);
+  a31=(a31*a37);
+  a31=(a31*a16);
+  a31=(a31*a16);
+  a45=(a45*a31);
+  a24=(a24-a45);
+  a45=(a76*a24);
+  a82=(a61*a45);
+  a81=(a81+a82);
+  if (res[1]!=0) res[1][0]=a81;
+  a81=(a65*a83);
+  a82=(a67*a80);
+  a81=(a81-a82);
+  a82=(a64*a79);
+  a81=(a81-a82);
+  a82=(a66*a08);
+  a81=(a81+a82);
+  a82=(a52*a14);
+  a03=(a47*a03);
+  a82=(a82*a03);
+  a03=(a87*a21);
+  a03=(a03*a63);
+  a03=(a03*a57);
+  a82=(a82-a03);
+  a81=(a81+a82);
+  a82=(a72*a46);
+  a81=(a81+a82);
+  a82=(a71*a45);
+  a81=(a81+a82);
+  if (res[1]!=0) res[1][1]=a81;
+  a80=(a74*a80);
+  a83=(a05*a83);
+  a80=(a80-a83);
+  a79=(a09*a79);
+  a80=(a80+a79);
+  a08=(a49*a08);
+  a80=(a80+a08);
+  a46=(a56*a46);
+  a80=(a80+a46);
+  a46=(a52*a28);
+  a24=(a47*a24);
+  a46=(a46*a24);
+  a24=(a87*a32);
+  a24=(a24*a77);
+  a24=(a24*a61);
+  a46=(a46-a24);
+  a80=(a80+a46);
+  a45=(a60*a45);
+  a80=(a80+a45);
+  if (res[1]!=0) res[1][2]=a80;
+  a80=(a52*a35);
+  a45=(a22*a67);
+  a46=(a86*a65);
+  a45=(a45+a46);
+  a46=(a84*a64);
+  a45=(a45-a46);
+  a46=(a01*a67);
+  a24=(a36*a65);
+  a46=(a46+a24);
+  a24=(a69*a64);
+  a46=(a46-a24);
+  a24=(a02*a46);
+  a08=(a10*a14);
+  a08=(a08*a89);
+  a89=(a12*a67);
+  a79=(a07*a65);
+  a89=(a89+a79);
+  a79=(a54*a64);
+  a89=(a89-a79);
+  a08=(a08-a89);
+  a89=(a41*a08);
+  a24=(a24+a89);
+  a89=(a27*a67);
+  a79=(a26*a65);
+  a89=(a89+a79);
+  a79=(a78*a64);
+  a89=(a89-a79);
+  a79=(a25*a89);
+  a24=(a24+a79);
+  a79=(a13*a24);
+  a83=(a33*a46);
+  a81=(a34*a08);
+  a83=(a83+a81);
+  a81=(a73*a89);
+  a83=(a83+a81);
+  a81=(a04*a83);
+  a79=(a79-a81);
+  a46=(a11*a46);
+  a08=(a68*a08);
+  a46=(a46+a08);
+  a89=(a43*a89);
+  a46=(a46+a89);
+  a89=(a51*a46);
+  a79=(a79-a89);
+  a45=(a45+a79);
+  a45=(a45*a48);
+  a79=(a85*a18);
+  a79=(a79*a66);
+  a79=(a79*a19);
+  a45=(a45-a79);
+  a79=(a47*a45);
+  a80=(a80*a79);
+  a79=(a87*a18);
+  a79=(a79*a59);
+  a79=(a79*a66);
+  a80=(a80-a79);
+  a79=(a00*a83);
+  a89=(a39*a79);
+  a08=(a00*a24);
+  a81=(a42*a08);
+  a89=(a89+a81);
+  a81=(a44*a46);
+  a82=(a38*a81);
+  a89=(a89+a82);
+  a80=(a80-a89);
+  a45=(a76*a45);
+  a89=(a50*a45);
+  a80=(a80+a89);
+  a89=(a06*a67);
+  a82=(a88*a65);
+  a89=(a89+a82);
+  a82=(a75*a64);
+  a89=(a89-a82);
+  a82=(a17*a24);
+  a03=(a15*a83);
+  a82=(a82-a03);
+  a03=(a58*a46);
+  a82=(a82-a03);
+  a89=(a89+a82);
+  a89=(a89*a53);
+  a82=(a85*a21);
+  a82=(a82*a72);
+  a82=(a82*a20);
+  a89=(a89-a82);
+  a82=(a76*a89);
+  a03=(a87*a21);
+  a55=(a03*a55);
+  a82=(a82+a55);
+  a55=(a57*a82);
+  a80=(a80+a55);
+  a55=(a23*a67);
+  a90=(a91*a65);
+  a55=(a55+a90);
+  a90=(a70*a64);
+  a55=(a55-a90);
+  a24=(a30*a24);
+  a83=(a29*a83);
+  a24=(a24-a83);
+  a46=(a62*a46);
+  a24=(a24-a46);
+  a55=(a55+a24);
+  a55=(a55*a16);
+  a24=(a85*a32);
+  a24=(a24*a71);
+  a24=(a24*a31);
+  a55=(a55-a24);
+  a24=(a76*a55);
+  a46=(a61*a24);
+  a80=(a80+a46);
+  if (res[1]!=0) res[1][3]=a80;
+  a80=(a67*a79);
+  a46=(a65*a08);
+  a80=(a80+a46);
+  a46=(a64*a81);
+  a80=(a80+a46);
+  a46=(a66*a45);
+  a80=(a80+a46);
+  a46=(a52*a14);
+  a89=(a47*a89);
+  a46=(a46*a89);
+  a03=(a03*a63);
+  a03=(a03*a72);
+  a46=(a46-a03);
+  a80=(a80+a46);
+  a46=(a72*a82);
+  a80=(a80+a46);
+  a46=(a71*a24);
+  a80=(a80+a46);
+  if (res[1]!=0) res[1][4]=a80;
+  a45=(a49*a45);
+  a79=(a74*a79);
+  a08=(a05*a08);
+  a79=(a79+a08);
+  a81=(a09*a81);
+  a79=(a79+a81);
+  a45=(a45-a79);
+  a82=(a56*a82);
+  a45=(a45+a82);
+  a82=(a52*a28);
+  a55=(a47*a55);
+  a82=(a82*a55);
+  a55=(a87*a32);
+  a55=(a55*a77);
+  a55=(a55*a71);
+  a82=(a82-a55);
+  a45=(a45+a82);
+  a24=(a60*a24);
+  a45=(a45+a24);
+  if (res[1]!=0) res[1][5]=a45;
+  a54=(a54*a09);
+  a12=(a12*a74);
+  a07=(a07*a05);
+  a12=(a12+a07);
+  a54=(a54-a12);
+  a34=(a34*a54);
+  a69=(a69*a09);
+  a01=(a01*a74);
+  a36=(a36*a05);
+  a01=(a01+a36);
+  a69=(a69-a01);
+  a33=(a33*a69);
+  a34=(a34-a33);
+  a10=(a10*a28);
+  a10=(a10*a37);
+  a78=(a78*a09);
+  a27=(a27*a74);
+  a26=(a26*a05);
+  a27=(a27+a26);
+  a78=(a78-a27);
+  a10=(a10-a78);
+  a73=(a73*a10);
+  a34=(a34+a73);
+  a73=(a00*a34);
+  a39=(a39*a73);
+  a02=(a02*a69);
+  a41=(a41*a54);
+  a02=(a02-a41);
+  a25=(a25*a10);
+  a02=(a02-a25);
+  a00=(a00*a02);
+  a42=(a42*a00);
+  a39=(a39-a42);
+  a68=(a68*a54);
+  a11=(a11*a69);
+  a68=(a68-a11);
+  a43=(a43*a10);
+  a68=(a68+a43);
+  a44=(a44*a68);
+  a38=(a38*a44);
+  a39=(a39+a38);
+  a35=(a52*a35);
+  a84=(a84*a09);
+  a22=(a22*a74);
+  a86=(a86*a05);
+  a22=(a22+a86);
+  a84=(a84-a22);
+  a04=(a04*a34);
+  a13=(a13*a02);
+  a04=(a04+a13);
+  a51=(a51*a68);
+  a04=(a04+a51);
+  a84=(a84+a04);
+  a84=(a84*a48);
+  a48=(a85*a18);
+  a48=(a48*a49);
+  a48=(a48*a19);
+  a84=(a84-a48);
+  a48=(a47*a84);
+  a35=(a35*a48);
+  a18=(a87*a18);
+  a18=(a18*a59);
+  a18=(a18*a49);
+  a35=(a35-a18);
+  a39=(a39+a35);
+  a84=(a76*a84);
+  a50=(a50*a84);
+  a39=(a39+a50);
+  a75=(a75*a09);
+  a06=(a06*a74);
+  a88=(a88*a05);
+  a06=(a06+a88);
+  a75=(a75-a06);
+  a15=(a15*a34);
+  a17=(a17*a02);
+  a15=(a15+a17);
+  a58=(a58*a68);
+  a15=(a15+a58);
+  a75=(a75+a15);
+  a75=(a75*a53);
+  a53=(a85*a21);
+  a53=(a53*a56);
+  a53=(a53*a20);
+  a75=(a75-a53);
+  a53=(a76*a75);
+  a57=(a57*a53);
+  a39=(a39+a57);
+  a70=(a70*a09);
+  a23=(a23*a74);
+  a91=(a91*a05);
+  a23=(a23+a91);
+  a70=(a70-a23);
+  a29=(a29*a34);
+  a30=(a30*a02);
+  a29=(a29+a30);
+  a62=(a62*a68);
+  a29=(a29+a62);
+  a70=(a70+a29);
+  a70=(a70*a16);
+  a85=(a85*a32);
+  a85=(a85*a60);
+  a85=(a85*a31);
+  a70=(a70-a85);
+  a76=(a76*a70);
+  a32=(a87*a32);
+  a40=(a32*a40);
+  a76=(a76+a40);
+  a61=(a61*a76);
+  a39=(a39+a61);
+  if (res[1]!=0) res[1][6]=a39;
+  a65=(a65*a00);
+  a67=(a67*a73);
+  a65=(a65-a67);
+  a64=(a64*a44);
+  a65=(a65-a64);
+  a66=(a66*a84);
+  a65=(a65+a66);
+  a14=(a52*a14);
+  a75=(a47*a75);
+  a14=(a14*a75);
+  a87=(a87*a21);
+  a87=(a87*a63);
+  a87=(a87*a56);
+  a14=(a14-a87);
+  a65=(a65+a14);
+  a72=(a72*a53);
+  a65=(a65+a72);
+  a71=(a71*a76);
+  a65=(a65+a71);
+  if (res[1]!=0) res[1][7]=a65;
+  a74=(a74*a73);
+  a05=(a05*a00);
+  a74=(a74-a05);
+  a09=(a09*a44);
+  a74=(a74+a09);
+  a49=(a49*a84);
+  a74=(a74+a49);
+  a56=(a56*a53);
+  a74=(a74+a56);
+  a52=(a52*a28);
+  a47=(a47*a70);
+  a52=(a52*a47);
+  a32=(a32*a77);
+  a32=(a32*a60);
+  a52=(a52-a32);
+  a74=(a74+a52);
+  a60=(a60*a76);
+  a74=(a74+a60);
+  if (res[1]!=0) res[1][8]=a74;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int ansmc_table_i_mass_and_coriolis(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  static const int nnz_in[2] = {3, 3};
+  static const int nnz_out[2] = {9, 9};
+  int status = ansmc_guard_inputs(arg, nnz_in, 2);
+  if (status == ANSMC_STATUS_OK) status = ansmc_guard_pose(arg[0]);
+  if (status != ANSMC_STATUS_OK) return ansmc_guard_reject(res, nnz_out, 2, status);
+  casadi_f4(arg, res, iw, w, mem);
+  return ansmc_guard_outputs(res, nnz_out, 2);
+}
+
+CASADI_SYMBOL_EXPORT int ansmc_table_i_mass_and_coriolis_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void ansmc_table_i_mass_and_coriolis_release(int mem) {
+  (void)mem;
+}
+
+CASADI_SYMBOL_EXPORT void ansmc_table_i_mass_and_coriolis_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void ansmc_table_i_mass_and_coriolis_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int ansmc_table_i_mass_and_coriolis_n_in(void) { return 2;}
+
+CASADI_SYMBOL_EXPORT casadi_int ansmc_table_i_mass_and_coriolis_n_out(void) { return 2;}
+
+CASADI_SYMBOL_EXPORT casadi_real ansmc_table_i_mass_and_coriolis_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* ansmc_table_i_mass_and_coriolis_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "X";
+    case 1: return "dtheta_a";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* ansmc_table_i_mass_and_coriolis_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "M";
+    case 1: return "C";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* ansmc_table_i_mass_and_coriolis_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* ansmc_table_i_mass_and_coriolis_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    case 1: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int ansmc_table_i_mass_and_coriolis_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 2;
+  if (sz_res) *sz_res = 2;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int ansmc_table_i_mass_and_coriolis_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 2*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 2*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* ansmc_table_i_forward_dynamics:(X[3],dtheta_a[3],tau[3])->(ddtheta_a[3]) */
+static int casadi_f5(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a000, a001, a002, a003, a004, a005, a006, a007, a008, a009, a010, a011;
   casadi_real a012, a013, a014, a015, a016, a017, a018, a019, a020, a021, a022, a023;
   casadi_real a024, a025, a026, a027, a028, a029, a030, a031, a032, a033, a034, a035;
@@ -3084,7 +4099,7 @@ CASADI_SYMBOL_EXPORT int ansmc_table_i_forward_dynamics(const casadi_real** arg,
   int status = ansmc_guard_inputs(arg, nnz_in, 3);
   if (status == ANSMC_STATUS_OK) status = ansmc_guard_pose(arg[0]);
   if (status != ANSMC_STATUS_OK) return ansmc_guard_reject(res, nnz_out, 1, status);
-  casadi_f4(arg, res, iw, w, mem);
+  casadi_f5(arg, res, iw, w, mem);
   return ansmc_guard_outputs(res, nnz_out, 1);
 }
 
@@ -3161,7 +4176,7 @@ CASADI_SYMBOL_EXPORT int ansmc_table_i_forward_dynamics_work_bytes(casadi_int *s
 }
 
 /* ansmc_table_i_inverse_dynamics:(X[3],dtheta_a[3],ddtheta_a[3])->(tau[3]) */
-static int casadi_f5(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f6(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a000, a001, a002, a003, a004, a005, a006, a007, a008, a009, a010, a011;
   casadi_real a012, a013, a014, a015, a016, a017, a018, a019, a020, a021, a022, a023;
   casadi_real a024, a025, a026, a027, a028, a029, a030, a031, a032, a033, a034, a035;
@@ -4121,7 +5136,7 @@ CASADI_SYMBOL_EXPORT int ansmc_table_i_inverse_dynamics(const casadi_real** arg,
   int status = ansmc_guard_inputs(arg, nnz_in, 3);
   if (status == ANSMC_STATUS_OK) status = ansmc_guard_pose(arg[0]);
   if (status != ANSMC_STATUS_OK) return ansmc_guard_reject(res, nnz_out, 1, status);
-  casadi_f5(arg, res, iw, w, mem);
+  casadi_f6(arg, res, iw, w, mem);
   return ansmc_guard_outputs(res, nnz_out, 1);
 }
 
@@ -4198,7 +5213,7 @@ CASADI_SYMBOL_EXPORT int ansmc_table_i_inverse_dynamics_work_bytes(casadi_int *s
 }
 
 /* ansmc_table_i_kinetic_energy:(X[3],dtheta_a[3])->(T) */
-static int casadi_f6(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f7(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -4623,7 +5638,7 @@ CASADI_SYMBOL_EXPORT int ansmc_table_i_kinetic_energy(const casadi_real** arg, c
   int status = ansmc_guard_inputs(arg, nnz_in, 2);
   if (status == ANSMC_STATUS_OK) status = ansmc_guard_pose(arg[0]);
   if (status != ANSMC_STATUS_OK) return ansmc_guard_reject(res, nnz_out, 1, status);
-  casadi_f6(arg, res, iw, w, mem);
+  casadi_f7(arg, res, iw, w, mem);
   return ansmc_guard_outputs(res, nnz_out, 1);
 }
 
@@ -4698,7 +5713,7 @@ CASADI_SYMBOL_EXPORT int ansmc_table_i_kinetic_energy_work_bytes(casadi_int *sz_
 }
 
 /* ansmc_table_i_fk_step:(theta_a[3],X[3])->(X_next[3]) */
-static int casadi_f7(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f8(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31;
@@ -4975,7 +5990,7 @@ CASADI_SYMBOL_EXPORT int ansmc_table_i_fk_step(const casadi_real** arg, casadi_r
   static const int nnz_out[1] = {3};
   int status = ansmc_guard_inputs(arg, nnz_in, 2);
   if (status != ANSMC_STATUS_OK) return ansmc_guard_reject(res, nnz_out, 1, status);
-  casadi_f7(arg, res, iw, w, mem);
+  casadi_f8(arg, res, iw, w, mem);
   return ansmc_guard_outputs(res, nnz_out, 1);
 }
 
@@ -5050,7 +6065,7 @@ CASADI_SYMBOL_EXPORT int ansmc_table_i_fk_step_work_bytes(casadi_int *sz_arg, ca
 }
 
 /* ansmc_table_i_fk:(theta_a[3],X_guess[3])->(X[3],residual) */
-static int casadi_f8(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f9(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -6616,7 +7631,7 @@ CASADI_SYMBOL_EXPORT int ansmc_table_i_fk(const casadi_real** arg, casadi_real**
   if (status != ANSMC_STATUS_OK) return ansmc_guard_reject(res, nnz_out, 2, status);
   for (i = 0; i < 2; ++i) out[i] = res[i];
   if (out[1] == 0) out[1] = &residual;  /* read even if not wanted */
-  casadi_f8(arg, out, iw, w, mem);
+  casadi_f9(arg, out, iw, w, mem);
   if (!(out[1][0] <= ANSMC_FK_TOLERANCE)) return ANSMC_STATUS_FK_NOT_CONVERGED;
   return ansmc_guard_outputs(res, nnz_out, 2);
 }
@@ -6694,7 +7709,7 @@ CASADI_SYMBOL_EXPORT int ansmc_table_i_fk_work_bytes(casadi_int *sz_arg, casadi_
 }
 
 /* ansmc_table_i_pose_margins:(X[3])->(cos_p[3],parallel) */
-static int casadi_f9(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f10(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26;
@@ -6991,7 +8006,7 @@ CASADI_SYMBOL_EXPORT int ansmc_table_i_pose_margins(const casadi_real** arg, cas
   static const int nnz_out[2] = {3, 1};
   int status = ansmc_guard_inputs(arg, nnz_in, 1);
   if (status != ANSMC_STATUS_OK) return ansmc_guard_reject(res, nnz_out, 2, status);
-  casadi_f9(arg, res, iw, w, mem);
+  casadi_f10(arg, res, iw, w, mem);
   return ansmc_guard_outputs(res, nnz_out, 2);
 }
 

@@ -4,7 +4,7 @@
  * Geometry: table_i, content hash sha256:89efb69c02961a882752f55ed2bb795633bc090c90dc26741dd9eb134636d331.
  * Precision: float, true single precision (casadi_real = float, casadi_int = int; float math functions sinf, cosf, expf, sqrtf, powf, atan2f... and f-suffixed literals).
  *
- * Group 'model': ansmc_table_i_ik, ansmc_table_i_velocity_map, ansmc_table_i_mass_matrix, ansmc_table_i_coriolis_matrix, ansmc_table_i_forward_dynamics, ansmc_table_i_inverse_dynamics, ansmc_table_i_kinetic_energy, ansmc_table_i_fk_step, ansmc_table_i_fk, ansmc_table_i_pose_margins.
+ * Group 'model': ansmc_table_i_ik, ansmc_table_i_velocity_map, ansmc_table_i_mass_matrix, ansmc_table_i_coriolis_matrix, ansmc_table_i_mass_and_coriolis, ansmc_table_i_forward_dynamics, ansmc_table_i_inverse_dynamics, ansmc_table_i_kinetic_energy, ansmc_table_i_fk_step, ansmc_table_i_fk, ansmc_table_i_pose_margins.
  *
  * Calling convention (CasADi's), for every function f below:
  *   int f(const float** arg, float** res, int* iw, float* w, int mem);
@@ -193,6 +193,37 @@ int ansmc_table_i_coriolis_matrix_checkout(void);
 void ansmc_table_i_coriolis_matrix_release(int mem);
 void ansmc_table_i_coriolis_matrix_incref(void);
 void ansmc_table_i_coriolis_matrix_decref(void);
+
+/*
+ * ansmc_table_i_mass_and_coriolis: M(X) and C(X, dtheta_a) in one call, what a control loop needs: the kinematics and the pose check are shared.
+ *
+ *   arg[0] X          3x1   platform pose (x, y, phi) [m, m, rad]
+ *   arg[1] dtheta_a   3x1   active joint rates [rad/s]
+ *   res[0] M          3x3   mass matrix, symmetric positive definite [kg m^2, column-major]
+ *   res[1] C          3x3   Coriolis matrix; dM/dt - 2C is skew-symmetric [kg m^2/s, column-major]
+ *
+ * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 93 local reals (372 B).
+ * Operations: 867 = 862 arithmetic (175 add, 15 div, 531 mul, 9 sq, 126 sub, 6 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
+ * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_UNREACHABLE, ANSMC_STATUS_SINGULAR, ANSMC_STATUS_NONFINITE_OUTPUT.
+ */
+#define ansmc_table_i_mass_and_coriolis_SZ_ARG 2
+#define ansmc_table_i_mass_and_coriolis_SZ_RES 2
+#define ansmc_table_i_mass_and_coriolis_SZ_IW 0
+#define ansmc_table_i_mass_and_coriolis_SZ_W 0
+int ansmc_table_i_mass_and_coriolis(const float** arg, float** res, int* iw, float* w, int mem);
+int ansmc_table_i_mass_and_coriolis_work(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_mass_and_coriolis_work_bytes(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_mass_and_coriolis_n_in(void);
+int ansmc_table_i_mass_and_coriolis_n_out(void);
+const char* ansmc_table_i_mass_and_coriolis_name_in(int i);
+const char* ansmc_table_i_mass_and_coriolis_name_out(int i);
+const int* ansmc_table_i_mass_and_coriolis_sparsity_in(int i);
+const int* ansmc_table_i_mass_and_coriolis_sparsity_out(int i);
+float ansmc_table_i_mass_and_coriolis_default_in(int i);
+int ansmc_table_i_mass_and_coriolis_checkout(void);
+void ansmc_table_i_mass_and_coriolis_release(int mem);
+void ansmc_table_i_mass_and_coriolis_incref(void);
+void ansmc_table_i_mass_and_coriolis_decref(void);
 
 /*
  * ansmc_table_i_forward_dynamics: accelerations of the ideal robot M^-1 (tau - C dtheta_a) (3x3 adjugate inverse).

@@ -69,6 +69,8 @@ FUNCTIONS: dict[str, str] = {
     "velocity_map": "platform velocity dX = J_X(X) dtheta_a",
     "mass_matrix": "mass matrix M(X) of the active-joint dynamics M ddtheta_a + C dtheta_a = tau",
     "coriolis_matrix": "Coriolis matrix C(X, dtheta_a)",
+    "mass_and_coriolis": "M(X) and C(X, dtheta_a) in one call, what a control loop needs: the kinematics and "
+                         "the pose check are shared",
     "forward_dynamics": "accelerations of the ideal robot M^-1 (tau - C dtheta_a) (3x3 adjugate inverse)",
     "inverse_dynamics": "torques of the ideal robot M ddtheta_a + C dtheta_a",
     "kinetic_energy": "kinetic energy 1/2 dtheta_a' M dtheta_a",

@@ -197,6 +197,8 @@ def model_functions(geom: Geometry, terms: ModelTerms | None = None) -> dict[str
 
     ``ik(X) -> (theta_a, theta_p)``; ``velocity_map(X, dtheta_a) -> dX``;
     ``mass_matrix(X) -> M``; ``coriolis_matrix(X, dtheta_a) -> C``;
+    ``mass_and_coriolis(X, dtheta_a) -> (M, C)`` (one call for a control loop: the
+    kinematics and, in the generated C, the pose check are shared);
     ``forward_dynamics(X, dtheta_a, tau) -> ddtheta_a``;
     ``inverse_dynamics(X, dtheta_a, ddtheta_a) -> tau``;
     ``kinetic_energy(X, dtheta_a) -> T``.
@@ -210,6 +212,7 @@ def model_functions(geom: Geometry, terms: ModelTerms | None = None) -> dict[str
         ca.Function("velocity_map", [m.X, m.dtheta_a], [m.J_X @ m.dtheta_a], ["X", "dtheta_a"], ["dX"]),
         ca.Function("mass_matrix", [m.X], [m.M], ["X"], ["M"]),
         ca.Function("coriolis_matrix", [m.X, m.dtheta_a], [m.C], ["X", "dtheta_a"], ["C"]),
+        ca.Function("mass_and_coriolis", [m.X, m.dtheta_a], [m.M, m.C], ["X", "dtheta_a"], ["M", "C"]),
         ca.Function("forward_dynamics", [m.X, m.dtheta_a, tau], [solve_symmetric3(m.M, tau - bias)],
                     ["X", "dtheta_a", "tau"], ["ddtheta_a"]),
         ca.Function("inverse_dynamics", [m.X, m.dtheta_a, ddtheta_a], [m.M @ ddtheta_a + bias],
