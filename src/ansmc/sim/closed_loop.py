@@ -119,7 +119,6 @@ def build_closed_loop(geom: Geometry, scenario: Scenario, parametric: bool = Fal
     e = ca.vertcat(*[leanmath.atan2(p.ua_x * d.ua_y - p.ua_y * d.ua_x, p.ua_x * d.ua_x + p.ua_y * d.ua_y)
                      for p, d in zip(m.legs, legs_d)])
     theta_d = m.theta_a + e
-    k_hat = 1.0 - opts.model_error
     if parametric:
         p = ca.SX.sym("p", len(PARAMS))
         eps, v_meas = ca.SX.sym("eps", 3), ca.SX.sym("dtheta_m", 3)
@@ -127,7 +126,8 @@ def build_closed_loop(geom: Geometry, scenario: Scenario, parametric: bool = Fal
         k_M, k_C, payload = 1.0 - p[0], 1.0 - p[1], p[2]
         load = friction_expr(opts, v, p[3]) + disturbance_expr(opts, t, harmonics, p[4], p[5])
     else:
-        e_ctrl, v_ctrl, k_M, k_C = e, v, k_hat, k_hat
+        e_ctrl, v_ctrl = e, v
+        k_M = k_C = 1.0 - opts.model_error
         load = friction_expr(opts, v) + disturbance_expr(opts, t, harmonics)     # F_a + rho
     at_t = harmonics.values(t)                  # every harmonic is in use by now
 
@@ -170,10 +170,11 @@ def build_closed_loop(geom: Geometry, scenario: Scenario, parametric: bool = Fal
     xp = ca.vertcat(X, v)
     plant_step = None
     pp = [p] if parametric else []              # the parameters, last input of a parametric loop's functions
+    pn = ["p"] if parametric else []            # and its name
     if scenario.mode == "continuous":
         # M ddtheta = tau - C v - F_a - rho with tau = k (M a + C b) + tau_rest: the
         # controller's and the plant's Coriolis terms are one product per stage.
-        ddtheta = k_hat * a + solve_symmetric3(m.M, tau_rest + m.coriolis_times(k_hat * b - v) - load)
+        ddtheta = k_M * a + solve_symmetric3(m.M, tau_rest + m.coriolis_times(k_C * b - v) - load)
         core = ca.Function("closed_loop_rhs_core", [t, harmonics.symbols, x], [ca.vertcat(m.J_X @ v, ddtheta, dxc)])
         rhs = ca.Function("closed_loop_rhs", [t, x], [core(t, at_t, x)], ["t", "x"], ["dx"])
         x_next = rk_step_offsets(lambda dt, xx: core(t + dt, harmonics.shifted(at_t, dt), xx), x, h, tableau)
@@ -183,17 +184,16 @@ def build_closed_loop(geom: Geometry, scenario: Scenario, parametric: bool = Fal
         core = ca.Function("plant_rhs_core", [t, harmonics.symbols, xp, tau_in, *pp],
                            [ca.vertcat(m.J_X @ v, ddtheta)])
         rhs = ca.Function("plant_rhs", [t, xp, tau_in, *pp], [core(t, at_t, xp, tau_in, *pp)],
-                          ["t", "xp", "tau", *(["p"] if pp else [])], ["dxp"])
+                          ["t", "xp", "tau", *pn], ["dxp"])
         xp_next = rk_step_offsets(lambda dt, xx: core(t + dt, harmonics.shifted(at_t, dt), xx, tau_in, *pp),
                                   xp, h, tableau)
         plant_step = ca.Function("plant_step", [xp, tau_in, t, *pp], [xp_next],
-                                 ["xp", "tau", "t", *(["p"] if pp else [])], ["xp_next"], {"cse": True})
+                                 ["xp", "tau", "t", *pn], ["xp_next"], {"cse": True})
         x_next = ca.vertcat(plant_step(xp, tau, t, *pp), xc_next)
     log = ca.vertcat(m.theta_a, v, theta_d, dtheta_d, tau, s, f_hat, f_true)
-    signals_out = [m.theta_a, v, theta_d, dtheta_d, tau, s, f_hat, f_true, k_hat * m.M, k_hat * m.C]
+    signals_out = [m.theta_a, v, theta_d, dtheta_d, tau, s, f_hat, f_true, k_M * m.M, k_C * m.C]
     x0 = np.concatenate([geom.home, np.zeros(3), ctrl.initial_state()])
     if parametric:
-        signals_out[-2:] = [k_M * m.M, k_C * m.C]
         # step and signals measure exactly; control gets the measurements as inputs
         x_next, log, *signals_out = ca.substitute([x_next, log, *signals_out], [ca.vertcat(eps, v_meas)],
                                                   [ca.vertcat(ca.SX.zeros(3), v)])
@@ -202,7 +202,6 @@ def build_closed_loop(geom: Geometry, scenario: Scenario, parametric: bool = Fal
     else:
         # What the controller and the log see at t itself: the harmonics' values there.
         x_next, log, *signals_out = ca.substitute([x_next, log, *signals_out], [harmonics.symbols], [at_t])
-    pn = ["p"] if parametric else []
     step = ca.Function("closed_loop_step", [x, t, *pp], [x_next, log], ["x", "t", *pn], ["x_next", "log"],
                        {"cse": True})
     signals = ca.Function("closed_loop_signals", [t, x, *pp], signals_out, ["t", "x", *pn],
