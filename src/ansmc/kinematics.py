@@ -26,9 +26,8 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from ansmc.geometry import Geometry, GeometryError
 from ansmc import leanmath
-from ansmc.leanmath import reciprocal
+from ansmc.geometry import Geometry, GeometryError
 
 __all__ = [
     "KinematicsError", "UnreachablePoseError", "SingularPoseError", "FKConvergenceError",
@@ -97,7 +96,7 @@ def leg_ik(xp: Any, geom: Geometry, i: int, x: Any, y: Any, cos_phi: Any, sin_ph
     sin_p = geom.branch[i] * xp.sqrt(1.0 - cos_p * cos_p)
     # Rotate d by minus the angle of (l1 + l2 cos_p, l2 sin_p): no atan2 needed.
     # Reciprocals are taken once: divisions are the costly operations in generated code.
-    inv_r2 = reciprocal(r2)
+    inv_r2 = leanmath.reciprocal(r2)
     k1 = (l1 + l2 * cos_p) * inv_r2
     k2 = l2 * sin_p * inv_r2
     ua_x = k1 * dx + k2 * dy
@@ -124,7 +123,7 @@ def leg_rates(geom: Geometry, leg: Leg, dx: Any, dy: Any, dphi: Any) -> tuple[An
     """
     l1, l2 = geom.active_link.length, geom.passive_link.length
     vx, vy = _vertex_velocity(leg, dx, dy, dphi)
-    inv_sp = reciprocal(leg.sin_p)
+    inv_sp = leanmath.reciprocal(leg.sin_p)
     dtheta_a = (leg.up_x * vx + leg.up_y * vy) * inv_sp * (1.0 / l1)
     dpsi = -(leg.ua_x * vx + leg.ua_y * vy) * inv_sp * (1.0 / l2)
     return dtheta_a, dpsi
@@ -148,7 +147,7 @@ def leg_accelerations(geom: Geometry, leg: Leg, dX: tuple[Any, Any, Any],
     # d/dt u_p = dpsi * E u_p and d/dt u_a = dtheta_a * E u_a, E the 90° rotation.
     up_dot_v = dpsi * (leg.up_x * vy - leg.up_y * vx)
     ua_dot_v = dtheta_a * (leg.ua_x * vy - leg.ua_y * vx)
-    inv_sp = reciprocal(leg.sin_p)
+    inv_sp = leanmath.reciprocal(leg.sin_p)
     ddtheta_a = (leg.up_x * acc_x + leg.up_y * acc_y + up_dot_v
                  - l1 * leg.cos_p * dtheta_p * dtheta_a) * inv_sp * (1.0 / l1)
     ddpsi = -(leg.ua_x * acc_x + leg.ua_y * acc_y + ua_dot_v

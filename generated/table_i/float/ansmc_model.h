@@ -233,8 +233,8 @@ void ansmc_table_i_mass_and_coriolis_decref(void);
  *   arg[2] tau        3x1   active joint torques [N m]
  *   res[0] ddtheta_a  3x1   active joint accelerations [rad/s^2]
  *
- * Work: SZ_ARG 3, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 113 local reals (452 B).
- * Operations: 928 = 923 arithmetic (189 add, 16 div, 564 mul, 12 sq, 135 sub, 7 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
+ * Work: SZ_ARG 3, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 88 local reals (352 B).
+ * Operations: 667 = 662 arithmetic (128 add, 16 div, 399 mul, 12 sq, 100 sub, 7 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
  * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_UNREACHABLE, ANSMC_STATUS_SINGULAR, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
 #define ansmc_table_i_forward_dynamics_SZ_ARG 3
@@ -264,8 +264,8 @@ void ansmc_table_i_forward_dynamics_decref(void);
  *   arg[2] ddtheta_a  3x1   active joint accelerations [rad/s^2]
  *   res[0] tau        3x1   active joint torques [N m]
  *
- * Work: SZ_ARG 3, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 113 local reals (452 B).
- * Operations: 900 = 895 arithmetic (190 add, 15 div, 549 mul, 9 sq, 126 sub, 6 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
+ * Work: SZ_ARG 3, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 88 local reals (352 B).
+ * Operations: 639 = 634 arithmetic (129 add, 15 div, 384 mul, 9 sq, 91 sub, 6 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
  * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_UNREACHABLE, ANSMC_STATUS_SINGULAR, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
 #define ansmc_table_i_inverse_dynamics_SZ_ARG 3

@@ -31,10 +31,9 @@ from typing import Callable
 
 import casadi as ca
 
+from ansmc import leanmath
 from ansmc.geometry import Geometry
 from ansmc.kinematics import Leg, leg_angles, leg_ik
-from ansmc import leanmath
-from ansmc.leanmath import reciprocal
 
 __all__ = ["ModelTerms", "model_terms", "model_functions", "fk_functions", "inverse3", "solve_symmetric3",
            "time_derivative"]
@@ -96,7 +95,7 @@ def solve_symmetric3(A: ca.SX, b: ca.SX) -> ca.SX:
     c11 = A[0, 0] * A[2, 2] - A[0, 2] * A[0, 2]
     c12 = A[0, 1] * A[0, 2] - A[0, 0] * A[1, 2]
     c22 = A[0, 0] * A[1, 1] - A[0, 1] * A[0, 1]
-    inv_det = reciprocal(A[0, 0] * c00 + A[0, 1] * c01 + A[0, 2] * c02)
+    inv_det = leanmath.reciprocal(A[0, 0] * c00 + A[0, 1] * c01 + A[0, 2] * c02)
     return ca.vertcat(c00 * b[0] + c01 * b[1] + c02 * b[2],
                       c01 * b[0] + c11 * b[1] + c12 * b[2],
                       c02 * b[0] + c12 * b[1] + c22 * b[2]) * inv_det
@@ -124,7 +123,7 @@ def model_terms(geom: Geometry) -> ModelTerms:
     v = ca.SX.sym("dtheta_a", 3)
     cos_phi, sin_phi = ca.cos(X[2]), ca.sin(X[2])
     legs = tuple(leg_ik(ca, geom, i, X[0], X[1], cos_phi, sin_phi) for i in range(3))
-    inv_sp = [reciprocal(leg.sin_p) for leg in legs]
+    inv_sp = [leanmath.reciprocal(leg.sin_p) for leg in legs]
 
     # Velocity map A dtheta_a = B dX, A = diag(l1 sin theta_p): J_X = B^-1 A
     B = ca.vertcat(*[_cross_row(leg, leg.up_x, leg.up_y) for leg in legs])
@@ -206,7 +205,7 @@ def model_functions(geom: Geometry, terms: ModelTerms | None = None) -> dict[str
     m = model_terms(geom) if terms is None else terms
     tau = ca.SX.sym("tau", 3)
     ddtheta_a = ca.SX.sym("ddtheta_a", 3)
-    bias = m.C @ m.dtheta_a
+    bias = m.coriolis_times(m.dtheta_a)
     fns = [
         ca.Function("ik", [m.X], [m.theta_a, m.theta_p], ["X"], ["theta_a", "theta_p"]),
         ca.Function("velocity_map", [m.X, m.dtheta_a], [m.J_X @ m.dtheta_a], ["X", "dtheta_a"], ["dX"]),
