@@ -34,7 +34,8 @@ __all__ = [
     "SERIAL_THRESHOLD", "PARALLEL_THRESHOLD",
     "Leg", "leg_ik", "leg_angles", "leg_rates", "leg_accelerations",
     "ik", "fk", "jacobian_matrices", "velocity_map", "joint_rates", "joint_accelerations",
-    "serial_measure", "parallel_measure", "check_pose", "check_path", "sample_workspace", "wrap_angle",
+    "serial_measure", "parallel_measure", "check_pose", "singularity_problem", "check_path", "sample_workspace",
+    "wrap_angle",
 ]
 
 #: Minimum |sin theta_p| on any leg before a pose counts as near a serial singularity.
@@ -297,17 +298,26 @@ def check_pose(geom: Geometry, X: np.ndarray) -> None:
         Naming the leg or the singularity type, the measure and the threshold.
     """
     X = _as_pose(X)
-    serial = serial_measure(geom, X)
+    problem = singularity_problem(serial_measure(geom, X), float(parallel_measure(geom, X)))
+    if problem is not None:
+        raise SingularPoseError(problem)
+
+
+def singularity_problem(serial: np.ndarray, parallel: float) -> str | None:
+    """Why a reachable pose is too near a singularity, or None if it is clear.
+
+    ``serial`` is |sin theta_p| per leg (3,), ``parallel`` the parallel measure
+    (see :func:`serial_measure`, :func:`parallel_measure`). The message names the
+    leg or the singularity type, the measure and the threshold.
+    """
     i = int(np.argmin(serial))
     if serial[i] < SERIAL_THRESHOLD:
-        raise SingularPoseError(
-            f"near a serial singularity: leg {i + 1} has |sin theta_p| = {serial[i]:.3g} "
-            f"< threshold {SERIAL_THRESHOLD} (the leg is almost straight or folded)")
-    parallel = float(parallel_measure(geom, X))
+        return (f"near a serial singularity: leg {i + 1} has |sin theta_p| = {serial[i]:.3g} "
+                f"< threshold {SERIAL_THRESHOLD} (the leg is almost straight or folded)")
     if parallel < PARALLEL_THRESHOLD:
-        raise SingularPoseError(
-            f"near a parallel singularity: inverse condition number of the dimensionless "
-            f"platform Jacobian = {parallel:.3g} < threshold {PARALLEL_THRESHOLD}")
+        return (f"near a parallel singularity: inverse condition number of the dimensionless "
+                f"platform Jacobian = {parallel:.3g} < threshold {PARALLEL_THRESHOLD}")
+    return None
 
 
 def check_path(geom: Geometry, X: np.ndarray, t: np.ndarray) -> dict[str, float]:

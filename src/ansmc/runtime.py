@@ -42,8 +42,7 @@ import numpy as np
 from ansmc.codegen import GeneratedFunction, Group, GroupCode, render_group
 from ansmc.codegen.guards import FK_TOLERANCE, POSE_INPUT, POSE_MARGINS, STATUSES
 from ansmc.geometry import Geometry
-from ansmc.kinematics import (PARALLEL_THRESHOLD, SERIAL_THRESHOLD, FKConvergenceError, SingularPoseError,
-                              UnreachablePoseError)
+from ansmc.kinematics import FKConvergenceError, SingularPoseError, UnreachablePoseError, singularity_problem
 
 __all__ = [
     "CFunction",
@@ -315,12 +314,7 @@ class CFunction:
             return (f"is unreachable: leg {i + 1} has cos theta_p = {cos_p[i]:.4g}, outside [-1, 1] "
                     f"(the distance A{i + 1}-C{i + 1} is outside [|l1 - l2|, l1 + l2])")
         serial = np.sqrt(np.maximum(1.0 - cos_p * cos_p, 0.0))
-        i = int(np.argmin(serial))
-        if serial[i] < SERIAL_THRESHOLD:
-            return (f"is near a serial singularity: leg {i + 1} has |sin theta_p| = {serial[i]:.3g} < threshold "
-                    f"{SERIAL_THRESHOLD} (the leg is almost straight or folded)")
-        return (f"is near a parallel singularity: inverse condition number of the dimensionless platform "
-                f"Jacobian = {parallel:.3g} < threshold {PARALLEL_THRESHOLD}")
+        return f"is {singularity_problem(serial, parallel) or 'near a singularity'}"
 
     def _column_major(self, i: int, value: np.ndarray) -> np.ndarray:
         a = np.asarray(value)
