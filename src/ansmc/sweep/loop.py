@@ -75,8 +75,8 @@ int {prefix}sweep_run(const double* x0, const double* p, int n, int ratio, int d
                       double tau_max, double q, double sig_th, double sig_om, const double* noise,
                       double e_abort, double* e_out, double* tau_out, double* x_end,
                       int* reason) {{
-  const double* arg[SZ_ARG];
-  double* res[SZ_RES];
+  const double* arg[{sz_arg}];
+  double* res[{sz_res}];
   double x[{nx}], xp_next[6], th[3], eps[3], vm[3], tau[3], dxc[{nxc1}], applied[3], t, period;
   double line[3 * 64];
   int k, i, j = 0, slot, status;
@@ -162,17 +162,13 @@ def _build(geom: Geometry, controller: str) -> tuple[LoopLibrary, ctypes.CDLL]:
     code = render_group(geom, f"sweep_{controller}", "double", Group(fns))
     sym = {fn.name: fn.symbol for fn in code.functions}
     prefix = sym["sweep_control"][:-len("sweep_control")]
-    # SZ_ARG/SZ_RES: the largest of the three functions'.
-    header_sizes = "".join(f"#if {s}_SZ_ARG > SZ_ARG_\n#undef SZ_ARG_\n#define SZ_ARG_ {s}_SZ_ARG\n#endif\n"
-                           f"#if {s}_SZ_RES > SZ_RES_\n#undef SZ_RES_\n#define SZ_RES_ {s}_SZ_RES\n#endif\n"
-                           for s in sym.values())
     n_xc = loop.controller.n_state
     driver = DRIVER.format(header=f"{code.stem}.h", prefix=prefix, nx=6 + n_xc, nxc=n_xc, nxc1=max(n_xc, 1),
                            err=sym["sweep_tracking_error"], ctrl=sym["sweep_control"], plant=sym["sweep_plant_step"],
-                           base=STATUS_BASE)
-    driver = driver.replace(f'#include "{code.stem}.h"\n',
-                            f'#include "{code.stem}.h"\n#define SZ_ARG_ 0\n#define SZ_RES_ 0\n{header_sizes}'
-                            "#define SZ_ARG SZ_ARG_\n#define SZ_RES SZ_RES_\n")
+                           base=STATUS_BASE,
+                           # one pair of pointer arrays serves the three functions: the largest sizes
+                           sz_arg=max(fn.work.sz_arg for fn in code.functions),
+                           sz_res=max(fn.work.sz_res for fn in code.functions))
     lib = compile_group(code, {"driver.c": driver}, "sweep")
     info = LoopLibrary(geom, controller, lib._name, f"{prefix}sweep_run", tuple(loop.x0.tolist()),
                        scenario.h, scenario.n_steps)
@@ -261,7 +257,5 @@ def run_one(info: LoopLibrary, params: RunParams) -> dict[str, Any]:
     row.update({"e_max": e_max, "e_final": e_final, "stable": reason == 0,
                 "t_diverged": math.nan if reason in (0, 4) else raw["steps"] * h,
                 "reason": REASONS[reason]})
-    if reason == 4:
-        row["t_diverged"] = math.nan
     row["wall_time"] = time.perf_counter() - start
     return row
