@@ -8,9 +8,21 @@
 * :mod:`ansmc.sweep.figures`: heat maps; :mod:`ansmc.sweep.report`: all of it in one call.
 """
 
-from ansmc.sweep.loop import CRITERION
-from ansmc.sweep.params import PRESETS, RunParams, Study, load_study, preset
-from ansmc.sweep.report import SweepOutput, markdown, run_sweep
+from __future__ import annotations
 
-__all__ = ["CRITERION", "PRESETS", "RunParams", "Study", "SweepOutput", "load_study", "markdown", "preset",
-           "run_sweep"]
+import importlib
+from typing import Any
+
+# Loaded on first use: the CLI reads the presets at start-up, and the engine, the
+# table and the figures (matplotlib, pyarrow) cost most of a second to import.
+_HOME = {"CRITERION": "loop", "PRESETS": "params", "RunParams": "params", "Study": "params",
+         "load_study": "params", "preset": "params", "SweepOutput": "report", "markdown": "report",
+         "run_sweep": "report"}
+
+__all__ = sorted(_HOME)
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _HOME:
+        raise AttributeError(f"module 'ansmc.sweep' has no attribute {name!r}")
+    return getattr(importlib.import_module(f"ansmc.sweep.{_HOME[name]}"), name)
