@@ -98,12 +98,11 @@ static int all_finite(const ansmc_real* v, int n)
 }
 
 /* A generated function's status: the first nonzero one of a run is kept in the telemetry. */
-static int check(int status)
+static void check(int status)
 {
     if (status != ANSMC_STATUS_OK && g.tm.status == ANSMC_STATUS_OK) {
         g.tm.status = status;
     }
-    return status;
 }
 
 /* One Newton step of FK from the current estimate; returns the size of the correction, m. */
