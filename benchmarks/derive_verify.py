@@ -2,8 +2,8 @@
 
 Run on demand (``python benchmarks/derive_verify.py [--readme]``); each
 command runs as a fresh process, as a user would run it, ``--repeat`` times,
-and the median is reported. ``--readme`` writes the table and the verify
-figures into README.md.
+and the median is reported. ``--readme`` writes the table into docs/benchmarks.md
+and the verify figures into docs/verification.md.
 """
 
 from __future__ import annotations
@@ -33,7 +33,7 @@ def timed(cmd: list[str]) -> tuple[float, str]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--repeat", type=int, default=3)
-    parser.add_argument("--readme", action="store_true", help="write the results into README.md")
+    parser.add_argument("--readme", action="store_true", help="write the results into docs/benchmarks.md and docs/verification.md")
     args = parser.parse_args()
     ansmc = [sys.executable, "-m", "ansmc"]
     with tempfile.TemporaryDirectory() as tmp:
@@ -57,8 +57,8 @@ def main() -> None:
                            for c in checks])
     print(table + "\n\n" + figures)
     if args.readme:
-        replace_section(ROOT / "README.md", "bench-derive", table)
-        replace_section(ROOT / "README.md", "verify-figures", figures)
+        replace_section(ROOT / "docs" / "benchmarks.md", "bench-derive", table)
+        replace_section(ROOT / "docs" / "verification.md", "verify-figures", figures)
 
 
 if __name__ == "__main__":

@@ -2,7 +2,7 @@
 
 Each run is a fresh process with an empty compiler cache (so derivation,
 verification, code generation, compilation and the smoke simulation all
-run), on every example geometry; ``--readme`` writes the table into README.md.
+run), on every example geometry; ``--readme`` writes the table into docs/benchmarks.md.
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--readme", action="store_true", help="write the results into README.md")
+    parser.add_argument("--readme", action="store_true", help="write the results into docs/benchmarks.md")
     args = parser.parse_args()
     rows = []
     for path in sorted((ROOT / "examples" / "geometries").glob("*.toml")):
@@ -40,7 +40,7 @@ def main() -> None:
                        f"{datetime.date.today().isoformat()} on {machine()} (`python benchmarks/generate.py --readme`):",
                        "", "| geometry | wall time | result |", "|---|---|---|", *rows])
     if args.readme:
-        replace_section(ROOT / "README.md", "bench-generate", table)
+        replace_section(ROOT / "docs" / "benchmarks.md", "bench-generate", table)
 
 
 if __name__ == "__main__":

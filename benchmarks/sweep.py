@@ -8,7 +8,7 @@ and heat maps written); the runs alone are the summary's ``wall_time``. Then the
 same sweep runs once more through Dask distributed (a LocalCluster) and its table
 is compared with the local one, every column but ``wall_time``, bit for bit.
 The last local run's outputs go to ``--out`` (default ``docs/robustness``);
-``--readme`` writes the robustness section of README.md from them.
+``--readme`` writes the robustness section of docs/robustness.md from them.
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ from datetime import datetime, timezone
 from pathlib import Path
 
 from ansmc.bench import machine
-from ansmc.readme import replace_section
+from ansmc.readme import link_prefix, replace_section
 from ansmc.sweep import markdown
 from ansmc.sweep.figures import METRICS
 from ansmc.sweep.table import read_table
@@ -56,7 +56,7 @@ def main() -> None:
     parser.add_argument("--runs", type=int, default=1000)
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--out", default=str(ROOT / "docs" / "robustness"))
-    parser.add_argument("--readme", action="store_true", help="write the robustness section of README.md")
+    parser.add_argument("--readme", action="store_true", help="write the robustness section of docs/robustness.md")
     args = parser.parse_args()
     out = Path(args.out)
     totals, runs_only = [], []
@@ -80,16 +80,17 @@ def main() -> None:
     }
     (out / "benchmark.json").write_text(json.dumps(result, indent=2) + "\n")
     print(json.dumps(result, indent=2))
-    # The digital loop's own study (sample period x control delay), for the README's last paragraph.
+    # The digital loop's own study (sample period x control delay), for the robustness page's last paragraph.
     sweep(out / "digital", args.runs, preset="digital")
     if args.readme:
         summary = json.loads((out / "summary.json").read_text())
         figures = [f"heatmap_{metric}.png" for metric in METRICS]
-        prefix = out.resolve().relative_to(ROOT).as_posix() + "/"
+        page = ROOT / "docs" / "robustness.md"
+        prefix = link_prefix(out, page)
         digital = json.loads((out / "digital" / "summary.json").read_text())
         text = markdown(summary, figures, prefix, benchmark=result)
         text += "\n" + digital_paragraph(digital, prefix + "digital/")
-        replace_section(ROOT / "README.md", "robustness", text)
+        replace_section(page, "robustness", text)
 
 
 def digital_paragraph(summary: dict, where: str) -> str:

@@ -23,7 +23,7 @@
 # 2. the **numeric check** on the model the controllers use (`ansmc.verify.skew_check`), a hands-on
 #    finite-difference version, and why the property belongs to the *choice* of `C`;
 # 3. the **proof of eqs. 21-28 walked through**, with the paper's typos pointed out and checked with
-#    numbers (SPEC §4, §6, §8): the Gaussian's missing minus sign, the order `Φσsᵀ`, the shapes in
+#    numbers (conventions §4, §6, §8): the Gaussian's missing minus sign, the order `Φσsᵀ`, the shapes in
 #    `tr(W̃ᵀΦ⁻¹W̃)`, and `M̂` written where `dM̂/dt` is meant;
 # 4. the **Lyapunov monitor** on a 4 s run of the proposed controller
 #    (`ansmc.analysis.lyapunov.lyapunov_monitor`): where `V̇ > 0`, which term causes it, and why;
@@ -140,7 +140,7 @@ s_random = np.random.default_rng(1).normal(size=(5, 3))
 print("s^T (dM/dt - 2C) s for 5 random s in rad/s (W):", np.einsum("ki,ij,kj->k", s_random, K, s_random))
 
 # %% [markdown]
-# Only `C θ̇a` is fixed by the dynamics; `C` itself is a choice (SPEC §4). Adding any `N` with
+# Only `C θ̇a` is fixed by the dynamics; `C` itself is a choice (conventions §4). Adding any `N` with
 # `N θ̇a = 0` gives a model with identical motion, `M θ̈ + (C + N) θ̇ = τ`, but `Ṁ − 2(C + N)` is no longer
 # skew. The proof needs the Christoffel (or projected Christoffel) choice, which `ansmc` uses:
 
@@ -169,7 +169,7 @@ print(f"max |sym(dM/dt - 2C_alt)| / max |dM/dt - 2C_alt| = {np.max(np.abs(K_alt 
 # ### Typo 1, eq. 15: the Gaussian has lost its minus sign
 #
 # The paper writes `σ_j = exp(‖x − z_j‖² / b_j²)`. That is not a radial basis function: it *grows* away
-# from its centre, without bound. The network is `σ_j = exp(−‖x − z_j‖² / b²)` (SPEC §6), values in
+# from its centre, without bound. The network is `σ_j = exp(−‖x − z_j‖² / b²)` (conventions §6), values in
 # `(0, 1]`. With Table II's `b = 5` and centres `z_j = 0.5·(−1.5 … 1.5)` in all six inputs:
 
 # %%
@@ -206,7 +206,7 @@ print("weight_rate(sigma, s) has shape", W_dot.shape, "and equals sigma s^T Phi:
 # %% [markdown]
 # ### Typo 3, eqs. 23-26: `tr(W̃ᵀΦ⁻¹W̃)` has the wrong shapes
 #
-# `W̃ᵀΦ⁻¹` is `(3 × 7)(3 × 3)`: undefined. The term is `½tr(W̃Φ⁻¹W̃ᵀ)` (SPEC §8). Its rate, with
+# `W̃ᵀΦ⁻¹` is `(3 × 7)(3 × 3)`: undefined. The term is `½tr(W̃Φ⁻¹W̃ᵀ)` (conventions §8). Its rate, with
 # `dW̃/dt = −Ŵ̇` (`W*` is constant) and the law `Ŵ̇ = σsᵀΦ`, is
 # `−tr(W̃Φ⁻¹Ŵ̇ᵀ) = −tr(W̃Φ⁻¹Φsσᵀ) = −sᵀW̃ᵀσ`: it cancels the term `sᵀW̃ᵀσ` that `sᵀM̂ṡ` brings from
 # eq. 25, for any positive diagonal `Φ`. Checked with random matrices and the non-scalar `Φ` above:
@@ -224,7 +224,7 @@ print(f"d/dt 1/2 tr(W~ Phi^-1 W~^T) = {weight_term_rate:+.6f} W;  s^T W~^T sigma
 # Differentiating `½sᵀM̂s` gives `sᵀM̂ṡ + ½sᵀ(dM̂/dt)s` (eq. 24 has it right). Eq. 26 then writes
 # `½sᵀM̂s`, eq. 27 `Ṁ`, and the text before eq. 28 claims `sᵀ(M̂ − 2Ĉ)s = 0`. Read literally that is
 # false: `M̂` is positive definite, so `sᵀM̂s > 0`, and nothing cancels it. What holds is
-# `sᵀ(dM̂/dt − 2Ĉ)s = 0` (SPEC §4), because `M̂ = 0.9 M` and `Ĉ = 0.9 C` make `dM̂/dt − 2Ĉ = 0.9 (Ṁ − 2C)`
+# `sᵀ(dM̂/dt − 2Ĉ)s = 0` (conventions §4), because `M̂ = 0.9 M` and `Ĉ = 0.9 C` make `dM̂/dt − 2Ĉ = 0.9 (Ṁ − 2C)`
 # skew. At the state of step 2:
 
 # %%

@@ -26,7 +26,7 @@
 #    are larger than the paper's: viscous friction off, and a larger learning rate Φ = 2500;
 # 5. make an **animation** of the robot tracking the circle (a GIF).
 #
-# The claim to test is the *ordering* SMC > method [20] > proposed on every joint (SPEC §7); the
+# The claim to test is the *ordering* SMC > method [20] > proposed on every joint (conventions §7); the
 # absolute numbers may differ because the paper's plant was a Simscape model from CAD and ours is the
 # exact rigid model. Run time: about 30 s on 2 cores (eight 20 s simulations in all).
 
@@ -58,7 +58,7 @@ print(f"ansmc {ansmc.__version__}; robot {geom.name!r}; outputs go to {OUT}")
 # %% [markdown]
 # ## Step 1: the scenario and the three runs
 #
-# `Scenario()` holds the paper's defaults (SPEC §5); the controllers' gains default to Table II.
+# `Scenario()` holds the paper's defaults (conventions §5); the controllers' gains default to Table II.
 # `run_controllers` checks the reference against the workspace for every controller, then simulates
 # each one (CasADi's virtual machine, the controller evaluated in every ode5 stage: the paper's
 # `continuous` Simulink set-up).
@@ -155,7 +155,7 @@ display(Image(filename=str(paths["fig10_gains"]), width=850))
 # %% [markdown]
 # ## Step 4: the sensitivities that explain the differences
 #
-# Our errors are several times the paper's. SPEC §7 asks that every factor of more than 2 be explained
+# Our errors are several times the paper's. Conventions §7 asks that every factor of more than 2 be explained
 # by a measured sensitivity, not a guess. `ansmc report` runs sixteen one-change-at-a-time cases; here
 # are the two that matter most, each a `Case` (the paper's scenario with a few options changed):
 #

@@ -17,7 +17,7 @@
 # Nothing in `ansmc` is tied to the paper's robot. In this notebook you will take a robot of your own
 # through the whole pipeline:
 #
-# 1. **write a geometry file** (SPEC §3): here a variation of `examples/geometries/larger.toml`, with a
+# 1. **write a geometry file** (conventions §3): here a variation of `examples/geometries/larger.toml`, with a
 #    heavier platform, and see what a file that cannot work is refused with;
 # 2. run **`ansmc.pipeline.generate_robot(path, out)`**: validation, derivation, verification,
 #    C generation and compilation, a closed-loop smoke run, and its **report**;

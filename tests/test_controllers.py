@@ -1,4 +1,4 @@
-"""Tests of the three controllers against an independent NumPy transcription of SPEC §6."""
+"""Tests of the three controllers against an independent NumPy transcription of conventions §6."""
 
 from __future__ import annotations
 

@@ -4,7 +4,7 @@ These tests do not touch ``ansmc``: they establish that the two independent engi
 wired correctly and agree with each other (and with engine-free NumPy checks), so that
 they can later serve as references for the project's own closed-chain model.
 
-Geometries: the Table I robot of SPEC §1/§3, and an asymmetric one (different base,
+Geometries: the Table I robot of conventions §1/§3, and an asymmetric one (different base,
 lengths, masses, CoM offsets, vertex angles, branch [1, −1, 1]) so that no symmetry can
 hide an indexing mistake (e.g. swapped legs or a θa/θp mix-up).
 """

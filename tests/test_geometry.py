@@ -19,7 +19,7 @@ def test_table_i_matches_spec(table_i: Geometry) -> None:
                                                       com=0.1, inertia=1.9971e-3)
     assert (table_i.passive_link.mass, table_i.passive_link.inertia) == (0.5512, 2.4823e-3)
     assert (table_i.platform.mass, table_i.platform.inertia, table_i.platform.circumradius) == (1.1985, 6.0742e-3, 0.072)
-    # At phi = 0 with P at the base centroid, C_i points at A_i (SPEC §1).
+    # At phi = 0 with P at the base centroid, C_i points at A_i (conventions §1).
     for (ax, ay), (cx, cy) in zip(table_i.base, table_i.vertex_offsets()):
         dx, dy = ax - table_i.home[0], ay - table_i.home[1]
         assert abs(dx * cy - dy * cx) < 1e-15 and dx * cx + dy * cy > 0

@@ -3,7 +3,7 @@
  * Generator: ansmc 0.1.0 (ansmc.codegen) with CasADi 3.8.2.
  * Geometry: table_i, content hash sha256:89efb69c02961a882752f55ed2bb795633bc090c90dc26741dd9eb134636d331.
  *
- * Constants of the paper's scenario (SPEC §5) for the firmware, from ansmc.sim.Scenario.
+ * Constants of the paper's scenario (conventions §5) for the firmware, from ansmc.sim.Scenario.
  * Written by `ansmc mcu` (ansmc.mcu.write_firmware_sources). ANSMC_R(x) is the caller's
  * literal macro: x or x##f, so the values are literals of the build's precision.
  */

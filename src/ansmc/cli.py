@@ -222,12 +222,11 @@ def _cmd_report(args: argparse.Namespace) -> int:
                                   for name in ("ansmc_itsm", "ansmc_pid") for mode in MODES])
     (out / "lyapunov.md").write_text(lyapunov)
     if args.readme:
-        from ansmc.readme import replace_section
+        from ansmc.readme import replace_sections
 
-        replace_section(args.readme, "reproduction-report", markdown)
-        replace_section(args.readme, "lyapunov", lyapunov)
+        replace_sections(args.readme, {"reproduction-report": markdown, "lyapunov": lyapunov})
     print(markdown + "\n" + lyapunov)
-    _say(f"wrote {out}/report.md and report.json" + (f", updated {args.readme}" if args.readme else "")
+    _say(f"wrote {out}/report.md and report.json" + (f", updated {', '.join(args.readme)}" if args.readme else "")
          + f" in {time.perf_counter() - start:.0f} s")
     return 0
 
@@ -256,10 +255,10 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     output = run_sweep(_geometry(args.geometry), study, args.runs, Path(args.out), engine=engine,
                        workers=args.workers, scheduler=args.scheduler, progress=progress_bar(f"sweep {study.name}"))
     if args.readme:
-        from ansmc.readme import replace_section
+        from ansmc.readme import link_prefix, replace_section
 
         figures = [p.name for p in output.files if p.suffix == ".png"]
-        prefix = Path(args.out).as_posix().rstrip("/") + "/"
+        prefix = link_prefix(args.out, args.readme)
         replace_section(args.readme, "robustness", markdown(output.summary, figures, prefix))
     print((Path(args.out) / "summary.md").read_text())
     s = output.summary
@@ -310,7 +309,7 @@ def _parser() -> argparse.ArgumentParser:
     register_mcu_cli(sub)
 
     p = sub.add_parser("generate", help="from a geometry file to a verified model and compiled C, with a report")
-    p.add_argument("--geometry", metavar="FILE", required=True, help="geometry TOML file (SPEC §3)")
+    p.add_argument("--geometry", metavar="FILE", required=True, help="geometry TOML file (conventions §3)")
     p.add_argument("--out", metavar="DIR", help="output folder (default: robots/<name>)")
     p.add_argument("--real", choices=("double", "float"), default="double", help="precision of the C")
     p.add_argument("--no-cache", action="store_true", help="rebuild even when the robot is unchanged")
@@ -320,7 +319,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print the results as JSON")
     p.add_argument("--numpy-duration", type=float, default=20.0, metavar="S",
                    help="simulated seconds of the slow NumPy loop, scaled to 20 s (default 20)")
-    p.add_argument("--readme", metavar="FILE", help="also replace the bench-backends section of FILE")
+    p.add_argument("--readme", metavar="FILE",
+                   help="also replace the bench-backends section of FILE (docs/benchmarks.md)")
     p.set_defaults(run=_cmd_bench)
 
     p = sub.add_parser("sweep", help="Monte Carlo and grid robustness studies of the digital loop, in compiled C")
@@ -336,12 +336,15 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=_positive_int, default=None, help="processes (default: all cores)")
     p.add_argument("--dask", action="store_true", help="run on Dask distributed (a LocalCluster)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="run on the Dask scheduler at ADDRESS (implies --dask)")
-    p.add_argument("--readme", metavar="FILE", help="also replace the robustness section of FILE")
+    p.add_argument("--readme", metavar="FILE",
+                   help="also replace the robustness section of FILE (docs/robustness.md); figures linked from it")
     p.set_defaults(run=_cmd_sweep)
 
     p = sub.add_parser("report", help="Table III in four settings and the sensitivities behind every difference")
     p.add_argument("--out", default="results", metavar="DIR", help="output folder (default: results)")
-    p.add_argument("--readme", metavar="FILE", help="also replace the reproduction-report section of FILE")
+    p.add_argument("--readme", metavar="FILE", action="append",
+                   help="also replace the reproduction-report and lyapunov sections in the FILEs that hold them "
+                        "(repeat it: --readme docs/reproduction.md --readme docs/lyapunov.md)")
     p.add_argument("--processes", type=_positive_int, default=None, help="parallel runs (default: all cores)")
     p.set_defaults(run=_cmd_report)
     return parser

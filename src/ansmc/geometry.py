@@ -2,11 +2,11 @@
 
 A :class:`Geometry` is immutable and validated on construction. It is built
 from the paper's Table I (:meth:`Geometry.table_i`) or from the TOML file
-format of SPEC §3 (:meth:`Geometry.from_toml`). Its :attr:`Geometry.content_hash`
+format of conventions §3 (:meth:`Geometry.from_toml`). Its :attr:`Geometry.content_hash`
 identifies the physical robot (everything but the name) and keys every
 derived or generated artefact.
 
-Conventions (SPEC §1-§2), SI units throughout:
+Conventions (conventions §1-§2), SI units throughout:
 
 * base joints ``A_i`` in the world frame, (3, 2) in m;
 * platform vertex ``C_i = P + R(phi) * l3 * [cos alpha_i, sin alpha_i]``;
@@ -77,7 +77,7 @@ class Platform:
     inertia: float
 
 
-# The file format of SPEC §3: table -> key -> expected kind.
+# The file format of conventions §3: table -> key -> expected kind.
 _SCHEMA: dict[str, dict[str, str]] = {
     "base": {"A": "points3"},
     "platform": {"circumradius": "positive", "vertex_angles_deg": "vector3",
@@ -146,7 +146,7 @@ class Geometry:
     # ------------------------------------------------------------------ builders
     @classmethod
     def table_i(cls) -> "Geometry":
-        """The paper's robot: Table I with the base and conventions of SPEC §1."""
+        """The paper's robot: Table I with the base and conventions of conventions §1."""
         s3 = math.sqrt(3.0)
         return cls(
             name="table_i",
@@ -160,7 +160,7 @@ class Geometry:
 
     @classmethod
     def from_toml(cls, path: str | Path) -> "Geometry":
-        """Read a geometry file (SPEC §3).
+        """Read a geometry file (conventions §3).
 
         Raises
         ------
@@ -182,7 +182,7 @@ class Geometry:
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], source: str = "geometry") -> "Geometry":
-        """Build from the parsed TOML structure of SPEC §3 (see :meth:`to_dict`)."""
+        """Build from the parsed TOML structure of conventions §3 (see :meth:`to_dict`)."""
         _check_keys(data, source)
         _check_values(data, source)
         name = data.get("name", Path(source).stem)
@@ -208,7 +208,7 @@ class Geometry:
 
     # --------------------------------------------------------------- accessors
     def to_dict(self) -> dict[str, Any]:
-        """The TOML structure of SPEC §3 (round-trips through :meth:`from_dict`)."""
+        """The TOML structure of conventions §3 (round-trips through :meth:`from_dict`)."""
         return {
             "name": self.name,
             "base": {"A": [list(p) for p in self.base]},

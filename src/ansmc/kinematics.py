@@ -10,7 +10,7 @@ Shapes: a pose ``X = (x, y, phi)`` is (..., 3) in m, m, rad; joint angles
 ``theta_a`` (absolute, active) and ``theta_p`` (passive, relative to the
 active link) are (..., 3) in rad.
 
-Velocity map, per leg i (SPEC §2 conventions, ``u_a``, ``u_p`` the unit
+Velocity map, per leg i (conventions §2 conventions, ``u_a``, ``u_p`` the unit
 vectors of the active and passive links, ``r_i = R(phi) c_i``)::
 
     l1 sin(theta_p_i) * dtheta_a_i = u_p_i . dC_i,      dC_i = dP + dphi * E r_i

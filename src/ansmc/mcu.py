@@ -167,7 +167,7 @@ def _scenario_header(geom: Geometry, scenario: Any) -> str:
     theta_home = kinematics.ik(geom, np.asarray(geom.home, dtype=float))[0]
     lines = [
         c_comment(banner(geom, "ansmc_scenario.h") + [
-            "", "Constants of the paper's scenario (SPEC §5) for the firmware, from ansmc.sim.Scenario.",
+            "", "Constants of the paper's scenario (conventions §5) for the firmware, from ansmc.sim.Scenario.",
             "Written by `ansmc mcu` (ansmc.mcu.write_firmware_sources). ANSMC_R(x) is the caller's",
             "literal macro: x or x##f, so the values are literals of the build's precision."]),
         "#ifndef ANSMC_SCENARIO_H\n#define ANSMC_SCENARIO_H\n",
@@ -896,7 +896,7 @@ def register_cli(subparsers: argparse._SubParsersAction) -> argparse.ArgumentPar
     p.add_argument("--fk-steps", type=int, default=1, help="Newton FK steps per sample (default 1)")
     p.add_argument("--jobs", type=int, default=None, help="parallel make jobs (default: CPU count)")
     p.add_argument("--report", metavar="FILE", help="also write the Markdown report to FILE")
-    p.add_argument("--readme", metavar="FILE", help="also replace the mcu section of FILE (the README)")
+    p.add_argument("--readme", metavar="FILE", help="also replace the mcu section of FILE (docs/firmware.md)")
     p.add_argument("--firmware", metavar="DIR", default=None, help="the firmware folder (default: firmware/)")
     p.add_argument("--write-sources", action="store_true",
                    help="only (re)write firmware/gen/ (reference, plant, scenario constants) and exit")

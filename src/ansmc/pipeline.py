@@ -2,7 +2,7 @@
 
 Steps, each reported as it runs:
 
-1. read and validate the geometry (SPEC §3), and check that the reference
+1. read and validate the geometry (conventions §3), and check that the reference
    (the paper's circle about the home pose, or the file's ``[trajectory]``) stays
    reachable and clear of both singularity types, with its margins;
 2. derive the model and write the derivation record;
@@ -138,7 +138,7 @@ def generate_robot(path: str | Path, out: str | Path | None = None, real: str = 
     Parameters
     ----------
     path : str or Path
-        Geometry TOML (SPEC §3, optionally with a ``[trajectory]`` table).
+        Geometry TOML (conventions §3, optionally with a ``[trajectory]`` table).
     out : str or Path, optional
         Output folder; default ``robots/<name>``.
     real : {"double", "float"}

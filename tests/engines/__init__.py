@@ -1,11 +1,11 @@
 """Independent third-party reference engines for the 3-RRR planar robot (test tooling).
 
 This package is deliberately independent of ``ansmc``: it reads the parsed geometry dict
-of SPEC §3 itself and recomputes the kinematics with plain NumPy, so that the project's
+of conventions §3 itself and recomputes the kinematics with plain NumPy, so that the project's
 own model can be checked against Pinocchio (``pinocchio_3rrr``) and MuJoCo
 (``mujoco_3rrr``) without sharing any code with it.
 
-Conventions (SPEC §1-§4)
+Conventions (conventions §1-§4)
 ------------------------
 Full coordinates, shape (9,)::
 
@@ -47,7 +47,7 @@ IDX_POSE = slice(6, 9)
 
 @dataclass(frozen=True)
 class Geometry:
-    """Plain-number view of the SPEC §3 geometry dict (lengths in m, masses in kg).
+    """Plain-number view of the conventions §3 geometry dict (lengths in m, masses in kg).
 
     Attributes
     ----------
@@ -87,7 +87,7 @@ class Geometry:
 
 
 def parse_geometry(geom: Mapping[str, Any] | Geometry) -> Geometry:
-    """Read the SPEC §3 dict (as parsed from TOML) into a :class:`Geometry`.
+    """Read the conventions §3 dict (as parsed from TOML) into a :class:`Geometry`.
 
     Only light validation: this is test tooling, the project's parser is the one that
     owes users good error messages.
@@ -132,7 +132,7 @@ def parse_geometry(geom: Mapping[str, Any] | Geometry) -> Geometry:
 
 
 def _wrap(angle: np.ndarray | float) -> np.ndarray:
-    """Wrap to (−π, π] as SPEC §2 requires for θa."""
+    """Wrap to (−π, π] as conventions §2 requires for θa."""
     a = np.asarray(angle, dtype=float)
     w = np.mod(a + np.pi, 2.0 * np.pi) - np.pi  # in [−π, π)
     return np.where(w == -np.pi, np.pi, w)

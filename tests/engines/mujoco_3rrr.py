@@ -77,7 +77,7 @@ def mjcf_xml(geom: Mapping[str, Any] | Geometry) -> str:
     Parameters
     ----------
     geom : mapping or Geometry
-        The SPEC §3 geometry dict (a :class:`Geometry` needs a finite home pose).
+        The conventions §3 geometry dict (a :class:`Geometry` needs a finite home pose).
 
     Returns
     -------
@@ -91,16 +91,16 @@ def mjcf_xml(geom: Mapping[str, Any] | Geometry) -> str:
 
 @dataclass
 class MjRobot:
-    """A compiled MuJoCo model and the map to the SPEC coordinate order.
+    """A compiled MuJoCo model and the map to the coordinate order of conventions §2.
 
     Attributes
     ----------
     model : mujoco.MjModel
     data : mujoco.MjData
     idx_q : np.ndarray of int, shape (9,)
-        ``idx_q[k]`` is the qpos address of SPEC coordinate ``q[k]``.
+        ``idx_q[k]`` is the qpos address of full coordinate ``q[k]`` (conventions §2).
     idx_v : np.ndarray of int, shape (9,)
-        ``idx_v[k]`` is the dof address of SPEC coordinate ``q[k]``.
+        ``idx_v[k]`` is the dof address of full coordinate ``q[k]`` (conventions §2).
     tip_sites, vertex_sites : list of int
         Site ids of the leg tips C_i (leg side) and platform vertices C_i.
     tip_bodies, vertex_bodies : list of int
@@ -117,7 +117,7 @@ class MjRobot:
     vertex_bodies: list[int]
 
     def set_state(self, q: np.ndarray, dq: np.ndarray, tau_a: np.ndarray | None = None) -> None:
-        """Load a SPEC-ordered state (and active torques) and run ``mj_forward``."""
+        """Load a state in the order of conventions §2 (and active torques) and run ``mj_forward``."""
         d = self.data
         d.qpos[:] = 0.0
         d.qvel[:] = 0.0
@@ -127,7 +127,7 @@ class MjRobot:
         mujoco.mj_forward(self.model, d)
 
     def from_mj_v(self, v_mj: np.ndarray) -> np.ndarray:
-        """MuJoCo dof vector (nv,) → SPEC order (9,)."""
+        """MuJoCo dof vector (nv,) → the order of conventions §2 (9,)."""
         return np.asarray(v_mj)[self.idx_v].copy()
 
 
@@ -172,7 +172,7 @@ def _robot(geom: Mapping[str, Any] | Geometry) -> MjRobot:
 def kkt_terms(
     rob: MjRobot, q: np.ndarray, dq: np.ndarray, tau_a: np.ndarray | None = None
 ) -> dict[str, np.ndarray]:
-    """MuJoCo's own quantities for the rigid KKT system, permuted to SPEC order.
+    """MuJoCo's own quantities for the rigid KKT system, permuted to the order of conventions §2.
 
     Parameters
     ----------
@@ -190,7 +190,7 @@ def kkt_terms(
     """
     m, d = rob.model, rob.data
     rob.set_state(q, dq, tau_a)
-    p = rob.idx_v  # SPEC k ← MuJoCo dof p[k]
+    p = rob.idx_v  # full coordinate k ← MuJoCo dof p[k]
     M = np.zeros((m.nv, m.nv))
     mujoco.mj_fullM(m, d, M)
     J = np.zeros((6, 9))
@@ -232,7 +232,7 @@ def forward_dynamics_full(
     ----------
     geom : mapping or Geometry
     q : np.ndarray, shape (9,)
-        Full coordinates on the loop closure, SPEC order.
+        Full coordinates on the loop closure, in the order of conventions §2.
     dq : np.ndarray, shape (9,)
         Consistent full velocities.
     tau_a : np.ndarray, shape (3,)
@@ -241,7 +241,7 @@ def forward_dynamics_full(
     Returns
     -------
     np.ndarray, shape (9,)
-        q̈ in SPEC order.
+        q̈ in the order of conventions §2.
     """
     t = kkt_terms(_robot(geom), np.asarray(q, float), np.asarray(dq, float), tau_a)
     rhs = np.concatenate([t["tau"] - t["h"], -t["Jdot_v"]])
@@ -284,7 +284,7 @@ def active_joint_dynamics(
 def soft_qacc(
     geom: Mapping[str, Any] | Geometry, q: np.ndarray, dq: np.ndarray, tau_a: np.ndarray
 ) -> np.ndarray:
-    """MuJoCo's own (soft-constraint) accelerations, SPEC order, shape (9,).
+    """MuJoCo's own (soft-constraint) accelerations, in the order of conventions §2, shape (9,).
 
     Only for a loose wiring check: agreement with the rigid solve is ~1e-4, not 1e-15.
     """

@@ -35,7 +35,7 @@ _PROX = (1e-14, 1e-10, 50)
 
 @dataclass
 class PinRobot:
-    """A built Pinocchio model of the robot and the map to the SPEC coordinate order.
+    """A built Pinocchio model of the robot and the map to the coordinate order of conventions §2.
 
     Attributes
     ----------
@@ -48,7 +48,7 @@ class PinRobot:
     constraint_datas : pin.StdVec_RigidConstraintData
         Their work data (already passed to ``initConstraintDynamics``).
     idx_q : np.ndarray of int, shape (9,)
-        ``idx_q[k]`` is the index in Pinocchio's q of SPEC coordinate ``q[k]``.
+        ``idx_q[k]`` is the index in Pinocchio's q of full coordinate ``q[k]`` (conventions §2).
     idx_v : np.ndarray of int, shape (9,)
         Same for velocities (equal to ``idx_q`` here: all joints have nq = nv = 1).
     tip_frames, vertex_frames : list of int
@@ -65,19 +65,19 @@ class PinRobot:
     vertex_frames: list[int]
 
     def to_pin_q(self, q: np.ndarray) -> np.ndarray:
-        """SPEC q (9,) → Pinocchio configuration (nq,)."""
+        """q (9,) in the order of conventions §2 → Pinocchio configuration (nq,)."""
         out = np.zeros(self.model.nq)
         out[self.idx_q] = q
         return out
 
     def to_pin_v(self, v: np.ndarray) -> np.ndarray:
-        """SPEC velocity-like vector (9,) → Pinocchio tangent vector (nv,)."""
+        """velocity-like vector (9,) in the order of conventions §2 → Pinocchio tangent vector (nv,)."""
         out = np.zeros(self.model.nv)
         out[self.idx_v] = v
         return out
 
     def from_pin_v(self, v_pin: np.ndarray) -> np.ndarray:
-        """Pinocchio tangent vector (nv,) → SPEC order (9,)."""
+        """Pinocchio tangent vector (nv,) → the order of conventions §2 (9,)."""
         return np.asarray(v_pin)[self.idx_v].copy()
 
 
@@ -106,7 +106,7 @@ def _build(g: Geometry) -> PinRobot:
         ja = model.addJoint(0, pin.JointModelRZ(), _translation(*g.A[i]), f"active_{i + 1}")
         model.appendBodyToJoint(ja, _inertia(g.m1, g.c1, g.I1), pin.SE3.Identity())
         # The passive joint sits at B_i in the active link frame: its coordinate is the
-        # relative angle θp_i, exactly the SPEC convention.
+        # relative angle θp_i, exactly the convention of conventions §2.
         jp = model.addJoint(ja, pin.JointModelRZ(), _translation(g.l1, 0.0), f"passive_{i + 1}")
         model.appendBodyToJoint(jp, _inertia(g.m2, g.c2, g.I2), pin.SE3.Identity())
         tip_frames.append(
@@ -121,7 +121,7 @@ def _build(g: Geometry) -> PinRobot:
     jy = model.addJoint(jx, pin.JointModelPY(), pin.SE3.Identity(), "platform_y")
     jphi = model.addJoint(jy, pin.JointModelRZ(), pin.SE3.Identity(), "platform_phi")
     model.appendBodyToJoint(jphi, _inertia(g.m3, 0.0, g.I3), pin.SE3.Identity())
-    model.gravity = pin.Motion.Zero()  # horizontal plane (SPEC §1)
+    model.gravity = pin.Motion.Zero()  # horizontal plane (conventions §1)
 
     vertex_frames: list[int] = []
     cmodels = pin.StdVec_RigidConstraintModel()
@@ -141,7 +141,7 @@ def _build(g: Geometry) -> PinRobot:
         assert np.all(np.asarray(bg.Kp) == 0.0) and np.all(np.asarray(bg.Kd) == 0.0)
         cmodels.append(cm)
 
-    joint_order = active_ids + passive_ids + [jx, jy, jphi]  # SPEC q ordering
+    joint_order = active_ids + passive_ids + [jx, jy, jphi]  # q ordering of conventions §2
     idx_q = np.array([model.joints[j].idx_q for j in joint_order], dtype=int)
     idx_v = np.array([model.joints[j].idx_v for j in joint_order], dtype=int)
     assert model.nq == 9 and model.nv == 9 and sorted(idx_v.tolist()) == list(range(9))
@@ -180,7 +180,7 @@ def build_model(geom: Mapping[str, Any] | Geometry) -> PinRobot:
     Parameters
     ----------
     geom : mapping or Geometry
-        The SPEC §3 geometry dict.
+        The conventions §3 geometry dict.
 
     Returns
     -------
@@ -195,7 +195,7 @@ def _robot(geom: Mapping[str, Any] | Geometry) -> PinRobot:
 
 
 def _solve(rob: PinRobot, q: np.ndarray, dq: np.ndarray, tau: np.ndarray) -> np.ndarray:
-    """Rigid constrained forward dynamics, all vectors in SPEC order (9,)."""
+    """Rigid constrained forward dynamics, all vectors in the order of conventions §2 (9,)."""
     prox = pin.ProximalSettings(*_PROX)
     ddq_pin = pin.constraintDynamics(
         rob.model,

@@ -59,7 +59,7 @@ LABELS = {"smc": "SMC", "ansmc_pid": "method [20] (ANSMC-PID)", "ansmc_itsm": "p
 DESIRED = {"color": "black", "linestyle": "--", "linewidth": 1.2, "label": "desired"}
 
 DPI = 130
-#: Default disturbance onset, s, when a result does not carry one (SPEC §5).
+#: Default disturbance onset, s, when a result does not carry one (conventions §5).
 ONSET = 8.0
 #: Floor for abs(e) on the log axes of Fig. 7 (rad): exact zeros cannot be drawn.
 ERROR_FLOOR = 1e-12

@@ -1,4 +1,4 @@
-"""Lyapunov monitoring of the closed loop (paper eqs. 21-28, SPEC §8).
+"""Lyapunov monitoring of the closed loop (paper eqs. 21-28, conventions §8).
 
 The paper's proof takes
 
@@ -32,7 +32,7 @@ V̇ = ∂V/∂t + ∂V/∂x · ẋ with ẋ the closed loop's right-hand side
 With the update laws and |s_i| > λ_i the ``switching`` and ``gain`` terms add up to −ζ_Nᵀ|s|
 and eq. (28) follows; inside the dead zone (|s_i| ≤ λ_i) dK̂_i/dt = 0, the ``gain`` term is 0
 and V̇ ≤ 0 needs K̂_i ≥ |ζ_i| instead. The ``regularisation`` term is what AD sees and the
-proof does not: the ITSM law uses B_ε with max(|e_i|, ε)^(m−1) (SPEC §6) while ṡ contains the
+proof does not: the ITSM law uses B_ε with max(|e_i|, ε)^(m−1) (conventions §6) while ṡ contains the
 exact |e_i|^(m−1); it is rounding-level except at samples with |e_i| < ε. At e_i = 0 exactly
 the derivative of |e_i|^m does not exist (AD returns NaN); there V̇ is taken as the sum of the
 eq. (27) terms (the proof's value) and the sample is flagged in :attr:`LyapunovReport.singular`.
@@ -52,7 +52,7 @@ K̂(0) = 10 N m > ζ_N every sample has V̇ < 0 while V rises over 2-99 % of the
 does not rise.
 
 **Skew term.** ``skew_term_max_rel`` is max |sᵀ(dM̂/dt − 2Ĉ)s| / (|s|² ‖dM̂/dt‖₂) over the run,
-dM̂/dt by AD of M̂(X) along the plant's velocity: zero to rounding (SPEC §4).
+dM̂/dt by AD of M̂(X) along the plant's velocity: zero to rounding (conventions §4).
 
 :func:`monitor_functions` exports the sliding energy ½sᵀM̂s and its rate for firmware.
 """
@@ -133,7 +133,7 @@ def monitor_functions() -> dict[str, ca.Function]:
     * ``sliding_energy_rate(s, ds, M_hat, dM_hat) -> dV_s``: dV_s/dt = sᵀM̂ṡ + ½ sᵀ(dM̂/dt)s (W).
 
     s and ṡ are (3,) in rad/s and rad/s², M̂ and dM̂/dt (3, 3) in kg m² and kg m²/s. Firmware
-    that has no dM̂/dt can pass Ĉ + Ĉᵀ: for a Christoffel Ĉ (SPEC §4) dM̂/dt − 2Ĉ is skew, so
+    that has no dM̂/dt can pass Ĉ + Ĉᵀ: for a Christoffel Ĉ (conventions §4) dM̂/dt − 2Ĉ is skew, so
     dM̂/dt = Ĉ + Ĉᵀ exactly. ṡ is an estimate (for instance the filtered difference of s).
 
     Returns
@@ -562,7 +562,7 @@ def lyapunov_markdown(reports: Sequence[LyapunovReport]) -> str:
             f"ζ_N the per-joint maximum of |f − W*ᵀσ|; V̇ is differentiated automatically along the closed-loop "
             f"right-hand side (sampled mode: the right derivative at each sample) and counted as non-positive "
             f"when V̇ ≤ {rows[0]['tol']:g} W. The skew term sᵀ(dM̂/dt − 2Ĉ)s stays below "
-            f"{max(m['skew_term_max_rel'] for m in rows):.0e} of |s|²‖dM̂/dt‖₂ (rounding), as SPEC §4 requires."]
+            f"{max(m['skew_term_max_rel'] for m in rows):.0e} of |s|²‖dM̂/dt‖₂ (rounding), as conventions §4 requires."]
     if neural:
         weights = max(float(np.max(np.abs(r.rate_terms["weights"]))) for r in reports if r.W_star is not None)
         share = [1.0 - m["fraction_vdot_nonpositive"] for m in neural]

@@ -1,4 +1,4 @@
-"""Metrics of a run (SPEC §7): Table III's RMS errors, chattering, convergence, peaks.
+"""Metrics of a run (conventions §7): Table III's RMS errors, chattering, convergence, peaks.
 
 All metrics take arrays (sampled every step h) and return plain floats or
 lists, ready for JSON.

@@ -1,5 +1,5 @@
 """The reproduction report: Table III in four settings and the sensitivities
-that explain every factor of more than 2 against the paper (SPEC §7).
+that explain every factor of more than 2 against the paper (conventions §7).
 
 Each case is the paper's scenario with a few options changed; all cases run
 in parallel on the local cores. The text of the explanation is generated

@@ -69,7 +69,7 @@ def _closed_loop(geom: Geometry) -> Group:
     from ansmc.sim.scenario import Scenario
 
     loops = {name: build_closed_loop(geom, Scenario(controller=name)) for name in CONTROLLER_NAMES}
-    notes = ("The paper's scenario (SPEC §5) compiled in: reference circle of eq. (30) about the home "
+    notes = ("The paper's scenario (conventions §5) compiled in: reference circle of eq. (30) about the home "
              "pose, friction (eq. 31), controller model 0.9 M, 0.9 C, disturbance (eq. 32) from t = 8 s, "
              "ode5 with h = 1 ms, controller evaluated in every stage (continuous mode). Start from "
              "x(0) = [home; 0; xc(0)] and call with t = k h.",

@@ -1,7 +1,7 @@
 """Controllers of the 3-RRR robot: `smc` (eq. 7), `ansmc_pid` (method [20], eq. 29) and the
 proposed `ansmc_itsm` (eqs. 9, 18-20), as CasADi functions with one common signature.
 
-See :func:`make_controller` and SPEC §6.
+See :func:`make_controller` and conventions §6.
 """
 
 from .gains import (

@@ -1,6 +1,6 @@
 """Controller gains: validated, immutable, Table II defaults.
 
-Every gain of the three controllers (SPEC §6, paper Table II) lives in a frozen dataclass.
+Every gain of the three controllers (conventions §6, paper Table II) lives in a frozen dataclass.
 Per-joint gains are tuples of 3 floats (the diagonals of the paper's diagonal matrices); a
 scalar given for a per-joint gain is broadcast to all three joints. Validation happens in
 ``__post_init__`` and raises :class:`ValueError` naming the field and the offending value.

@@ -1,4 +1,4 @@
-"""The three control laws as CasADi functions with one common signature (SPEC §6).
+"""The three control laws as CasADi functions with one common signature (conventions §6).
 
 :func:`make_controller` builds, for `smc` (eq. 7), `ansmc_pid` (method [20], eq. 29) or
 `ansmc_itsm` (proposed, eqs. 9, 18-20), the continuous-time function

@@ -3,7 +3,7 @@
 Input x = [e; ė] (6), L hidden Gaussian nodes, 3 outputs. The symbolic functions build CasADi
 SX expressions (they are compiled into the controllers and later into C); :func:`sigma_numpy`
 is a vectorised NumPy evaluation of the same activation for post-processing (for instance the
-least-squares fit of W* on σ(x(t)) over a run, SPEC §8).
+least-squares fit of W* on σ(x(t)) over a run, conventions §8).
 """
 
 from __future__ import annotations
@@ -105,7 +105,7 @@ def output(W: ca.SX, sig: ca.SX) -> ca.SX:
 
 
 def weight_rate(sig: ca.SX, s: ca.SX, params: RBFParams) -> ca.SX:
-    """Weight update Ŵ̇ = σ·sᵀ·Φ with Φ = diag(Phi) (eq. 20 as corrected in SPEC §6).
+    """Weight update Ŵ̇ = σ·sᵀ·Φ with Φ = diag(Phi) (eq. 20 as corrected in conventions §6).
 
     Parameters
     ----------

@@ -1,4 +1,4 @@
-"""Plain NumPy implementation of the three control laws, straight from SPEC §6.
+"""Plain NumPy implementation of the three control laws, straight from conventions §6.
 
 Loops over joints on purpose: this is the reference the CasADi laws are tested
 against term by term, and the controller of the NumPy reference loop

@@ -194,7 +194,7 @@ def closed_loop_system(geom: Geometry, scenario: Scenario) -> tuple[control.Inte
         outputs ``theta_a``, ``dtheta_a``, ``theta_d``, ``dtheta_d``, ``tau``, ``s``,
         ``f_hat`` (3 each).
     x0 : numpy.ndarray, shape (6 + n_state,)
-        At rest at the home pose, controller state of SPEC §5.
+        At rest at the home pose, controller state of conventions §5.
     """
     ctrl = make_controller(scenario.controller, scenario.gains)
     blocks = [plant_system(geom, scenario.plant), controller_system(geom, ctrl, scenario.plant.model_error),

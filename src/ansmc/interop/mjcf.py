@@ -10,7 +10,7 @@ Motors ``m<i>`` (gear 1, unlimited) drive the active hinges ``a<i>``.
 
 Body frames start aligned with the world frame, so the qpos of hinge ``a<i>`` is
 the absolute angle theta_a_i and that of ``p<i>`` the relative angle theta_p_i
-(SPEC §2); ``px``, ``py``, ``pphi`` are the platform pose X. The keyframe
+(conventions §2); ``px``, ``py``, ``pphi`` are the platform pose X. The keyframe
 ``home`` is the assembled robot at the geometry's home pose, at rest.
 
 MuJoCo has no rigid equality constraint: a ``connect`` is a stiff, damped
@@ -34,7 +34,7 @@ if TYPE_CHECKING:
 
 __all__ = ["JOINT_NAMES", "INTEGRATORS", "MujocoSettings", "mjcf_xml", "build_model", "spec_indices"]
 
-#: MuJoCo joint names in the SPEC order of the full coordinates
+#: MuJoCo joint names in the order of the full coordinates (conventions §2)
 #: q = (theta_a1..3, theta_p1..3, x, y, phi).
 JOINT_NAMES: tuple[str, ...] = ("a1", "a2", "a3", "p1", "p2", "p3", "px", "py", "pphi")
 #: MuJoCo's integrators, by their MJCF names.
@@ -201,12 +201,12 @@ def build_model(geom: Geometry, settings: MujocoSettings = MujocoSettings()) -> 
 
 
 def spec_indices(model: mujoco.MjModel) -> tuple[np.ndarray, np.ndarray]:
-    """Addresses of the SPEC coordinates in MuJoCo's state vectors.
+    """Addresses of the full coordinates (conventions §2) in MuJoCo's state vectors.
 
     Returns
     -------
     idx_q, idx_v : numpy.ndarray of int, shape (9,)
-        ``qpos[idx_q[k]]`` and ``qvel[idx_v[k]]`` are SPEC coordinate k
+        ``qpos[idx_q[k]]`` and ``qvel[idx_v[k]]`` are full coordinate k (conventions §2)
         (:data:`JOINT_NAMES`).
     """
     import mujoco

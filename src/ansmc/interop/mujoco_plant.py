@@ -64,7 +64,7 @@ class MujocoLog:
     t : numpy.ndarray, shape (n,)
         s.
     qpos : numpy.ndarray, shape (n, 9)
-        Full coordinates in SPEC order (theta_a1..3, theta_p1..3, x, y, phi), rad and m.
+        Full coordinates in the order of conventions §2 (theta_a1..3, theta_p1..3, x, y, phi), rad and m.
     loop_closure : numpy.ndarray, shape (n,)
         max_i |C_i(leg) - C_i(platform)|: the distance between the leg tip and the
         platform vertex that the ``connect`` constraint should hold together, m.
@@ -96,7 +96,7 @@ class MujocoResult(SimResult):
 
 
 class MujocoRobot:
-    """The MJCF robot compiled by MuJoCo, with the map to SPEC coordinates.
+    """The MJCF robot compiled by MuJoCo, with the map to the full coordinates (conventions §2).
 
     Parameters
     ----------
@@ -109,7 +109,7 @@ class MujocoRobot:
     data : mujoco.MjData
         Reset to the keyframe ``home`` (assembled at the home pose, at rest).
     idx_q, idx_v : numpy.ndarray of int, shape (9,)
-        qpos and qvel addresses of the SPEC coordinates.
+        qpos and qvel addresses of the full coordinates (conventions §2).
     """
 
     def __init__(self, geom: Geometry, settings: MujocoSettings = MujocoSettings()) -> None:
@@ -133,7 +133,7 @@ class MujocoRobot:
         return float(np.max(np.linalg.norm(x[self._tips] - x[self._vertices], axis=1)))
 
     def points(self, qpos: np.ndarray) -> dict[str, np.ndarray]:
-        """World positions of the robot's points for a SPEC-ordered qpos, by MuJoCo's kinematics.
+        """World positions of the robot's points for a qpos in the order of conventions §2, by MuJoCo's kinematics.
 
         Parameters
         ----------

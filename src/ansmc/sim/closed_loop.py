@@ -69,7 +69,7 @@ class ClosedLoop:
         ``([X; dtheta_a], tau, t) -> [X; dtheta_a](t + h)``; None in continuous mode.
     controller : Controller
     x0 : ndarray
-        Initial state: at rest at home, controller state of SPEC §5.
+        Initial state: at rest at home, controller state of conventions §5.
     control, tracking_error : casadi.Function or None
         Parametric loops only (else None). ``control(t, x, p, eps, dtheta_m) ->
         (tau, dxc)``: the law at a sample, fed ``theta_a + eps`` and the measured

@@ -1,4 +1,4 @@
-"""The true plant of the paper's scenario (SPEC §5, eqs. 1, 31, 32).
+"""The true plant of the paper's scenario (conventions §5, eqs. 1, 31, 32).
 
 ``M theta_dd + C theta_d + F_a + rho(t) = tau``, where M and C are the exact
 rigid model, ``F_a`` the joint friction and ``rho`` the external

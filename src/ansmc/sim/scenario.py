@@ -1,6 +1,6 @@
 """A simulation scenario: controller, plant uncertainties, reference, integration.
 
-The defaults are the paper's section IV (SPEC §5): Table II gains, 10 % model
+The defaults are the paper's section IV (conventions §5): Table II gains, 10 % model
 error, friction, the disturbance from t = 8 s, the circle of eq. (30), ode5
 at h = 1 ms for 20 s, the controller evaluated continuously. Every option is
 validated before any simulation starts.

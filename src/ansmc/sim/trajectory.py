@@ -1,4 +1,4 @@
-"""Desired trajectories with exact derivatives (SPEC §5, eq. 30).
+"""Desired trajectories with exact derivatives (conventions §5, eq. 30).
 
 The paper's reference is a circle of the platform point at constant
 orientation. ``Circle.pose(xp, t)`` returns the pose and its first two time
