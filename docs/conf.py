@@ -1,0 +1,94 @@
+"""Sphinx configuration of the ansmc documentation (build: see docs/README.md)."""
+
+from __future__ import annotations
+
+import os
+import re
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent / "src"))
+
+import ansmc  # noqa: E402  (after the path, so that the tree being documented is imported)
+
+project = "ansmc"
+author = "the ansmc authors"
+copyright = "the ansmc authors"
+release = version = ansmc.__version__
+
+extensions = [
+    "myst_nb",
+    "numpydoc",
+    "sphinx.ext.autodoc",
+    "sphinx.ext.autosummary",
+    "sphinx.ext.mathjax",
+    "sphinx.ext.viewcode",
+]
+
+# Pages: Markdown (MyST), notebooks from ../notebooks (the symlink docs/notebooks).
+source_suffix = {".rst": "restructuredtext", ".md": "myst-nb", ".ipynb": "myst-nb"}  # .rst first: autosummary writes its stubs with the first
+root_doc = "index"
+exclude_patterns = ["_build", "README.md", "notebooks/README.md", "notebooks/_output", "**/.ipynb_checkpoints",
+                    "reproduction/report.md"]
+templates_path = ["_templates"]
+
+# MyST: the generated reports start their tables at ####, the mcu report at # inside a page.
+myst_enable_extensions = ["dollarmath", "colon_fence"]
+myst_heading_anchors = 3
+suppress_warnings = ["myst.header"]
+
+# Notebooks: executed at build time from a clean kernel, cached between builds; their files go to
+# the build folder, never into the repository.
+nb_execution_mode = os.environ.get("ANSMC_DOCS_EXECUTE", "cache")
+nb_execution_cache_path = str(HERE / "_build" / ".jupyter_cache")
+nb_execution_timeout = 900
+nb_execution_raise_on_error = True
+nb_merge_streams = True
+os.environ.setdefault("ANSMC_NOTEBOOK_OUTPUT", str(HERE / "_build" / "notebook_output"))
+
+# API reference: one page per public module, one per public name, from ``__all__``.
+autosummary_generate = True
+autosummary_ignore_module_all = False
+autosummary_imported_members = True
+autodoc_default_options = {"member-order": "bysource"}
+autodoc_typehints = "none"
+numpydoc_show_class_members = False
+numpydoc_xref_param_type = False
+numpydoc_validation_checks: set[str] = set()
+
+html_theme = "pydata_sphinx_theme"
+html_title = f"ansmc {release}"
+html_theme_options = {"navigation_depth": 2, "show_toc_level": 2, "secondary_sidebar_items": ["page-toc"]}
+html_static_path: list[str] = []
+
+
+# Docstrings are written for help() as much as for this site: |x| there is an absolute value
+# or a norm, which reStructuredText would read as a substitution reference. Escape the bars
+# outside inline literals and roles, so that the text shows as written.
+_LITERAL = re.compile(r"(``.*?``|:\w+:`[^`]*`|`[^`]*`)")
+
+
+def _escape_bars(app, what, name, obj, options, lines: list[str]) -> None:
+    for i, line in enumerate(lines):
+        if "|" in line:
+            parts = _LITERAL.split(line)
+            lines[i] = "".join(p if k % 2 else p.replace("|", r"\|") for k, p in enumerate(parts))
+
+
+# Result files that the commands write without a heading get one here, so that they can be pages.
+GENERATED_TITLES = {
+    "reproduction/lyapunov": "The Lyapunov table (ansmc report)",
+    "robustness/summary": "Robustness study (ansmc sweep --preset robustness)",
+    "robustness/digital/summary": "Sample period and delay (ansmc sweep --preset digital)",
+}
+
+
+def _title_generated(app, docname: str, source: list[str]) -> None:
+    if docname in GENERATED_TITLES:
+        source[0] = f"# {GENERATED_TITLES[docname]}\n\n" + source[0]
+
+
+def setup(app) -> None:
+    app.connect("autodoc-process-docstring", _escape_bars, priority=100)
+    app.connect("source-read", _title_generated)
