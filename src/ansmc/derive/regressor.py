@@ -1,7 +1,7 @@
 """The dynamics in regressor form: ``tau_a = Y(theta_a, dtheta_a, ddtheta_a) pi``.
 
 The reduced active-joint dynamics ``M ddtheta_a + C dtheta_a + F_a = tau_a``
-(SPEC §4, friction of eq. 31) are linear in the *standard parameters* of the
+(conventions §4, friction of eq. 31) are linear in the *standard parameters* of the
 seven bodies and in the friction coefficients. Each planar body b carries four
 standard parameters in its own frame (origin O_b, x axis along the link):
 
@@ -112,7 +112,7 @@ def symbolic_regressor() -> tuple[sp.Matrix, tuple[sp.Symbol, ...], tuple[sp.Sym
     Returns
     -------
     Y_q : sympy.Matrix, (9, 28)
-        In plain symbols ``q0..q8``, ``dq0..dq8``, ``ddq0..ddq8`` (SPEC order
+        In plain symbols ``q0..q8``, ``dq0..dq8``, ``ddq0..ddq8`` (the order of conventions §2:
         theta_a1..3, theta_p1..3, x, y, phi) and the geometry symbols of
         :func:`ansmc.derive.symbolic.parameter_values` (``l_1``, ``a_1x``, ...).
     q, dq, ddq : tuple of sympy.Symbol, 9 each
