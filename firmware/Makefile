@@ -1,37 +1,43 @@
-# firmware/: the control loop on an emulated Cortex-M4F, and the same C on the host.
+# firmware/: the control loop on emulated microcontrollers, and the same C on the host.
 #
-#   make            build everything: for each controller (smc ansmc_pid ansmc_itsm) and
-#                   precision (float double) the harness for the host and for the M4
-#                   (QEMU mps2-an386, semihosting) and the stand-alone firmware image
-#   make run        run all harnesses (the M4 ones under QEMU -icount shift=0) and the
-#                   firmware images: build/{host,m4}/<ctrl>_<real>.log, build/m4/<ctrl>_<real>_fw.status
-#   make check      the whole comparison and cost report: `python3 -m ansmc.mcu`, the same as
-#                   `ansmc mcu` (regenerates gen/, runs `make all run`, compares target and host)
-#   make sources    regenerate gen/ only
+#   make TARGET=m4f       build everything for one target (port/<target>/target.mk: m0, m3,
+#                         m4f, m7, m33, m55, rv32imafc): for each controller (smc ansmc_pid
+#                         ansmc_itsm) and precision (float double) the harness for the host and
+#                         for the target (QEMU, semihosting), and the stand-alone firmware image
+#   make TARGET=m4f run   run all harnesses (the target's under QEMU -icount shift=0) and the
+#                         firmware images: build/{host,<target>}/<ctrl>_<real>.log,
+#                         build/<target>/<ctrl>_<real>_fw.status
+#   make check            the whole comparison and cost report on every target: `python3 -m
+#                         ansmc.mcu`, the same as `ansmc mcu` (regenerates gen/, runs `make all
+#                         run` per target, compares target and host)
+#   make sources          regenerate gen/ only
 #   make clean
 #
-# Options: STEPS (samples per harness run, default 2000 = 2 s), FK_STEPS (Newton steps per
-# sample, default 1), GEN (the generated C of the robot, default ../generated/table_i).
+# Options: TARGET (default m4f), STEPS (samples per harness run, default 2000 = 2 s), FK_STEPS
+# (Newton steps per sample, default 1), GEN (the generated C of the robot, default
+# ../generated/table_i), BUILD (the build folder, default build).
 # Needs gcc-arm-none-eabi, libnewlib-arm-none-eabi, binutils-arm-none-eabi, qemu-system-arm
-# and newlib-source (libm is compiled from its sources for both platforms).
+# and newlib-source (libm is compiled from its sources for the host and the Cortex-M targets);
+# rv32imafc needs gcc-riscv64-unknown-elf, picolibc-riscv64-unknown-elf, qemu-system-misc.
 
+TARGET ?= m4f
 GEN ?= ../generated/table_i
 STEPS ?= 2000
 FK_STEPS ?= 1
 PYTHON ?= python3
-BUILD := build
-CTRLS := smc ansmc_pid ansmc_itsm
-REALS := float double
+BUILD ?= build
+CTRLS ?= smc ansmc_pid ansmc_itsm
+REALS ?= float double
+
+ifeq ($(wildcard port/$(TARGET)/target.mk),)
+$(error unknown TARGET '$(TARGET)': one of $(notdir $(patsubst %/target.mk,%,$(wildcard port/*/target.mk))))
+endif
+include port/$(TARGET)/target.mk
+T := $(TARGET)
 
 CC_HOST ?= cc
-CC_M4 ?= arm-none-eabi-gcc
 CC_host = $(CC_HOST)
-CC_m4 = $(CC_M4)
-QEMU ?= qemu-system-arm
-QEMU_FLAGS := -M mps2-an386 -nographic -monitor none -serial none \
-              -semihosting-config enable=on,target=native -icount shift=0
-
-M4_ARCH := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
+CC_$(T) := $(T_CC)
 WARN := -std=c99 -Wall -Wextra -Werror -pedantic
 WARN_float := -Wdouble-promotion -Wfloat-conversion
 WARN_double :=
@@ -39,18 +45,18 @@ WARN_double :=
 # sqrt is the FPU's instruction (correctly rounded on both), errno is not read.
 OPT := -O2 -ffp-contract=off -fno-math-errno -ffunction-sections -fdata-sections
 CFLAGS_host := $(OPT)
-CFLAGS_m4 := $(M4_ARCH) $(OPT) -fstack-usage -fcallgraph-info=su
-# libgcc 12.2's soft-float double add/subtract misrounds one case: port/m4/dadd_fix.c.
-DADD_FIX := -Wl,--wrap=__aeabi_dadd,--wrap=__aeabi_dsub,--wrap=__aeabi_drsub
-LDFLAGS_m4 := $(M4_ARCH) -nostartfiles -T port/m4/mps2_an386.ld -Wl,--gc-sections $(DADD_FIX)
+CFLAGS_$(T) := $(T_ARCH) $(OPT) -fstack-usage -fcallgraph-info=su
+LDFLAGS_$(T) := $(T_ARCH) $(T_LDFLAGS)
 
-# ----- libm: newlib 3.3.0's, compiled from its sources for both platforms -----------------
+# ----- libm: newlib 3.3.0's, compiled from its sources for the host and Cortex-M -----------
 # The same C with the same flags on host and target, so that the math agrees bit for bit:
 # glibc's functions differ from newlib's in the last bits, and the toolchain's prebuilt M4F
 # libm contracts its single-precision kernels to fused multiply-adds (VFMA), which the host
 # compiler does not reproduce (atan2f differs by one ulp at some arguments). These are the
 # fdlibm routines the prebuilt libm.a of the v7e-m+fp/hard multilib holds (__OBSOLETE_MATH);
-# _IEEE_LIBM: the wrappers do not set errno (no reentrancy structure in RAM).
+# _IEEE_LIBM: the wrappers do not set errno (no reentrancy structure in RAM). __OBSOLETE_MATH=1:
+# these fdlibm routines on every target (newlib picks its newer float routines by default where
+# the FPU has double precision, M7 and M55, which the host build would not reproduce).
 NEWLIB_TAR ?= /usr/src/newlib/newlib-3.3.0.tar.xz
 NL_SRC := $(BUILD)/newlib
 NL_MATH := s_sin s_cos k_sin k_cos e_rem_pio2 k_rem_pio2 s_atan w_exp e_exp w_log e_log \
@@ -61,11 +67,12 @@ NL_COMMON := s_scalbn s_finite s_copysign s_fmax s_fmin s_fpclassify s_nan s_lib
              sf_scalbn sf_finite sf_copysign sf_fmax sf_fmin sf_fpclassify sf_nan
 NL_FLAGS = -O2 -ffp-contract=off -fno-builtin -ffunction-sections -fdata-sections -nostdinc \
            -I$(NL_SRC)/libm/common -I$(NL_SRC)/libc/include \
-           $(foreach d,include include-fixed,-I$(shell $(CC_$(1)) $(ARCH_$(1)) -print-file-name=$(d))) -D_IEEE_LIBM -w
+           $(foreach d,include include-fixed,-I$(shell $(CC_$(1)) $(ARCH_$(1)) -print-file-name=$(d))) -D_IEEE_LIBM \
+           -D__OBSOLETE_MATH=1 -w
 ARCH_host :=
-ARCH_m4 := $(M4_ARCH)
+ARCH_$(T) := $(T_ARCH)
 SU_host :=
-SU_m4 := -fstack-usage -fcallgraph-info=su
+SU_$(T) := -fstack-usage -fcallgraph-info=su
 
 $(NL_SRC)/.extracted: $(NEWLIB_TAR)
 	@mkdir -p $(NL_SRC)
@@ -83,9 +90,12 @@ $(BUILD)/$(1)/newlib/libm.a: $(NL_MATH:%=$(BUILD)/$(1)/newlib/%.o) $(NL_COMMON:%
 	$(AR_$(1)) rcs $$@ $$^
 endef
 AR_host ?= ar
-AR_m4 ?= arm-none-eabi-ar
+AR_$(T) := $(T_AR)
 $(eval $(call libm_rules,host))
-$(eval $(call libm_rules,m4))
+ifeq ($(T_LIBM),newlib)
+$(eval $(call libm_rules,$(T)))
+LIBM_$(T) := $(BUILD)/$(T)/newlib/libm.a
+endif
 
 # ----- Objects -----------------------------------------------------------------------------
 # STEPS and FK_STEPS reach the C through a header that is rewritten only when they change,
@@ -122,21 +132,20 @@ HARNESS_$(1) += $(BUILD)/$(1)/$(3)_$(2)$(EXE_$(1))
 LOGS += $(BUILD)/$(1)/$(3)_$(2).log
 $(BUILD)/$(1)/$(3)_$(2)$(EXE_$(1)): $(BUILD)/$(1)/$(2)/$(3)/ansmc_ctrl.o $(BUILD)/$(1)/$(2)/harness.o $$($(1)_$(2)_LIB) \
         $(PORT_$(1)) $(BUILD)/$(1)/plant/ansmc_plant.o $(BUILD)/$(1)/plant/harness_plant.o $(LIBM_$(1))
-	$$(CC_$(1)) $(LDFLAGS_$(1)) $$(filter %.o,$$^) $(LIBM_$(1)) -o $$@
+	$$(CC_$(1)) $(LDFLAGS_$(1)) $$(filter %.o,$$^) $(LIBS_$(1)) -o $$@
 endef
 
 EXE_host :=
-EXE_m4 := .elf
+EXE_$(T) := .elf
 LDFLAGS_host := -Wl,--gc-sections
-LDFLAGS_m4_harness := --specs=rdimon.specs
-LDFLAGS_m4 += $(LDFLAGS_m4_harness)
+LIBS_host := $(BUILD)/host/newlib/libm.a
+LIBS_$(T) := $(LIBM_$(T)) $(T_HARNESS_LIBS)
 LIBM_host := $(BUILD)/host/newlib/libm.a
-LIBM_m4 := $(BUILD)/m4/newlib/libm.a
 PORT_host := $(BUILD)/host/port_host.o
-PORT_m4 := $(BUILD)/m4/startup.o $(BUILD)/m4/port_m4.o $(BUILD)/m4/dadd_fix.o
+PORT_$(T) := $(T_HARNESS_PORT:%=$(BUILD)/$(T)/%.o)
 
-$(foreach p,host m4,$(foreach r,$(REALS),$(eval $(call precision_rules,$(p),$(r)))))
-$(foreach p,host m4,$(foreach r,$(REALS),$(foreach c,$(CTRLS),$(eval $(call controller_rules,$(p),$(r),$(c))))))
+$(foreach p,host $(T),$(foreach r,$(REALS),$(eval $(call precision_rules,$(p),$(r)))))
+$(foreach p,host $(T),$(foreach r,$(REALS),$(foreach c,$(CTRLS),$(eval $(call controller_rules,$(p),$(r),$(c))))))
 
 # The plant is double on every build: it is the world, not the firmware.
 $(BUILD)/%/plant/ansmc_plant.o: gen/plant/ansmc_plant.c gen/plant/ansmc_plant.h
@@ -148,44 +157,50 @@ $(BUILD)/%/plant/harness_plant.o: src/harness_plant.c src/harness_plant.h gen/pl
 $(BUILD)/host/port_host.o: port/host/port_host.c include/port.h
 	@mkdir -p $(@D)
 	$(CC_host) $(WARN) $(CFLAGS_host) -Iinclude -c $< -o $@
-$(BUILD)/m4/%.o: port/m4/%.c include/port.h
+$(BUILD)/$(T)/%.o: $(T_PORT_DIR)/%.c include/port.h include/board.h port/$(T)/target.mk
 	@mkdir -p $(@D)
-	$(CC_m4) $(WARN) $(CFLAGS_m4) -Iinclude -c $< -o $@
+	$(CC_$(T)) $(WARN) $(CFLAGS_$(T)) $(T_CPPFLAGS) -Iinclude -c $< -o $@
+$(BUILD)/$(T)/%.o: port/common/%.c include/port.h port/$(T)/target.mk
+	@mkdir -p $(@D)
+	$(CC_$(T)) $(WARN) $(CFLAGS_$(T)) $(T_CPPFLAGS) -Iinclude -c $< -o $@
+$(BUILD)/$(T)/%.o: $(T_PORT_DIR)/%.S port/$(T)/target.mk
+	@mkdir -p $(@D)
+	$(CC_$(T)) $(CFLAGS_$(T)) $(T_CPPFLAGS) -c $< -o $@
 
 # ----- The stand-alone firmware image (flash, RAM): no semihosting library, no stdio -------
 define firmware_main_rule
-$(BUILD)/m4/$(1)/firmware_main.o: src/firmware_main.c include/ansmc_ctrl.h gen/ansmc_scenario.h $(OPTIONS_H)
+$(BUILD)/$(T)/$(1)/firmware_main.o: src/firmware_main.c include/ansmc_ctrl.h include/board.h gen/ansmc_scenario.h $(OPTIONS_H)
 	@mkdir -p $$(@D)
-	$(CC_M4) $(WARN) $(WARN_$(1)) $(CFLAGS_m4) $(call INC,$(1)) -include $(OPTIONS_H) -c $$< -o $$@
+	$(CC_$(T)) $(WARN) $(WARN_$(1)) $(CFLAGS_$(T)) $(call INC,$(1)) -include $(OPTIONS_H) -c $$< -o $$@
 endef
 define firmware_rules
-FIRMWARE += $(BUILD)/m4/$(2)_$(1)_fw.elf
-FW_STATUS += $(BUILD)/m4/$(2)_$(1)_fw.status
-$(BUILD)/m4/$(2)_$(1)_fw.elf: $(BUILD)/m4/startup.o $(BUILD)/m4/dadd_fix.o $(BUILD)/m4/$(1)/firmware_main.o $(BUILD)/m4/$(1)/$(2)/ansmc_ctrl.o \
-        $(BUILD)/m4/$(1)/ansmc_model.o $(BUILD)/m4/$(1)/ansmc_reference.o $(BUILD)/m4/$(1)/ansmc_$(2).o $(LIBM_m4)
-	$(CC_M4) $(M4_ARCH) -nostartfiles -T port/m4/mps2_an386.ld -Wl,--gc-sections $(DADD_FIX) --specs=nosys.specs \
-	    -Wl,-Map=$$(@:.elf=.map) $$^ -o $$@
+FIRMWARE += $(BUILD)/$(T)/$(2)_$(1)_fw.elf
+FW_STATUS += $(BUILD)/$(T)/$(2)_$(1)_fw.status
+$(BUILD)/$(T)/$(2)_$(1)_fw.elf: $(T_FW_PORT:%=$(BUILD)/$(T)/%.o) $(BUILD)/$(T)/$(1)/firmware_main.o \
+        $(BUILD)/$(T)/$(1)/$(2)/ansmc_ctrl.o $(BUILD)/$(T)/$(1)/ansmc_model.o $(BUILD)/$(T)/$(1)/ansmc_reference.o \
+        $(BUILD)/$(T)/$(1)/ansmc_$(2).o $(LIBM_$(T))
+	$(CC_$(T)) $(LDFLAGS_$(T)) $(T_FW_LIBS) -Wl,-Map=$$(@:.elf=.map) $$(filter %.o,$$^) $(LIBM_$(T)) -o $$@
 endef
 $(foreach r,$(REALS),$(eval $(call firmware_main_rule,$(r))))
 $(foreach r,$(REALS),$(foreach c,$(CTRLS),$(eval $(call firmware_rules,$(r),$(c)))))
 
 # ----- Runs ----------------------------------------------------------------------------------
 .PHONY: all run check clean sources
-all: $(HARNESS_host) $(HARNESS_m4) $(FIRMWARE)
+all: $(HARNESS_host) $(HARNESS_$(T)) $(FIRMWARE)
 run: $(LOGS) $(FW_STATUS)
 
 $(BUILD)/host/%.log: $(BUILD)/host/%
 	./$< > $@.tmp && mv $@.tmp $@
-$(BUILD)/m4/%_fw.status: $(BUILD)/m4/%_fw.elf
-	$(QEMU) $(QEMU_FLAGS) -kernel $< ; echo $$? > $@
-$(BUILD)/m4/%.log: $(BUILD)/m4/%.elf
-	$(QEMU) $(QEMU_FLAGS) -kernel $< > $@.tmp && mv $@.tmp $@
+$(BUILD)/$(T)/%_fw.status: $(BUILD)/$(T)/%_fw.elf
+	$(T_QEMU) $(T_QEMU_FLAGS) -kernel $< ; echo $$? > $@
+$(BUILD)/$(T)/%.log: $(BUILD)/$(T)/%.elf
+	$(T_QEMU) $(T_QEMU_FLAGS) -kernel $< > $@.tmp && mv $@.tmp $@
 
 check:
-	$(PYTHON) -m ansmc.mcu --firmware $(CURDIR) --steps $(STEPS) --fk-steps $(FK_STEPS)
+	$(PYTHON) -m ansmc.mcu --work $(CURDIR) --target all --steps $(STEPS) --fk-steps $(FK_STEPS)
 
 sources:
-	$(PYTHON) -m ansmc.mcu --firmware $(CURDIR) --write-sources
+	$(PYTHON) -m ansmc.mcu --work $(CURDIR) --write-sources
 
 clean:
 	$(RM) -r $(BUILD)

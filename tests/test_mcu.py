@@ -1,15 +1,9 @@
-"""The microcontroller target (ansmc.mcu, firmware/): generated sources, parsers, and the
-Cortex-M4F run under QEMU compared with the host build.
-
-The target tests build firmware/ for QEMU mps2-an386 and the host and run 1000 samples
-(the scenario's first 1 s) per controller and precision; they skip, naming the packages,
-when the cross toolchain, QEMU or the newlib sources are missing (CI installs them).
-"""
+"""The microcontroller targets (ansmc.mcu, firmware/): generated sources, parsers, the target
+table and the command line; the runs on QEMU are in tests/test_mcu_targets.py."""
 
 from __future__ import annotations
 
 import argparse
-import json
 import re
 import struct
 
@@ -18,13 +12,6 @@ import pytest
 
 from ansmc import Geometry, kinematics, mcu
 from ansmc.codegen import docs
-
-STEPS = 1000
-MISSING = mcu.missing_tools()
-needs_target = pytest.mark.skipif(
-    bool(MISSING), reason=f"Cortex-M4F toolchain or QEMU not installed (missing {', '.join(MISSING)}): "
-                          f"apt-get install -y {' '.join(mcu.APT_PACKAGES)}")
-
 
 # ----- Generated sources -------------------------------------------------------------------
 
@@ -107,11 +94,14 @@ def test_parse_size_and_map() -> None:
     assert mcu.parse_size("   text\t   data\t    bss\t    dec\t    hex\tfilename\n  22512\t      0\t    408\t"
                           "  22920\t   5988\tx.elf\n") == {"text": 22512, "data": 0, "bss": 408}
     map_text = ("Linker script and memory map\n\n"
-                " .text.ansmc_ctrl_step\n                0x00000268      0x288 build/m4/float/ansmc_itsm/ansmc_ctrl.o\n"
-                " .text          0x00005588       0xb0 build/m4/newlib/libm.a(kf_sin.o)\n"
-                " .rodata.x      0x00006000       0x10 build/m4/float/ansmc_model.o\n")
+                " .text.ansmc_ctrl_step\n                0x00000268      0x288 build/m4f/float/ansmc_itsm/ansmc_ctrl.o\n"
+                " .text          0x00005588       0xb0 build/m4f/newlib/libm.a(kf_sin.o)\n"
+                " .rodata.x      0x00006000       0x10 build/m4f/float/ansmc_model.o\n"
+                " .text.sinf     0x80001000       0x40 /usr/lib/picolibc/riscv64-unknown-elf/lib/rv32imafc/ilp32f/"
+                "libm.a(libm_math_sf_sin.c.o)\n")
     assert mcu.parse_map(map_text) == {"control loop (ansmc_ctrl.c)": 0x288, "libm (newlib 3.3.0, from source)": 0xb0,
-                                       "generated C (FK step, M, C, reference, law)": 0x10}
+                                       "generated C (FK step, M, C, reference, law)": 0x10,
+                                       "libm (picolibc)": 0x40}
 
 
 def test_register_cli_adds_mcu() -> None:
@@ -119,54 +109,47 @@ def test_register_cli_adds_mcu() -> None:
     mcu.register_cli(parser.add_subparsers(dest="command"))
     args = parser.parse_args(["mcu", "--json", "--steps", "500"])
     assert args.json and args.steps == 500 and args.fk_steps == 1 and callable(args.run)
+    args = parser.parse_args(["mcu", "--target", "m0,m7", "--target", "rv32imafc", "--controller", "smc",
+                              "--precision", "double", "--geometry", "g.toml"])
+    assert args.target == ["m0,m7", "rv32imafc"] and args.controller == ["smc"] and args.precision == ["double"]
+    assert args.geometry == "g.toml"
 
 
-# ----- The target ---------------------------------------------------------------------------
+# ----- Targets and tools -------------------------------------------------------------------
 
-@pytest.fixture(scope="module")
-def result() -> mcu.McuResult:
-    return mcu.run(steps=STEPS)
-
-
-@needs_target
-def test_target_agrees_with_host(result: mcu.McuResult) -> None:
-    assert len(result.builds) == 6
-    for b in result.builds:
-        assert b.host_status == b.target_status == 0, (b.controller, b.precision)
-        assert b.agrees, (b.controller, b.precision, b.max_rel_err_vs_host)
-        if b.precision == "double":
-            assert b.bit_identical, b.controller
-        assert b.max_rel_err_vs_host <= mcu.FLOAT_TOLERANCE
+def test_targets_resolve_by_name_machine_and_all() -> None:
+    assert [t.name for t in mcu.resolve_targets(None)] == ["m4f"]
+    assert [t.name for t in mcu.resolve_targets(["mps2-an500", "m0,virt"])] == ["m7", "m0", "rv32imafc"]
+    assert [t.name for t in mcu.resolve_targets(["all"])] == ["m0", "m3", "m4f", "m7", "m33", "m55", "rv32imafc"]
+    with pytest.raises(ValueError, match="unknown target 'm5'.*m0, m3"):
+        mcu.resolve_targets(["m5"])
 
 
-@needs_target
-def test_itsm_float_fits_the_budget(result: mcu.McuResult) -> None:
-    for name, (value, limit, ok) in result.acceptance().items():
-        assert ok, f"{name}: {value} > {limit}"
-    b = result.build("ansmc_itsm", "float")
-    assert 1000 < b.instructions_per_step <= b.instructions_per_step_max
-    assert b.stack_bytes > 0 and b.stack_bytes_measured > 0 and b.flash_bytes > 0
-    assert result.passed
+def test_every_target_has_its_port() -> None:
+    port = mcu.firmware_dir() / "port"
+    for t in mcu.TARGETS.values():
+        mk = (port / t.name / "target.mk").read_text()
+        assert f"T_CC := {t.compiler}" in mk and (t.machine in mk), t.name
+        assert list((port / t.name).glob("*.ld")), t.name
+        # The share of a 1 kHz loop: instructions x CPI / clock.
+        assert t.loop_share(t.clock_hz / 1000 / t.cycles_per_instruction) == pytest.approx(1.0)
 
 
-@needs_target
-def test_firmware_loop_is_the_python_scenario(result: mcu.McuResult) -> None:
-    for b in result.builds:
-        assert b.firmware_status == 0, (b.controller, b.precision)
-        assert b.fk_max_error < 1e-5 and b.fk_max_residual < 1e-5      # 1 Newton step a sample
-        # The loop against ansmc.sim's sampled mode (double, exact pose): the FK estimate
-        # alone separates them in double; float adds its rounding.
-        assert b.max_rel_err_vs_sim < (1e-5 if b.precision == "double" else 1e-3), (b.controller, b.precision)
+def test_missing_tools_name_the_debian_packages(monkeypatch: pytest.MonkeyPatch) -> None:
+    from ansmc.mcu import targets
+
+    monkeypatch.setattr(targets.shutil, "which", lambda tool: None if "riscv" in tool else f"/usr/bin/{tool}")
+    rv = mcu.resolve_targets(["rv32imafc"])
+    assert "riscv64-unknown-elf-gcc" in mcu.missing_tools(rv) and "qemu-system-riscv32" in mcu.missing_tools(rv)
+    assert {"gcc-riscv64-unknown-elf", "qemu-system-misc"} <= set(mcu.missing_packages(rv))
+    with pytest.raises(mcu.MissingToolError, match="apt-get install -y .*gcc-riscv64-unknown-elf"):
+        mcu.require_tools(rv)
+    assert "riscv64-unknown-elf-gcc" not in mcu.missing_tools(mcu.resolve_targets(["m4f"]))
 
 
-@needs_target
-def test_cli_json_has_the_figures(result: mcu.McuResult, capsys: pytest.CaptureFixture[str]) -> None:
-    # The fixture built and ran everything: make finds it all up to date.
-    assert mcu.main(["--json", "--steps", str(STEPS)]) == 0
-    data = json.loads(capsys.readouterr().out)
-    assert data["steps"] == STEPS and data["passed"]
-    for ctrl in mcu.CONTROLLERS:
-        for real in mcu.PRECISIONS:
-            entry = data["builds"][ctrl][real]
-            for key in ("instructions_per_step", "flash_bytes", "ram_bytes", "stack_bytes", "max_rel_err_vs_host"):
-                assert entry[key] >= 0, (ctrl, real, key)
+def test_cli_names_a_bad_argument_in_one_line(capsys: pytest.CaptureFixture[str]) -> None:
+    assert mcu.main(["--target", "m5"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "unknown target 'm5'" in err[0]
+
+

@@ -1,18 +1,20 @@
 /*
- * port.h: what the test harness needs from the platform it runs on (port/m4, port/host).
+ * port.h: what the test harness needs from the platform it runs on (port/cortex-m,
+ * port/riscv, port/host).
  */
 #ifndef ANSMC_PORT_H
 #define ANSMC_PORT_H
 
 #include <stdint.h>
 
-/* Platform name, for the harness' log ("m4" or "host"). */
+/* Platform name, for the harness' log (the target's name, "m4f", or "host"). */
 extern const char port_name[];
 
 /*
  * A free-running counter of ticks and the instructions one tick stands for (0: no counter).
- * On the M4 it is SysTick, which QEMU's MPS2 clocks at 25 MHz; with -icount shift=0 one
- * instruction takes one virtual ns, so a tick is 40 instructions.
+ * port_counter_elapsed() gives the ticks between two reads. On a Cortex-M the counter is
+ * SysTick under QEMU -icount shift=0 and the port converts its ticks into instructions
+ * (one tick per instruction); on RISC-V it is minstret, instructions retired.
  */
 extern const uint32_t port_instructions_per_tick;
 void port_counter_start(void);

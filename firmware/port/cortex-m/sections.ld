@@ -1,21 +1,13 @@
 /*
- * Linker script for the Arm MPS2 AN386 (Cortex-M4F) as QEMU emulates it
- * (`qemu-system-arm -M mps2-an386`): code in SSRAM1 at 0x00000000, data and
- * stack in SSRAM2/3 at 0x20000000. On a real part put FLASH and RAM at its
- * addresses and sizes; nothing else changes.
+ * Sections of every Cortex-M target (INCLUDEd by port/<target>/<machine>.ld, which defines
+ * the MEMORY regions FLASH and RAM and __stack_size): vector table and code in FLASH,
+ * .data (loaded from FLASH) and .bss in RAM, the stack growing down from the top of RAM.
  */
-MEMORY
-{
-  FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 4M
-  RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 4M
-}
-
 ENTRY(Reset_Handler)
 
 /* The stack grows down from the top of RAM; the heap (semihosting harness only)
    grows up from the end of .bss. */
 __stack_top = ORIGIN(RAM) + LENGTH(RAM);
-__stack_size = 0x10000;
 
 SECTIONS
 {

@@ -1,9 +1,10 @@
 /*
- * Startup code for a Cortex-M4F (Arm MPS2 AN386 under QEMU): vector table and
- * reset handler. The reset handler enables the FPU before any floating-point
- * instruction runs, copies .data, zeroes .bss, then calls platform_init() (the
- * semihosting harness opens its monitor handles there) and main(); main's
- * return value goes to platform_exit() (semihosting SYS_EXIT under QEMU).
+ * Startup code of every Cortex-M target (M0, M3, M4F, M7, M33, M55 under QEMU): vector
+ * table and reset handler. The reset handler enables the FPU (and on the M55 the MVE,
+ * which the same CPACR bits cover) before any floating-point instruction runs, where the
+ * build has one (__ARM_FP), copies .data, zeroes .bss, then calls platform_init() (the
+ * semihosting harness opens its monitor handles there) and main(); main's return value
+ * goes to platform_exit() (semihosting SYS_EXIT under QEMU).
  */
 #include <stdint.h>
 
@@ -45,14 +46,18 @@ static const vector_t vectors[16] = {
     SysTick_Handler,
 };
 
+#if defined(__ARM_FP)
 #define SCB_CPACR (*(volatile uint32_t*)0xE000ED88u)
+#endif
 
 __attribute__((noreturn)) void Reset_Handler(void)
 {
     uint32_t *src, *dst;
+#if defined(__ARM_FP)
     /* CP10 and CP11 full access: the FPU, before any float instruction. */
     SCB_CPACR |= 0xFu << 20;
     __asm volatile("dsb\n\tisb" ::: "memory");
+#endif
     for (src = __data_load, dst = __data_start; dst < __data_end;) {
         *dst++ = *src++;
     }

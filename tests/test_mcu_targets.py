@@ -1,0 +1,73 @@
+"""The firmware on every emulated target (QEMU) against the host build: a short run each.
+
+Per target, 200 samples (the scenario's first 0.2 s) of the ``ansmc_itsm`` loop in both
+precisions (all three controllers on the M4F), built in the checkout's firmware/build; a
+target whose toolchain, C library or QEMU is missing is skipped with the Debian packages to
+install (CI installs them all: see .ci/run).
+"""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from ansmc import mcu
+
+STEPS = 200
+
+
+@pytest.fixture(scope="module", params=list(mcu.TARGETS))
+def result(request: pytest.FixtureRequest) -> mcu.McuResult:
+    target = mcu.resolve_targets([request.param])
+    missing = mcu.missing_packages(target)
+    if missing:
+        pytest.skip(f"{request.param}: apt-get install -y {' '.join(missing)}")
+    controllers = mcu.CONTROLLERS if request.param == "m4f" else ("ansmc_itsm",)
+    return mcu.run(target, controllers, steps=STEPS)
+
+
+def test_target_agrees_with_host(result: mcu.McuResult) -> None:
+    assert result.builds
+    for b in result.builds:
+        assert b.host_status == b.target_status == b.firmware_status == 0, (b.target, b.controller, b.precision)
+        assert b.agrees, (b.target, b.controller, b.precision, b.max_rel_err_vs_host)
+        assert b.max_rel_err_vs_host <= mcu.FLOAT_TOLERANCE
+        # Newlib from source on the host and every Cortex-M; picolibc on RISC-V: every build
+        # measured so far agrees with the host to the bit.
+        assert b.bit_identical, (b.target, b.controller, b.precision)
+
+
+def test_figures_are_measured(result: mcu.McuResult) -> None:
+    target = result.targets[0]
+    for b in result.builds:
+        assert 1000 < b.instructions_per_step <= b.instructions_per_step_max, b
+        assert b.loop_share == pytest.approx(target.loop_share(b.instructions_per_step))
+        assert b.stack_bytes > 0 and b.stack_bytes_measured > 0 and b.flash_bytes > b.static_ram_bytes > 0
+        assert b.ram_bytes == b.static_ram_bytes + max(b.stack_bytes, b.stack_bytes_measured)
+    for key, (value, limit, ok) in result.acceptance().items():
+        assert ok, f"{key}: {value} > {limit}"
+    # Double costs what its hardware does: on a double FPU about what float costs, in software
+    # beside a float FPU more than 15x; with no FPU both are software, double 1.5x to 3x float.
+    f, d = (result.build("ansmc_itsm", real, target.name).instructions_per_step for real in ("float", "double"))
+    bounds = {"double": (0.8, 1.5), "single": (15.0, 100.0), "none": (1.5, 3.0)}[target.fpu]
+    assert bounds[0] < d / f < bounds[1], (target.name, f, d)
+
+
+def test_firmware_loop_is_the_python_scenario(result: mcu.McuResult) -> None:
+    for b in result.builds:
+        assert b.fk_max_error < 1e-5 and b.fk_max_residual < 1e-5      # 1 Newton step a sample
+        # The loop against ansmc.sim's sampled mode (double, exact pose): the FK estimate
+        # alone separates them in double; float adds its rounding.
+        assert b.max_rel_err_vs_sim < (1e-5 if b.precision == "double" else 1e-3), (b.controller, b.precision)
+
+
+def test_cli_json_has_the_figures(result: mcu.McuResult, capsys: pytest.CaptureFixture[str]) -> None:
+    # The fixture built and ran everything: make finds it all up to date.
+    target = result.targets[0].name
+    assert mcu.main(["--json", "--steps", str(STEPS), "--target", target, "--controller", "ansmc_itsm"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["steps"] == STEPS and data["passed"] and list(data["builds"]) == [target]
+    for real in mcu.PRECISIONS:
+        entry = data["builds"][target]["ansmc_itsm"][real]
+        assert entry["instructions_per_step"] == result.build("ansmc_itsm", real, target).instructions_per_step
