@@ -22,6 +22,7 @@ from ansmc.codegen import docs
 from ansmc.codegen.cfloat import double_constructs, float_literal, to_single_precision
 from ansmc.codegen.ctext import silence_unused_parameters
 from ansmc.codegen.opcount import count_operations
+from ansmc.outputs import MARK
 from ansmc.runtime import CompilerNotFoundError, find_compiler
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -42,9 +43,9 @@ needs_cc = pytest.mark.skipif(CC is None, reason="needs a C compiler (cc, gcc or
 
 
 def _tree(root: Path) -> dict[str, bytes]:
-    """Relative path -> bytes of every file under ``root``, build output excluded."""
-    return {p.relative_to(root).as_posix(): p.read_bytes()
-            for p in sorted(root.rglob("*")) if p.is_file() and "build" not in p.relative_to(root).parts}
+    """Relative path -> bytes of every file under ``root``, build output and the output mark excluded."""
+    return {p.relative_to(root).as_posix(): p.read_bytes() for p in sorted(root.rglob("*"))
+            if p.is_file() and "build" not in p.relative_to(root).parts and p.name != MARK}
 
 
 def _generate_both(out: Path) -> Path:

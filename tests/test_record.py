@@ -11,6 +11,7 @@ import pytest
 
 from ansmc import Geometry, cli
 from ansmc.derive.record import record_files
+from ansmc.outputs import MARK
 from ansmc.verify import Check
 from conftest import EXAMPLES, ROOT
 
@@ -19,7 +20,7 @@ def test_committed_record_is_fresh(table_i: Geometry) -> None:
     committed = ROOT / "derivation" / table_i.name
     files = record_files(table_i)
     on_disk = {p.relative_to(committed).as_posix() for p in committed.rglob("*") if p.is_file()}
-    assert on_disk == set(files), "derivation/table_i is stale: run `ansmc derive`"
+    assert on_disk - {MARK} == set(files), "derivation/table_i is stale: run `ansmc derive`"
     for path, data in files.items():
         assert (committed / path).read_bytes() == data, f"{path} is stale: run `ansmc derive`"
 

@@ -7,6 +7,7 @@ import dataclasses
 import json
 import sys
 import time
+import traceback
 from functools import partial
 from pathlib import Path
 from typing import Sequence
@@ -14,8 +15,13 @@ from typing import Sequence
 from ansmc.codegen import register_cli as register_codegen_cli
 from ansmc.controllers import CONTROLLER_NAMES, default_gains, gains_from_toml, with_overrides
 from ansmc.geometry import Geometry, GeometryError
+from ansmc.mcu import MissingToolError
 from ansmc.mcu import register_cli as register_mcu_cli
-from ansmc.runtime import CompilerNotFoundError
+from ansmc.interrupts import Interrupted, SweepInterrupted
+from ansmc.interrupts import install as install_interrupts
+from ansmc.outputs import OutputError, output_folder, write_json
+from ansmc.readme import check_sections
+from ansmc.runtime import CompilationError, CompilerNotFoundError, NonFiniteOutputError
 from ansmc.sim.closed_loop import BACKENDS as SIM_BACKENDS
 from ansmc.sim.closed_loop import simulate
 from ansmc.sim.integrators import TABLEAUS
@@ -35,13 +41,21 @@ def _say(message: str) -> None:
     print(message, file=sys.stderr, flush=True)
 
 
+def _options(args: argparse.Namespace) -> dict[str, object]:
+    """The parsed options that shape a command's output, for its folder's mark."""
+    return {k: v for k, v in sorted(vars(args).items())
+            if k not in ("run", "command", "debug", "out", "readme") and not callable(v)}
+
+
 def _cmd_derive(args: argparse.Namespace) -> int:
     from ansmc.derive.record import write_record
 
     geom = _geometry(args.geometry)
     start = time.perf_counter()
-    _say(f"deriving {geom.name} (SymPy derivation, skew-symmetry proof, CasADi functions) ...")
-    folder = write_record(geom, args.out)
+    folder = Path(args.out) / geom.name
+    with output_folder(folder, "derive", {"geometry": args.geometry}) as stage:
+        _say(f"deriving {geom.name} (SymPy derivation, skew-symmetry proof, CasADi functions) ...")
+        write_record(geom, stage.parent)
     _say(f"wrote {folder}/ in {time.perf_counter() - start:.1f} s")
     return 0
 
@@ -134,10 +148,8 @@ def _key_value(item: str) -> tuple[str, str]:
 def _write_run(results: dict, geom: Geometry, out: Path) -> list[Path]:
     from ansmc.analysis.table3 import table3, table3_markdown
 
-    out.mkdir(parents=True, exist_ok=True)
     table = table3(results)
-    written = [out / "table3.json", out / "table3.md"]
-    written[0].write_text(json.dumps(table, indent=2) + "\n")
+    written = [write_json(out / "table3.json", table), out / "table3.md"]
     written[1].write_text(table3_markdown(table))
     from ansmc.analysis.figures import save_figures
 
@@ -161,7 +173,7 @@ def _compare_with_model_plant(geom: Geometry, scenario: Scenario, mujoco: dict, 
         rows.append(f"| {LABELS[name]} | " + ", ".join(f"{v:.4g}" for v in e_mj) + " | "
                     + ", ".join(f"{v:.4g}" for v in e_model) + " | "
                     + ", ".join(f"{a / b:.4f}" for a, b in zip(e_mj, e_model)) + f" | {closure:.2g} |")
-    (out / "mujoco.json").write_text(json.dumps(data, indent=2) + "\n")
+    write_json(out / "mujoco.json", data)
     (out / "mujoco_vs_model.md").write_text(f"### Table III on MuJoCo beside the model plant ({scenario.mode} mode)\n\n"
                                             + "\n".join(rows) + "\n")
     return [out / "mujoco.json", out / "mujoco_vs_model.md"]
@@ -187,15 +199,17 @@ def _cmd_run(args: argparse.Namespace) -> int:
         simulate_fn = simulate_mujoco
     else:
         simulate_fn = partial(simulate, backend=args.backend)
-    results = run_controllers(geom, scenario, names, simulate_fn=simulate_fn)
-    written = _write_run(results, geom, Path(args.out))
-    if args.plant == "mujoco":
-        written.append(draw_mujoco_run(results[names[-1]], geom, Path(args.out) / "mujoco_run.png"))
-        written += _compare_with_model_plant(geom, scenario, results, Path(args.out))
-    elif args.command == "reproduce" or args.lyapunov:
-        from ansmc.analysis.lyapunov import lyapunov_monitor, write_lyapunov
+    with output_folder(args.out, args.command, {"geometry": args.geometry, "gains": getattr(args, "gains", None)},
+                       _options(args)) as stage:
+        results = run_controllers(geom, scenario, names, simulate_fn=simulate_fn)
+        written = _write_run(results, geom, stage)
+        if args.plant == "mujoco":
+            written.append(draw_mujoco_run(results[names[-1]], geom, stage / "mujoco_run.png"))
+            written += _compare_with_model_plant(geom, scenario, results, stage)
+        elif args.command == "reproduce" or args.lyapunov:
+            from ansmc.analysis.lyapunov import lyapunov_monitor, write_lyapunov
 
-        written += write_lyapunov({n: lyapunov_monitor(geom, r) for n, r in results.items()}, Path(args.out))
+            written += write_lyapunov({n: lyapunov_monitor(geom, r) for n, r in results.items()}, stage)
     print(table3_markdown(table3(results)))
     _say(f"wrote {len(written)} files to {args.out}/ in {time.perf_counter() - start:.1f} s: "
          + ", ".join(p.name for p in written))
@@ -207,20 +221,22 @@ def _cmd_report(args: argparse.Namespace) -> int:
 
     geom = Geometry.table_i()
     start = time.perf_counter()
-    _say("reproduction report: Table III in four settings and the sensitivities ...")
-    markdown, data = reproduction_report(
-        geom, processes=args.processes,
-        progress=lambda done, total: _say(f"  run {done}/{total} ({time.perf_counter() - start:.0f} s)"))
+    if args.readme:
+        check_sections(args.readme, ("reproduction-report", "lyapunov"))
     out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "report.md").write_text(markdown)
-    (out / "report.json").write_text(json.dumps(data, indent=2) + "\n")
-    from ansmc.analysis.lyapunov import lyapunov_markdown, lyapunov_monitor
+    with output_folder(out, "report", {}, _options(args)) as stage:
+        _say("reproduction report: Table III in four settings and the sensitivities ...")
+        markdown, data = reproduction_report(
+            geom, processes=args.processes,
+            progress=lambda done, total: _say(f"  run {done}/{total} ({time.perf_counter() - start:.0f} s)"))
+        (stage / "report.md").write_text(markdown)
+        write_json(stage / "report.json", data)
+        from ansmc.analysis.lyapunov import lyapunov_markdown, lyapunov_monitor
 
-    _say("Lyapunov monitor on the paper's scenario (both neural controllers, both modes) ...")
-    lyapunov = lyapunov_markdown([lyapunov_monitor(geom, Scenario(controller=name, mode=mode))
-                                  for name in ("ansmc_itsm", "ansmc_pid") for mode in MODES])
-    (out / "lyapunov.md").write_text(lyapunov)
+        _say("Lyapunov monitor on the paper's scenario (both neural controllers, both modes) ...")
+        lyapunov = lyapunov_markdown([lyapunov_monitor(geom, Scenario(controller=name, mode=mode))
+                                      for name in ("ansmc_itsm", "ansmc_pid") for mode in MODES])
+        (stage / "lyapunov.md").write_text(lyapunov)
     if args.readme:
         from ansmc.readme import replace_sections
 
@@ -234,6 +250,8 @@ def _cmd_report(args: argparse.Namespace) -> int:
 def _cmd_bench(args: argparse.Namespace) -> int:
     from ansmc.bench import markdown, run_benchmarks
 
+    if args.readme:
+        check_sections(args.readme, ("bench-backends",))
     result = run_benchmarks(numpy_duration=args.numpy_duration, say=_say)
     if args.readme:
         from ansmc.readme import replace_section
@@ -250,17 +268,32 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     study = load_study(args.study) if args.study else preset(args.preset)
     if args.controllers:
         study = dataclasses.replace(study, controllers=tuple(args.controllers))
+    geom = _geometry(args.geometry)
+    if args.readme:
+        check_sections(args.readme, ("robustness",))
     engine = "dask" if (args.dask or args.scheduler) else "local"
-    _say(f"sweep {study.name}: {args.runs} runs on the {engine} engine ...")
-    output = run_sweep(_geometry(args.geometry), study, args.runs, Path(args.out), engine=engine,
-                       workers=args.workers, scheduler=args.scheduler, progress=progress_bar(f"sweep {study.name}"))
+    interrupted = None
+    with output_folder(args.out, "sweep", {"geometry": args.geometry, "study": args.study}, _options(args)) as stage:
+        _say(f"sweep {study.name}: {args.runs} runs on the {engine} engine ...")
+        try:
+            output = run_sweep(geom, study, args.runs, stage, engine=engine, workers=args.workers,
+                               scheduler=args.scheduler, progress=progress_bar(f"sweep {study.name}"))
+        except SweepInterrupted as err:
+            if err.output is None:
+                raise
+            output, interrupted = err.output, err
+    if interrupted is not None:
+        s = interrupted.output.summary
+        _say(f"ansmc sweep: interrupted ({interrupted}): kept the {s['runs']} runs finished so far "
+             f"(of {args.runs}) in {args.out}/, marked partial")
+        return interrupted.exit_code
     if args.readme:
         from ansmc.readme import link_prefix, replace_section
 
         figures = [p.name for p in output.files if p.suffix == ".png"]
         prefix = link_prefix(args.out, args.readme)
         replace_section(args.readme, "robustness", markdown(output.summary, figures, prefix))
-    print((Path(args.out) / "summary.md").read_text())
+    print((Path(args.out) / "summary.md").read_text(encoding="utf-8"))
     s = output.summary
     _say(f"wrote {', '.join(p.name for p in output.files)} to {args.out}/: {s['stable']}/{s['runs']} stable, "
          f"{s['wall_time']:.1f} s ({s['runs_per_second']:.1f} runs/s)"
@@ -282,7 +315,10 @@ def _cmd_generate(args: argparse.Namespace) -> int:
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="ansmc", description=__doc__)
+    parser = argparse.ArgumentParser(
+        prog="ansmc", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog="exit status:\n" + "\n".join(f"  {code:>3}  {what}" for code, what in EXIT_CODES.items()))
+    parser.add_argument("--debug", action="store_true", help="print the traceback of an error")
     sub = parser.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("derive", help="derive the model and write derivation/<name>/")
@@ -357,11 +393,73 @@ def _positive_int(text: str) -> int:
     return value
 
 
+#: Exit status per kind of failure (``ansmc --help`` lists them).
+EXIT_CODES = {
+    0: "success",
+    1: "a check failed (verify, generate): the report says which",
+    2: "bad input: a command-line option or an input file (geometry, gains, study, README)",
+    3: "an output or cache folder that cannot be written safely, or another file-system error",
+    4: "a tool is missing or failed: C compiler, QEMU, cross toolchain",
+    5: "a numerical failure the inputs did not predict (non-finite output, no convergence)",
+    70: "an internal error (a bug): rerun with --debug and report the traceback",
+    130: "interrupted by Ctrl-C (SIGINT)",
+    143: "stopped by SIGTERM",
+}
+
+
+def _exit_code(err: BaseException) -> int:
+    if isinstance(err, Interrupted):
+        return err.exit_code
+    if isinstance(err, KeyboardInterrupt):
+        return 130
+    if isinstance(err, (GeometryError, ValueError, UnicodeError, OverflowError, RecursionError)):
+        return 2
+    if isinstance(err, (CompilerNotFoundError, CompilationError, MissingToolError)):
+        return 4
+    if isinstance(err, OSError):
+        return 3
+    if isinstance(err, (ArithmeticError, NonFiniteOutputError)):
+        return 5
+    return 70
+
+
+def _message(err: BaseException) -> str:
+    """One line: what failed, naming the file, key or path, and what to do."""
+    if isinstance(err, KeyboardInterrupt):
+        name = err.args[0] if isinstance(err, Interrupted) else "SIGINT"
+        return f"interrupted ({name}); earlier outputs are unchanged, nothing partial was left"
+    if isinstance(err, OSError) and not isinstance(err, OutputError) and err.filename is not None:
+        text = f"{err.filename}: {err.strerror or err}"
+    elif isinstance(err, OverflowError):
+        text = f"a number is too large to represent ({err}); use values within the documented ranges"
+    elif isinstance(err, RecursionError):
+        text = "an input is nested too deeply; simplify the file"
+    else:
+        text = str(err) or type(err).__name__
+    if _exit_code(err) == 70:
+        text = f"internal error, {type(err).__name__}: {text} (rerun with --debug and report the traceback)"
+    return " ".join(text.split())
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the CLI; returns the exit status."""
-    args = _parser().parse_args(argv)
+    """Run the CLI; returns the exit status (see :data:`EXIT_CODES`).
+
+    Every failure becomes one line on stderr, ``ansmc <command>: error: ...``; the traceback
+    is printed only with ``--debug``.
+    """
+    install_interrupts()
+    parser = _parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as done:
+        return int(done.code or 0) if not isinstance(done.code, str) else 2
+    except KeyboardInterrupt as err:
+        return _exit_code(err)
     try:
         return args.run(args)
-    except (GeometryError, ValueError, CompilerNotFoundError) as err:
-        _say(f"ansmc {args.command}: error: {err}")
-        return 2
+    except (Exception, KeyboardInterrupt) as err:  # the one error boundary of the CLI
+        if getattr(args, "debug", False):
+            traceback.print_exc()
+        kind = "" if isinstance(err, KeyboardInterrupt) else "error: "
+        _say(f"ansmc {args.command}: {kind}{_message(err)}")
+        return _exit_code(err)

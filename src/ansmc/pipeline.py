@@ -11,17 +11,20 @@ Steps, each reported as it runs:
 4. generate the C, compile it, and compare the compiled model with CasADi;
 5. run a short closed-loop smoke simulation on the compiled loop.
 
-Input problems (steps 1) are refused before anything is written. The output
-goes to a temporary folder first and replaces ``DIR`` only when complete. A
-finished run is cached under the geometry's content hash (and the hashes of
-the ansmc sources and the CasADi version), so regenerating an unchanged robot
-only copies the result.
+Input problems (steps 1) and an output folder that is not ours are refused
+before anything is written; the output is staged and switched in atomically
+(:mod:`ansmc.outputs`). Checks that fail late (the compiled comparison, the
+smoke run) become FAIL rows of the report. A passing run is cached under the
+geometry's content hash (and the hashes of the ansmc sources and the CasADi
+version) with the SHA-256 of every file; an entry is verified before use and
+rebuilt when damaged, and an unwritable cache only costs the caching.
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
+import os
 import shutil
 import tempfile
 import time
@@ -35,6 +38,7 @@ import numpy as np
 import ansmc
 from ansmc import kinematics
 from ansmc.geometry import Geometry
+from ansmc.outputs import file_digest, output_folder, write_json
 from ansmc.sim.trajectory import Circle, trajectory_from_toml
 from ansmc.verify import Check
 
@@ -166,54 +170,101 @@ def generate_robot(path: str | Path, out: str | Path | None = None, real: str = 
     margins = kinematics.check_path(geom, traj.poses(geom, t), t)
     step("reference inside the workspace: " + ", ".join(f"{k} {v:.3g}" for k, v in margins.items()))
     target = Path(out) if out is not None else Path("robots") / geom.name
-
     cached = cache_dir() / "generate" / _cache_key(geom, traj, real)
-    if use_cache and (cached / "report.json").is_file():
-        step(f"unchanged robot (hash {geom.content_hash[:12]}): copying the cached result")
-        _replace(target, cached)
-        data = json.loads((cached / "report.json").read_text())
-        return GenerateResult(target, tuple(Check(**{k: c[k] for k in ("name", "value", "threshold", "detail")})
-                                            for c in data["checks"]), cached=True)
+    with output_folder(target, "generate", {"geometry": path}, {"real": real}) as work:
+        entry = _verified_entry(cached, step) if use_cache else None
+        if entry is not None:
+            step(f"unchanged robot (hash {geom.content_hash[:12]}): copying the cached result")
+            shutil.copytree(cached, work, dirs_exist_ok=True, ignore=shutil.ignore_patterns(_ENTRY_MANIFEST))
+            checks = [Check(**{k: c[k] for k in ("name", "value", "threshold", "detail")}) for c in entry["checks"]]
+        else:
+            checks = _build(geom, traj, margins, real, work, step)
+            if all(c.passed for c in checks):
+                _store(cached, work, step)
+    step(f"wrote {target}/ ({sum(c.passed for c in checks)}/{len(checks)} checks passed)")
+    return GenerateResult(target, tuple(checks), cached=entry is not None)
 
+
+def _late(name: str, work: Callable[[], Check], threshold: float, what: str) -> Check:
+    """Run a check that can fail late (a model that diverges, a compiler that refuses the code):
+    its failure becomes a FAIL row naming the error instead of ending the run."""
+    try:
+        return work()
+    except (ArithmeticError, ValueError, RuntimeError) as err:
+        return Check(name, float("inf"), threshold, f"{what}: failed, {type(err).__name__}: {err}")
+
+
+def _build(geom: Geometry, traj: Circle, margins: dict[str, float], real: str, work: Path,
+           step: Callable[[str], None]) -> list[Check]:
+    """Derive, verify, generate and compile, smoke-run; write the reports into ``work``."""
     from ansmc.codegen import generate as generate_c
     from ansmc.derive.record import write_record
     from ansmc.verify import run_checks
 
-    with tempfile.TemporaryDirectory(prefix="ansmc-generate-") as tmp:
-        work = Path(tmp) / "out"
-        step("deriving the model (SymPy, CasADi) and writing the derivation record")
-        write_record(geom, work / "derivation")
-        step("verifying: skew-symmetry, SPD mass matrix, two derivations, KKT, energy, FK")
-        checks = run_checks(geom)
-        home = np.asarray(geom.home)
-        checks.insert(0, Check("workspace", max(margins["serial_threshold"] / margins["serial_min"],
-                                                margins["parallel_threshold"] / margins["parallel_min"]), 1.0,
-                               "largest threshold / margin of the two singularity measures along the reference "
-                               f"(serial min {margins['serial_min']:.3g}, parallel min {margins['parallel_min']:.3g}; "
-                               f"at home {kinematics.serial_measure(geom, home).min():.3g}, "
-                               f"{float(kinematics.parallel_measure(geom, home)):.3g})"))
-        step(f"generating the C ({real}) and compiling it")
-        generate_c(geom, work / "generated", real)
-        checks.append(_compiled_vs_casadi(geom, real))
-        step("smoke simulation: 1 s of the compiled closed loop")
-        checks.append(_smoke(geom, traj))
-        (work / "report.json").write_text(json.dumps({
-            "geometry": geom.name, "geometry_hash": geom.content_hash, "trajectory": asdict(traj),
-            "margins": margins, "real": real, "passed": all(c.passed for c in checks),
-            "checks": [c.as_dict() for c in checks]}, indent=2) + "\n")
-        (work / "report.md").write_text(_report_markdown(geom, traj, margins, checks))
-        if all(c.passed for c in checks):
-            _replace(cached, work)
-        _replace(target, work)
-    step(f"wrote {target}/ ({sum(c.passed for c in checks)}/{len(checks)} checks passed)")
-    return GenerateResult(target, tuple(checks), cached=False)
+    step("deriving the model (SymPy, CasADi) and writing the derivation record")
+    write_record(geom, work / "derivation")
+    step("verifying: skew-symmetry, SPD mass matrix, two derivations, KKT, energy, FK")
+    checks = run_checks(geom)
+    home = np.asarray(geom.home)
+    checks.insert(0, Check("workspace", max(margins["serial_threshold"] / margins["serial_min"],
+                                            margins["parallel_threshold"] / margins["parallel_min"]), 1.0,
+                           "largest threshold / margin of the two singularity measures along the reference "
+                           f"(serial min {margins['serial_min']:.3g}, parallel min {margins['parallel_min']:.3g}; "
+                           f"at home {kinematics.serial_measure(geom, home).min():.3g}, "
+                           f"{float(kinematics.parallel_measure(geom, home)):.3g})"))
+    step(f"generating the C ({real}) and compiling it")
+    generate_c(geom, work / "generated", real)
+    checks.append(_late(f"compiled_c_{real}", lambda: _compiled_vs_casadi(geom, real),
+                        1e-13 if real == "double" else 1e-5, "compiled model functions vs CasADi"))
+    step("smoke simulation: 1 s of the compiled closed loop")
+    checks.append(_late("smoke_closed_loop", lambda: _smoke(geom, traj), 1e-3,
+                        "1 s closed-loop run (ansmc_itsm, Table II gains, compiled C)"))
+    write_json(work / "report.json", {
+        "geometry": geom.name, "geometry_hash": geom.content_hash, "trajectory": asdict(traj),
+        "margins": margins, "real": real, "passed": all(c.passed for c in checks),
+        "checks": [c.as_dict() for c in checks]})
+    (work / "report.md").write_text(_report_markdown(geom, traj, margins, checks))
+    return checks
 
 
-def _replace(target: Path, source: Path) -> None:
-    """Make ``target`` a copy of ``source`` without ever leaving a half-written folder."""
-    target.parent.mkdir(parents=True, exist_ok=True)
-    staging = target.with_name(f".{target.name}.new")
-    shutil.rmtree(staging, ignore_errors=True)
-    shutil.copytree(source, staging)
-    shutil.rmtree(target, ignore_errors=True)
-    staging.rename(target)
+#: The file of a cache entry listing the SHA-256 of every other file in it.
+_ENTRY_MANIFEST = "cache-entry.json"
+
+
+def _verified_entry(entry: Path, step: Callable[[str], None]) -> dict | None:
+    """The report of a cache entry whose files all match its manifest, else None (a damaged
+    entry is removed so that this run rebuilds it)."""
+    if not entry.is_dir():
+        return None
+    try:
+        listed = json.loads((entry / _ENTRY_MANIFEST).read_text(encoding="utf-8"))["files"]
+        present = {p.relative_to(entry).as_posix() for p in entry.rglob("*") if p.is_file()} - {_ENTRY_MANIFEST}
+        damaged = sorted(set(listed) ^ present) or [rel for rel, digest in listed.items()
+                                                     if file_digest(entry / rel) != digest]
+        report = json.loads((entry / "report.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):
+        damaged, report = ["the entry's manifest"], None
+    if not damaged and isinstance(report, dict) and isinstance(report.get("checks"), list):
+        return report
+    step(f"cache entry {entry} is damaged ({', '.join(damaged[:3])}): rebuilding")
+    shutil.rmtree(entry, ignore_errors=True)
+    return None
+
+
+def _store(entry: Path, work: Path, step: Callable[[str], None]) -> None:
+    """Copy a passing result into the cache with its manifest of hashes; an unwritable cache is
+    skipped with a warning (the output itself does not depend on it)."""
+    tmp = None
+    try:
+        entry.parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=f".{entry.name}-", dir=entry.parent))
+        shutil.copytree(work, tmp / "entry")
+        files = {p.relative_to(work).as_posix(): file_digest(p) for p in sorted(work.rglob("*")) if p.is_file()}
+        (tmp / "entry" / _ENTRY_MANIFEST).write_text(json.dumps({"files": files}, indent=2) + "\n")
+        os.rename(tmp / "entry", entry)
+    except OSError as err:
+        if not entry.is_dir():  # another run stored the same entry meanwhile: nothing lost
+            step(f"warning: cannot write the cache ({err}); the result is not cached")
+    finally:
+        if tmp is not None:
+            shutil.rmtree(tmp, ignore_errors=True)

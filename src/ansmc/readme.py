@@ -13,11 +13,40 @@ import re
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 
-__all__ = ["link_prefix", "replace_section", "replace_sections"]
+__all__ = ["check_sections", "link_prefix", "replace_section", "replace_sections"]
 
 
 def _pattern(name: str) -> re.Pattern[str]:
     return re.compile(rf"(<!-- BEGIN {re.escape(name)} -->\n).*?(<!-- END {re.escape(name)} -->)", re.S)
+
+
+def check_sections(paths: str | Path | Iterable[str | Path], names: Iterable[str]) -> None:
+    """Check, before the work, that ``paths`` are writable UTF-8 files and hold every section of ``names``.
+
+    Raises
+    ------
+    ValueError
+        One line naming the file and what is wrong or missing.
+    """
+    paths = [Path(paths)] if isinstance(paths, (str, Path)) else [Path(p) for p in paths]
+    texts = []
+    for path in paths:
+        try:
+            texts.append(path.read_text(encoding="utf-8"))
+        except FileNotFoundError:
+            raise ValueError(f"--readme {path}: no such file") from None
+        except IsADirectoryError:
+            raise ValueError(f"--readme {path} is a folder, not a Markdown file") from None
+        except UnicodeDecodeError:
+            raise ValueError(f"--readme {path} is not UTF-8 text") from None
+        except OSError as err:
+            raise ValueError(f"--readme {path}: cannot read it ({err.strerror})") from None
+        if not os.access(path, os.W_OK):
+            raise ValueError(f"--readme {path} is not writable")
+    for name in names:
+        if not any(_pattern(name).search(text) for text in texts):
+            raise ValueError(f"--readme {', '.join(map(str, paths))}: no section <!-- BEGIN {name} --> ... "
+                             f"<!-- END {name} --> (grep -rn 'BEGIN {name}' README.md docs/)")
 
 
 def replace_section(path: str | Path, name: str, body: str) -> None:

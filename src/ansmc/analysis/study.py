@@ -11,7 +11,6 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from typing import Any, Callable, Mapping, Sequence
 
@@ -19,6 +18,7 @@ from ansmc.analysis.metrics import PAPER_TABLE_III, summary
 from ansmc.analysis.table3 import LABELS
 from ansmc.controllers import CONTROLLER_NAMES, with_overrides
 from ansmc.geometry import Geometry
+from ansmc.interrupts import process_pool
 from ansmc.sim.closed_loop import simulate
 from ansmc.sim.scenario import Scenario
 
@@ -102,7 +102,7 @@ def run_cases(geom: Geometry, cases: Sequence[Case], processes: int | None = Non
     for _, case, name in tasks:
         case.build(name).check_workspace(geom)
     out: dict[str, dict[str, dict[str, Any]]] = {case.label: {} for case in cases}
-    with ProcessPoolExecutor(max_workers=processes or os.cpu_count()) as pool:
+    with process_pool(processes or os.cpu_count()) as pool:
         for k, ((_, case, name), result) in enumerate(zip(tasks, pool.map(_run_one, tasks))):
             out[case.label][name] = result
             if progress is not None:

@@ -8,6 +8,7 @@ import time
 from pathlib import Path
 
 from ansmc.geometry import Geometry
+from ansmc.outputs import output_folder
 
 from .spec import PRECISIONS
 
@@ -20,10 +21,12 @@ def _run(args: argparse.Namespace) -> int:
     geom = Geometry.table_i() if args.geometry is None else Geometry.from_toml(args.geometry)
     reals = PRECISIONS if args.real == "both" else (args.real,)
     start = time.perf_counter()
-    for real in reals:
-        folder = generate(geom, args.out, real)
-        print(f"wrote {folder}/: {' '.join(sorted(p.name for p in folder.iterdir()))}")
     root = Path(args.out) / geom.name
+    # keep: a --real double run leaves the float sources of an earlier run in place
+    with output_folder(root, "codegen", {"geometry": args.geometry}, keep=True) as stage:
+        for real in reals:
+            folder = generate(geom, stage.parent, real)
+            print(f"wrote {root / real}/: {' '.join(sorted(p.name for p in folder.iterdir()))}")
     shared = sorted(p.name for p in root.iterdir() if p.is_file())
     print(f"wrote {root}/: {' '.join(shared)}")
     print(f"generated {geom.name} ({', '.join(reals)}) in {time.perf_counter() - start:.2f} s", file=sys.stderr)

@@ -11,14 +11,15 @@ and in whatever order; rows come back sorted by run id.
 from __future__ import annotations
 
 import os
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import as_completed
 from typing import Any, Callable, Sequence
 
 from ansmc.geometry import Geometry
+from ansmc.interrupts import Interrupted, SweepInterrupted, process_pool
 from ansmc.sweep.loop import LoopLibrary, library_for, run_one
 from ansmc.sweep.params import RunParams
 
-__all__ = ["run_batch", "execute", "ENGINES"]
+__all__ = ["ENGINES", "execute", "run_batch"]
 
 #: ``local``: concurrent.futures processes; ``dask``: a Dask distributed LocalCluster,
 #: or the scheduler at an address.
@@ -68,15 +69,18 @@ def execute(geom: Geometry, runs: Sequence[RunParams], engine: str = "local", wo
         if progress is not None:
             progress(len(rows) / len(runs))
 
-    if engine == "dask":
-        _run_dask(libraries, batches, workers, scheduler, collect)
-    elif workers == 1:
-        for batch in batches:
-            collect(run_batch(libraries, batch))
-    else:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            for future in as_completed([pool.submit(run_batch, libraries, b) for b in batches]):
-                collect(future.result())
+    try:
+        if engine == "dask":
+            _run_dask(libraries, batches, workers, scheduler, collect)
+        elif workers == 1:
+            for batch in batches:
+                collect(run_batch(libraries, batch))
+        else:
+            with process_pool(workers) as pool:
+                for future in as_completed([pool.submit(run_batch, libraries, b) for b in batches]):
+                    collect(future.result())
+    except Interrupted as err:
+        raise SweepInterrupted(err.signum, sorted(rows, key=lambda row: row["run"])) from None
     return sorted(rows, key=lambda row: row["run"])
 
 

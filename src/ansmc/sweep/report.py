@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import os
 import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
 
 from ansmc.geometry import Geometry
+from ansmc.interrupts import SweepInterrupted
 from ansmc.sweep.execute import execute
 from ansmc.sweep.figures import heat_maps
 from ansmc.sweep.loop import CRITERION
@@ -28,15 +30,35 @@ def run_sweep(geom: Geometry, study: Study, n_runs: int, out: Path, engine: str 
               workers: int | None = None, scheduler: str | None = None,
               progress: Callable[[float], None] | None = None) -> SweepOutput:
     """Run ``n_runs`` of ``study`` and write ``out/runs.parquet`` (or .csv), ``summary.json``,
-    ``summary.md`` and the heat maps (when the study has two grid axes)."""
-    import os
+    ``summary.md`` and the heat maps (when the study has two grid axes).
 
+    Raises
+    ------
+    SweepInterrupted
+        On SIGINT or SIGTERM; the runs finished so far are written first, with ``partial`` in the
+        summary, and the exception's ``output`` is their :class:`SweepOutput` (None when no run
+        had finished).
+    """
     runs = study.runs(n_runs)
     start = time.perf_counter()
-    rows = execute(geom, runs, engine=engine, workers=workers, scheduler=scheduler, progress=progress)
-    wall = time.perf_counter() - start
+    try:
+        rows = execute(geom, runs, engine=engine, workers=workers, scheduler=scheduler, progress=progress)
+    except SweepInterrupted as err:
+        if err.rows:
+            try:
+                err.output = _write(err.rows, study, time.perf_counter() - start, engine, workers, scheduler,
+                                    Path(out), {"finished": len(err.rows), "requested": len(runs)})
+            except (KeyError, IndexError, ValueError):  # too few runs for a summary (no nominal run yet)
+                err.output = None
+        raise
+    return _write(rows, study, time.perf_counter() - start, engine, workers, scheduler, Path(out), None)
+
+
+def _write(rows: list[dict[str, Any]], study: Study, wall: float, engine: str, workers: int | None,
+           scheduler: str | None, out: Path, partial: dict[str, int] | None) -> SweepOutput:
     summary = summarize(rows, study, wall, "dask" if scheduler else engine, workers or os.cpu_count() or 1)
-    out = Path(out)
+    if partial:
+        summary["partial"] = partial
     files = [write_table(rows, out), write_summary(summary, out)]
     if len(study.axes) >= 2:
         axes = (study.axes[0], study.axes[1])
@@ -120,6 +142,9 @@ def markdown(summary: dict[str, Any], figures: list[str], figure_dir: str = "",
         "paper's point (δ = 0.1, disturbance 1×) through tolerated levels only. Stability criterion: "
         f"{CRITERION}.",
         "",
+        *([f"**Partial**: interrupted after {summary['partial']['finished']} of "
+           f"{summary['partial']['requested']} runs; the figures cover the finished runs only.", ""]
+          if summary.get("partial") else []),
         f"{summary['runs']} runs in {summary['wall_time']:.1f} s ({summary['runs_per_second']:.1f} runs/s, "
         f"{summary['engine']} engine, {summary['workers']} workers) on {m}, {summary['date']}.",
     ]

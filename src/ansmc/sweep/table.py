@@ -9,7 +9,6 @@ disturbance (:func:`tolerance`).
 from __future__ import annotations
 
 import csv
-import json
 import math
 from datetime import datetime, timezone
 from pathlib import Path
@@ -18,6 +17,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from ansmc.bench import machine
+from ansmc.outputs import write_json
 from ansmc.sweep.loop import CRITERION
 from ansmc.sweep.params import RunParams, Study
 
@@ -160,25 +160,6 @@ def summarize(rows: Sequence[dict[str, Any]], study: Study, wall_time: float, en
 
 
 def write_summary(summary: dict[str, Any], out: Path) -> Path:
-    path = out / "summary.json"
-    path.write_text(json.dumps(_finite(summary), indent=2, allow_nan=False, default=_json_default) + "\n")
-    return path
+    return write_json(out / "summary.json", summary)
 
 
-def _finite(value: Any) -> Any:
-    """NaN and infinities as None (JSON has neither)."""
-    if isinstance(value, dict):
-        return {k: _finite(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_finite(v) for v in value]
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
-
-
-def _json_default(value: Any) -> Any:
-    if isinstance(value, (np.integer,)):
-        return int(value)
-    if isinstance(value, (np.floating,)):
-        return float(value)
-    raise TypeError(type(value))

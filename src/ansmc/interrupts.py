@@ -1,0 +1,103 @@
+"""Ctrl-C and SIGTERM: one exception for both, deferred around critical sections.
+
+:func:`install` (called by :func:`ansmc.cli.main`) makes SIGINT and SIGTERM raise
+:class:`Interrupted` in the main thread, so ``finally`` blocks and context
+managers clean up (staging folders, worker processes) and the CLI exits with
+128 + the signal number (130, 143). :func:`deferred_signals` holds a signal
+back until a short critical section (the switch of an output folder) is done.
+Worker processes of :func:`process_pool` call :func:`worker_signals`: they
+ignore SIGINT (the terminal sends it to the whole process group; the parent
+decides) and die on SIGTERM, which the parent sends when it stops them on any
+exception, so no worker outlives the command.
+"""
+
+from __future__ import annotations
+
+import signal
+import threading
+from concurrent.futures import ProcessPoolExecutor
+from contextlib import contextmanager
+from types import FrameType
+from typing import Any, Iterator
+
+__all__ = ["Interrupted", "SweepInterrupted", "deferred_signals", "install", "process_pool", "worker_signals"]
+
+_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+
+class Interrupted(KeyboardInterrupt):
+    """SIGINT or SIGTERM arrived; ``signum`` says which, ``exit_code`` is 128 + signum."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
+
+    @property
+    def exit_code(self) -> int:
+        return 128 + self.signum
+
+
+class SweepInterrupted(Interrupted):
+    """A sweep stopped by SIGINT or SIGTERM: ``rows`` are the runs finished so far (sorted by run
+    id); :func:`ansmc.sweep.run_sweep` sets ``output`` once it has written them as a partial result."""
+
+    def __init__(self, signum: int, rows: list[dict[str, Any]]) -> None:
+        super().__init__(signum)
+        self.rows = rows
+        self.output: Any = None
+
+
+def _raise(signum: int, frame: FrameType | None) -> None:
+    raise Interrupted(signum)
+
+
+def install() -> None:
+    """Make SIGINT and SIGTERM raise :class:`Interrupted` (main thread only; elsewhere a no-op)."""
+    if threading.current_thread() is threading.main_thread():
+        for sig in _SIGNALS:
+            signal.signal(sig, _raise)
+
+
+@contextmanager
+def deferred_signals() -> Iterator[None]:
+    """Hold SIGINT and SIGTERM during the block, then raise :class:`Interrupted` for the first one."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    pending: list[int] = []
+    previous = {sig: signal.signal(sig, lambda signum, frame: pending.append(signum)) for sig in _SIGNALS}
+    try:
+        yield
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+    if pending:
+        raise Interrupted(pending[0])
+
+
+def worker_signals() -> None:
+    """Initializer of worker processes: ignore SIGINT, terminate on SIGTERM."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
+@contextmanager
+def process_pool(max_workers: int | None = None) -> Iterator[ProcessPoolExecutor]:
+    """A process pool whose workers leave with the block: on any exception (an interrupt
+    included) the tasks not started are cancelled and the workers terminated at once, instead
+    of waiting for the running tasks as ``with ProcessPoolExecutor()`` does."""
+    pool = ProcessPoolExecutor(max_workers=max_workers, initializer=worker_signals)
+    try:
+        yield pool
+    except BaseException:
+        processes = list((pool._processes or {}).values())
+        pool.shutdown(wait=False, cancel_futures=True)
+        for process in processes:
+            process.terminate()
+        for process in processes:
+            process.join(timeout=2.0)
+            if process.is_alive():
+                process.kill()
+                process.join()
+        raise
+    pool.shutdown()

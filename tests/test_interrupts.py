@@ -1,0 +1,155 @@
+"""Ctrl-C and SIGTERM with real signals at random moments: every command stops within a
+second or so with one line and exit 130/143, and leaves the complete old or the complete new
+output, no staging folder, no live worker process.
+
+``test_random_interrupts`` is the stress test: ``ANSMC_INTERRUPTS`` interrupts (default 24,
+about two minutes; the acceptance run of issue 14 used 200) over ``generate``,
+``reproduce`` and ``sweep`` into folders that hold an earlier output.
+"""
+
+from __future__ import annotations
+
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from ansmc.outputs import MARK, _listing, file_digest, read_mark
+
+ROOT = Path(__file__).resolve().parents[1]
+TABLE_I = ROOT / "examples" / "geometries" / "table_i.toml"
+ENV = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")])}
+
+COMMANDS = {
+    "generate": ["generate", "--geometry", str(TABLE_I)],
+    "reproduce": ["reproduce", "--backend", "c", "--mode", "sampled"],
+    "sweep": ["sweep", "--preset", "quick", "--runs", "24", "--workers", "2"],
+}
+
+
+def start(args: list[str], cwd: Path) -> subprocess.Popen[str]:
+    """``python -m ansmc ARGS`` in its own session (so its workers can be found afterwards)."""
+    return subprocess.Popen([sys.executable, "-m", "ansmc", *args], cwd=cwd, env=ENV, text=True,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True)
+
+
+def group_alive(pgid: int) -> bool:
+    try:
+        os.killpg(pgid, 0)
+    except ProcessLookupError:
+        return False
+    return True
+
+
+def assert_complete(out: Path) -> None:
+    """``out`` holds exactly the files its mark lists, each with its recorded hash, and its
+    parent folder holds no staging folder."""
+    mark = read_mark(out)
+    assert mark is not None, f"{out} has no mark"
+    assert _listing(out)[0] == sorted(mark["files"]), f"{out} is not one run's complete output"
+    for rel, entry in mark["files"].items():
+        assert file_digest(out / rel) == entry["sha256"], f"{out / rel} differs from its mark"
+    assert sorted(p.name for p in out.parent.iterdir()) == [out.name], f"stray files beside {out}"
+
+
+def interrupt(args: list[str], cwd: Path, after: float, sig: signal.Signals) -> tuple[int, str, float]:
+    """Run, send ``sig`` after ``after`` s (SIGINT to the process group, as a terminal does;
+    SIGTERM to the process only, as ``kill`` does); returns exit code, stderr, seconds to stop."""
+    proc = start(args, cwd)
+    time.sleep(after)
+    sent = time.perf_counter()
+    try:
+        if sig == signal.SIGINT:
+            os.killpg(proc.pid, sig)
+        else:
+            proc.send_signal(sig)
+    except ProcessLookupError:
+        pass
+    try:
+        _, err = proc.communicate(timeout=30)
+    finally:
+        if proc.poll() is None:  # pragma: no cover - the assertions below fail first
+            os.killpg(proc.pid, signal.SIGKILL)
+    stopped = time.perf_counter() - sent
+    deadline = time.perf_counter() + 5.0
+    while group_alive(proc.pid) and time.perf_counter() < deadline:
+        time.sleep(0.05)
+    assert not group_alive(proc.pid), f"worker processes of {args[0]} outlived it"
+    return proc.returncode, err, stopped
+
+
+def check_one(name: str, out: Path, after: float, sig: signal.Signals) -> str:
+    code, err, stopped = interrupt([*COMMANDS[name], "--out", str(out)], out.parent.parent, after, sig)
+    lines = err.strip().splitlines()
+    assert "Traceback" not in err, err
+    if code == 0:
+        outcome = "finished"
+    else:
+        assert code == 128 + sig, (code, err)
+        assert lines[-1].startswith(f"ansmc {name}: interrupted"), err
+        assert stopped < 3.0, f"{name} took {stopped:.1f} s to stop"
+        outcome = "interrupted"
+    assert_complete(out)
+    return outcome
+
+
+@pytest.fixture(scope="module")
+def earlier(tmp_path_factory: pytest.TempPathFactory) -> dict[str, tuple[Path, float]]:
+    """One uninterrupted run of each command into its folder: the earlier output, and its duration."""
+    base = tmp_path_factory.mktemp("interrupts")
+    made = {}
+    for name, args in COMMANDS.items():
+        out = base / name / "out"
+        out.parent.mkdir()
+        begin = time.perf_counter()
+        proc = start([*args, "--out", str(out)], base)
+        _, err = proc.communicate(timeout=600)
+        assert proc.returncode == 0, err
+        made[name] = (out, time.perf_counter() - begin)
+        assert_complete(out)
+    return made
+
+
+@pytest.mark.parametrize("name", sorted(COMMANDS))
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_interrupt_midway(earlier: dict[str, tuple[Path, float]], name: str, sig: signal.Signals) -> None:
+    out, duration = earlier[name]
+    assert check_one(name, out, 0.5 * duration, sig) == "interrupted"
+
+
+def test_an_interrupted_sweep_keeps_its_finished_runs(earlier: dict[str, tuple[Path, float]]) -> None:
+    import json
+
+    out, duration = earlier["sweep"]
+    proc = start([*COMMANDS["sweep"][:-4], "--runs", "400", "--workers", "2", "--out", str(out)], out.parent.parent)
+    summary = out / "summary.json"
+    first = json.loads(summary.read_text())["runs"]
+    time.sleep(duration + 4.0)  # the libraries are cached: runs are under way
+    os.killpg(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=30)
+    assert proc.returncode == 130 and "kept the" in err.strip().splitlines()[-1], err
+    data = json.loads(summary.read_text())
+    assert data["partial"]["requested"] == 400 and data["partial"]["finished"] == data["runs"] < 400
+    assert data["runs"] != first or data["partial"]
+    assert "**Partial**" in (out / "summary.md").read_text()
+    assert_complete(out)
+
+
+@pytest.mark.slow
+def test_random_interrupts(earlier: dict[str, tuple[Path, float]]) -> None:
+    count = int(os.environ.get("ANSMC_INTERRUPTS", "24"))
+    rng = random.Random(14)
+    outcomes: dict[str, int] = {}
+    for k in range(count):
+        name = sorted(COMMANDS)[k % len(COMMANDS)]
+        out, duration = earlier[name]
+        sig = rng.choice([signal.SIGINT, signal.SIGTERM])
+        outcome = check_one(name, out, rng.uniform(0.0, 1.1 * duration), sig)
+        outcomes[f"{name} {outcome}"] = outcomes.get(f"{name} {outcome}", 0) + 1
+    print(f"{count} interrupts: {outcomes}")
+    assert sum(v for k, v in outcomes.items() if "interrupted" in k) >= count // 2
