@@ -89,17 +89,21 @@ def test_folders_holding_the_working_directory_are_refused(sandbox: Path) -> Non
     assert snapshot(sandbox) == before
 
 
-def test_a_file_added_by_the_user_or_an_edited_output_blocks_the_replacement(tmp_path: Path) -> None:
+def test_a_file_added_by_the_user_blocks_the_replacement_or_is_carried_over(tmp_path: Path) -> None:
     target = tmp_path / "out"
     with output_folder(target, "sweep") as stage:
         write_two(stage, "old")
     (target / "deep" / "mine.txt").write_text("user")
     with pytest.raises(OutputError, match="did not write.*deep/mine.txt"):
         check_destination(target, "sweep")
-    (target / "deep" / "mine.txt").unlink()
-    (target / "a.txt").write_text("edited by hand")
-    with pytest.raises(OutputError, match="a.txt changed since ansmc wrote it"):
-        check_destination(target, "sweep")
+    with output_folder(target, "sweep", foreign="carry") as stage:  # derive and codegen
+        (stage / "a.txt").write_text("new")
+    assert (target / "deep" / "mine.txt").read_text() == "user" and (target / "a.txt").read_text() == "new"
+    assert not (target / "deep" / "b.txt").exists()  # the run's own earlier file, no longer produced
+    assert "deep/mine.txt" not in read_mark(target)["files"]  # still the user's, carried again next time
+    with output_folder(target, "sweep", foreign="carry") as stage:
+        pass
+    assert (target / "deep" / "mine.txt").read_text() == "user"
 
 
 def test_a_failed_run_keeps_the_previous_output(tmp_path: Path) -> None:

@@ -53,7 +53,7 @@ def _cmd_derive(args: argparse.Namespace) -> int:
     geom = _geometry(args.geometry)
     start = time.perf_counter()
     folder = Path(args.out) / geom.name
-    with output_folder(folder, "derive", {"geometry": args.geometry}) as stage:
+    with output_folder(folder, "derive", {"geometry": args.geometry}, foreign="carry") as stage:
         _say(f"deriving {geom.name} (SymPy derivation, skew-symmetry proof, CasADi functions) ...")
         write_record(geom, stage.parent)
     _say(f"wrote {folder}/ in {time.perf_counter() - start:.1f} s")

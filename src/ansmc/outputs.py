@@ -6,9 +6,10 @@ Every command that writes a folder (``derive``, ``codegen``, ``generate``,
 
 * it writes only into a folder that does not exist yet, an empty one, or one that
   holds the mark :data:`MARK` of earlier ansmc runs and nothing the mark does not
-  list (nor an edited copy of a file it replaces); any other folder is refused
-  with :class:`OutputError`, never emptied. Files other commands wrote there
-  (``report`` beside ``reproduce``) and nested output folders are kept;
+  list; any other folder is refused with :class:`OutputError`, never emptied.
+  The files the mark lists are ansmc's: those of the same command are replaced,
+  those of other commands (``report`` beside ``reproduce``) and nested output
+  folders are kept;
 * the new output is written into a staging folder next to the destination
   (``.<name>.ansmc-stage-<pid>-*``) and switched in with one atomic exchange of
   the two directories (Linux ``renameat2(RENAME_EXCHANGE)``; elsewhere two
@@ -136,9 +137,10 @@ def _own(mark: dict[str, Any], command: str) -> set[str]:
             if isinstance(entry, dict) and _compatible(runs.get(entry.get("run"), {}).get("command", ""), command)}
 
 
-def check_destination(target: str | Path, command: str, keep: bool = False) -> None:
-    """Refuse a destination that is not ours to replace (see the module docstring); with ``keep``
-    (the files of the folder are all carried over) files ansmc did not write are allowed.
+def check_destination(target: str | Path, command: str, foreign: str = "refuse") -> None:
+    """Refuse a destination that is not ours to replace (see the module docstring); with
+    ``foreign="carry"`` files of a marked folder that ansmc did not write are allowed (they are
+    carried over into the new output).
 
     Raises
     ------
@@ -168,15 +170,10 @@ def check_destination(target: str | Path, command: str, keep: bool = False) -> N
         raise OutputError(f"--out {target} is not empty and was not written by ansmc (no {MARK}); "
                           "nothing was changed: choose a new or empty folder")
     files, _ = _listing(target)
-    foreign = [rel for rel in files if rel not in mark["files"]]
-    if foreign and not keep:
-        raise OutputError(f"--out {target} holds files ansmc did not write ({_few(foreign)}); nothing was "
+    unknown = [rel for rel in files if rel not in mark["files"]]
+    if unknown and foreign != "carry":
+        raise OutputError(f"--out {target} holds files ansmc did not write ({_few(unknown)}); nothing was "
                           "changed: move them out or choose another --out")
-    edited = [rel for rel in sorted(_own(mark, command)) if (target / rel).is_file()
-              and file_digest(target / rel) != mark["files"][rel].get("sha256")]
-    if edited:
-        raise OutputError(f"--out {target}: {_few(edited)} changed since ansmc wrote it; nothing was changed: "
-                          "move the edited files out or choose another --out")
 
 
 def _few(names: list[str]) -> str:
@@ -251,12 +248,15 @@ def _inputs(inputs: Mapping[str, str | Path | None]) -> dict[str, Any]:
 
 
 def _write_mark(stage: Path, command: str, inputs: dict[str, Any], options: dict[str, Any],
-                previous: dict[str, Any] | None) -> None:
+                previous: dict[str, Any] | None, unlisted: dict[str, str]) -> None:
+    """The mark of ``stage``; files carried over unlisted and unchanged stay unlisted (not ours)."""
     run = _run_id(command, inputs, options)
     old = previous["files"] if previous else {}
     files = {}
     for rel in _listing(stage)[0]:
         digest = file_digest(stage / rel)
+        if unlisted.get(rel) == digest:
+            continue
         kept = old.get(rel)
         same = isinstance(kept, dict) and kept.get("sha256") == digest and "run" in kept
         files[rel] = {"sha256": digest, "run": kept["run"] if same else run}
@@ -271,16 +271,21 @@ def _write_mark(stage: Path, command: str, inputs: dict[str, Any], options: dict
     (stage / MARK).write_text(json.dumps(mark, indent=2, sort_keys=True) + "\n", encoding="utf-8")
 
 
-def _carry_over(target: Path, stage: Path, mark: dict[str, Any], command: str, keep: bool) -> None:
+def _carry_over(target: Path, stage: Path, mark: dict[str, Any], command: str, keep: bool) -> dict[str, str]:
     """Copy into ``stage`` what this run does not replace: the files other commands wrote into the
-    folder, nested output folders, and with ``keep`` this command's own earlier files."""
+    folder, nested output folders, files the mark does not list (``foreign="carry"``), and with
+    ``keep`` this command's own earlier files. Returns the unlisted files with their hashes."""
     files, nested = _listing(target)
     own = set() if keep else _own(mark, command)
+    unlisted = {}
     for rel in [f for f in files if f not in own]:
         (stage / rel).parent.mkdir(parents=True, exist_ok=True)
         shutil.copy2(target / rel, stage / rel, follow_symlinks=False)
+        if rel not in mark["files"]:
+            unlisted[rel] = file_digest(stage / rel)
     for rel in nested:
         shutil.copytree(target / rel, stage / rel, symlinks=True)
+    return unlisted
 
 
 @contextmanager
@@ -295,7 +300,7 @@ def _locked(parent: Path) -> Iterator[None]:
 
 @contextmanager
 def output_folder(target: str | Path, command: str, inputs: Mapping[str, str | Path | None] | None = None,
-                  options: Mapping[str, Any] | None = None, keep: bool = False,
+                  options: Mapping[str, Any] | None = None, keep: bool = False, foreign: str = "refuse",
                   required_bytes: int = 64 * 2**20) -> Iterator[Path]:
     """Stage a command's output and switch it in when the block finishes without an exception.
 
@@ -314,6 +319,10 @@ def output_folder(target: str | Path, command: str, inputs: Mapping[str, str | P
         that update part of their folder (``codegen --real double``). By default the files this
         command wrote earlier are replaced; files of other commands and nested output folders
         (with their own mark) are always carried over.
+    foreign : {"refuse", "carry"}
+        What to do with files in a marked folder that its mark does not list: refuse the folder
+        (default), or carry them over. ``derive`` and ``codegen`` carry them: their folders are
+        committed, and a file another branch generated before marks existed is kept, not lost.
     required_bytes : int
         Free space needed on the destination's disk, checked before the work.
 
@@ -329,7 +338,7 @@ def output_folder(target: str | Path, command: str, inputs: Mapping[str, str | P
         or its disk is too full; at the switch, when another process made it not ours meanwhile.
     """
     target = Path(target)
-    check_destination(target, command, keep)
+    check_destination(target, command, foreign)
     parent = target.absolute().parent
     _make_parents(parent, target)
     _check_space(parent, target, required_bytes)
@@ -344,12 +353,11 @@ def output_folder(target: str | Path, command: str, inputs: Mapping[str, str | P
     try:
         previous = read_mark(target) if target.is_dir() else None
         stage.mkdir()
-        if previous is not None:
-            _carry_over(target, stage, previous, command, keep)
+        unlisted = _carry_over(target, stage, previous, command, keep) if previous is not None else {}
         yield stage
-        _write_mark(stage, command, described, settings, previous)
+        _write_mark(stage, command, described, settings, previous, unlisted)
         with deferred_signals(), _locked(parent):
-            check_destination(target, command, keep)
+            check_destination(target, command, foreign)
             if target.exists():
                 if not _exchange(stage, target):
                     os.rename(target, container / ".previous")

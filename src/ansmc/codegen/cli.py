@@ -23,7 +23,7 @@ def _run(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     root = Path(args.out) / geom.name
     # keep: a --real double run leaves the float sources of an earlier run in place
-    with output_folder(root, "codegen", {"geometry": args.geometry}, keep=True) as stage:
+    with output_folder(root, "codegen", {"geometry": args.geometry}, keep=True, foreign="carry") as stage:
         for real in reals:
             folder = generate(geom, stage.parent, real)
             print(f"wrote {root / real}/: {' '.join(sorted(p.name for p in folder.iterdir()))}")
