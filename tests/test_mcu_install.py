@@ -16,7 +16,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def _python(prefix: Path, cwd: Path, *args: str) -> subprocess.CompletedProcess[str]:
-    env = {**os.environ, "PYTHONPATH": str(prefix), "XDG_CACHE_HOME": str(cwd / "cache")}
+    env = {**os.environ, "PYTHONPATH": str(prefix), "ANSMC_CACHE": str(cwd / "cache")}
     return subprocess.run([sys.executable, *args], cwd=cwd, env=env, capture_output=True, text=True, check=False)
 
 
@@ -43,5 +43,6 @@ def test_mcu_runs_from_an_installed_wheel(tmp_path: Path) -> None:
                   "--precision", "float", "--steps", "50")
     assert ran.returncode == 0, ran.stderr[-3000:]
     assert '"bit_identical": true' in ran.stdout
-    assert (tmp_path / "cache" / "ansmc" / "mcu" / "build" / "m4f" / "ansmc_itsm_float.log").is_file()
+    (work,) = (tmp_path / "cache" / "mcu").glob("table_i-*")
+    assert (work / "build" / "m4f" / "ansmc_itsm_float.log").is_file()
     assert not (prefix / "ansmc" / "_firmware" / "build").exists()

@@ -106,7 +106,7 @@ def register_cli(subparsers: argparse._SubParsersAction) -> argparse.ArgumentPar
     p.add_argument("--readme", metavar="FILE", help="also replace the mcu section of FILE (docs/firmware.md)")
     p.add_argument("--work", metavar="DIR", default=None,
                    help="folder to build in (default: firmware/ of a checkout for the paper's robot, else "
-                        "~/.cache/ansmc/mcu)")
+                        "~/.cache/ansmc/mcu/<robot>)")
     p.add_argument("--write-sources", action="store_true",
                    help="only (re)write gen/ (reference, plant, scenario constants) and exit")
     p.set_defaults(run=_run_cli)

@@ -5,7 +5,7 @@ it is package data, ``ansmc/_firmware`` (a link to ``firmware/`` in the checkout
 the wheel copies). A build of the paper's robot in a writable checkout runs in place, as
 ``make -C firmware`` does; any other build (another robot, an installed package) runs in a
 work folder that holds a copy of the sources (the Makefile, ``src/``, ``include/``,
-``port/``), the robot's rendered ``gen/`` and its ``build/``.
+``port/``), the robot's generated C, its rendered ``gen/`` and its ``build/``.
 """
 
 from __future__ import annotations
@@ -13,6 +13,8 @@ from __future__ import annotations
 import os
 import shutil
 from pathlib import Path
+
+from ansmc.runtime import cache_dir
 
 __all__ = ["firmware_dir", "SOURCE_PARTS", "work_folder"]
 
@@ -31,17 +33,21 @@ def _writable(folder: Path) -> bool:
     return os.access(folder, os.W_OK) and os.access(folder / "gen", os.W_OK)
 
 
-def work_folder(work: str | Path | None, in_place: bool) -> Path:
+def work_folder(work: str | Path | None, in_place: bool, robot: str = "table_i") -> Path:
     """The folder the build runs in.
 
     Parameters
     ----------
     work : str or Path, optional
         A work folder (created; the sources are copied into it). Default: the firmware
-        folder itself when ``in_place`` and it is writable, else ``~/.cache/ansmc/mcu``
-        (``$XDG_CACHE_HOME`` if set).
+        folder itself when ``in_place`` and it is writable, else
+        ``<cache>/mcu/<robot>``, the project's cache (:func:`ansmc.runtime.cache_dir`:
+        ``$ANSMC_CACHE``, else ``~/.cache/ansmc``).
     in_place : bool
         The build is the one the firmware folder's ``gen/`` holds (the paper's robot).
+    robot : str
+        A name for the robot unique to its geometry (one work folder per robot, so that no
+        build reuses another robot's objects).
 
     Raises
     ------
@@ -52,8 +58,7 @@ def work_folder(work: str | Path | None, in_place: bool) -> Path:
     if work is None and in_place and _writable(source):
         return source
     if work is None:
-        cache = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
-        work = cache / "ansmc" / "mcu"
+        work = cache_dir() / "mcu" / robot
     folder = Path(work)
     if folder.resolve() == source:
         return source

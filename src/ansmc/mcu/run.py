@@ -274,7 +274,7 @@ def run(targets: Sequence[str | Target] | None = None, controllers: Sequence[str
         Render ``gen/`` first (unchanged files are not touched).
     work : str or Path, optional
         The folder to build in (:func:`~ansmc.mcu.files.work_folder`); default the firmware
-        folder for the paper's robot in a writable checkout, else ``~/.cache/ansmc/mcu``.
+        folder for the paper's robot in a writable checkout, else ``~/.cache/ansmc/mcu/<robot>``.
     geometry : Geometry, optional
         The robot (default the paper's Table I). Its C is generated into the work folder
         unless ``generated`` holds it.
@@ -308,7 +308,7 @@ def run(targets: Sequence[str | Target] | None = None, controllers: Sequence[str
     start = time.perf_counter()
     geom = Geometry.table_i() if geometry is None else geometry
     paper = geometry is None and generated is None
-    folder = work_folder(work, in_place=paper)
+    folder = work_folder(work, in_place=paper, robot=f"{geom.name}-{geom.content_hash[:12]}")
     gen_c: Path | None = None if generated is None else Path(generated)
     if gen_c is None and (not paper or folder != firmware_dir()):
         from ansmc.codegen.generate import generate
