@@ -33,7 +33,7 @@ __all__ = [
     "KinematicsError", "UnreachablePoseError", "SingularPoseError", "FKConvergenceError",
     "SERIAL_THRESHOLD", "PARALLEL_THRESHOLD",
     "Leg", "leg_ik", "leg_angles", "leg_rates", "leg_accelerations",
-    "ik", "fk", "jacobian_matrices", "velocity_map", "joint_rates", "joint_accelerations",
+    "ik", "fk", "fk_batch", "jacobian_matrices", "velocity_map", "joint_rates", "joint_accelerations",
     "serial_measure", "parallel_measure", "check_pose", "singularity_problem", "check_path", "sample_workspace",
     "wrap_angle",
 ]
@@ -444,3 +444,42 @@ def sample_workspace(geom: Geometry, n: int, rng: np.random.Generator,
         if len(poses) == n:
             return np.array(poses)
     raise KinematicsError(f"fewer than {n} valid poses found within {half_width} of home")
+
+
+def fk_batch(geom: Geometry, theta_a: np.ndarray, X_guess: np.ndarray | None = None,
+             tol: float = 1e-12, iterations: int = 12) -> np.ndarray:
+    """Forward kinematics of many samples at once, (n, 3).
+
+    Newton's iteration of :func:`fk` run on every sample together from one guess
+    (default home; a path near home converges in a few steps); samples that do
+    not converge then go through :func:`fk` one by one, each warm-started from
+    the previous sample's pose.
+
+    Parameters
+    ----------
+    theta_a : array_like, shape (n, 3)
+        Active joint angles, rad.
+    X_guess : array_like, shape (3,), optional
+
+    Raises
+    ------
+    FKConvergenceError
+        If a sample does not converge from its warm start either.
+    """
+    theta_a = np.asarray(theta_a, dtype=float)
+    X = np.tile(_as_pose(geom.home if X_guess is None else X_guess, "X_guess"), (theta_a.shape[0], 1))
+    done = np.zeros(theta_a.shape[0], dtype=bool)
+    with np.errstate(invalid="ignore"):
+        for _ in range(iterations):
+            legs = _legs(geom, X)
+            if any(np.any(np.abs(leg.cos_p) > 1.0) for leg in legs):
+                break
+            residual = wrap_angle(theta_a - np.stack([leg_angles(np, leg)[0] for leg in legs], axis=-1))
+            done = np.max(np.abs(residual), axis=-1) < tol
+            if done.all():
+                return X
+            A, B = jacobian_matrices(geom, X)
+            X = X + np.linalg.solve(B, A @ residual[..., None])[..., 0]
+    for k in np.flatnonzero(~done):
+        X[k] = fk(geom, theta_a[k], X[k - 1] if k else X_guess)
+    return X

@@ -1,0 +1,213 @@
+"""Joint logs: the file format, and the signals identification needs from them.
+
+Log file: CSV (a header line, comma-separated) or Parquet (by the file
+extension ``.csv`` / ``.parquet``), one row per sample at a constant sample time:
+
+| column | unit | required |
+|---|---|---|
+| ``t`` | s | yes |
+| ``theta_a1``, ``theta_a2``, ``theta_a3`` | rad (active joint angles) | yes |
+| ``tau_a1``, ``tau_a2``, ``tau_a3`` | N m (measured joint torques) | yes |
+| ``dtheta_a1..3`` | rad/s | no |
+| ``ddtheta_a1..3`` | rad/s^2 | no |
+
+Missing rates and accelerations are estimated by a zero-phase filter
+(:class:`FilterOptions`): the unwrapped angles go through a Butterworth
+low-pass run forwards and backwards (``scipy.signal.filtfilt``), then central
+differences (``numpy.gradient``) give the rates and, once more, the
+accelerations. The torques go through the same filter (so both sides of
+``tau = Y pi`` see the same filter), and the samples within ``trim`` seconds of
+either end, where filtfilt's edge transients live, are dropped.
+
+The logged torque of row k is the one applied from ``t_k`` to ``t_k+1`` (a drive's
+zero-order hold, as the PD loop of :mod:`ansmc.interop.mujoco_log` applies it); the
+central second difference at ``t_k`` sees the mean of rows k-1 and k, so with
+``FilterOptions.hold`` (default) that mean is what is fitted.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import scipy.signal
+
+from ansmc.geometry import Geometry, GeometryError
+from ansmc.kinematics import fk_batch, wrap_angle
+
+__all__ = ["MIN_SAMPLES", "JointLog", "FilterOptions", "Samples", "read_log", "write_log", "prepare", "LogError"]
+
+
+#: Fewest samples (3 joint equations each) left for the fit after trimming and decimation.
+MIN_SAMPLES = 20
+
+
+class LogError(GeometryError):
+    """A log file that cannot be read or used."""
+
+
+@dataclass(frozen=True)
+class JointLog:
+    """A log in memory: ``t`` (n,), the others (n, 3); rates and accelerations may be None."""
+
+    t: np.ndarray
+    theta_a: np.ndarray
+    tau: np.ndarray
+    dtheta_a: np.ndarray | None = None
+    ddtheta_a: np.ndarray | None = None
+
+
+@dataclass(frozen=True)
+class FilterOptions:
+    """Zero-phase Butterworth low-pass applied before differentiation.
+
+    Attributes
+    ----------
+    cutoff : float
+        Hz (default 10 Hz: 16 times the highest harmonic of the default excitation).
+    order : int
+        Of the Butterworth filter (run twice by filtfilt: the amplitude response is squared).
+    trim : float
+        s dropped at each end of the log.
+    hold : bool
+        The torques are held from one sample to the next (see the module docstring).
+    decimate : bool
+        Keep every k-th filtered sample, ``k = floor(rate / (4 cutoff))`` (25 at 1 kHz and
+        10 Hz): what the filter passes is kept, and the residuals of the fit are close
+        to uncorrelated, so the least-squares standard deviations are honest.
+    """
+
+    cutoff: float = 10.0
+    order: int = 4
+    trim: float = 0.5
+    hold: bool = True
+    decimate: bool = True
+
+
+@dataclass(frozen=True)
+class Samples:
+    """The signals of a log ready for the regressor: each (n, 3), ``t`` (n,)."""
+
+    t: np.ndarray
+    X: np.ndarray
+    theta_a: np.ndarray
+    dtheta_a: np.ndarray
+    ddtheta_a: np.ndarray
+    tau: np.ndarray
+
+    def select(self, mask: np.ndarray) -> "Samples":
+        """The samples where mask is true."""
+        return Samples(*(getattr(self, k)[mask] for k in ("t", "X", "theta_a", "dtheta_a", "ddtheta_a", "tau")))
+
+
+_REQUIRED = ("t", *(f"theta_a{i}" for i in (1, 2, 3)), *(f"tau_a{i}" for i in (1, 2, 3)))
+_OPTIONAL = (*(f"dtheta_a{i}" for i in (1, 2, 3)), *(f"ddtheta_a{i}" for i in (1, 2, 3)))
+
+
+def write_log(log: JointLog, path: str | Path) -> Path:
+    """Write a log as CSV or Parquet (by extension); rates and accelerations only when present."""
+    path = Path(path)
+    columns = {"t": log.t}
+    for name, value in (("theta_a", log.theta_a), ("tau_a", log.tau), ("dtheta_a", log.dtheta_a),
+                        ("ddtheta_a", log.ddtheta_a)):
+        if value is not None:
+            columns |= {f"{name}{i + 1}": value[:, i] for i in range(3)}
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if path.suffix == ".parquet":
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        pq.write_table(pa.table(columns), path)
+    elif path.suffix == ".csv":
+        data = np.column_stack(list(columns.values()))
+        np.savetxt(path, data, delimiter=",", header=",".join(columns), comments="", fmt="%.17g")
+    else:
+        raise LogError(f"{path}: a log file must end in .csv or .parquet")
+    return path
+
+
+def read_log(path: str | Path) -> JointLog:
+    """Read a log file (format in the module docstring).
+
+    Raises
+    ------
+    LogError
+        Naming the file and the column, for an unreadable file, a missing column,
+        non-finite values, fewer than 100 rows or a non-constant sample time.
+    """
+    path = Path(path)
+    try:
+        if path.suffix == ".parquet":
+            import pyarrow.parquet as pq
+
+            table = pq.read_table(path)
+            columns = {name: table.column(name).to_numpy().astype(float) for name in table.column_names}
+        elif path.suffix == ".csv":
+            with path.open(encoding="utf-8") as f:
+                header = [h.strip() for h in f.readline().split(",")]
+            data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+            if data.shape[1] != len(header):
+                raise LogError(f"{path}: {len(header)} column names but {data.shape[1]} values per row")
+            columns = {name: data[:, j] for j, name in enumerate(header)}
+        else:
+            raise LogError(f"{path}: a log file must end in .csv or .parquet")
+    except OSError as err:
+        raise LogError(f"{path}: cannot read log file: {err.strerror or err}") from None
+    except ValueError as err:
+        raise LogError(f"{path}: not a numeric log: {err}") from None
+    for name in _REQUIRED:
+        if name not in columns:
+            raise LogError(f"{path}: missing column {name!r} (required: {', '.join(_REQUIRED)})")
+    for name, values in columns.items():
+        if name in _REQUIRED + _OPTIONAL and not np.all(np.isfinite(values)):
+            raise LogError(f"{path}: column {name!r} has a non-finite value at row {int(np.argmin(np.isfinite(values)))}")
+    t = columns["t"]
+    if t.size < 100:
+        raise LogError(f"{path}: {t.size} rows; identification needs at least 100 samples")
+    dt = np.diff(t)
+    if not (dt.min() > 0 and dt.max() - dt.min() <= 1e-6 * dt.mean()):
+        raise LogError(f"{path}: column 't' must increase at a constant sample time "
+                       f"(steps from {dt.min():.6g} to {dt.max():.6g} s)")
+
+    def triple(stem: str) -> np.ndarray | None:
+        names = [f"{stem}{i}" for i in (1, 2, 3)]
+        present = [n in columns for n in names]
+        if any(present) and not all(present):
+            raise LogError(f"{path}: columns {', '.join(names)} must come together")
+        return np.column_stack([columns[n] for n in names]) if all(present) else None
+
+    return JointLog(t, triple("theta_a"), triple("tau_a"), triple("dtheta_a"), triple("ddtheta_a"))  # type: ignore[arg-type]
+
+
+def prepare(geom: Geometry, log: JointLog, options: FilterOptions = FilterOptions()) -> Samples:
+    """Filter and differentiate a log, find the platform poses by FK, trim the ends.
+
+    Rates and accelerations of the log are used when present (the torques are then
+    not filtered either); otherwise they are estimated as the module docstring says.
+    """
+    h = float(log.t[1] - log.t[0])
+    nyquist = 0.5 / h
+    if not 0.0 < options.cutoff < nyquist:
+        raise LogError(f"filter cutoff {options.cutoff} Hz must be in (0, {nyquist:g}) Hz (Nyquist of the log)")
+    theta = np.unwrap(log.theta_a, axis=0)
+    if log.dtheta_a is not None and log.ddtheta_a is not None:
+        dtheta, ddtheta, tau = log.dtheta_a, log.ddtheta_a, log.tau
+    else:
+        tau = log.tau.copy()
+        if options.hold:
+            tau[1:] = 0.5 * (log.tau[1:] + log.tau[:-1])
+        b, a = scipy.signal.butter(options.order, options.cutoff / nyquist)
+        theta = scipy.signal.filtfilt(b, a, theta, axis=0)
+        tau = scipy.signal.filtfilt(b, a, tau, axis=0)
+        dtheta = np.gradient(theta, h, axis=0) if log.dtheta_a is None else log.dtheta_a
+        ddtheta = np.gradient(dtheta, h, axis=0)
+    keep = (log.t >= log.t[0] + options.trim) & (log.t <= log.t[-1] - options.trim)
+    if options.decimate:
+        keep &= np.arange(log.t.size) % max(1, int(0.25 * (1.0 / h) / options.cutoff)) == 0
+    if keep.sum() < MIN_SAMPLES:
+        raise LogError(f"the log ({log.t[-1] - log.t[0]:.3g} s) leaves {int(keep.sum())} samples after a trim of "
+                       f"{options.trim} s at each end and the decimation; identification needs at least {MIN_SAMPLES}")
+    wrapped = wrap_angle(theta)
+    X = fk_batch(geom, wrapped[keep])
+    return Samples(log.t[keep], X, wrapped[keep], dtheta[keep], ddtheta[keep], tau[keep])
