@@ -32,6 +32,9 @@ from ansmc.sweep.params import PRESETS as SWEEP_PRESETS
 
 __all__ = ["main"]
 
+#: The controllers of the certificate check: the paper's proposed one and its certified variant.
+CERTIFIED = ("ansmc_itsm", "ansmc_sigma")
+
 
 def _geometry(path: str | None) -> Geometry:
     return Geometry.table_i() if path is None else Geometry.from_toml(path)
@@ -301,6 +304,35 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_lyapunov_map(args: argparse.Namespace) -> int:
+    from ansmc.analysis.certificate import certificate_markdown, check_certificate
+    from ansmc.analysis.lyapunov import lyapunov_monitor
+    from ansmc.readme import link_prefix, replace_sections
+    from ansmc.sweep.certificate import MAP_PANELS, SMALL_PANELS, compile_count, map_markdown, points, run_map
+
+    geom = _geometry(args.geometry)
+    panels, duration = (SMALL_PANELS, 3.0) if args.small else (MAP_PANELS, 20.0)
+    design = points(panels, MODES, duration)
+    start = time.perf_counter()
+    _say(f"lyapunov map: {len(design)} runs of {duration:g} s, {compile_count(design)} closed-loop libraries "
+         "(cached after the first time) ...")
+    out = Path(args.out)
+    rows, files = run_map(geom, panels, out, MODES, duration, args.workers)
+    map_page = next((p for p in args.readme or [] if Path(p).is_file()
+                     and "<!-- BEGIN lyapunov-map -->" in Path(p).read_text(encoding="utf-8")), None)
+    body = map_markdown(rows, panels, MODES, duration, link_prefix(out, map_page) if map_page else "")
+    _say("certificate check: the proposed controller and its sigma-modification, both modes ...")
+    checks = [check_certificate(lyapunov_monitor(geom, simulate(geom, Scenario(
+        controller=name, mode=mode, duration=duration), backend="c"))) for name in CERTIFIED for mode in MODES]
+    certificate = certificate_markdown(checks)
+    (out / "certificate.json").write_text(json.dumps([c.summary() for c in checks], indent=2) + "\n")
+    updated = replace_sections(args.readme, {"lyapunov-map": body, "certificate": certificate}) if args.readme else []
+    print(body + "\n" + certificate)
+    _say(f"wrote {len(files) + 1} files to {out}/ in {time.perf_counter() - start:.0f} s"
+         + (f", updated {', '.join(map(str, updated))}" if updated else ""))
+    return 0
+
+
 def _cmd_generate(args: argparse.Namespace) -> int:
     from ansmc.pipeline import generate_robot
 
@@ -375,6 +407,18 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--readme", metavar="FILE",
                    help="also replace the robustness section of FILE (docs/robustness.md); figures linked from it")
     p.set_defaults(run=_cmd_sweep)
+
+    p = sub.add_parser("lyapunov-map", help="when does the proof hold: V_dot <= tol, E and chattering over "
+                       "lambda, gamma, K0, Phi and the disturbance, and the certified variant's check")
+    p.add_argument("--out", default="results/lyapunov_map", metavar="DIR",
+                   help="output folder: map.json, one PNG per panel, certificate.json")
+    p.add_argument("--small", action="store_true", help="the small grid of the tests, 3 s runs")
+    p.add_argument("--geometry", metavar="FILE", help="geometry TOML file (default: Table I)")
+    p.add_argument("--workers", type=_positive_int, default=None, help="processes (default: all cores)")
+    p.add_argument("--readme", metavar="FILE", action="append",
+                   help="also replace the lyapunov-map and certificate sections in these pages (repeat it: "
+                        "--readme docs/lyapunov_map.md --readme docs/lyapunov.md)")
+    p.set_defaults(run=_cmd_lyapunov_map)
 
     p = sub.add_parser("report", help="Table III in four settings and the sensitivities behind every difference")
     p.add_argument("--out", default="results", metavar="DIR", help="output folder (default: results)")

@@ -40,9 +40,14 @@ extern "C" {
 /* Add prefix to internal symbols */
 #define casadi_f0 CASADI_PREFIX(f0)
 #define casadi_f1 CASADI_PREFIX(f1)
+#define casadi_f2 CASADI_PREFIX(f2)
 #define casadi_s0 CASADI_PREFIX(s0)
 #define casadi_s1 CASADI_PREFIX(s1)
 #define casadi_s2 CASADI_PREFIX(s2)
+#define casadi_s3 CASADI_PREFIX(s3)
+#define casadi_s4 CASADI_PREFIX(s4)
+#define casadi_s5 CASADI_PREFIX(s5)
+#define casadi_sq CASADI_PREFIX(sq)
 
 /* Symbol visibility in DLLs */
 #ifndef CASADI_SYMBOL_EXPORT
@@ -59,6 +64,8 @@ extern "C" {
   #endif
 #endif
 
+static casadi_real casadi_sq(casadi_real x) { return x*x;}
+
 /* Configuration this file was compiled with */
 CASADI_SYMBOL_EXPORT void ansmc_table_i_lyapunov_monitor_casadi_version(int* major, int* minor, int* patch) {
   *major = 3;
@@ -71,6 +78,9 @@ CASADI_SYMBOL_EXPORT int ansmc_table_i_lyapunov_monitor_casadi_real_size(void) {
 static const casadi_int casadi_s0[3] = {3, 1, 1};
 static const casadi_int casadi_s1[3] = {3, 3, 1};
 static const casadi_int casadi_s2[3] = {1, 1, 1};
+static const casadi_int casadi_s3[3] = {27, 1, 1};
+static const casadi_int casadi_s4[3] = {21, 1, 1};
+static const casadi_int casadi_s5[3] = {2, 1, 1};
 
 /* ansmc: checks of the exported functions' inputs and outputs (statuses: see the header). */
 /* IEEE arithmetic assumed: -ffast-math or -ffinite-math-only would compile isfinite() to 1. */
@@ -405,6 +415,510 @@ CASADI_SYMBOL_EXPORT int ansmc_table_i_sliding_energy_rate_work(casadi_int *sz_a
 CASADI_SYMBOL_EXPORT int ansmc_table_i_sliding_energy_rate_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   if (sz_arg) *sz_arg = 4*sizeof(const casadi_real*);
   if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* ansmc_table_i_certificate_check:(s[3],ds[3],M_hat[3x3],dM_hat[3x3],xc[27],dxc[27],W_star[21],zeta_N[3],sigma[2],tol)->(V,dV,margin,fault) */
+static int casadi_f2(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
+  casadi_real a36, a37, a38, a39, a40, a41, a42, a43, a44, a45, a46, a47;
+  casadi_real a48, a49, a50, a51, a52, a53, a54, a55, a56, a57, a58, a59;
+  casadi_real a60, a61, a62, a63, a64, a65, a66;
+  (void)iw;
+  (void)w;
+  (void)mem;
+  a00=0.5f;
+  a01=arg[0]? arg[0][0] : 0;
+  a02=arg[2]? arg[2][0] : 0;
+  a02=(a01*a02);
+  a03=(a02*a01);
+  a04=arg[0]? arg[0][1] : 0;
+  a05=arg[2]? arg[2][1] : 0;
+  a05=(a04*a05);
+  a06=(a05*a01);
+  a03=(a03+a06);
+  a06=arg[0]? arg[0][2] : 0;
+  a07=arg[2]? arg[2][2] : 0;
+  a07=(a06*a07);
+  a08=(a07*a01);
+  a03=(a03+a08);
+  a08=arg[2]? arg[2][3] : 0;
+  a08=(a01*a08);
+  a09=(a08*a04);
+  a03=(a03+a09);
+  a09=arg[2]? arg[2][4] : 0;
+  a09=(a04*a09);
+  a10=(a09*a04);
+  a03=(a03+a10);
+  a10=arg[2]? arg[2][5] : 0;
+  a10=(a06*a10);
+  a11=(a10*a04);
+  a03=(a03+a11);
+  a11=arg[2]? arg[2][6] : 0;
+  a11=(a01*a11);
+  a12=(a11*a06);
+  a03=(a03+a12);
+  a12=arg[2]? arg[2][7] : 0;
+  a12=(a04*a12);
+  a13=(a12*a06);
+  a03=(a03+a13);
+  a13=arg[2]? arg[2][8] : 0;
+  a13=(a06*a13);
+  a14=(a13*a06);
+  a03=(a03+a14);
+  a03=(a00*a03);
+  a14=0.002f;
+  a15=arg[6]? arg[6][0] : 0;
+  a16=arg[4]? arg[4][3] : 0;
+  a16=(a15-a16);
+  a17=casadi_sq(a16);
+  a18=arg[6]? arg[6][1] : 0;
+  a19=arg[4]? arg[4][4] : 0;
+  a19=(a18-a19);
+  a20=casadi_sq(a19);
+  a17=(a17+a20);
+  a20=arg[6]? arg[6][2] : 0;
+  a21=arg[4]? arg[4][5] : 0;
+  a21=(a20-a21);
+  a22=casadi_sq(a21);
+  a17=(a17+a22);
+  a22=arg[6]? arg[6][3] : 0;
+  a23=arg[4]? arg[4][6] : 0;
+  a23=(a22-a23);
+  a24=casadi_sq(a23);
+  a17=(a17+a24);
+  a24=arg[6]? arg[6][4] : 0;
+  a25=arg[4]? arg[4][7] : 0;
+  a25=(a24-a25);
+  a26=casadi_sq(a25);
+  a17=(a17+a26);
+  a26=arg[6]? arg[6][5] : 0;
+  a27=arg[4]? arg[4][8] : 0;
+  a27=(a26-a27);
+  a28=casadi_sq(a27);
+  a17=(a17+a28);
+  a28=arg[6]? arg[6][6] : 0;
+  a29=arg[4]? arg[4][9] : 0;
+  a29=(a28-a29);
+  a30=casadi_sq(a29);
+  a17=(a17+a30);
+  a17=(a14*a17);
+  a30=arg[6]? arg[6][7] : 0;
+  a31=arg[4]? arg[4][10] : 0;
+  a31=(a30-a31);
+  a32=casadi_sq(a31);
+  a33=arg[6]? arg[6][8] : 0;
+  a34=arg[4]? arg[4][11] : 0;
+  a34=(a33-a34);
+  a35=casadi_sq(a34);
+  a32=(a32+a35);
+  a35=arg[6]? arg[6][9] : 0;
+  a36=arg[4]? arg[4][12] : 0;
+  a36=(a35-a36);
+  a37=casadi_sq(a36);
+  a32=(a32+a37);
+  a37=arg[6]? arg[6][10] : 0;
+  a38=arg[4]? arg[4][13] : 0;
+  a38=(a37-a38);
+  a39=casadi_sq(a38);
+  a32=(a32+a39);
+  a39=arg[6]? arg[6][11] : 0;
+  a40=arg[4]? arg[4][14] : 0;
+  a40=(a39-a40);
+  a41=casadi_sq(a40);
+  a32=(a32+a41);
+  a41=arg[6]? arg[6][12] : 0;
+  a42=arg[4]? arg[4][15] : 0;
+  a42=(a41-a42);
+  a43=casadi_sq(a42);
+  a32=(a32+a43);
+  a43=arg[6]? arg[6][13] : 0;
+  a44=arg[4]? arg[4][16] : 0;
+  a44=(a43-a44);
+  a45=casadi_sq(a44);
+  a32=(a32+a45);
+  a32=(a14*a32);
+  a17=(a17+a32);
+  a32=arg[6]? arg[6][14] : 0;
+  a45=arg[4]? arg[4][17] : 0;
+  a45=(a32-a45);
+  a46=casadi_sq(a45);
+  a47=arg[6]? arg[6][15] : 0;
+  a48=arg[4]? arg[4][18] : 0;
+  a48=(a47-a48);
+  a49=casadi_sq(a48);
+  a46=(a46+a49);
+  a49=arg[6]? arg[6][16] : 0;
+  a50=arg[4]? arg[4][19] : 0;
+  a50=(a49-a50);
+  a51=casadi_sq(a50);
+  a46=(a46+a51);
+  a51=arg[6]? arg[6][17] : 0;
+  a52=arg[4]? arg[4][20] : 0;
+  a52=(a51-a52);
+  a53=casadi_sq(a52);
+  a46=(a46+a53);
+  a53=arg[6]? arg[6][18] : 0;
+  a54=arg[4]? arg[4][21] : 0;
+  a54=(a53-a54);
+  a55=casadi_sq(a54);
+  a46=(a46+a55);
+  a55=arg[6]? arg[6][19] : 0;
+  a56=arg[4]? arg[4][22] : 0;
+  a56=(a55-a56);
+  a57=casadi_sq(a56);
+  a46=(a46+a57);
+  a57=arg[6]? arg[6][20] : 0;
+  a58=arg[4]? arg[4][23] : 0;
+  a58=(a57-a58);
+  a59=casadi_sq(a58);
+  a46=(a46+a59);
+  a46=(a14*a46);
+  a17=(a17+a46);
+  a17=(a00*a17);
+  a03=(a03+a17);
+  a46=10.0f;
+  a59=arg[7]? arg[7][0] : 0;
+  a60=arg[4]? arg[4][24] : 0;
+  a60=(a59-a60);
+  a61=casadi_sq(a60);
+  a61=(a46*a61);
+  a62=arg[7]? arg[7][1] : 0;
+  a63=arg[4]? arg[4][25] : 0;
+  a63=(a62-a63);
+  a64=casadi_sq(a63);
+  a64=(a46*a64);
+  a61=(a61+a64);
+  a64=arg[7]? arg[7][2] : 0;
+  a65=arg[4]? arg[4][26] : 0;
+  a65=(a64-a65);
+  a66=casadi_sq(a65);
+  a66=(a46*a66);
+  a61=(a61+a66);
+  a61=(a00*a61);
+  a03=(a03+a61);
+  if (res[0]!=0) res[0][0]=a03;
+  a03=arg[1]? arg[1][0] : 0;
+  a02=(a02*a03);
+  a05=(a05*a03);
+  a02=(a02+a05);
+  a07=(a07*a03);
+  a02=(a02+a07);
+  a07=arg[1]? arg[1][1] : 0;
+  a08=(a08*a07);
+  a02=(a02+a08);
+  a09=(a09*a07);
+  a02=(a02+a09);
+  a10=(a10*a07);
+  a02=(a02+a10);
+  a10=arg[1]? arg[1][2] : 0;
+  a11=(a11*a10);
+  a02=(a02+a11);
+  a12=(a12*a10);
+  a02=(a02+a12);
+  a13=(a13*a10);
+  a02=(a02+a13);
+  a13=arg[3]? arg[3][0] : 0;
+  a13=(a01*a13);
+  a13=(a13*a01);
+  a10=arg[3]? arg[3][1] : 0;
+  a10=(a04*a10);
+  a10=(a10*a01);
+  a13=(a13+a10);
+  a10=arg[3]? arg[3][2] : 0;
+  a10=(a06*a10);
+  a10=(a10*a01);
+  a13=(a13+a10);
+  a10=arg[3]? arg[3][3] : 0;
+  a10=(a01*a10);
+  a10=(a10*a04);
+  a13=(a13+a10);
+  a10=arg[3]? arg[3][4] : 0;
+  a10=(a04*a10);
+  a10=(a10*a04);
+  a13=(a13+a10);
+  a10=arg[3]? arg[3][5] : 0;
+  a10=(a06*a10);
+  a10=(a10*a04);
+  a13=(a13+a10);
+  a10=arg[3]? arg[3][6] : 0;
+  a10=(a01*a10);
+  a10=(a10*a06);
+  a13=(a13+a10);
+  a10=arg[3]? arg[3][7] : 0;
+  a10=(a04*a10);
+  a10=(a10*a06);
+  a13=(a13+a10);
+  a10=arg[3]? arg[3][8] : 0;
+  a10=(a06*a10);
+  a10=(a10*a06);
+  a13=(a13+a10);
+  a13=(a00*a13);
+  a02=(a02+a13);
+  a13=arg[5]? arg[5][3] : 0;
+  a16=(a16*a13);
+  a13=arg[5]? arg[5][4] : 0;
+  a19=(a19*a13);
+  a16=(a16+a19);
+  a19=arg[5]? arg[5][5] : 0;
+  a21=(a21*a19);
+  a16=(a16+a21);
+  a21=arg[5]? arg[5][6] : 0;
+  a23=(a23*a21);
+  a16=(a16+a23);
+  a23=arg[5]? arg[5][7] : 0;
+  a25=(a25*a23);
+  a16=(a16+a25);
+  a25=arg[5]? arg[5][8] : 0;
+  a27=(a27*a25);
+  a16=(a16+a27);
+  a27=arg[5]? arg[5][9] : 0;
+  a29=(a29*a27);
+  a16=(a16+a29);
+  a16=(a14*a16);
+  a29=arg[5]? arg[5][10] : 0;
+  a31=(a31*a29);
+  a29=arg[5]? arg[5][11] : 0;
+  a34=(a34*a29);
+  a31=(a31+a34);
+  a34=arg[5]? arg[5][12] : 0;
+  a36=(a36*a34);
+  a31=(a31+a36);
+  a36=arg[5]? arg[5][13] : 0;
+  a38=(a38*a36);
+  a31=(a31+a38);
+  a38=arg[5]? arg[5][14] : 0;
+  a40=(a40*a38);
+  a31=(a31+a40);
+  a40=arg[5]? arg[5][15] : 0;
+  a42=(a42*a40);
+  a31=(a31+a42);
+  a42=arg[5]? arg[5][16] : 0;
+  a44=(a44*a42);
+  a31=(a31+a44);
+  a31=(a14*a31);
+  a16=(a16+a31);
+  a31=arg[5]? arg[5][17] : 0;
+  a45=(a45*a31);
+  a31=arg[5]? arg[5][18] : 0;
+  a48=(a48*a31);
+  a45=(a45+a48);
+  a48=arg[5]? arg[5][19] : 0;
+  a50=(a50*a48);
+  a45=(a45+a50);
+  a50=arg[5]? arg[5][20] : 0;
+  a52=(a52*a50);
+  a45=(a45+a52);
+  a52=arg[5]? arg[5][21] : 0;
+  a54=(a54*a52);
+  a45=(a45+a54);
+  a54=arg[5]? arg[5][22] : 0;
+  a56=(a56*a54);
+  a45=(a45+a56);
+  a56=arg[5]? arg[5][23] : 0;
+  a58=(a58*a56);
+  a45=(a45+a58);
+  a45=(a14*a45);
+  a16=(a16+a45);
+  a02=(a02-a16);
+  a16=arg[5]? arg[5][24] : 0;
+  a16=(a46*a16);
+  a60=(a60*a16);
+  a16=arg[5]? arg[5][25] : 0;
+  a16=(a46*a16);
+  a63=(a63*a16);
+  a60=(a60+a63);
+  a63=arg[5]? arg[5][26] : 0;
+  a63=(a46*a63);
+  a65=(a65*a63);
+  a60=(a60+a65);
+  a02=(a02-a60);
+  if (res[1]!=0) res[1][0]=a02;
+  a60=5.0f;
+  a65=(a60*a01);
+  a65=(a65*a01);
+  a01=(a60*a04);
+  a01=(a01*a04);
+  a65=(a65+a01);
+  a60=(a60*a06);
+  a60=(a60*a06);
+  a65=(a65+a60);
+  a60=arg[8]? arg[8][0] : 0;
+  a61=(a60*a61);
+  a65=(a65+a61);
+  a61=arg[8]? arg[8][1] : 0;
+  a17=(a61*a17);
+  a65=(a65+a17);
+  a60=(a00*a60);
+  a59=casadi_sq(a59);
+  a59=(a46*a59);
+  a62=casadi_sq(a62);
+  a62=(a46*a62);
+  a59=(a59+a62);
+  a64=casadi_sq(a64);
+  a46=(a46*a64);
+  a59=(a59+a46);
+  a60=(a60*a59);
+  a00=(a00*a61);
+  a15=casadi_sq(a15);
+  a18=casadi_sq(a18);
+  a15=(a15+a18);
+  a20=casadi_sq(a20);
+  a15=(a15+a20);
+  a22=casadi_sq(a22);
+  a15=(a15+a22);
+  a24=casadi_sq(a24);
+  a15=(a15+a24);
+  a26=casadi_sq(a26);
+  a15=(a15+a26);
+  a28=casadi_sq(a28);
+  a15=(a15+a28);
+  a15=(a14*a15);
+  a30=casadi_sq(a30);
+  a33=casadi_sq(a33);
+  a30=(a30+a33);
+  a35=casadi_sq(a35);
+  a30=(a30+a35);
+  a37=casadi_sq(a37);
+  a30=(a30+a37);
+  a39=casadi_sq(a39);
+  a30=(a30+a39);
+  a41=casadi_sq(a41);
+  a30=(a30+a41);
+  a43=casadi_sq(a43);
+  a30=(a30+a43);
+  a30=(a14*a30);
+  a15=(a15+a30);
+  a32=casadi_sq(a32);
+  a47=casadi_sq(a47);
+  a32=(a32+a47);
+  a49=casadi_sq(a49);
+  a32=(a32+a49);
+  a51=casadi_sq(a51);
+  a32=(a32+a51);
+  a53=casadi_sq(a53);
+  a32=(a32+a53);
+  a55=casadi_sq(a55);
+  a32=(a32+a55);
+  a57=casadi_sq(a57);
+  a32=(a32+a57);
+  a14=(a14*a32);
+  a15=(a15+a14);
+  a00=(a00*a15);
+  a60=(a60+a00);
+  a65=(a65-a60);
+  if (res[2]!=0) res[2][0]=a65;
+  a60=0.0f;
+  a60=(a60<a65);
+  a65=arg[9]? arg[9][0] : 0;
+  a65=(a65<a02);
+  a60=(a60&&a65);
+  a65=1.0f;
+  a60=(a60?a65:0);
+  if (res[3]!=0) res[3][0]=a60;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int ansmc_table_i_certificate_check(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  static const int nnz_in[10] = {3, 3, 9, 9, 27, 27, 21, 3, 2, 1};
+  static const int nnz_out[4] = {1, 1, 1, 1};
+  int status = ansmc_guard_inputs(arg, nnz_in, 10);
+  if (status != ANSMC_STATUS_OK) return ansmc_guard_reject(res, nnz_out, 4, status);
+  casadi_f2(arg, res, iw, w, mem);
+  return ansmc_guard_outputs(res, nnz_out, 4);
+}
+
+CASADI_SYMBOL_EXPORT int ansmc_table_i_certificate_check_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void ansmc_table_i_certificate_check_release(int mem) {
+  (void)mem;
+}
+
+CASADI_SYMBOL_EXPORT void ansmc_table_i_certificate_check_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void ansmc_table_i_certificate_check_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int ansmc_table_i_certificate_check_n_in(void) { return 10;}
+
+CASADI_SYMBOL_EXPORT casadi_int ansmc_table_i_certificate_check_n_out(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_real ansmc_table_i_certificate_check_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* ansmc_table_i_certificate_check_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "s";
+    case 1: return "ds";
+    case 2: return "M_hat";
+    case 3: return "dM_hat";
+    case 4: return "xc";
+    case 5: return "dxc";
+    case 6: return "W_star";
+    case 7: return "zeta_N";
+    case 8: return "sigma";
+    case 9: return "tol";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* ansmc_table_i_certificate_check_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "V";
+    case 1: return "dV";
+    case 2: return "margin";
+    case 3: return "fault";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* ansmc_table_i_certificate_check_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    case 2: return casadi_s1;
+    case 3: return casadi_s1;
+    case 4: return casadi_s3;
+    case 5: return casadi_s3;
+    case 6: return casadi_s4;
+    case 7: return casadi_s0;
+    case 8: return casadi_s5;
+    case 9: return casadi_s2;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* ansmc_table_i_certificate_check_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s2;
+    case 1: return casadi_s2;
+    case 2: return casadi_s2;
+    case 3: return casadi_s2;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int ansmc_table_i_certificate_check_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 10;
+  if (sz_res) *sz_res = 4;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int ansmc_table_i_certificate_check_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 10*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 4*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
   if (sz_w) *sz_w = 0*sizeof(casadi_real);
   return 0;

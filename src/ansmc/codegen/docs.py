@@ -38,6 +38,14 @@ ARGUMENTS: dict[str, tuple[str, str]] = {
     "dM_hat": ("time derivative of the controller's mass matrix; C_hat + C_hat' is exact", "kg m^2/s"),
     "V_s": ("sliding energy 1/2 s' M_hat s", "J"),
     "dV_s": ("its rate s' M_hat ds + 1/2 s' dM_hat s", "W"),
+    "W_star": ("certificate bound: ideal weights W* fitted on a logged run, column-major vec of L x 3", "N m"),
+    "zeta_N": ("certificate bound: max |f - W*' sigma| per joint on that run", "N m"),
+    "sigma": ("leakage rates (sigma_K, sigma_W) of the claim; (0, 0) is the paper's eq. (28)", "1/s"),
+    "tol": ("a rate counts as non-positive up to tol", "W"),
+    "V": ("Lyapunov function of eq. (23)", "J"),
+    "dV": ("its rate s' M_hat ds + 1/2 s' dM_hat s - tr(W~ Phi^-1 dW') - K~' gamma^-1 dK", "W"),
+    "margin": ("Q - rho of the claim dV <= -Q + rho: positive outside the set where dV may be positive", "W"),
+    "fault": ("1 when margin > 0 and dV > tol (the certificate is violated), else 0", "1"),
     "cos_p": ("cos theta_p of each leg: reachable iff all lie in [-1, 1]; |sin theta_p| = sqrt(1 - cos_p^2) "
               "is the serial singularity measure", "1"),
     "parallel": ("inverse condition number of the dimensionless platform Jacobian B diag(1, 1, 1/l3): "
@@ -87,6 +95,8 @@ FUNCTIONS: dict[str, str] = {
                                    "controller evaluated in every stage" for name, law in _CONTROLLERS.items()},
     "sliding_energy": "the measurable Lyapunov term V_s = 1/2 s' M_hat s (eq. 23)",
     "sliding_energy_rate": "its rate dV_s/dt = s' M_hat ds + 1/2 s' dM_hat s",
+    "certificate_check": "the Lyapunov certificate at one sample: V, dV/dt, the claim's margin Q - rho and a "
+                         "fault flag (docs/certified_variant.md)",
     "closed_loop_step": "one integrator step of a simulation scenario's closed loop",
     "sweep_control": "the control law at a sample of the parametric digital loop, fed measured signals",
     "sweep_plant_step": "one ode5 step (h = 1 ms) of the parametric plant with tau held",

@@ -80,12 +80,19 @@ def _closed_loop(geom: Geometry) -> Group:
 def _lyapunov_monitor(geom: Geometry) -> Group:
     # The measurable part of the Lyapunov function, for a firmware fault monitor.
     del geom
+    from ansmc.analysis.certificate import certificate_function
     from ansmc.analysis.lyapunov import monitor_functions
 
-    return Group(monitor_functions(), (
+    check = certificate_function()
+    return Group({**monitor_functions(), check.name(): check}, (
         "A fault monitor: V_s = 1/2 s' M_hat s must not grow on average while the controller "
         "works; raise a fault when it does. Pass dM_hat = C_hat + C_hat' when dM_hat/dt is not "
-        "available (exact for the Christoffel-consistent C of this model).",))
+        "available (exact for the Christoffel-consistent C of this model).",
+        "`certificate_check` tests the Lyapunov certificate of docs/certified_variant.md at a sample: "
+        "`fault` = 1 when the state is outside the claimed set (margin > 0) and dV > tol. W_star and "
+        "zeta_N come from a logged run (`ansmc.analysis.lyapunov.fit_network`); sigma = (sigma_K, "
+        "sigma_W) of `ansmc_sigma`, or (0, 0) for the paper's claim (eq. 28). H, gamma, Phi are "
+        "Table II's, compiled in.",))
 
 
 #: Group name -> builder. The generated files are ``ansmc_<group>.c`` and ``.h``.

@@ -17,7 +17,11 @@ from .gains import (
     gains_from_toml,
     with_overrides,
 )
+from .gains import GAINS_CLASSES
 from .laws import INPUT_NAMES, OUTPUT_NAMES, Controller, make_controller
+from .sigma import NAME as _SIGMA, SigmaGains
+
+GAINS_CLASSES[_SIGMA] = SigmaGains      # the certified variant, outside the paper's CONTROLLER_NAMES
 
 __all__ = [
     "CONTROLLER_NAMES",
@@ -29,6 +33,7 @@ __all__ = [
     "PIDGains",
     "RBFParams",
     "SMCGains",
+    "SigmaGains",
     "default_gains",
     "from_dict",
     "gains_class",

@@ -401,7 +401,7 @@ def with_overrides(gains: Gains, overrides: Mapping[str, str]) -> Gains:
     ValueError
         An unknown field or a value that is not a number (naming it), or an invalid gain.
     """
-    name = next(n for n, cls in GAINS_CLASSES.items() if isinstance(gains, cls))
+    name = next(n for n, cls in GAINS_CLASSES.items() if type(gains) is cls)
     mapping = asdict(gains)
     for key, text in overrides.items():
         try:

@@ -24,7 +24,7 @@ import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import adaptive, rbf, surfaces
+from . import adaptive, rbf, sigma, surfaces
 from .gains import Gains, ITSMGains, PIDGains, SMCGains, gains_class
 
 _N = 3
@@ -138,8 +138,11 @@ def _law(gains: Gains, layout: Mapping[str, slice], xc: ca.SX, theta_d: ca.SX, d
         K = xc[layout["K"]]
         sig = rbf.sigma(ca.vertcat(e, de), gains.rbf)
         f_hat = rbf.output(W, sig)
-        W_dot = rbf.weight_rate(sig, s, gains.rbf)
-        dxc = ca.vertcat(surf.z_dot, ca.vec(W_dot), adaptive.gain_rate(s, gains.adapt))
+        if isinstance(gains, sigma.SigmaGains):
+            W_dot, K_dot = sigma.update_rates(sig, s, W, K, gains)
+        else:
+            W_dot, K_dot = rbf.weight_rate(sig, s, gains.rbf), adaptive.gain_rate(s, gains.adapt)
+        dxc = ca.vertcat(surf.z_dot, ca.vec(W_dot), K_dot)
         switching = K * ca.sign(s)
     else:
         f_hat = ca.SX.zeros(_N, 1)
@@ -178,7 +181,7 @@ def make_controller(name: str, gains: Gains | None = None) -> Controller:
     cls = gains_class(name)
     if gains is None:
         gains = cls()
-    elif not isinstance(gains, cls):
+    elif type(gains) is not cls:
         raise ValueError(f"controller {name!r} needs {cls.__name__}, got {type(gains).__name__}")
     layout = _layout(gains)
     n_state = sum(sl.stop - sl.start for sl in layout.values())

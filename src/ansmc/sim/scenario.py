@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from ansmc import kinematics
-from ansmc.controllers import CONTROLLER_NAMES, default_gains, gains_class
+from ansmc.controllers import default_gains, gains_class
 from ansmc.geometry import Geometry
 from ansmc.sim.integrators import TABLEAUS
 from ansmc.sim.plant import PlantOptions
@@ -61,11 +61,10 @@ class Scenario:
     integrator: str = "ode5"
 
     def __post_init__(self) -> None:
-        if self.controller not in CONTROLLER_NAMES:
-            raise ValueError(f"unknown controller {self.controller!r}; available: {', '.join(CONTROLLER_NAMES)}")
+        gains_class(self.controller)            # an unknown name raises, naming the known ones
         if self.gains is None:
             object.__setattr__(self, "gains", default_gains(self.controller))
-        elif not isinstance(self.gains, gains_class(self.controller)):
+        elif type(self.gains) is not gains_class(self.controller):
             raise ValueError(f"controller {self.controller!r} needs {gains_class(self.controller).__name__}, "
                              f"got {type(self.gains).__name__}")
         if self.mode not in MODES:
