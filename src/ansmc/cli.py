@@ -311,24 +311,26 @@ def _cmd_lyapunov_map(args: argparse.Namespace) -> int:
     from ansmc.sweep.certificate import MAP_PANELS, SMALL_PANELS, compile_count, map_markdown, points, run_map
 
     geom = _geometry(args.geometry)
+    if args.readme:
+        check_sections(args.readme, ("lyapunov-map", "certificate"))
     panels, duration = (SMALL_PANELS, 3.0) if args.small else (MAP_PANELS, 20.0)
     design = points(panels, MODES, duration)
     start = time.perf_counter()
-    _say(f"lyapunov map: {len(design)} runs of {duration:g} s, {compile_count(design)} closed-loop libraries "
-         "(cached after the first time) ...")
-    out = Path(args.out)
-    rows, files = run_map(geom, panels, out, MODES, duration, args.workers)
-    map_page = next((p for p in args.readme or [] if Path(p).is_file()
-                     and "<!-- BEGIN lyapunov-map -->" in Path(p).read_text(encoding="utf-8")), None)
-    body = map_markdown(rows, panels, MODES, duration, link_prefix(out, map_page) if map_page else "")
-    _say("certificate check: the proposed controller and its sigma-modification, both modes ...")
-    checks = [check_certificate(lyapunov_monitor(geom, simulate(geom, Scenario(
-        controller=name, mode=mode, duration=duration), backend="c"))) for name in CERTIFIED for mode in MODES]
+    with output_folder(args.out, "lyapunov-map", {"geometry": args.geometry}, _options(args)) as stage:
+        _say(f"lyapunov map: {len(design)} runs of {duration:g} s, {compile_count(design)} closed-loop libraries "
+             "(cached after the first time) ...")
+        rows, files = run_map(geom, panels, stage, MODES, duration, args.workers)
+        _say("certificate check: the proposed controller and its sigma-modification, both modes ...")
+        checks = [check_certificate(lyapunov_monitor(geom, simulate(geom, Scenario(
+            controller=name, mode=mode, duration=duration), backend="c"))) for name in CERTIFIED for mode in MODES]
+        write_json(stage / "certificate.json", [c.summary() for c in checks])
+    map_page = next((p for p in args.readme or [] if "<!-- BEGIN lyapunov-map -->" in Path(p).read_text(encoding="utf-8")),
+                    None)
+    body = map_markdown(rows, panels, MODES, duration, link_prefix(args.out, map_page) if map_page else "")
     certificate = certificate_markdown(checks)
-    (out / "certificate.json").write_text(json.dumps([c.summary() for c in checks], indent=2) + "\n")
     updated = replace_sections(args.readme, {"lyapunov-map": body, "certificate": certificate}) if args.readme else []
     print(body + "\n" + certificate)
-    _say(f"wrote {len(files) + 1} files to {out}/ in {time.perf_counter() - start:.0f} s"
+    _say(f"wrote {len(files) + 1} files to {args.out}/ in {time.perf_counter() - start:.0f} s"
          + (f", updated {', '.join(map(str, updated))}" if updated else ""))
     return 0
 

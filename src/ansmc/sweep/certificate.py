@@ -20,10 +20,8 @@ needs.
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
 import os
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from functools import partial
 from pathlib import Path
@@ -37,6 +35,8 @@ from ansmc.analysis.metrics import rms_errors, total_variation_rate
 from ansmc.bench import machine
 from ansmc.controllers import default_gains
 from ansmc.geometry import Geometry
+from ansmc.interrupts import process_pool
+from ansmc.outputs import write_json
 from ansmc.sim.closed_loop import simulate
 from ansmc.sim.plant import PlantOptions
 from ansmc.sim.scenario import MODES, Scenario
@@ -212,14 +212,14 @@ def run_map(geom: Geometry, panels: Sequence[Panel], out: Path, modes: Sequence[
     if workers == 1:
         rows = [run(p) for p in design]
     else:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
+        with process_pool(workers) as pool:
             rows = list(pool.map(run, design))
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     path = out / "map.json"
     data = {"panels": [dataclasses.asdict(p) for p in panels], "modes": list(modes), "duration": duration,
             "compiled_libraries": compile_count(design), "machine": machine(), "rows": rows}
-    path.write_text(json.dumps(data, indent=2, allow_nan=False) + "\n")
+    write_json(path, data)
     files = [path]
     for panel in panels:
         files.append(design_maps(rows, panel.name, panel.x, panel.x_levels, panel.y, panel.y_levels,
