@@ -116,7 +116,7 @@ $(BUILD)/$(1)/$(2)/%.o: $(GEN)/$(2)/%.c $(GEN)/$(2)/%.h
 $(BUILD)/$(1)/$(2)/ansmc_reference.o: gen/$(2)/ansmc_reference.c gen/$(2)/ansmc_reference.h
 	@mkdir -p $$(@D)
 	$$(CC_$(1)) $(WARN) $(WARN_$(2)) $$(CFLAGS_$(1)) -c $$< -o $$@
-$(BUILD)/$(1)/$(2)/harness.o: src/harness.c include/ansmc_ctrl.h include/port.h src/harness_plant.h $(OPTIONS_H)
+$(BUILD)/$(1)/$(2)/harness.o: src/harness.c include/ansmc_ctrl.h include/port.h src/harness_plant.h gen/ansmc_robot.h $(OPTIONS_H)
 	@mkdir -p $$(@D)
 	$$(CC_$(1)) $(WARN) $(WARN_$(2)) $$(CFLAGS_$(1)) $(call INC,$(2)) -include $(OPTIONS_H) -c $$< -o $$@
 $(1)_$(2)_LIB := $(GEN_STEMS:%=$(BUILD)/$(1)/$(2)/%.o) $(BUILD)/$(1)/$(2)/ansmc_reference.o
@@ -124,7 +124,7 @@ endef
 
 # $(call controller_rules,PLATFORM,REAL,CTRL): the control loop and its harness.
 define controller_rules
-$(BUILD)/$(1)/$(2)/$(3)/ansmc_ctrl.o: src/ansmc_ctrl.c include/ansmc_ctrl.h gen/ansmc_scenario.h $(OPTIONS_H)
+$(BUILD)/$(1)/$(2)/$(3)/ansmc_ctrl.o: src/ansmc_ctrl.c include/ansmc_ctrl.h gen/ansmc_scenario.h gen/ansmc_robot.h $(OPTIONS_H)
 	@mkdir -p $$(@D)
 	$$(CC_$(1)) $(WARN) $(WARN_$(2)) $$(CFLAGS_$(1)) $(call INC,$(2)) -DANSMC_CTRL_$(shell echo $(3) | tr a-z A-Z) \
 	    -include $(OPTIONS_H) -c $$< -o $$@
@@ -151,7 +151,7 @@ $(foreach p,host $(T),$(foreach r,$(REALS),$(foreach c,$(CTRLS),$(eval $(call co
 $(BUILD)/%/plant/ansmc_plant.o: gen/plant/ansmc_plant.c gen/plant/ansmc_plant.h
 	@mkdir -p $(@D)
 	$(CC_$*) $(WARN) $(CFLAGS_$*) -c $< -o $@
-$(BUILD)/%/plant/harness_plant.o: src/harness_plant.c src/harness_plant.h gen/plant/ansmc_plant.h gen/ansmc_scenario.h
+$(BUILD)/%/plant/harness_plant.o: src/harness_plant.c src/harness_plant.h gen/plant/ansmc_plant.h gen/ansmc_scenario.h gen/ansmc_robot.h
 	@mkdir -p $(@D)
 	$(CC_$*) $(WARN) $(CFLAGS_$*) -Isrc -Igen/plant -Igen -c $< -o $@
 $(BUILD)/host/port_host.o: port/host/port_host.c include/port.h
@@ -169,7 +169,7 @@ $(BUILD)/$(T)/%.o: $(T_PORT_DIR)/%.S port/$(T)/target.mk
 
 # ----- The stand-alone firmware image (flash, RAM): no semihosting library, no stdio -------
 define firmware_main_rule
-$(BUILD)/$(T)/$(1)/firmware_main.o: src/firmware_main.c include/ansmc_ctrl.h include/board.h gen/ansmc_scenario.h $(OPTIONS_H)
+$(BUILD)/$(T)/$(1)/firmware_main.o: src/firmware_main.c include/ansmc_ctrl.h include/board.h gen/ansmc_scenario.h gen/ansmc_robot.h $(OPTIONS_H)
 	@mkdir -p $$(@D)
 	$(CC_$(T)) $(WARN) $(WARN_$(1)) $(CFLAGS_$(T)) $(call INC,$(1)) -include $(OPTIONS_H) -c $$< -o $$@
 endef

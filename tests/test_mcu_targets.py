@@ -1,4 +1,5 @@
-"""The firmware on every emulated target (QEMU) against the host build: a short run each.
+"""The firmware on every emulated target (QEMU) against the host build: a short run each, and
+another robot than the paper's through the same firmware.
 
 Per target, 200 samples (the scenario's first 0.2 s) of the ``ansmc_itsm`` loop in both
 precisions (all three controllers on the M4F), built in the checkout's firmware/build; a
@@ -9,10 +10,11 @@ install (CI installs them all: see .ci/run).
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
 
-from ansmc import mcu
+from ansmc import Geometry, mcu
 
 STEPS = 200
 
@@ -32,10 +34,15 @@ def test_target_agrees_with_host(result: mcu.McuResult) -> None:
     for b in result.builds:
         assert b.host_status == b.target_status == b.firmware_status == 0, (b.target, b.controller, b.precision)
         assert b.agrees, (b.target, b.controller, b.precision, b.max_rel_err_vs_host)
-        assert b.max_rel_err_vs_host <= mcu.FLOAT_TOLERANCE
-        # Newlib from source on the host and every Cortex-M; picolibc on RISC-V: every build
-        # measured so far agrees with the host to the bit.
-        assert b.bit_identical, (b.target, b.controller, b.precision)
+        if b.libm == "newlib":
+            # The host's libm (newlib compiled from source with the same flags): the same bits,
+            # float included.
+            assert b.bit_identical, (b.target, b.controller, b.precision)
+        else:
+            # picolibc (RISC-V): its functions differ from newlib's in the last bit at some
+            # arguments; over 200 samples measured 0 (bit-identical), over 2000 up to 8e-5 (float
+            # ITSM) and 4e-14 (double).
+            assert b.max_rel_err_vs_host <= mcu.OTHER_LIBM_TOLERANCE[b.precision]
 
 
 def test_figures_are_measured(result: mcu.McuResult) -> None:
@@ -71,3 +78,18 @@ def test_cli_json_has_the_figures(result: mcu.McuResult, capsys: pytest.CaptureF
     for real in mcu.PRECISIONS:
         entry = data["builds"][target]["ansmc_itsm"][real]
         assert entry["instructions_per_step"] == result.build("ansmc_itsm", real, target).instructions_per_step
+
+
+def test_another_robot_runs_through_the_same_firmware(tmp_path: Path) -> None:
+    """``--geometry FILE``: the robot's C generated into a work folder, its loop on the M4F."""
+    missing = mcu.missing_packages(mcu.resolve_targets(["m4f"]))
+    if missing:
+        pytest.skip(f"apt-get install -y {' '.join(missing)}")
+    toml = Path(__file__).resolve().parents[1] / "examples" / "geometries" / "larger.toml"
+    result = mcu.run(["m4f"], ["ansmc_itsm"], ["float"], steps=100, work=tmp_path / "work",
+                     geometry=Geometry.from_toml(toml))
+    (b,) = result.builds
+    assert result.robot == "larger" and b.ok and b.bit_identical
+    assert 1000 < b.instructions_per_step and b.max_rel_err_vs_sim < 1e-3
+    assert '"larger"' in (tmp_path / "work" / "gen" / "ansmc_robot.h").read_text()
+    assert (tmp_path / "work" / "generated" / "larger" / "float" / "ansmc_model.c").is_file()

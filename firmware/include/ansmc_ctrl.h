@@ -1,9 +1,10 @@
 /*
- * ansmc_ctrl.h: the fixed-rate control loop of the 3-RRR robot (Table I), as firmware.
+ * ansmc_ctrl.h: the fixed-rate control loop of a 3-RRR robot (Table I's by default), as firmware.
  *
  * One controller is compiled in, chosen with -DANSMC_CTRL_SMC, -DANSMC_CTRL_ANSMC_PID or
  * -DANSMC_CTRL_ANSMC_ITSM (default), in the precision of the generated headers on the
- * include path (generated/table_i/float or .../double, and gen/float or gen/double).
+ * include path (generated/<robot>/float or .../double, and gen/float or gen/double); gen/ansmc_robot.h
+ * names the robot's generated functions (ANSMC_FN).
  *
  * Use: call ansmc_ctrl_init() once with the measured joint angles, then ansmc_ctrl_step()
  * from the timer interrupt at the scenario's rate (1 kHz, ANSMC_SCN_H): it reads the joint
@@ -18,13 +19,14 @@
 #include <stdint.h>
 
 #include "ansmc_model.h"
+#include "ansmc_robot.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
 /* The real type of this build: float or double, as the generated code. */
-typedef ANSMC_TABLE_I_REAL ansmc_real;
+typedef ANSMC_ROBOT_REAL ansmc_real;
 
 /* Newton FK steps per sample from the previous sample's pose (1 at 1 kHz: see README.md). */
 #ifndef ANSMC_CTRL_FK_STEPS

@@ -14,7 +14,7 @@
 #include "ansmc_reference.h"
 #include "ansmc_scenario.h"
 
-#if defined(ANSMC_TABLE_I_FLOAT)
+#if defined(ANSMC_ROBOT_FLOAT)
 #define ANSMC_R(x) x##f
 #else
 #define ANSMC_R(x) x
@@ -22,25 +22,25 @@
 
 #if defined(ANSMC_CTRL_SMC)
 #include "ansmc_smc.h"
-#define CTRL_LAW ansmc_table_i_smc_step
-#define CTRL_SZ_ARG ansmc_table_i_smc_step_SZ_ARG
-#define CTRL_SZ_RES ansmc_table_i_smc_step_SZ_RES
+#define CTRL_LAW ANSMC_FN(smc_step)
+#define CTRL_SZ_ARG ANSMC_FN(smc_step_SZ_ARG)
+#define CTRL_SZ_RES ANSMC_FN(smc_step_SZ_RES)
 #define CTRL_NAME "smc"
 #define CTRL_NXC ANSMC_SCN_SMC_NXC
 #define CTRL_XC0 ANSMC_SCN_SMC_XC0
 #elif defined(ANSMC_CTRL_ANSMC_PID)
 #include "ansmc_ansmc_pid.h"
-#define CTRL_LAW ansmc_table_i_ansmc_pid_step
-#define CTRL_SZ_ARG ansmc_table_i_ansmc_pid_step_SZ_ARG
-#define CTRL_SZ_RES ansmc_table_i_ansmc_pid_step_SZ_RES
+#define CTRL_LAW ANSMC_FN(ansmc_pid_step)
+#define CTRL_SZ_ARG ANSMC_FN(ansmc_pid_step_SZ_ARG)
+#define CTRL_SZ_RES ANSMC_FN(ansmc_pid_step_SZ_RES)
 #define CTRL_NAME "ansmc_pid"
 #define CTRL_NXC ANSMC_SCN_ANSMC_PID_NXC
 #define CTRL_XC0 ANSMC_SCN_ANSMC_PID_XC0
 #else
 #include "ansmc_ansmc_itsm.h"
-#define CTRL_LAW ansmc_table_i_ansmc_itsm_step
-#define CTRL_SZ_ARG ansmc_table_i_ansmc_itsm_step_SZ_ARG
-#define CTRL_SZ_RES ansmc_table_i_ansmc_itsm_step_SZ_RES
+#define CTRL_LAW ANSMC_FN(ansmc_itsm_step)
+#define CTRL_SZ_ARG ANSMC_FN(ansmc_itsm_step_SZ_ARG)
+#define CTRL_SZ_RES ANSMC_FN(ansmc_itsm_step_SZ_RES)
 #define CTRL_NAME "ansmc_itsm"
 #define CTRL_NXC ANSMC_SCN_ANSMC_ITSM_NXC
 #define CTRL_XC0 ANSMC_SCN_ANSMC_ITSM_XC0
@@ -52,7 +52,7 @@
 /* Cold-start FK: at most FK_COLD_STEPS Newton steps, converged when the correction is
    at most FK_CONVERGED (m): a few units of the precision's rounding at the pose's scale. */
 #define FK_COLD_STEPS 20
-#if defined(ANSMC_TABLE_I_FLOAT)
+#if defined(ANSMC_ROBOT_FLOAT)
 #define FK_CONVERGED 1e-6f
 #define fabs_r fabsf
 #else
@@ -108,15 +108,15 @@ static void check(int status)
 /* One Newton step of FK from the current estimate; returns the size of the correction, m. */
 static ansmc_real newton_step(const ansmc_real theta_a[3])
 {
-    const ansmc_real* arg[ansmc_table_i_fk_step_SZ_ARG];
-    ansmc_real* res[ansmc_table_i_fk_step_SZ_RES];
+    const ansmc_real* arg[ANSMC_FN(fk_step_SZ_ARG)];
+    ansmc_real* res[ANSMC_FN(fk_step_SZ_RES)];
     ansmc_real X_next[3], size = 0;
     int j;
 
     arg[0] = theta_a;
     arg[1] = g.tm.X;
     res[0] = X_next;
-    check(ansmc_table_i_fk_step(arg, res, NULL, NULL, 0));
+    check(ANSMC_FN(fk_step)(arg, res, NULL, NULL, 0));
     for (j = 0; j < 3; ++j) {
         const ansmc_real d = fabs_r(X_next[j] - g.tm.X[j]);
         size = d > size ? d : size;
@@ -132,7 +132,7 @@ int ansmc_ctrl_init(const ansmc_real theta_a[3])
     int i;
 
     /* Cold start: Newton from home until the correction is below FK_CONVERGED. (The
-       generated 6-step ansmc_table_i_fk would cost 7.5 KiB of flash for this one call.) */
+       generated 6-step fk would cost 7.5 KiB of flash for this one call.) */
     for (i = 0; i < 3; ++i) {
         g.tm.X[i] = home[i];
     }
@@ -167,29 +167,29 @@ static void estimate_pose(const ansmc_real theta_a[3])
 static void reference(void)
 {
     const ansmc_real t = (ansmc_real)g.phase * ANSMC_SCN_H;
-    const ansmc_real* arg[ansmc_table_i_reference_SZ_ARG];
-    ansmc_real* res[ansmc_table_i_reference_SZ_RES];
+    const ansmc_real* arg[ANSMC_FN(reference_SZ_ARG)];
+    ansmc_real* res[ANSMC_FN(reference_SZ_RES)];
 
     arg[0] = &t;
     res[0] = g.tm.theta_d;
     res[1] = g.tm.dtheta_d;
     res[2] = g.ddtheta_d;
-    check(ansmc_table_i_reference(arg, res, NULL, NULL, 0));
+    check(ANSMC_FN(reference)(arg, res, NULL, NULL, 0));
 }
 
 /* The controller's model (1 - delta) M, (1 - delta) C at the estimated pose. */
 static void model(const ansmc_real dtheta_a[3])
 {
     /* One call for both: the kinematics and the pose check are shared. */
-    const ansmc_real* arg[ansmc_table_i_mass_and_coriolis_SZ_ARG];
-    ansmc_real* res[ansmc_table_i_mass_and_coriolis_SZ_RES];
+    const ansmc_real* arg[ANSMC_FN(mass_and_coriolis_SZ_ARG)];
+    ansmc_real* res[ANSMC_FN(mass_and_coriolis_SZ_RES)];
     int i;
 
     arg[0] = g.tm.X;
     arg[1] = dtheta_a;
     res[0] = g.M_hat;
     res[1] = g.C_hat;
-    check(ansmc_table_i_mass_and_coriolis(arg, res, NULL, NULL, 0));
+    check(ANSMC_FN(mass_and_coriolis)(arg, res, NULL, NULL, 0));
     for (i = 0; i < 9; ++i) {
         g.M_hat[i] *= ANSMC_SCN_MODEL_SCALE;
         g.C_hat[i] *= ANSMC_SCN_MODEL_SCALE;

@@ -16,7 +16,7 @@
 #include "ansmc_scenario.h"
 #include "board.h"
 
-#if defined(ANSMC_TABLE_I_FLOAT)
+#if defined(ANSMC_ROBOT_FLOAT)
 #define ANSMC_R(x) x##f
 #else
 #define ANSMC_R(x) x

@@ -38,7 +38,7 @@
 #define PAINT_BYTES 4096u
 #define PAINT_EVERY 97u
 
-#if defined(ANSMC_TABLE_I_FLOAT)
+#if defined(ANSMC_ROBOT_FLOAT)
 #define PRECISION "float"
 #define MATH(fn) fn##f
 #else
@@ -48,7 +48,7 @@
 
 static void put_real(ansmc_real x)
 {
-#if defined(ANSMC_TABLE_I_FLOAT)
+#if defined(ANSMC_ROBOT_FLOAT)
     uint32_t u;
     memcpy(&u, &x, sizeof u);
     printf(" %08lx", (unsigned long)u);
@@ -81,15 +81,15 @@ static double wrap(double a)
 /* Max |wrap(theta_a - IK(X))| of the controller's pose estimate, rad. */
 static double fk_residual(const ansmc_real theta_a[3], const ansmc_real X[3])
 {
-    const ansmc_real* arg[ansmc_table_i_ik_SZ_ARG];
-    ansmc_real* res[ansmc_table_i_ik_SZ_RES];
+    const ansmc_real* arg[ANSMC_FN(ik_SZ_ARG)];
+    ansmc_real* res[ANSMC_FN(ik_SZ_RES)];
     ansmc_real theta[3];
     double r = 0.0;
     int i;
     arg[0] = X;
     res[0] = theta;
     res[1] = NULL;
-    ansmc_table_i_ik(arg, res, NULL, NULL, 0);
+    ANSMC_FN(ik)(arg, res, NULL, NULL, 0);
     for (i = 0; i < 3; ++i) {
         double d = fabs(wrap((double)theta_a[i] - (double)theta[i]));
         r = d > r ? d : r;
@@ -150,23 +150,23 @@ static void bench_blocks(const ansmc_real theta_a[3], const ansmc_real dtheta_a[
     ansmc_real* res[4];
     memcpy(X, tm->X, sizeof X);
     arg[0] = theta_a; arg[1] = X; res[0] = X;
-    bench_fn("fk_step", ansmc_table_i_fk_step, arg, res);
+    bench_fn("fk_step", ANSMC_FN(fk_step), arg, res);
     arg[0] = theta_a; arg[1] = tm->X; res[0] = X; res[1] = td;
-    bench_fn("fk_6_newton", ansmc_table_i_fk, arg, res);
+    bench_fn("fk_6_newton", ANSMC_FN(fk), arg, res);
     t = (ansmc_real)0.5;
     arg[0] = &t; res[0] = td; res[1] = dtd; res[2] = ddtd;
-    bench_fn("reference", ansmc_table_i_reference, arg, res);
+    bench_fn("reference", ANSMC_FN(reference), arg, res);
     arg[0] = tm->X; arg[1] = dtheta_a; res[0] = M;
-    bench_fn("mass_matrix", ansmc_table_i_mass_matrix, arg, res);
+    bench_fn("mass_matrix", ANSMC_FN(mass_matrix), arg, res);
     res[0] = C;
-    bench_fn("coriolis_matrix", ansmc_table_i_coriolis_matrix, arg, res);
+    bench_fn("coriolis_matrix", ANSMC_FN(coriolis_matrix), arg, res);
     xc[3] = xc[11] = xc[19] = (ansmc_real)0.1;
     arg[0] = xc; arg[1] = td; arg[2] = dtd; arg[3] = ddtd; arg[4] = theta_a; arg[5] = dtheta_a;
     arg[6] = M; arg[7] = C; arg[8] = &h;
     res[0] = tau; res[1] = xc_next; res[2] = s; res[3] = f_hat;
-    bench_fn("smc_step", ansmc_table_i_smc_step, arg, res);
-    bench_fn("ansmc_pid_step", ansmc_table_i_ansmc_pid_step, arg, res);
-    bench_fn("ansmc_itsm_step", ansmc_table_i_ansmc_itsm_step, arg, res);
+    bench_fn("smc_step", ANSMC_FN(smc_step), arg, res);
+    bench_fn("ansmc_pid_step", ANSMC_FN(ansmc_pid_step), arg, res);
+    bench_fn("ansmc_itsm_step", ANSMC_FN(ansmc_itsm_step), arg, res);
     bench_math();
 }
 

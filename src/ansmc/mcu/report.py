@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 from ansmc.mcu.run import Build, McuResult
-from ansmc.mcu.targets import FLOAT_TOLERANCE, LOOP_HZ
+from ansmc.mcu.targets import FLOAT_TOLERANCE, LOOP_HZ, OTHER_LIBM_TOLERANCE
 
 __all__ = ["report_markdown"]
 
@@ -83,7 +83,9 @@ def report_markdown(result: McuResult) -> str:
     for key, (value, limit, ok) in r.acceptance().items():
         build, figure = key.split(": ")
         lines.append(f"- {build}, {names[figure]}: {value:,.0f} ≤ {limit:,} — {'PASS' if ok else 'FAIL'}")
-    lines.append(f"- target and host agree (double bit for bit, float ≤ {FLOAT_TOLERANCE:g}): "
+    lines.append(f"- target and host agree (with the host's libm: double bit for bit, float ≤ {FLOAT_TOLERANCE:g}; "
+                 f"with picolibc: float ≤ {OTHER_LIBM_TOLERANCE['float']:g}, double ≤ "
+                 f"{OTHER_LIBM_TOLERANCE['double']:g}): "
                  f"{'PASS' if all(b.agrees for b in r.builds) else 'FAIL'}; stand-alone images ran: "
                  f"{'PASS' if all(b.firmware_status == 0 for b in r.builds) else 'FAIL'}")
     lines += ["", "## Building blocks of `ansmc_itsm` (instructions per call)", ""]

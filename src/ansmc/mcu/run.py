@@ -18,8 +18,8 @@ from ansmc.mcu.build import image_size, make
 from ansmc.mcu.files import firmware_dir, work_folder
 from ansmc.mcu.logs import parse_log, parse_map, parse_stack
 from ansmc.mcu.sources import write_firmware_sources
-from ansmc.mcu.targets import (CONTROLLERS, FLOAT_TOLERANCE, PRECISIONS, TARGETS, Target, require_tools,
-                               resolve_targets, tool_version)
+from ansmc.mcu.targets import (CONTROLLERS, FLOAT_TOLERANCE, OTHER_LIBM_TOLERANCE, PRECISIONS, TARGETS, Target,
+                               require_tools, resolve_targets, tool_version)
 
 __all__ = ["LIMITS", "Build", "McuResult", "run"]
 
@@ -40,6 +40,8 @@ class Build:
     Attributes
     ----------
     target, controller, precision : str
+    libm : str
+        The target's libm (:attr:`Target.libm`).
     instructions_per_step : float
         Mean over the run of one ``ansmc_ctrl_step()`` (FK, reference, M, C, law): SysTick
         under QEMU -icount shift=0 on a Cortex-M (resolution 31 to 63 instructions by
@@ -86,6 +88,7 @@ class Build:
     target: str
     controller: str
     precision: str
+    libm: str
     instructions_per_step: float
     instructions_per_step_max: int
     loop_share: float
@@ -111,11 +114,19 @@ class Build:
     target_status: int
 
     @property
+    def tolerance(self) -> float:
+        """The agreement required (relative): 0 (bit for bit) in double and :data:`FLOAT_TOLERANCE`
+        in float with the host's libm, :data:`OTHER_LIBM_TOLERANCE` with another."""
+        if self.libm != "newlib":
+            return OTHER_LIBM_TOLERANCE[self.precision]
+        return 0.0 if self.precision == "double" else FLOAT_TOLERANCE
+
+    @property
     def agrees(self) -> bool:
-        """Target and host agree as required: bit for bit in double, 1e-5 relative in float."""
-        if self.precision == "double":
+        """Target and host agree as required (:attr:`tolerance`)."""
+        if self.tolerance == 0.0:
             return self.bit_identical
-        return self.max_rel_err_vs_host <= FLOAT_TOLERANCE and self.rms_rel_err_vs_host <= FLOAT_TOLERANCE
+        return self.max_rel_err_vs_host <= self.tolerance and self.rms_rel_err_vs_host <= self.tolerance
 
     @property
     def ok(self) -> bool:
@@ -126,7 +137,7 @@ class Build:
         """JSON-ready."""
         d = dataclasses.asdict(self)
         d["rms_error"] = list(self.rms_error)
-        d["agrees"] = self.agrees
+        d["agrees"], d["tolerance"] = self.agrees, self.tolerance
         return d
 
 
@@ -236,7 +247,7 @@ def _measure(build: Path, target: Target, ctrl: str, real: str, simulated: np.nd
     mean = float(instr.mean()) if instr.size else math.nan
     static_ram = size["data"] + size["bss"]
     return Build(
-        target=t, controller=ctrl, precision=real, instructions_per_step=mean,
+        target=t, controller=ctrl, precision=real, libm=target.libm, instructions_per_step=mean,
         instructions_per_step_max=int(instr.max()) if instr.size else 0, loop_share=target.loop_share(mean),
         flash_bytes=size["text"] + size["data"], static_ram_bytes=static_ram, stack_bytes=stack,
         stack_bytes_measured=log.stack_bytes, ram_bytes=static_ram + max(stack, log.stack_bytes),
@@ -313,7 +324,7 @@ def run(targets: Sequence[str | Target] | None = None, controllers: Sequence[str
     if gen_c is None and (not paper or folder != firmware_dir()):
         from ansmc.codegen.generate import generate
 
-        for real in PRECISIONS:
+        for real in reals:
             generate(geom, folder / "generated", real)
         gen_c = folder / "generated" / geom.name
     if write_sources or folder != firmware_dir():

@@ -124,6 +124,26 @@ def _scenario_header(geom: Geometry, scenario: Any) -> str:
     return "\n".join(lines)
 
 
+def _robot_header(geom: Geometry) -> str:
+    from ansmc.codegen.templates import banner, c_comment
+
+    key = geom.name.upper()
+    return "\n".join([
+        c_comment(banner(geom, "ansmc_robot.h") + [
+            "", "The robot the firmware is built for: the names of its generated C, so that the firmware's",
+            "sources serve any robot. Include it after a generated header (ansmc_model.h, ansmc_plant.h):",
+            "ANSMC_ROBOT_FLOAT follows the precision macro that header defines.",
+            "Written by `ansmc mcu` (ansmc.mcu.write_firmware_sources)."]),
+        "#ifndef ANSMC_ROBOT_H\n#define ANSMC_ROBOT_H\n",
+        f"/* The robot's name. */\n#define ANSMC_ROBOT_NAME \"{geom.name}\"",
+        f"/* ANSMC_FN(fk_step) is ansmc_{geom.name}_fk_step; also the _SZ_ARG and _SZ_RES macros. */\n"
+        f"#define ANSMC_FN(name) ansmc_{geom.name}_##name",
+        f"/* The build's real type, and ANSMC_ROBOT_FLOAT defined in a single-precision build. */\n"
+        f"#define ANSMC_ROBOT_REAL ANSMC_{key}_REAL\n#if defined(ANSMC_{key}_FLOAT)\n#define ANSMC_ROBOT_FLOAT 1\n#endif",
+        "\n#endif /* ANSMC_ROBOT_H */\n",
+    ])
+
+
 def render_firmware_sources(geom: Geometry | None = None) -> dict[str, str]:
     """The files of ``firmware/gen/``, in memory.
 
@@ -136,7 +156,7 @@ def render_firmware_sources(geom: Geometry | None = None) -> dict[str, str]:
     -------
     dict
         Path relative to ``firmware/gen/`` (``"float/ansmc_reference.c"``, ``"plant/ansmc_plant.h"``,
-        ``"ansmc_scenario.h"``) -> text.
+        ``"ansmc_scenario.h"``, ``"ansmc_robot.h"``) -> text.
     """
     from ansmc.codegen import render_group
     from ansmc.sim.scenario import Scenario
@@ -152,6 +172,7 @@ def render_firmware_sources(geom: Geometry | None = None) -> dict[str, str]:
         code = render_group(geom, "plant", "double", _plant_group(geom, scenario))
         files[f"plant/{code.stem}.c"], files[f"plant/{code.stem}.h"] = code.source, code.header
     files["ansmc_scenario.h"] = _scenario_header(geom, scenario)
+    files["ansmc_robot.h"] = _robot_header(geom)
     return {rel: text.replace(*_REGENERATE, 1) for rel, text in files.items()}
 
 

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 __all__ = [
-    "CONTROLLERS", "PRECISIONS", "LOOP_HZ", "FLOAT_TOLERANCE", "NEWLIB_SOURCE", "Target", "TARGETS",
+    "CONTROLLERS", "PRECISIONS", "LOOP_HZ", "FLOAT_TOLERANCE", "OTHER_LIBM_TOLERANCE", "NEWLIB_SOURCE", "Target", "TARGETS",
     "DEFAULT_TARGET", "MissingToolError", "resolve_targets", "missing_tools", "missing_packages",
     "require_tools", "tool_version",
 ]
@@ -26,8 +26,12 @@ PRECISIONS: tuple[str, ...] = ("float", "double")
 #: The control loop's rate, Hz.
 LOOP_HZ = 1000.0
 #: Agreement required between target and host where they are not bit-identical (relative to
-#: each joint's torque range).
+#: each joint's torque range): a float build with the host's libm (newlib from source).
 FLOAT_TOLERANCE = 1e-5
+#: The same for a target with another libm (picolibc on RISC-V), whose transcendental functions
+#: may differ from newlib's in the last bit, which the closed loop amplifies over a run: float as
+#: close as the float loop follows the exact-pose double simulation (the tests' bound), double 1e-9.
+OTHER_LIBM_TOLERANCE = {"float": 1e-3, "double": 1e-9}
 #: The newlib sources libm is compiled from for the host and the Cortex-M targets.
 NEWLIB_SOURCE = Path("/usr/src/newlib/newlib-3.3.0.tar.xz")
 _PICOLIBC_SPECS = Path("/usr/lib/picolibc/riscv64-unknown-elf/picolibc.specs")
@@ -58,6 +62,9 @@ class Target:
         That part's core clock, Hz.
     cycles_per_instruction : float
         The cost model's assumption for that part (QEMU has no cycle model).
+    libm : str
+        ``"newlib"`` (3.3.0 compiled from source with the host's flags: the host's libm) or
+        ``"picolibc"`` (the toolchain's prebuilt one).
     """
 
     name: str
@@ -71,6 +78,7 @@ class Target:
     part: str
     clock_hz: float
     cycles_per_instruction: float
+    libm: str = "newlib"
 
     @property
     def is_arm(self) -> bool:
@@ -102,7 +110,7 @@ TARGETS: dict[str, Target] = {t.name: t for t in (
     Target("m55", "Cortex-M55", "mps3-an547", "ARMv8.1-M, MVE and FPv5 with double (float and double in "
            "hardware), Secure state", "double", *_ARM, "Alif Ensemble E3 (HP core) at 400 MHz", 400e6, 1.0),
     Target("rv32imafc", "RV32IMAFC", "virt", "RISC-V RV32IMAFC, ilp32f (float in hardware, double soft)",
-           "single", *_RV, "WCH CH32V307 at 144 MHz", 144e6, 1.25),
+           "single", *_RV, "WCH CH32V307 at 144 MHz", 144e6, 1.25, "picolibc"),
 )}
 #: ``ansmc mcu`` without ``--target``.
 DEFAULT_TARGET = "m4f"
