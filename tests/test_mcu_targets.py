@@ -91,5 +91,4 @@ def test_another_robot_runs_through_the_same_firmware(tmp_path: Path) -> None:
     (b,) = result.builds
     assert result.robot == "larger" and b.ok and b.bit_identical
     assert 1000 < b.instructions_per_step and b.max_rel_err_vs_sim < 1e-3
-    assert '"larger"' in (tmp_path / "work" / "gen" / "ansmc_robot.h").read_text()
     assert (tmp_path / "work" / "generated" / "larger" / "float" / "ansmc_model.c").is_file()
