@@ -153,3 +153,20 @@ def test_cli_names_a_bad_argument_in_one_line(capsys: pytest.CaptureFixture[str]
     assert len(err) == 1 and "unknown target 'm5'" in err[0]
 
 
+
+
+def test_robot_folder_gives_the_geometry_and_its_complete_c(tmp_path) -> None:
+    from ansmc.mcu import cli
+
+    parser = argparse.ArgumentParser()
+    mcu.register_cli(parser.add_subparsers(dest="command"))
+    (tmp_path / "derivation" / "table_i").mkdir(parents=True)
+    (tmp_path / "derivation" / "table_i" / "geometry.toml").write_text(Geometry.table_i().to_toml())
+    (tmp_path / "generated" / "table_i" / "float").mkdir(parents=True)
+    float_only = parser.parse_args(["mcu", "--robot", str(tmp_path), "--precision", "float"])
+    geom, c = cli._robot(float_only)
+    assert geom == Geometry.table_i() and c == tmp_path / "generated" / "table_i"
+    both = parser.parse_args(["mcu", "--robot", str(tmp_path)])
+    assert cli._robot(both)[1] is None                  # double missing: generated into the work folder
+    with pytest.raises(ValueError, match="expected one derivation/<name>/geometry.toml, found 0"):
+        cli._robot(parser.parse_args(["mcu", "--robot", str(tmp_path / "generated")]))

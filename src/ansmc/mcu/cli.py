@@ -19,7 +19,8 @@ __all__ = ["register_cli", "main"]
 
 
 def _robot(args: argparse.Namespace) -> tuple[Geometry | None, Path | None]:
-    """The robot of ``--geometry FILE`` or ``--robot DIR`` (a ``generate`` or ``codegen`` output)."""
+    """The robot of ``--geometry FILE`` or ``--robot DIR`` (an ``ansmc generate`` output folder),
+    and its generated C when the folder holds every precision asked for."""
     if args.geometry and args.robot:
         raise ValueError("give --geometry FILE or --robot DIR, not both")
     if args.geometry:
@@ -27,14 +28,14 @@ def _robot(args: argparse.Namespace) -> tuple[Geometry | None, Path | None]:
     if not args.robot:
         return None, None
     folder = Path(args.robot)
-    toml = folder / "derivation" / "geometry.toml"
-    if not toml.is_file():
-        raise ValueError(f"{folder}: no derivation/geometry.toml; give an `ansmc generate` output folder "
-                         "or --geometry FILE")
-    geom = Geometry.from_toml(toml)
+    tomls = sorted(folder.glob("derivation/*/geometry.toml"))
+    if len(tomls) != 1:
+        raise ValueError(f"{folder}: expected one derivation/<name>/geometry.toml, found {len(tomls)}; give an "
+                         "`ansmc generate` output folder or --geometry FILE")
+    geom = Geometry.from_toml(tomls[0])
     c = folder / "generated" / geom.name
-    both = all((c / real).is_dir() for real in PRECISIONS)
-    return geom, c if both else None
+    complete = all((c / real).is_dir() for real in args.precision or PRECISIONS)
+    return geom, c if complete else None
 
 
 def _run_cli(args: argparse.Namespace) -> int:
