@@ -167,6 +167,10 @@ $(BUILD)/$(T)/%.o: $(T_PORT_DIR)/%.S port/$(T)/target.mk
 	@mkdir -p $(@D)
 	$(CC_$(T)) $(CFLAGS_$(T)) $(T_CPPFLAGS) -c $< -o $@
 
+# The port's instruction counter against a loop of known length (port/common/counter_check.c).
+$(BUILD)/$(T)/counter_check.elf: $(BUILD)/$(T)/counter_check.o $(PORT_$(T)) $(LIBM_$(T))
+	$(CC_$(T)) $(LDFLAGS_$(T)) $(filter %.o,$^) $(LIBS_$(T)) -o $@
+
 # ----- The stand-alone firmware image (flash, RAM): no semihosting library, no stdio -------
 define firmware_main_rule
 $(BUILD)/$(T)/$(1)/firmware_main.o: src/firmware_main.c include/ansmc_ctrl.h include/board.h gen/ansmc_scenario.h gen/ansmc_robot.h $(OPTIONS_H)

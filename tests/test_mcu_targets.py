@@ -15,6 +15,7 @@ from pathlib import Path
 import pytest
 
 from ansmc import Geometry, mcu
+from ansmc.mcu.build import make
 
 STEPS = 200
 
@@ -27,6 +28,21 @@ def result(request: pytest.FixtureRequest) -> mcu.McuResult:
         pytest.skip(f"{request.param}: apt-get install -y {' '.join(missing)}")
     controllers = mcu.CONTROLLERS if request.param == "m4f" else ("ansmc_itsm",)
     return mcu.run(target, controllers, steps=STEPS)
+
+
+@pytest.mark.parametrize("name", list(mcu.TARGETS))
+def test_counter_counts_instructions(name: str) -> None:
+    """The port's counter against 100,000 iterations of a two-instruction loop: 200,000
+    instructions, to the counter's resolution (the SysTick tick converted by the machine's
+    clock on a Cortex-M, 31.25 to 62.5 instructions; minstret on RISC-V, the call's few)."""
+    target = mcu.resolve_targets([name])
+    missing = mcu.missing_packages(target)
+    if missing:
+        pytest.skip(f"{name}: apt-get install -y {' '.join(missing)}")
+    make(mcu.firmware_dir(), target[0], [f"build/{name}/counter_check.log"], STEPS, 1, 2)
+    kind, iterations, instructions, _ = (mcu.firmware_dir() / "build" / name / "counter_check.log").read_text().split()
+    assert kind == "C" and int(iterations) == 100_000
+    assert abs(int(instructions) - 200_000) <= 63, (name, instructions)
 
 
 def test_target_agrees_with_host(result: mcu.McuResult) -> None:
