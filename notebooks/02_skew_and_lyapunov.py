@@ -43,7 +43,8 @@ from IPython.display import Image, Math, display
 
 import ansmc
 from ansmc import kinematics
-from ansmc.analysis.lyapunov import lyapunov_monitor, write_lyapunov
+from ansmc.analysis.lyapunov import lyapunov_monitor
+from ansmc.analysis.lyapunov_figures import write_lyapunov
 from ansmc.controllers import RBFParams, default_gains, with_overrides
 from ansmc.controllers.rbf import sigma_numpy, weight_rate
 from ansmc.derive.skew import prove_skew_symmetry

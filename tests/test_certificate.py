@@ -24,7 +24,7 @@ from ansmc.analysis.lyapunov import LyapunovReport, lyapunov_monitor
 from ansmc.analysis.metrics import rms_errors, total_variation_rate
 from ansmc.controllers import SigmaGains, default_gains, make_controller
 from ansmc.controllers.rbf import sigma_numpy
-from ansmc.runtime import load_group
+from ansmc.export import load
 from ansmc.sim.closed_loop import build_closed_loop, simulate
 from ansmc.sim.scenario import Scenario
 
@@ -142,7 +142,7 @@ def test_firmware_check_agrees_with_the_monitor(table_i: Geometry, runs, name: s
     np.testing.assert_allclose(margin, check.Q - check.rho, rtol=0, atol=1e-12 * np.max(np.abs(check.Q)))
     assert np.array_equal(fault[regular] == 1.0, check.violations[regular])
     assert fault.any() == (name == "ansmc_itsm")
-    c_check = load_group(table_i, "lyapunov_monitor")["certificate_check"]
+    c_check = load(table_i, "lyapunov_monitor")["certificate_check"]
     for k in np.linspace(0, n - 1, 7).astype(int):
         out = c_check(report.result.signals["s"][k], ds[k], M[k].reshape(3, 3, order="F"),
                       dM[k].reshape(3, 3, order="F"), report.result.x[k, 6:], dxc[k], W_star, report.zeta_N,

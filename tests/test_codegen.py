@@ -17,8 +17,9 @@ import pytest
 
 import ansmc
 from ansmc import Geometry
-from ansmc.codegen import GROUPS, Group, generate, register_cli, render, render_group
+from ansmc.codegen import Group, render_group
 from ansmc.codegen import docs
+from ansmc.export import GROUPS, generate, group_code, register_cli, render
 from ansmc.codegen.cfloat import double_constructs, float_literal, to_single_precision
 from ansmc.codegen.ctext import silence_unused_parameters
 from ansmc.codegen.opcount import count_operations
@@ -99,7 +100,7 @@ def test_double_constructs_are_found() -> None:
 
 @pytest.mark.parametrize("group", list(GROUPS))
 def test_float_sources_have_no_double_left(group: str, table_i: Geometry) -> None:
-    single, double = (render_group(table_i, group, real) for real in ("float", "double"))
+    single, double = (group_code(table_i, group, real) for real in ("float", "double"))
     for text in (single.source, single.header):
         assert double_constructs(text) == []
     assert "#define casadi_real float" in single.source
@@ -203,7 +204,7 @@ def test_every_file_has_the_banner(fresh: Path, table_i: Geometry) -> None:
 
 @pytest.mark.parametrize("group", list(GROUPS))
 def test_header_documents_and_declares_every_function(group: str, table_i: Geometry) -> None:
-    code = render_group(table_i, group, "float")
+    code = group_code(table_i, group, "float")
     for fn in code.functions:
         f, w = fn.function, fn.work
         block = code.header[code.header.index(f"/*\n * {fn.symbol}: "):]
@@ -222,7 +223,7 @@ def test_header_documents_and_declares_every_function(group: str, table_i: Geome
 
 
 def test_operation_counts_and_sizes_match_the_c(table_i: Geometry) -> None:
-    code = render_group(table_i, "model", "double")
+    code = group_code(table_i, "model", "double")
     for fn in code.functions:
         f = fn.function
         body = re.search(rf"/\* {fn.symbol}:.*?\*/\nstatic int casadi_f\d+\(.*?\n}}\n", code.source, re.S).group()
@@ -240,7 +241,7 @@ def test_operation_counts_and_sizes_match_the_c(table_i: Geometry) -> None:
 
 # ------------------------------------------------------------------ reproducible, fresh
 def test_regeneration_is_byte_identical_across_processes(tmp_path: Path) -> None:
-    code = ("import sys; from ansmc import Geometry; from ansmc.codegen import generate\n"
+    code = ("import sys; from ansmc import Geometry; from ansmc.export import generate\n"
             "for real in ('double', 'float'): generate(Geometry.table_i(), sys.argv[1], real)\n")
     for seed, out in (("0", "a"), ("12345", "b")):
         env = {**os.environ, "PYTHONHASHSEED": seed}
@@ -282,7 +283,7 @@ def test_a_new_group_is_one_entry(monkeypatch: pytest.MonkeyPatch, table_i: Geom
     f = ca.Function("pose_norm", [X], [ca.norm_2(X)], ["X"], ["T"])
     monkeypatch.setitem(GROUPS, "extra", lambda geom: Group({"pose_norm": f}))
     with pytest.raises(KeyError, match="add it to ansmc.codegen.docs.FUNCTIONS"):
-        render_group(table_i, "extra")
+        render_group(table_i, "extra", "double", Group({"pose_norm": f}))
     monkeypatch.setitem(docs.FUNCTIONS, "pose_norm", "a test function")
     files = render(table_i, "float", ["model", "extra"])
     assert "int ansmc_table_i_pose_norm(const float** arg" in files["float/ansmc_extra.h"]
@@ -291,9 +292,9 @@ def test_a_new_group_is_one_entry(monkeypatch: pytest.MonkeyPatch, table_i: Geom
 
 def test_unknown_group_and_precision(table_i: Geometry) -> None:
     with pytest.raises(ValueError, match="unknown group 'nope'; available: model, smc"):
-        render_group(table_i, "nope")
+        render(table_i, "double", ["nope"])
     with pytest.raises(ValueError, match="unknown precision 'half'"):
-        render_group(table_i, "model", "half")
+        render(table_i, "half", ["model"])
 
 
 def test_cli_codegen(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -76,10 +76,10 @@ def _inputs(f, n: int, rng: np.random.Generator, plausible: dict, singular: np.n
 def run(calls_per_function: int, seed: int = 0) -> dict:
     """The fuzz loop (in the subprocess): counts of calls and statuses, and the time."""
     from ansmc import Geometry
-    from ansmc.codegen.groups import GROUPS as BUILDERS
+    from ansmc.export import build_group, load
     from ansmc.codegen.guards import statuses_of
     from ansmc.kinematics import ik, sample_workspace
-    from ansmc.runtime import STATUS_ERRORS, load_group
+    from ansmc.runtime import STATUS_ERRORS
 
     geom = Geometry.table_i()
     rng = np.random.default_rng(seed)
@@ -94,8 +94,8 @@ def run(calls_per_function: int, seed: int = 0) -> dict:
     for real in ("double", "float"):
         dtype = np.float32 if real == "float" else np.float64
         for group in GROUPS:
-            built = BUILDERS[group](geom).functions
-            for name, f in load_group(geom, group, real).items():
+            built = build_group(geom, group).functions
+            for name, f in load(geom, group, real).items():
                 allowed = {s.code for s in statuses_of(built[name])}
                 columns = _inputs(f, calls_per_function, rng, plausible, singular)
                 with np.errstate(over="ignore"):  # NONFINITE_INPUT expected where the cast is not finite

@@ -14,12 +14,12 @@ import numpy as np
 import pytest
 
 from ansmc import Geometry, Robot
-from ansmc.codegen import render_group
+from ansmc.export import group_code, load
 from ansmc.codegen.guards import FK_TOLERANCE, STATUSES, statuses_of
 from ansmc.kinematics import (FKConvergenceError, SingularPoseError, UnreachablePoseError, ik, parallel_measure,
                               serial_measure)
 from ansmc.runtime import (CClosedLoop, CFunction, CompilerNotFoundError, NonFiniteInputError,
-                           NonFiniteOutputError, find_compiler, load_group)
+                           NonFiniteOutputError, find_compiler)
 
 try:
     CC = find_compiler()
@@ -45,7 +45,7 @@ def real(request: pytest.FixtureRequest) -> str:
 
 @pytest.fixture(scope="module")
 def model(real: str) -> dict[str, CFunction]:
-    return load_group(GEOM, "model", real)
+    return load(GEOM, "model", real)
 
 
 def c_call(f: CFunction, *args: np.ndarray, null: tuple[int, ...] = ()) -> tuple[int, list[np.ndarray]]:
@@ -88,7 +88,7 @@ def assert_rejected(f: CFunction, args: list[np.ndarray], status: int, error: ty
 
 
 GEOM_FUNCTIONS = {fn.name: fn.function for group in ("model", *CONTROLLERS)
-                  for fn in render_group(GEOM, group, "double").functions}
+                  for fn in group_code(GEOM, group, "double").functions}
 
 
 # ----------------------------------------------------------------- the valid case
@@ -119,7 +119,7 @@ def test_nonfinite_inputs_of_the_model(model: dict[str, CFunction], bad: float) 
 
 @pytest.mark.parametrize("controller", CONTROLLERS)
 def test_nonfinite_inputs_of_the_controller_steps(real: str, controller: str) -> None:
-    for f in load_group(GEOM, controller, real).values():
+    for f in load(GEOM, controller, real).values():
         for i, name in enumerate(f.name_in):
             args = valid_args(f)
             if args[i].size == 0:
@@ -131,7 +131,7 @@ def test_nonfinite_inputs_of_the_controller_steps(real: str, controller: str) ->
 
 
 def test_a_double_beyond_float_range_is_an_infinite_input() -> None:
-    f = load_group(GEOM, "model", "float")["mass_matrix"]
+    f = load(GEOM, "model", "float")["mass_matrix"]
     assert c_call(f, [1e300, 0.0, 0.0])[0] == NONFINITE_INPUT  # the cast to float gives inf
     with pytest.raises(NonFiniteInputError, match=r"argument X\[0\] 1e\+300 overflows float"):
         f([1e300, 0.0, 0.0])
@@ -219,7 +219,7 @@ def test_nonfinite_output_of_the_model(model: dict[str, CFunction], real: str) -
 
 @pytest.mark.parametrize("controller", CONTROLLERS)
 def test_nonfinite_output_of_the_controller_steps(real: str, controller: str) -> None:
-    f = load_group(GEOM, controller, real)[f"{controller}_step"]
+    f = load(GEOM, controller, real)[f"{controller}_step"]
     args = valid_args(f)
     args[f.name_in.index("M_hat")] = np.full((3, 3), 1e300 if real == "double" else 1e37)
     args[f.name_in.index("ddtheta_d")] = np.full(3, 1e10)
@@ -272,7 +272,7 @@ def test_robot_with_the_c_backend_raises_the_same_errors() -> None:
 
 
 def test_status_string_and_codes_in_the_header(tmp_path, real: str) -> None:
-    code = render_group(GEOM, "smc", real)
+    code = group_code(GEOM, "smc", real)
     (tmp_path / f"{code.stem}.h").write_text(code.header)
     main = tmp_path / "main.c"
     main.write_text(f'#include <stdio.h>\n#include "{code.stem}.h"\n'
@@ -288,11 +288,11 @@ def test_status_string_and_codes_in_the_header(tmp_path, real: str) -> None:
 
 def test_every_function_documents_its_statuses() -> None:
     for group in ("model", *CONTROLLERS, "lyapunov_monitor"):
-        code = render_group(GEOM, group, "float")
+        code = group_code(GEOM, group, "float")
         for fn in code.functions:
             block = code.header[code.header.index(f" * {fn.symbol}: "):code.header.index(f"int {fn.symbol}(")]
             assert "Returns: " + ", ".join(s.macro for s in statuses_of(fn.function)) + "." in block
-    fk = next(fn for fn in render_group(GEOM, "model", "double").functions if fn.name == "fk")
+    fk = next(fn for fn in group_code(GEOM, "model", "double").functions if fn.name == "fk")
     assert [s.name for s in statuses_of(fk.function)] == ["OK", "NONFINITE_INPUT", "FK_NOT_CONVERGED",
                                                          "NONFINITE_OUTPUT"]
 

@@ -21,9 +21,8 @@ from ansmc.analysis.lyapunov import (
     lyapunov_markdown,
     lyapunov_monitor,
     monitor_functions,
-    write_lyapunov,
 )
-from ansmc.analysis.lyapunov_figures import lyapunov_figure
+from ansmc.analysis.lyapunov_figures import lyapunov_figure, write_lyapunov
 from ansmc.controllers import default_gains, with_overrides
 from ansmc.sim.closed_loop import build_closed_loop, simulate
 from ansmc.sim.plant import PlantOptions

@@ -22,7 +22,8 @@ from ansmc.derive.casadi_model import model_functions
 from ansmc.geometry import GeometryError
 from ansmc.kinematics import (PARALLEL_THRESHOLD, SERIAL_THRESHOLD, KinematicsError, check_pose, fk, ik,
                               parallel_measure, serial_measure)
-from ansmc.runtime import CompilerNotFoundError, find_compiler, load_group
+from ansmc.export import load
+from ansmc.runtime import CompilerNotFoundError, find_compiler
 from ansmc.verify import free_motion_energy, skew_residual_function
 
 SETTINGS = settings(deadline=None, derandomize=True, database=None)
@@ -131,7 +132,7 @@ def test_free_motion_conserves_energy(geom: Geometry, offset, v) -> None:
 def c_model(request: pytest.FixtureRequest):
     if not _has_compiler():
         pytest.skip("needs a C compiler")
-    return request.param, load_group(TABLE_I, "model", request.param)
+    return request.param, load(TABLE_I, "model", request.param)
 
 
 @cases(200)

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from ansmc import Geometry, cli
-from ansmc.derive.record import record_files
+from ansmc.record import record_files
 from ansmc.outputs import MARK
 from ansmc.verify import Check
 from conftest import EXAMPLES, ROOT

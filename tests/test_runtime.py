@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from ansmc import Geometry
-from ansmc.codegen import GROUPS
+from ansmc.export import GROUPS, load
 from ansmc.derive.casadi_model import model_functions
 from ansmc.kinematics import ik, sample_workspace
 from ansmc.runtime import (
@@ -21,7 +21,6 @@ from ansmc.runtime import (
     cache_dir,
     compile_library,
     find_compiler,
-    load_group,
 )
 
 
@@ -138,7 +137,7 @@ def _compare(group: str, name: str, real: str, samples: dict[str, np.ndarray], r
     """Assert the C of ``real`` precision agrees with CasADi; record the worst case."""
     geom = Geometry.table_i()
     reference = GROUPS[group](geom).functions[name]
-    f = load_group(geom, group, real)[name]
+    f = load(geom, group, real)[name]
     exact = _arguments(f, samples)
     # The float build rounds its inputs: against the reference at the rounded inputs its
     # arithmetic alone shows; at the exact inputs, what a caller sees. Both are bounded.
@@ -190,7 +189,7 @@ def test_metadata_matches_casadi_and_library(real: str, table_i: Geometry) -> No
 
     for group, build in GROUPS.items():
         functions = build(table_i).functions
-        loaded = load_group(table_i, group, real)
+        loaded = load(table_i, group, real)
         assert list(loaded) == list(functions)
         for name, ref in functions.items():
             f = loaded[name]
@@ -224,12 +223,12 @@ def test_cmodel_is_a_model_backend(table_i: Geometry) -> None:
 
 @needs_cc
 def test_arguments_are_checked_and_empty_state_works(table_i: Geometry) -> None:
-    f = load_group(table_i, "model")["mass_matrix"]
+    f = load(table_i, "model")["mass_matrix"]
     with pytest.raises(ValueError, match="takes 1 arguments"):
         f()
     with pytest.raises(ValueError, match=r"X must have shape \(3, 1\)"):
         f(np.zeros(4))
-    ctrl = load_group(table_i, "smc")["smc_step"]
+    ctrl = load(table_i, "smc")["smc_step"]
     z = np.zeros(3)
     tau, xc_next, s, f_hat = ctrl(np.zeros((0, 1)), z + 0.1, z, z, z, z, np.eye(3), np.zeros((3, 3)), 0.001)
     assert xc_next.shape == (0, 1) and tau.shape == (3, 1)
@@ -240,7 +239,7 @@ def test_missing_compiler_is_explained(monkeypatch: pytest.MonkeyPatch, tmp_path
     monkeypatch.setenv("CC", "/nonexistent")
     monkeypatch.setenv("ANSMC_CACHE", str(tmp_path))
     with pytest.raises(CompilerNotFoundError, match=r"CC='/nonexistent'.*apt-get install gcc.*CC"):
-        load_group(table_i, "smc")
+        load(table_i, "smc")
 
 
 @needs_cc
@@ -259,8 +258,8 @@ def test_cache_is_keyed_by_sources_and_flags(monkeypatch: pytest.MonkeyPatch, tm
 
 @needs_cc
 def test_parallel_processes_share_the_cache(tmp_path: Path) -> None:
-    code = ("from ansmc import Geometry; from ansmc.runtime import load_group; "
-            "print(load_group(Geometry.table_i(), 'smc')['smc_rate'].symbol)")
+    code = ("from ansmc import Geometry; from ansmc.export import load; "
+            "print(load(Geometry.table_i(), 'smc')['smc_rate'].symbol)")
     env = {**os.environ, "ANSMC_CACHE": str(tmp_path)}
     procs = [subprocess.Popen([sys.executable, "-c", code], env=env, stdout=subprocess.PIPE, text=True)
              for _ in range(3)]

@@ -8,6 +8,5 @@ microcontroller-ready C code for 3-RRR planar parallel manipulators.
 
 from ansmc.geometry import Geometry, GeometryError
 from ansmc.robot import Robot
-
-__version__ = "0.1.0"
+from ansmc.version import __version__
 __all__ = ["Geometry", "GeometryError", "Robot", "__version__"]

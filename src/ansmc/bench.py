@@ -28,6 +28,7 @@ import numpy as np
 from ansmc.codegen import Group, render_group
 from ansmc.codegen.opcount import count_operations
 from ansmc.controllers import CONTROLLER_NAMES, make_controller
+from ansmc.derive.casadi_model import fk_functions, model_functions
 from ansmc.geometry import Geometry
 from ansmc.runtime import COMPILE_FLAGS, CClosedLoop, compile_group
 from ansmc.sim.closed_loop import build_closed_loop, simulate
@@ -120,8 +121,6 @@ def run_benchmarks(geom: Geometry | None = None, numpy_duration: float = 20.0,
     rng = np.random.default_rng(0)
     X = np.asarray(geom.home) + [0.01, -0.01, 0.05]
     v = rng.normal(0.0, 0.5, 3)
-    from ansmc.derive.casadi_model import fk_functions, model_functions
-
     model = model_functions(geom) | fk_functions(geom)
     M, C = model["mass_matrix"](X).full(), model["coriolis_matrix"](X, v).full()
     theta_a = model["ik"](X)[0].full().ravel()

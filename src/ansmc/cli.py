@@ -12,18 +12,18 @@ from functools import partial
 from pathlib import Path
 from typing import Sequence
 
-from ansmc.codegen import register_cli as register_codegen_cli
 from ansmc.controllers import CONTROLLER_NAMES, default_gains, gains_from_toml, with_overrides
-from ansmc.geometry import Geometry, GeometryError
-from ansmc.mcu import MissingToolError
-from ansmc.mcu import register_cli as register_mcu_cli
+from ansmc.errors import (CompilationError, CompilerNotFoundError, GeometryError, MissingToolError,
+                          NonFiniteOutputError)
+from ansmc.export import register_cli as register_codegen_cli
+from ansmc.geometry import Geometry
 from ansmc.interrupts import Interrupted, SweepInterrupted
 from ansmc.interrupts import install as install_interrupts
+from ansmc.mcu import register_cli as register_mcu_cli
 from ansmc.outputs import OutputError, output_folder, write_json
 from ansmc.readme import check_sections
-from ansmc.runtime import CompilationError, CompilerNotFoundError, NonFiniteOutputError
 from ansmc.sim.closed_loop import BACKENDS as SIM_BACKENDS
-from ansmc.sim.closed_loop import simulate
+from ansmc.sim.closed_loop import progress_bar, simulate
 from ansmc.sim.integrators import TABLEAUS
 from ansmc.sim.plant import PlantOptions
 from ansmc.sim.scenario import MODES, Scenario
@@ -34,6 +34,10 @@ __all__ = ["main"]
 
 #: The controllers of the certificate check: the paper's proposed one and its certified variant.
 CERTIFIED = ("ansmc_itsm", "ansmc_sigma")
+
+# The commands import their modules when they run (derive, verify, analysis, sweep, pipeline,
+# bench, readme): start-up time only, for SymPy, matplotlib, pyarrow and Dask. Nothing imports
+# this module, so none of these imports dodges a cycle (the layers contract in pyproject.toml).
 
 
 def _geometry(path: str | None) -> Geometry:
@@ -51,7 +55,7 @@ def _options(args: argparse.Namespace) -> dict[str, object]:
 
 
 def _cmd_derive(args: argparse.Namespace) -> int:
-    from ansmc.derive.record import write_record
+    from ansmc.record import write_record
 
     geom = _geometry(args.geometry)
     start = time.perf_counter()
@@ -210,7 +214,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
             written.append(draw_mujoco_run(results[names[-1]], geom, stage / "mujoco_run.png"))
             written += _compare_with_model_plant(geom, scenario, results, stage)
         elif args.command == "reproduce" or args.lyapunov:
-            from ansmc.analysis.lyapunov import lyapunov_monitor, write_lyapunov
+            from ansmc.analysis.lyapunov import lyapunov_monitor
+            from ansmc.analysis.lyapunov_figures import write_lyapunov
 
             written += write_lyapunov({n: lyapunov_monitor(geom, r) for n, r in results.items()}, stage)
     print(table3_markdown(table3(results)))
@@ -265,7 +270,6 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    from ansmc.sim.closed_loop import progress_bar
     from ansmc.sweep import load_study, markdown, preset, run_sweep
 
     study = load_study(args.study) if args.study else preset(args.preset)

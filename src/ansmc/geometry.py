@@ -26,11 +26,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping
 
+from ansmc.errors import GeometryError
+from ansmc.kinematics import check_pose
+
 __all__ = ["Geometry", "GeometryError", "Link", "Platform"]
-
-
-class GeometryError(ValueError):
-    """A geometry that is malformed, degenerate or cannot be assembled."""
 
 
 @dataclass(frozen=True)
@@ -135,9 +134,6 @@ class Geometry:
         _check_base(self.base, source=f"geometry {self.name!r}")
         payload = json.dumps(_physical_content(self), sort_keys=True)
         object.__setattr__(self, "content_hash", hashlib.sha256(payload.encode()).hexdigest())
-        # Import here: kinematics depends on this module.
-        from ansmc.kinematics import check_pose
-
         try:
             check_pose(self, self.home)
         except GeometryError as err:

@@ -22,12 +22,15 @@ singularity where it vanishes) and rows ``B_i = [u_p_i, r_i x u_p_i]``
 
 from __future__ import annotations
 
-from typing import Any, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
 from ansmc import leanmath
-from ansmc.geometry import Geometry, GeometryError
+from ansmc.errors import FKConvergenceError, KinematicsError, SingularPoseError, UnreachablePoseError
+
+if TYPE_CHECKING:   # kinematics reads a geometry's fields; geometry.py checks its home pose with check_pose
+    from ansmc.geometry import Geometry
 
 __all__ = [
     "KinematicsError", "UnreachablePoseError", "SingularPoseError", "FKConvergenceError",
@@ -43,22 +46,6 @@ SERIAL_THRESHOLD = 0.1
 #: Minimum inverse condition number of the dimensionless B before a pose counts
 #: as near a parallel singularity.
 PARALLEL_THRESHOLD = 0.05
-
-
-class KinematicsError(GeometryError):
-    """A pose the robot cannot take, or kinematics that cannot be solved."""
-
-
-class UnreachablePoseError(KinematicsError):
-    """A leg cannot reach the platform vertex it must hold."""
-
-
-class SingularPoseError(KinematicsError):
-    """A pose at or near a serial or parallel singularity."""
-
-
-class FKConvergenceError(KinematicsError):
-    """Newton forward kinematics did not converge."""
 
 
 class Leg(NamedTuple):

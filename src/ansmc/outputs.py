@@ -44,8 +44,8 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, Iterator, Mapping
 
-import ansmc
 from ansmc.interrupts import deferred_signals
+from ansmc.version import __version__
 
 __all__ = ["MARK", "OutputError", "check_destination", "file_digest", "finite_json", "output_folder",
            "read_mark", "write_json"]
@@ -230,7 +230,7 @@ def _exchange(a: Path, b: Path) -> bool:
 
 
 def _run_id(command: str, inputs: dict[str, Any], options: dict[str, Any]) -> str:
-    text = json.dumps({"command": command, "ansmc": ansmc.__version__, "inputs": inputs, "options": options},
+    text = json.dumps({"command": command, "ansmc": __version__, "inputs": inputs, "options": options},
                       sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
@@ -265,7 +265,7 @@ def _write_mark(stage: Path, command: str, inputs: dict[str, Any], options: dict
         for rid, info in previous.get("runs", {}).items():
             if rid != run and any(f["run"] == rid for f in files.values()):
                 runs[rid] = info
-    mark = {"written_by": f"ansmc {ansmc.__version__}", "command": command,
+    mark = {"written_by": f"ansmc {__version__}", "command": command,
             "runs": {rid: info for rid, info in runs.items() if any(f["run"] == rid for f in files.values())},
             "files": files}
     (stage / MARK).write_text(json.dumps(mark, indent=2, sort_keys=True) + "\n", encoding="utf-8")

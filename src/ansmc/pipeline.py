@@ -37,10 +37,17 @@ import numpy as np
 
 import ansmc
 from ansmc import kinematics
+from ansmc.derive.casadi_model import model_functions
+from ansmc.export import generate as generate_c
+from ansmc.export import load
 from ansmc.geometry import Geometry
 from ansmc.outputs import file_digest, output_folder, write_json
+from ansmc.record import write_record
+from ansmc.runtime import cache_dir
+from ansmc.sim.closed_loop import simulate
+from ansmc.sim.scenario import Scenario
 from ansmc.sim.trajectory import Circle, trajectory_from_toml
-from ansmc.verify import Check
+from ansmc.verify import Check, run_checks
 
 __all__ = ["GenerateResult", "generate_robot"]
 
@@ -74,10 +81,8 @@ def _cache_key(geom: Geometry, traj: Circle, real: str) -> str:
 
 def _compiled_vs_casadi(geom: Geometry, real: str, n: int = 200) -> Check:
     """Largest relative difference of the compiled model functions from CasADi's."""
-    from ansmc.derive.casadi_model import model_functions
-    from ansmc.runtime import load_group
 
-    compiled = load_group(geom, "model", real)
+    compiled = load(geom, "model", real)
     reference = model_functions(geom)
     rng = np.random.default_rng(1)
     X = kinematics.sample_workspace(geom, n, rng)
@@ -109,8 +114,6 @@ def _compiled_vs_casadi(geom: Geometry, real: str, n: int = 200) -> Check:
 
 def _smoke(geom: Geometry, traj: Circle) -> Check:
     """1 s of the compiled closed loop (ansmc_itsm, the paper's scenario on this robot)."""
-    from ansmc.sim.closed_loop import simulate
-    from ansmc.sim.scenario import Scenario
 
     result = simulate(geom, Scenario(controller="ansmc_itsm", trajectory=traj, duration=1.0), backend="c")
     late = result.t >= 0.8 - 1e-9
@@ -153,7 +156,6 @@ def generate_robot(path: str | Path, out: str | Path | None = None, real: str = 
     ansmc.GeometryError
         For a malformed, degenerate or unreachable geometry or reference (nothing is written).
     """
-    from ansmc.runtime import cache_dir
 
     if real not in ("double", "float"):
         raise ValueError(f"unknown precision {real!r}; available: double, float")
@@ -197,9 +199,6 @@ def _late(name: str, work: Callable[[], Check], threshold: float, what: str) -> 
 def _build(geom: Geometry, traj: Circle, margins: dict[str, float], real: str, work: Path,
            step: Callable[[str], None]) -> list[Check]:
     """Derive, verify, generate and compile, smoke-run; write the reports into ``work``."""
-    from ansmc.codegen import generate as generate_c
-    from ansmc.derive.record import write_record
-    from ansmc.verify import run_checks
 
     step("deriving the model (SymPy, CasADi) and writing the derivation record")
     write_record(geom, work / "derivation")

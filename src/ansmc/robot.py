@@ -17,7 +17,9 @@ from typing import Protocol
 import numpy as np
 
 from ansmc import kinematics
+from ansmc.derive.casadi_model import model_functions
 from ansmc.geometry import Geometry
+from ansmc.runtime import CModel
 
 __all__ = ["Robot", "BACKENDS"]
 
@@ -34,8 +36,6 @@ class _Backend(Protocol):
 
 class _CasadiBackend:
     def __init__(self, geom: Geometry) -> None:
-        from ansmc.derive.casadi_model import model_functions
-
         self.functions = model_functions(geom)
 
     def mass_matrix(self, X: np.ndarray) -> np.ndarray:
@@ -47,6 +47,7 @@ class _CasadiBackend:
 
 class _NumpyBackend:
     def __init__(self, geom: Geometry) -> None:
+        # Imported on use for start-up time only (SymPy loads in ~0.5 s); no cycle: derive is below.
         from ansmc.derive.numeric import SymPyModel
 
         self.model = SymPyModel(geom)
@@ -60,8 +61,6 @@ class _NumpyBackend:
 
 def _backend(name: str, geom: Geometry) -> _Backend:
     if name == "c":
-        from ansmc.runtime import CModel
-
         return CModel(geom)
     return (_CasadiBackend if name == "casadi" else _NumpyBackend)(geom)
 

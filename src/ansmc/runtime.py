@@ -1,6 +1,6 @@
 """Compile the generated C on demand and call it from Python.
 
-``load_group(geom, "model")`` renders the group's C in memory
+``load_group(geom, name, real, group)`` renders the group it is handed in memory
 (:func:`ansmc.codegen.render_group`), compiles it with the system C compiler
 into a shared library cached under ``$ANSMC_CACHE`` (default
 ``~/.cache/ansmc``) and keyed by the hash of the sources, the compiler and its
@@ -39,15 +39,19 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from ansmc.codegen import GeneratedFunction, Group, GroupCode, render_group
+from ansmc.codegen import GeneratedFunction, Group, GroupCode, model_group, render_group
 from ansmc.codegen.guards import FK_TOLERANCE, POSE_INPUT, POSE_MARGINS, STATUSES
 from ansmc.geometry import Geometry
-from ansmc.kinematics import FKConvergenceError, SingularPoseError, UnreachablePoseError, singularity_problem
+from ansmc.sim.closed_loop import BACKENDS, Run
+from ansmc.errors import (CompilationError, CompilerNotFoundError, FKConvergenceError, NonFiniteInputError,
+                          NonFiniteOutputError, SingularPoseError, UnreachablePoseError)
+from ansmc.kinematics import singularity_problem
 
 __all__ = [
     "CFunction",
     "CModel",
     "CClosedLoop",
+    "c_runner",
     "CompilationError",
     "CompilerNotFoundError",
     "NonFiniteInputError",
@@ -57,6 +61,7 @@ __all__ = [
     "compile_group",
     "compile_library",
     "find_compiler",
+    "load_code",
     "load_group",
 ]
 
@@ -67,22 +72,6 @@ __all__ = [
 COMPILE_FLAGS: tuple[str, ...] = ("-std=c99", "-O3", "-march=native", "-ffp-contract=off", "-fno-math-errno",
                                   "-fPIC", "-shared")
 _DTYPES = {"double": np.float64, "float": np.float32}
-
-
-class CompilerNotFoundError(RuntimeError):
-    """No usable C compiler (``$CC``, else ``cc``, ``gcc`` or ``clang`` on PATH)."""
-
-
-class CompilationError(RuntimeError):
-    """The C compiler failed; the message holds its output."""
-
-
-class NonFiniteInputError(ValueError):
-    """An input of a generated function holds NaN or an infinity (``ANSMC_STATUS_NONFINITE_INPUT``)."""
-
-
-class NonFiniteOutputError(FloatingPointError):
-    """A generated function computed NaN or an infinity from finite inputs (``ANSMC_STATUS_NONFINITE_OUTPUT``)."""
 
 
 #: Status code -> (its name, the exception raised for it).
@@ -335,9 +324,9 @@ def _pointers(buffers: list[np.ndarray], size: int) -> ctypes.Array:
 
 
 @lru_cache(maxsize=None)
-def _group_code(geom: Geometry, group: str, real: str) -> GroupCode:
+def _model_code(geom: Geometry, real: str) -> GroupCode:
     # Rendering is pure and takes ~0.1 s for the model: once per process.
-    return render_group(geom, group, real)
+    return render_group(geom, "model", real, model_group(geom))
 
 
 def compile_group(code: GroupCode, extra_sources: Mapping[str, str] | None = None,
@@ -369,19 +358,18 @@ def compile_group(code: GroupCode, extra_sources: Mapping[str, str] | None = Non
     return library
 
 
-def load_group(geom: Geometry, group: str, real: str = "double", built: Group | None = None) -> dict[str, CFunction]:
-    """Compile (or reuse from the cache) and load one generated group.
+def load_group(geom: Geometry, group: str, real: str, built: Group) -> dict[str, CFunction]:
+    """Generate, compile (or reuse from the cache) and load the group it is handed.
 
     Parameters
     ----------
     geom : Geometry
     group : str
-        ``"model"``, ``"smc"``, ``"ansmc_pid"``, ``"ansmc_itsm"`` (see :data:`ansmc.codegen.GROUPS`),
-        or any name when ``built`` is given.
+        The group's name (file ``ansmc_<group>.c``; :data:`ansmc.export.GROUPS` names the
+        catalogue's, :func:`ansmc.export.load` loads one of them).
     real : {"double", "float"}
-    built : Group, optional
-        The functions to generate instead of the registered group (e.g. a
-        controller with other gains).
+    built : Group
+        The functions to generate.
 
     Returns
     -------
@@ -396,11 +384,15 @@ def load_group(geom: Geometry, group: str, real: str = "double", built: Group | 
     Each function's errors name the problem; those of a function with a pose
     input name the leg or the singularity, from the group's ``pose_margins``.
     """
-    code = _group_code(geom, group, real) if built is None else render_group(geom, group, real, built)
+    return load_code(render_group(geom, group, real, built))
+
+
+def load_code(code: GroupCode) -> dict[str, CFunction]:
+    """Compile (or reuse from the cache) and load one rendered group: :func:`load_group`'s second half."""
     library = compile_group(code)
-    functions = {fn.name: CFunction(library, fn, real) for fn in code.functions}
+    functions = {fn.name: CFunction(library, fn, code.real) for fn in code.functions}
     margins = functions.get(POSE_MARGINS) or next(
-        (CFunction(library, fn, real) for fn in code.support if fn.name == POSE_MARGINS), None)
+        (CFunction(library, fn, code.real) for fn in code.support if fn.name == POSE_MARGINS), None)
     for f in functions.values():
         f.margins = margins
     return functions
@@ -423,7 +415,7 @@ class CModel:
 
     def __init__(self, geom: Geometry, real: str = "double") -> None:
         self.geom, self.real = geom, real
-        self.functions = load_group(geom, "model", real)
+        self.functions = load_code(_model_code(geom, real))
 
     def __repr__(self) -> str:
         return f"CModel({self.geom.name!r}, real={self.real!r})"
@@ -525,3 +517,12 @@ class CClosedLoop:
             err.step, err.states, err.logs = k, xs[:k + 1].copy(), logs[:k].copy()  # type: ignore[attr-defined]
             raise err
         return xs, logs
+
+
+def c_runner(step: ca.Function, geom: Geometry, h: float) -> Run:
+    """A :data:`~ansmc.sim.closed_loop.Runner` on compiled C: ``CClosedLoop(step, geom, h).run``."""
+    return CClosedLoop(step, geom, h).run
+
+
+# The simulation names its backends; the compiled one lives here, above it.
+BACKENDS["c"] = c_runner

@@ -59,10 +59,8 @@ dM̂/dt by AD of M̂(X) along the plant's velocity: zero to rounding (convention
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
-from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import Any, Sequence
 
 import casadi as ca
 import numpy as np
@@ -86,7 +84,6 @@ __all__ = [
     "lyapunov_markdown",
     "lyapunov_monitor",
     "monitor_functions",
-    "write_lyapunov",
 ]
 
 #: The three terms of V (eq. 23), J: ½sᵀM̂s, ½tr(W̃Φ⁻¹W̃ᵀ), ½K̃ᵀγ⁻¹K̃.
@@ -482,47 +479,6 @@ def lyapunov_monitor(geom: Geometry, run: SimResult | Scenario, tol: float = TOL
     ref = 0.5 * (V_dot[1:] + V_dot[:-1]) if sc.mode == "continuous" else V_dot[:-1]
     return LyapunovReport(result, dict(zip(V_TERMS, V_terms.T)), V_dot, terms, V_dot_fd, V_dot_fd - ref,
                           skew_rel, singular, zeta, zeta_N, W_star, window, rcond, tol)
-
-
-def write_lyapunov(reports: Mapping[str, LyapunovReport], out_dir: str | Path) -> list[Path]:
-    """Write ``lyapunov.json`` and one figure per controller into ``out_dir`` (created if needed).
-
-    Parameters
-    ----------
-    reports : Mapping[str, LyapunovReport]
-        ``{controller_name: report}``, all of one mode.
-    out_dir : str or Path
-
-    Returns
-    -------
-    list of Path
-        ``lyapunov.json``, then ``lyapunov_<controller>.png`` in the order of ``reports``.
-
-    Raises
-    ------
-    ValueError
-        Reports of several modes, or a key that is not its report's controller.
-    """
-    from ansmc.analysis.lyapunov_figures import DPI, lyapunov_figure
-
-    modes = {r.result.scenario.mode for r in reports.values()}
-    if len(modes) != 1:
-        raise ValueError(f"write_lyapunov needs reports of one mode, got {sorted(modes) or 'none'}")
-    for name, report in reports.items():
-        if report.result.scenario.controller != name:
-            raise ValueError(f"reports[{name!r}] is a run of {report.result.scenario.controller!r}")
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    path = out / "lyapunov.json"
-    data = {"mode": modes.pop(), "definition": DEFINITION,
-            "controllers": {name: r.summary() for name, r in reports.items()}}
-    path.write_text(json.dumps(data, indent=2) + "\n")
-    written = [path]
-    for name, report in reports.items():
-        figure_path = out / f"lyapunov_{name}.png"
-        lyapunov_figure(report).savefig(figure_path, dpi=DPI)
-        written.append(figure_path)
-    return written
 
 
 def _vector(values: Sequence[float], fmt: str = ".2g") -> str:

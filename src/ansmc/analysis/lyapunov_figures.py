@@ -1,20 +1,24 @@
 """Figure of a Lyapunov report (:mod:`ansmc.analysis.lyapunov`).
 
-:func:`lyapunov_figure` draws, for one run, V and its three terms (log scale), V̇ with the
+:func:`write_lyapunov` writes ``lyapunov.json`` and these figures. :func:`lyapunov_figure` draws, for one run, V and its three terms (log scale), V̇ with the
 intervals where V̇ > tol shaded, and the terms of eq. (27) that V̇ is made of. Like
 :mod:`ansmc.analysis.figures` it uses the object-oriented API on the Agg canvas only.
 """
 
 from __future__ import annotations
 
+import json
+from collections.abc import Mapping
+from pathlib import Path
+
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from ansmc.analysis.figures import COLORS, DPI, LABELS, mark_onset, new_figure, disturbance_onset
-from ansmc.analysis.lyapunov import LyapunovReport
+from ansmc.analysis.lyapunov import DEFINITION, LyapunovReport
 
-__all__ = ["DPI", "lyapunov_figure"]
+__all__ = ["DPI", "lyapunov_figure", "write_lyapunov"]
 
 #: Colours of V's terms and of the eq. (27) terms.
 TERM_COLORS = {"sliding": "#1f77b4", "weights": "#9467bd", "gain": "#8c564b", "residual": "#d62728",
@@ -120,3 +124,42 @@ def lyapunov_figure(report: LyapunovReport) -> Figure:
     fig.suptitle(f"Lyapunov monitor: {LABELS.get(sc.controller, sc.controller)}, {sc.mode} mode, "
                  f"ζ_N = [{', '.join(f'{z:.2f}' for z in report.zeta_N)}] N m", fontsize=12)
     return fig
+
+
+def write_lyapunov(reports: Mapping[str, LyapunovReport], out_dir: str | Path) -> list[Path]:
+    """Write ``lyapunov.json`` and one figure per controller into ``out_dir`` (created if needed).
+
+    Parameters
+    ----------
+    reports : Mapping[str, LyapunovReport]
+        ``{controller_name: report}``, all of one mode.
+    out_dir : str or Path
+
+    Returns
+    -------
+    list of Path
+        ``lyapunov.json``, then ``lyapunov_<controller>.png`` in the order of ``reports``.
+
+    Raises
+    ------
+    ValueError
+        Reports of several modes, or a key that is not its report's controller.
+    """
+    modes = {r.result.scenario.mode for r in reports.values()}
+    if len(modes) != 1:
+        raise ValueError(f"write_lyapunov needs reports of one mode, got {sorted(modes) or 'none'}")
+    for name, report in reports.items():
+        if report.result.scenario.controller != name:
+            raise ValueError(f"reports[{name!r}] is a run of {report.result.scenario.controller!r}")
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / "lyapunov.json"
+    data = {"mode": modes.pop(), "definition": DEFINITION,
+            "controllers": {name: r.summary() for name, r in reports.items()}}
+    path.write_text(json.dumps(data, indent=2) + "\n")
+    written = [path]
+    for name, report in reports.items():
+        figure_path = out / f"lyapunov_{name}.png"
+        lyapunov_figure(report).savefig(figure_path, dpi=DPI)
+        written.append(figure_path)
+    return written

@@ -1,33 +1,30 @@
-"""C code export: the CasADi model and controllers as embedded-grade C99.
+"""C code export engine: CasADi function groups as embedded-grade C99.
 
-``generate(geom, real=...)`` writes ``generated/<name>/<real>/ansmc_<group>.c``
-and ``.h`` for every group of :data:`GROUPS` (``model``, ``smc``, ``ansmc_pid``,
-``ansmc_itsm``), plus the shared ``README.md``, ``Makefile``, ``CMakeLists.txt``
-and ``example.c`` in ``generated/<name>/``. Every C symbol is prefixed
-``ansmc_<name>_`` (:func:`symbol_prefix`); ``float`` is true single precision.
-Every exported function is a checked entry point that returns a status
-(:mod:`ansmc.codegen.guards`: non-finite inputs, unreachable or singular poses,
-FK non-convergence, non-finite outputs).
-:func:`render` / :func:`render_group` give the same text in memory
-(:mod:`ansmc.runtime` compiles it). :func:`register_cli` adds ``ansmc codegen``.
+:func:`render_group` turns one :class:`Group` it is handed into ``ansmc_<group>.c``
+and ``.h``; :func:`render_files` / :func:`write_files` add the shared ``README.md``,
+``Makefile``, ``CMakeLists.txt`` and ``example.c`` of ``generated/<name>/``. What is
+generated for a robot (the catalogue of groups) is :mod:`ansmc.export`, which also
+holds ``ansmc codegen``. Every C symbol is prefixed ``ansmc_<name>_``
+(:func:`symbol_prefix`); ``float`` is true single precision. Every exported function
+is a checked entry point that returns a status (:mod:`ansmc.codegen.guards`:
+non-finite inputs, unreachable or singular poses, FK non-convergence, non-finite
+outputs). :mod:`ansmc.runtime` compiles the rendered text.
 """
 
-from .cli import register_cli
-from .generate import GenerationError, generate, render, render_group, symbol_prefix
-from .groups import GROUPS, Group
+from .generate import GenerationError, render_files, render_group, symbol_prefix, write_files
+from .groups import Group, model_group
 from .spec import PRECISIONS, GeneratedFunction, GroupCode, WorkSizes
 
 __all__ = [
-    "GROUPS",
     "PRECISIONS",
     "GenerationError",
     "GeneratedFunction",
     "Group",
     "GroupCode",
     "WorkSizes",
-    "generate",
-    "register_cli",
-    "render",
+    "model_group",
+    "render_files",
     "render_group",
     "symbol_prefix",
+    "write_files",
 ]

@@ -13,28 +13,25 @@ from __future__ import annotations
 
 import re
 import tempfile
-from collections.abc import Iterable
+from collections.abc import Mapping
 from dataclasses import replace
 from pathlib import Path
 
 import casadi as ca
 
 from ansmc.derive.casadi_model import model_terms
+from ansmc.errors import GenerationError
 from ansmc.geometry import Geometry
 
 from . import templates
 from .cfloat import to_single_precision
 from .guards import POSE_MARGINS, add_guards, checks_pose, pose_margins
 from .ctext import silence_unused_parameters, strip_trailing_space
-from .groups import GROUPS, Group
+from .groups import Group
 from .opcount import count_operations
 from .spec import INT_TYPE, PRECISIONS, GeneratedFunction, GroupCode, WorkSizes, file_stem
 
-__all__ = ["GenerationError", "generate", "render", "render_group", "symbol_prefix"]
-
-
-class GenerationError(RuntimeError):
-    """CasADi's output or a group's functions are not what the generator expects."""
+__all__ = ["GenerationError", "render_files", "render_group", "symbol_prefix", "write_files"]
 
 
 def symbol_prefix(geom: Geometry) -> str:
@@ -93,19 +90,18 @@ def _support(geom: Geometry, built: Group) -> dict[str, ca.Function]:
     return {POSE_MARGINS: pose_margins(geom, model_terms(geom))}
 
 
-def render_group(geom: Geometry, group: str, real: str = "double", built: Group | None = None) -> GroupCode:
+def render_group(geom: Geometry, group: str, real: str, built: Group) -> GroupCode:
     """Generate the C of one group in one precision, in memory.
 
     Parameters
     ----------
     geom : Geometry
     group : str
-        A key of :data:`ansmc.codegen.groups.GROUPS` (``"model"``, ``"smc"``…).
+        The group's name: the file is ``ansmc_<group>.c``, its information functions
+        ``<prefix><group>_...`` (the catalogue's names: :data:`ansmc.export.GROUPS`).
     real : {"double", "float"}
-    built : Group, optional
-        The group's functions; default ``GROUPS[group](geom)``. Lets a caller
-        generate functions that are not a registered group (a closed loop for
-        one scenario, say) under the name ``group``.
+    built : Group
+        The group's functions.
 
     Returns
     -------
@@ -115,16 +111,13 @@ def render_group(geom: Geometry, group: str, real: str = "double", built: Group 
     Raises
     ------
     ValueError
-        Unknown group or precision.
+        Unknown precision.
     GenerationError
         If a function cannot be generated or CasADi's output is not in the expected style.
     """
-    if built is None and group not in GROUPS:
-        raise ValueError(f"unknown group {group!r}; available: {', '.join(GROUPS)}")
     if real not in PRECISIONS:
         raise ValueError(f"unknown precision {real!r}; available: {', '.join(PRECISIONS)}")
     prefix = symbol_prefix(geom)
-    built = GROUPS[group](geom) if built is None else built
     support = _support(geom, built)
     stem = file_stem(group)
     gen = ca.CodeGenerator(stem, {
@@ -155,15 +148,15 @@ def render_group(geom: Geometry, group: str, real: str = "double", built: Group 
     return replace(code, header=templates.header(geom, code))
 
 
-def render(geom: Geometry, real: str = "double", groups: Iterable[str] | None = None) -> dict[str, str]:
-    """All files of one precision and the shared files, in memory.
+def render_files(geom: Geometry, real: str, groups: Mapping[str, Group]) -> dict[str, str]:
+    """The files of ``groups`` in one precision and the shared files, in memory.
 
     Parameters
     ----------
     geom : Geometry
     real : {"double", "float"}
-    groups : iterable of str, optional
-        Group names; default all of :data:`~ansmc.codegen.groups.GROUPS`.
+    groups : Mapping[str, Group]
+        Group name -> its functions, in the order of the README and the build files.
 
     Returns
     -------
@@ -171,10 +164,10 @@ def render(geom: Geometry, real: str = "double", groups: Iterable[str] | None = 
         Path relative to ``generated/<name>/`` (``"double/ansmc_model.c"``, ``"README.md"``…)
         -> file text.
     """
-    names = list(GROUPS) if groups is None else list(dict.fromkeys(groups))
+    names = list(groups)
     if not names:
         raise ValueError("no groups to generate")
-    codes = [render_group(geom, name, real) for name in names]
+    codes = [render_group(geom, name, real, built) for name, built in groups.items()]
     symbols = [fn.symbol for code in codes for fn in code.functions]
     clashes = sorted({s for s in symbols if symbols.count(s) > 1})
     if clashes:
@@ -193,9 +186,8 @@ def render(geom: Geometry, real: str = "double", groups: Iterable[str] | None = 
     return files
 
 
-def generate(geom: Geometry, out_root: str | Path = "generated", real: str = "double",
-             groups: Iterable[str] | None = None) -> Path:
-    """Write ``<out_root>/<name>/<real>/`` and the shared files of ``<out_root>/<name>/``.
+def write_files(geom: Geometry, out_root: str | Path, real: str, groups: Mapping[str, Group]) -> Path:
+    """Write the files of ``groups`` into ``<out_root>/<name>/<real>/`` and ``<out_root>/<name>/``.
 
     The folder then holds exactly what this call generates: stale ``.c`` and ``.h``
     files of the precision, and ``example.c`` without the model group, are removed.
@@ -205,10 +197,10 @@ def generate(geom: Geometry, out_root: str | Path = "generated", real: str = "do
     ----------
     geom : Geometry
     out_root : str or Path
-        Parent folder, default ``generated``.
+        Parent folder (``generated``).
     real : {"double", "float"}
-    groups : iterable of str, optional
-        Default all groups.
+    groups : Mapping[str, Group]
+        As :func:`render_files`.
 
     Returns
     -------
@@ -216,7 +208,7 @@ def generate(geom: Geometry, out_root: str | Path = "generated", real: str = "do
         The precision folder ``<out_root>/<name>/<real>``.
     """
     root = Path(out_root) / geom.name
-    files = render(geom, real, groups)
+    files = render_files(geom, real, groups)
     folder = root / real
     folder.mkdir(parents=True, exist_ok=True)
     for stale in [*sorted(folder.glob("*.[ch]")), root / "example.c"]:

@@ -1,29 +1,27 @@
-"""What is generated: named groups of CasADi functions, one C file and header each.
+"""The generator's input: a :class:`Group` of CasADi functions, one C file and header each.
 
-A group is a name and a builder ``geom -> Group``. Adding a group (for instance
-the closed loop) is one entry in :data:`GROUPS`::
+What is generated for a robot (the catalogue of groups) is :mod:`ansmc.export`; the
+engine here turns any group it is handed into C. :func:`model_group` is the model's
+group (IK, FK, M, C, dynamics and the pose margins every pose check calls), needed by the
+runtime's :class:`~ansmc.runtime.CModel` as well as the catalogue.
 
-    "closed_loop": lambda geom: Group(closed_loop_functions(geom)),
-
-Every argument name of a new function needs an entry in
+Every argument name of a function in a group needs an entry in
 :data:`ansmc.codegen.docs.ARGUMENTS` (the generator says which one is missing).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from functools import partial
 
 import casadi as ca
 
-from ansmc.controllers import CONTROLLER_NAMES, make_controller
 from ansmc.derive.casadi_model import fk_functions, model_functions, model_terms
 from ansmc.geometry import Geometry
 
 from .guards import POSE_MARGINS, pose_margins
 
-__all__ = ["GROUPS", "Group"]
+__all__ = ["Group", "model_group"]
 
 
 @dataclass(frozen=True)
@@ -42,63 +40,8 @@ class Group:
     notes: tuple[str, ...] = field(default=())
 
 
-def _model(geom: Geometry) -> Group:
+def model_group(geom: Geometry) -> Group:
+    """The ``model`` group of ``geom``: every model and FK function and ``pose_margins``."""
     terms = model_terms(geom)
     return Group({**model_functions(geom, terms), **fk_functions(geom, terms=terms),
                   POSE_MARGINS: pose_margins(geom, terms)})
-
-
-def _controller(name: str, geom: Geometry) -> Group:
-    # The control laws do not depend on the geometry: their model enters as M_hat, C_hat.
-    del geom
-    ctrl = make_controller(name)
-    notes = [f"Gains compiled in (the Table II defaults): `{ctrl.gains!r}`."]
-    if ctrl.n_state:
-        layout = ", ".join(f"`{key}` = xc[{sl.start}:{sl.stop}]" for key, sl in ctrl.layout.items())
-        notes.append(f"State layout: {layout} (W is the column-major vec of the {ctrl.gains.rbf.n_nodes}×3 "
-                     f"weight matrix). Initial state xc(0) = "
-                     f"`{{{', '.join(f'{v:g}' for v in ctrl.initial_state())}}}`.")
-    else:
-        notes.append("No controller state: `xc` is empty (0×1); pass NULL.")
-    return Group({f.name(): f for f in (ctrl.rate, ctrl.step)}, tuple(notes))
-
-
-def _closed_loop(geom: Geometry) -> Group:
-    # Imported here: the simulation imports the controllers and the model too.
-    from ansmc.sim.closed_loop import LOG, build_closed_loop
-    from ansmc.sim.scenario import Scenario
-
-    loops = {name: build_closed_loop(geom, Scenario(controller=name)) for name in CONTROLLER_NAMES}
-    notes = ("The paper's scenario (conventions §5) compiled in: reference circle of eq. (30) about the home "
-             "pose, friction (eq. 31), controller model 0.9 M, 0.9 C, disturbance (eq. 32) from t = 8 s, "
-             "ode5 with h = 1 ms, controller evaluated in every stage (continuous mode). Start from "
-             "x(0) = [home; 0; xc(0)] and call with t = k h.",
-             "`log` holds, 3 values each: " + ", ".join(f"`{name}`" for name in LOG) + ".")
-    return Group({f"{name}_closed_loop_step": loop.step for name, loop in loops.items()}, notes)
-
-
-def _lyapunov_monitor(geom: Geometry) -> Group:
-    # The measurable part of the Lyapunov function, for a firmware fault monitor.
-    del geom
-    from ansmc.analysis.certificate import certificate_function
-    from ansmc.analysis.lyapunov import monitor_functions
-
-    check = certificate_function()
-    return Group({**monitor_functions(), check.name(): check}, (
-        "A fault monitor: V_s = 1/2 s' M_hat s must not grow on average while the controller "
-        "works; raise a fault when it does. Pass dM_hat = C_hat + C_hat' when dM_hat/dt is not "
-        "available (exact for the Christoffel-consistent C of this model).",
-        "`certificate_check` tests the Lyapunov certificate of docs/certified_variant.md at a sample: "
-        "`fault` = 1 when the state is outside the claimed set (margin > 0) and dV > tol. W_star and "
-        "zeta_N come from a logged run (`ansmc.analysis.lyapunov.fit_network`); sigma = (sigma_K, "
-        "sigma_W) of `ansmc_sigma`, or (0, 0) for the paper's claim (eq. 28). H, gamma, Phi are "
-        "Table II's, compiled in.",))
-
-
-#: Group name -> builder. The generated files are ``ansmc_<group>.c`` and ``.h``.
-GROUPS: dict[str, Callable[[Geometry], Group]] = {
-    "model": _model,
-    **{name: partial(_controller, name) for name in CONTROLLER_NAMES},
-    "closed_loop": _closed_loop,
-    "lyapunov_monitor": _lyapunov_monitor,
-}

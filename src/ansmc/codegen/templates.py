@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import casadi as ca
 
-from ansmc import __version__
+from ansmc.version import __version__
 from ansmc.geometry import Geometry
 from ansmc.kinematics import PARALLEL_THRESHOLD, SERIAL_THRESHOLD
 

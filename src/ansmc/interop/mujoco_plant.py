@@ -39,6 +39,7 @@ except ImportError as err:  # pragma: no cover - depends on the installation
 
 from ansmc.codegen import Group
 from ansmc.controllers import Controller, make_controller
+from ansmc.export import load
 from ansmc.geometry import Geometry
 from ansmc.interop.mjcf import MujocoSettings, build_model, spec_indices
 from ansmc.kinematics import FKConvergenceError, wrap_angle
@@ -156,7 +157,7 @@ class MujocoRobot:
 def compiled_step(geom: Geometry, controller: Controller) -> CFunction:
     """The controller's sampled step, generated to C and compiled (cached).
 
-    With the Table II gains the C source is the one of ``load_group(geom, name)``, so
+    With the Table II gains the C source is the one of ``ansmc.export.load(geom, name)``, so
     the same cached library serves both; other gains get their own library.
 
     Parameters
@@ -228,7 +229,7 @@ def simulate_mujoco(geom: Geometry, scenario: Scenario, progress: Callable[[floa
     qa, va = robot.idx_q[:3], robot.idx_v[:3]
     ctrl = make_controller(scenario.controller, scenario.gains)
     step = compiled_step(geom, ctrl)
-    model = load_group(geom, "model")
+    model = load(geom, "model")
     fk, mass_matrix, coriolis_matrix = model["fk"], model["mass_matrix"], model["coriolis_matrix"]
     external = _external_torque(scenario.plant)
     k_hat = 1.0 - scenario.plant.model_error

@@ -14,6 +14,7 @@ from ansmc.mcu.report import report_markdown
 from ansmc.mcu.run import run
 from ansmc.mcu.sources import write_firmware_sources
 from ansmc.mcu.targets import CONTROLLERS, PRECISIONS, TARGETS, MissingToolError
+from ansmc.readme import replace_section
 
 __all__ = ["register_cli", "main"]
 
@@ -58,8 +59,6 @@ def _run_cli(args: argparse.Namespace) -> int:
         Path(args.report).parent.mkdir(parents=True, exist_ok=True)
         Path(args.report).write_text(text, encoding="utf-8")
     if args.readme:
-        from ansmc.readme import replace_section
-
         replace_section(args.readme, "mcu", text)
     print(json.dumps(result.as_dict(), indent=2) if args.json else text, end="\n" if args.json else "")
     if not result.passed:

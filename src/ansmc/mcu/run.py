@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from ansmc.export import generate
 from ansmc.geometry import Geometry
 from ansmc.mcu.build import image_size, make
 from ansmc.mcu.files import firmware_dir, work_folder
@@ -20,6 +21,8 @@ from ansmc.mcu.logs import parse_log, parse_map, parse_stack
 from ansmc.mcu.sources import write_firmware_sources
 from ansmc.mcu.targets import (CONTROLLERS, FLOAT_TOLERANCE, OTHER_LIBM_TOLERANCE, PRECISIONS, TARGETS, Target,
                                require_tools, resolve_targets, tool_version)
+from ansmc.sim.closed_loop import simulate
+from ansmc.sim.scenario import Scenario
 
 __all__ = ["LIMITS", "Build", "McuResult", "run"]
 
@@ -225,9 +228,6 @@ def _rel_err(a: np.ndarray, ref: np.ndarray) -> float:
 
 
 def _simulated_torques(geom: Geometry, controllers: Sequence[str], steps: int) -> dict[str, np.ndarray]:
-    from ansmc.sim.closed_loop import simulate
-    from ansmc.sim.scenario import Scenario
-
     return {c: simulate(geom, Scenario(controller=c, mode="sampled", duration=steps * 1e-3)).signals["tau"][:steps]
             for c in controllers}
 
@@ -322,8 +322,6 @@ def run(targets: Sequence[str | Target] | None = None, controllers: Sequence[str
     folder = work_folder(work, in_place=paper, robot=f"{geom.name}-{geom.content_hash[:12]}")
     gen_c: Path | None = None if generated is None else Path(generated)
     if gen_c is None and (not paper or folder != firmware_dir()):
-        from ansmc.codegen.generate import generate
-
         for real in reals:
             generate(geom, folder / "generated", real)
         gen_c = folder / "generated" / geom.name

@@ -17,9 +17,17 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from ansmc import kinematics
+from ansmc.codegen import Group, docs, render_group
+from ansmc.codegen.templates import banner, c_comment
+from ansmc.controllers import make_controller
+from ansmc.derive.casadi_model import model_functions
 from ansmc.geometry import Geometry
 from ansmc.mcu.files import firmware_dir
 from ansmc.mcu.targets import CONTROLLERS
+from ansmc.sim.closed_loop import build_closed_loop
+from ansmc.sim.scenario import Scenario
+from ansmc.sim.trajectory import joint_reference_expr
 
 __all__ = ["render_firmware_sources", "write_firmware_sources"]
 
@@ -42,7 +50,6 @@ _ARGUMENT_DOCS = {
 @contextlib.contextmanager
 def _documented() -> Iterator[None]:
     """Register this module's function and argument docs in :mod:`ansmc.codegen.docs`, then remove them."""
-    from ansmc.codegen import docs
 
     added = [(docs.FUNCTIONS, k, v) for k, v in _FUNCTION_DOCS.items() if k not in docs.FUNCTIONS]
     added += [(docs.ARGUMENTS, k, v) for k, v in _ARGUMENT_DOCS.items() if k not in docs.ARGUMENTS]
@@ -56,9 +63,6 @@ def _documented() -> Iterator[None]:
 
 
 def _reference_group(geom: Geometry, scenario: Any) -> Any:
-    from ansmc.codegen import Group
-    from ansmc.sim.trajectory import joint_reference_expr
-
     t = ca.SX.sym("t")
     theta_d, dtheta_d, ddtheta_d = joint_reference_expr(geom, scenario.trajectory, t)
     f = ca.Function("reference", [t], [theta_d, dtheta_d, ddtheta_d], ["t"],
@@ -67,10 +71,6 @@ def _reference_group(geom: Geometry, scenario: Any) -> Any:
 
 
 def _plant_group(geom: Geometry, scenario: Any) -> Any:
-    from ansmc.codegen import Group
-    from ansmc.derive.casadi_model import model_functions
-    from ansmc.sim.closed_loop import build_closed_loop
-
     # The sampled mode's plant: the same step ansmc.sim integrates, torque held over h.
     step = build_closed_loop(geom, scenario.replace(mode="sampled")).plant_step
     xp = ca.SX.sym("xp", 6)
@@ -89,10 +89,6 @@ def _c_list(values: Sequence[float]) -> str:
 
 
 def _scenario_header(geom: Geometry, scenario: Any) -> str:
-    from ansmc import kinematics
-    from ansmc.codegen.templates import banner, c_comment
-    from ansmc.controllers import make_controller
-
     h = scenario.h
     period = 2.0 * math.pi / scenario.trajectory.omega if scenario.trajectory.omega else 0.0
     period_ticks = round(period / h) if period else 0
@@ -125,8 +121,6 @@ def _scenario_header(geom: Geometry, scenario: Any) -> str:
 
 
 def _robot_header(geom: Geometry) -> str:
-    from ansmc.codegen.templates import banner, c_comment
-
     key = geom.name.upper()
     return "\n".join([
         c_comment(banner(geom, "ansmc_robot.h") + [
@@ -158,8 +152,6 @@ def render_firmware_sources(geom: Geometry | None = None) -> dict[str, str]:
         Path relative to ``firmware/gen/`` (``"float/ansmc_reference.c"``, ``"plant/ansmc_plant.h"``,
         ``"ansmc_scenario.h"``, ``"ansmc_robot.h"``) -> text.
     """
-    from ansmc.codegen import render_group
-    from ansmc.sim.scenario import Scenario
 
     geom = Geometry.table_i() if geom is None else geom
     scenario = Scenario()

@@ -14,6 +14,8 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from ansmc.errors import MissingToolError
+
 __all__ = [
     "CONTROLLERS", "PRECISIONS", "LOOP_HZ", "FLOAT_TOLERANCE", "OTHER_LIBM_TOLERANCE", "NEWLIB_SOURCE", "Target", "TARGETS",
     "DEFAULT_TARGET", "MissingToolError", "resolve_targets", "missing_tools", "missing_packages",
@@ -125,10 +127,6 @@ _PACKAGES = {
     "riscv64-unknown-elf-ar": "binutils-riscv64-unknown-elf", "qemu-system-riscv32": "qemu-system-misc",
     str(_PICOLIBC_SPECS): "picolibc-riscv64-unknown-elf",
 }
-
-
-class MissingToolError(RuntimeError):
-    """A tool a build needs is not installed (the message names the Debian packages)."""
 
 
 def resolve_targets(names: Iterable[str | Target] | None) -> list[Target]:

@@ -35,7 +35,8 @@ from ansmc.sim.plant import disturbance_expr, friction_expr
 from ansmc.sim.scenario import Scenario
 from ansmc.sim.trajectory import reference_legs
 
-__all__ = ["LOG", "PARAMS", "ClosedLoop", "SimResult", "build_closed_loop", "simulate"]
+__all__ = ["BACKENDS", "LOG", "PARAMS", "ClosedLoop", "Run", "Runner", "SimResult", "build_closed_loop",
+           "casadi_runner", "progress_bar", "simulate"]
 
 #: Logged signals, each (3,): joint angles and rates, reference, torque,
 #: sliding variable, the network's estimate f_hat and the true lumped
@@ -275,13 +276,15 @@ def progress_bar(label: str) -> Progress:
     return show
 
 
-#: Where the closed loop runs: CasADi's virtual machine, or C generated from the
-#: same step function and compiled on demand (:class:`ansmc.runtime.CClosedLoop`).
-BACKENDS = ("casadi", "c")
+#: ``run(x0, k0, n) -> (states (n + 1, n_x), logs (n, n_log))``: n steps from x0 at t = k0 h.
+Run = Callable[[np.ndarray, int, int], tuple[np.ndarray, np.ndarray]]
+#: ``runner(step, geom, h) -> run``: where a closed loop's steps run.
+Runner = Callable[[ca.Function, Geometry, float], Run]
 
 
-def _casadi_runner(step: ca.Function, h: float) -> Callable[[np.ndarray, int, int], tuple[np.ndarray, np.ndarray]]:
-    """``run(x0, k0, n) -> (states (n + 1, n_x), logs (n, n_log))`` in CasADi's VM, t = k h."""
+def casadi_runner(step: ca.Function, geom: Geometry, h: float) -> Run:
+    """The :data:`Runner` of CasADi's virtual machine (``mapaccum`` chunks); ``geom`` is unused."""
+    del geom
     chunks: dict[int, ca.Function] = {}
 
     def run(x0: np.ndarray, k0: int, n: int) -> tuple[np.ndarray, np.ndarray]:
@@ -293,32 +296,38 @@ def _casadi_runner(step: ca.Function, h: float) -> Callable[[np.ndarray, int, in
     return run
 
 
+#: Where the closed loop runs, by name -> :data:`Runner`: ``casadi`` (CasADi's virtual
+#: machine, here) and ``c`` (C generated from the same step function and compiled on demand,
+#: :func:`ansmc.runtime.c_runner`, which :mod:`ansmc.runtime` adds when it is imported: the
+#: runtime sits above the simulation; ``import ansmc`` imports it).
+BACKENDS: dict[str, Runner] = {"casadi": casadi_runner}
+
+
 def simulate(geom: Geometry, scenario: Scenario, progress: Progress | None = None,
-             chunk: int = 1000, backend: str = "casadi") -> SimResult:
+             chunk: int = 1000, backend: str | Runner = "casadi") -> SimResult:
     """Run ``scenario`` on robot ``geom``.
 
     The reference is checked against the workspace first. The step function
     runs in chunks of ``chunk`` steps, reporting progress after each; with
     ``backend="c"`` the chunks run in compiled C, with ``"casadi"`` in
-    CasADi's virtual machine (``mapaccum``). Both evaluate the same step.
+    CasADi's virtual machine (``mapaccum``); a :data:`Runner` may be given instead
+    of a name. Both evaluate the same step.
 
     Raises
     ------
+    ValueError
+        Unknown ``backend`` (naming the registered ones).
     ansmc.kinematics.KinematicsError
         If the reference leaves the workspace or nears a singularity.
     FloatingPointError
         If the state stops being finite (the closed loop diverged).
     """
-    if backend not in BACKENDS:
+    if isinstance(backend, str) and backend not in BACKENDS:
         raise ValueError(f"unknown backend {backend!r}; available: {', '.join(BACKENDS)}")
+    runner = BACKENDS[backend] if isinstance(backend, str) else backend
     scenario.check_workspace(geom)
     loop = build_closed_loop(geom, scenario)
-    if backend == "c":
-        from ansmc.runtime import CClosedLoop
-
-        run = CClosedLoop(loop.step, geom, scenario.h).run
-    else:
-        run = _casadi_runner(loop.step, scenario.h)
+    run = runner(loop.step, geom, scenario.h)
     n, n_x = scenario.n_steps, loop.x0.size
     t = scenario.times
     xs = np.empty((n + 1, n_x))

@@ -11,6 +11,7 @@ are exact (no finite differences).
 from __future__ import annotations
 
 import math
+import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -18,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from ansmc import kinematics
+from ansmc.errors import GeometryError
 from ansmc.geometry import Geometry
 from ansmc.sim.harmonics import Harmonics
 
@@ -86,10 +88,6 @@ def trajectory_from_toml(path: str | Path) -> Circle:
     GeometryError
         Naming the file and the key, for an unknown key or a value of the wrong type.
     """
-    import tomllib
-
-    from ansmc.geometry import GeometryError
-
     table = tomllib.loads(Path(path).read_text(encoding="utf-8")).get("trajectory", {})
     known = {"center", "radius", "omega", "phi"}
     for key, value in table.items():

@@ -15,6 +15,9 @@
 Every byte is a function of the geometry and the tool versions: the figures
 come from seeded random states and from CasADi evaluation only (no BLAS),
 so regenerating gives the same files.
+
+The record holds the numeric checks of :mod:`ansmc.verify` beside the derivation, so it
+sits above both (not in :mod:`ansmc.derive`, which the checks build on).
 """
 
 from __future__ import annotations

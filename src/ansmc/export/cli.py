@@ -7,17 +7,16 @@ import sys
 import time
 from pathlib import Path
 
+from ansmc.codegen import PRECISIONS
 from ansmc.geometry import Geometry
 from ansmc.outputs import output_folder
 
-from .spec import PRECISIONS
+from .files import generate
 
 __all__ = ["register_cli"]
 
 
 def _run(args: argparse.Namespace) -> int:
-    from .generate import generate
-
     geom = Geometry.table_i() if args.geometry is None else Geometry.from_toml(args.geometry)
     reals = PRECISIONS if args.real == "both" else (args.real,)
     start = time.perf_counter()

@@ -1,0 +1,14 @@
+"""What is generated for a robot, above the simulation and the analysis it exports.
+
+:data:`GROUPS` is the catalogue (``model``, one group per controller, ``closed_loop``,
+``lyapunov_monitor``): group name -> builder ``geom -> Group``. :func:`generate` writes
+``generated/<name>/`` through the engine (:mod:`ansmc.codegen`), :func:`render` gives
+the same files in memory, :func:`load` compiles one group with :mod:`ansmc.runtime`.
+:func:`register_cli` adds ``ansmc codegen``.
+"""
+
+from .catalogue import GROUPS, build_group
+from .cli import register_cli
+from .files import generate, group_code, load, render
+
+__all__ = ["GROUPS", "build_group", "generate", "group_code", "load", "register_cli", "render"]

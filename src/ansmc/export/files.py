@@ -1,0 +1,85 @@
+"""The catalogue's groups as C: in memory, on disk, or compiled and loaded.
+
+:func:`render` and :func:`generate` hand the groups of :data:`ansmc.export.GROUPS`
+to the engine (:func:`ansmc.codegen.render_files`, :func:`ansmc.codegen.write_files`);
+:func:`load` compiles one with :func:`ansmc.runtime.load_group`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from functools import lru_cache
+from pathlib import Path
+
+from ansmc.codegen import Group, GroupCode, render_files, render_group, write_files
+from ansmc.geometry import Geometry
+from ansmc.runtime import CFunction, load_group
+
+from .catalogue import GROUPS, build_group
+
+__all__ = ["generate", "group_code", "load", "render"]
+
+
+def _built(geom: Geometry, groups: Iterable[str] | None) -> dict[str, Group]:
+    names = list(GROUPS) if groups is None else list(dict.fromkeys(groups))
+    return {name: build_group(geom, name) for name in names}
+
+
+def render(geom: Geometry, real: str = "double", groups: Iterable[str] | None = None) -> dict[str, str]:
+    """All files of one precision and the shared files, in memory.
+
+    Parameters
+    ----------
+    geom : Geometry
+    real : {"double", "float"}
+    groups : iterable of str, optional
+        Group names; default all of :data:`~ansmc.export.GROUPS`.
+
+    Returns
+    -------
+    dict
+        Path relative to ``generated/<name>/`` (``"double/ansmc_model.c"``, ``"README.md"``…)
+        -> file text.
+    """
+    return render_files(geom, real, _built(geom, groups))
+
+
+def generate(geom: Geometry, out_root: str | Path = "generated", real: str = "double",
+             groups: Iterable[str] | None = None) -> Path:
+    """Write ``<out_root>/<name>/<real>/`` and the shared files of ``<out_root>/<name>/``.
+
+    The folder then holds exactly what this call generates (:func:`ansmc.codegen.write_files`).
+
+    Parameters
+    ----------
+    geom : Geometry
+    out_root : str or Path
+        Parent folder, default ``generated``.
+    real : {"double", "float"}
+    groups : iterable of str, optional
+        Default all groups of :data:`~ansmc.export.GROUPS`.
+
+    Returns
+    -------
+    Path
+        The precision folder ``<out_root>/<name>/<real>``.
+    """
+    return write_files(geom, out_root, real, _built(geom, groups))
+
+
+@lru_cache(maxsize=None)
+def group_code(geom: Geometry, group: str, real: str = "double") -> GroupCode:
+    """The rendered C of catalogue group ``group`` (once per process: ~0.1 s for the model)."""
+    return render_group(geom, group, real, build_group(geom, group))
+
+
+def load(geom: Geometry, group: str, real: str = "double") -> dict[str, CFunction]:
+    """Compile (or reuse from the cache) and load catalogue group ``group``.
+
+    Returns
+    -------
+    dict
+        CasADi function name -> :class:`~ansmc.runtime.CFunction`
+        (:func:`ansmc.runtime.load_group`).
+    """
+    return load_group(geom, group, real, build_group(geom, group))
