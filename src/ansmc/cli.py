@@ -17,6 +17,7 @@ from ansmc.errors import (CompilationError, CompilerNotFoundError, GeometryError
                           NonFiniteOutputError)
 from ansmc.export import register_cli as register_codegen_cli
 from ansmc.geometry import Geometry
+from ansmc.identify.cli import register_cli as register_identify_cli
 from ansmc.interrupts import Interrupted, SweepInterrupted
 from ansmc.interrupts import install as install_interrupts
 from ansmc.mcu import register_cli as register_mcu_cli
@@ -28,6 +29,7 @@ from ansmc.sim.integrators import TABLEAUS
 from ansmc.sim.plant import PlantOptions
 from ansmc.sim.scenario import MODES, Scenario
 from ansmc.sim.trajectory import Circle
+from ansmc.sim.fourier import read_trajectory
 from ansmc.sweep.params import PRESETS as SWEEP_PRESETS
 
 __all__ = ["main"]
@@ -116,6 +118,8 @@ def _add_scenario_options(p: argparse.ArgumentParser, full: bool) -> None:
     p.add_argument("--disturbance-onset", type=float, default=8.0, help="s (default 8)")
     p.add_argument("--model-error", type=float, default=0.1, help="delta: M_hat = (1 - delta) M (default 0.1)")
     p.add_argument("--radius", type=float, default=0.03, help="reference circle radius, m (default 0.03)")
+    p.add_argument("--trajectory", metavar="FILE",
+                   help="follow a trajectory file (ansmc identify --design) instead of the circle")
     p.add_argument("--gains", metavar="FILE", help="controller gains TOML (default: Table II)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="override a gain, e.g. --set c=12 --set H=5,5,6 --set rbf.Phi=800")
@@ -141,7 +145,7 @@ def _scenario(args: argparse.Namespace) -> Scenario:
                          friction_scale=args.friction_scale, disturbance=args.disturbance,
                          disturbance_scale=args.disturbance_scale, disturbance_onset=args.disturbance_onset)
     return Scenario(controller=args.controller, gains=with_overrides(gains, overrides), plant=plant,
-                    trajectory=Circle(radius=args.radius), duration=args.duration, h=args.h,
+                    trajectory=read_trajectory(args.trajectory) if args.trajectory else Circle(radius=args.radius), duration=args.duration, h=args.h,
                     mode=args.mode, integrator=args.integrator)
 
 
@@ -352,6 +356,15 @@ def _cmd_generate(args: argparse.Namespace) -> int:
     return 1 if failed else 0
 
 
+def _mujoco_robot_logger(*args: object, **kwargs: object) -> tuple[dict, float]:
+    """The MuJoCo robot that ``ansmc identify --mujoco-log`` logs (loaded when used)."""
+    try:
+        from ansmc.interop.mujoco_log import cli_logger
+    except ImportError as err:
+        raise ValueError(f"--mujoco-log needs the mujoco package ({err}): python3 -m pip install -e '.[mujoco]'") from None
+    return cli_logger(*args, **kwargs)
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="ansmc", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -381,6 +394,7 @@ def _parser() -> argparse.ArgumentParser:
 
     register_codegen_cli(sub)
     register_mcu_cli(sub)
+    register_identify_cli(sub, _mujoco_robot_logger)
 
     p = sub.add_parser("generate", help="from a geometry file to a verified model and compiled C, with a report")
     p.add_argument("--geometry", metavar="FILE", required=True, help="geometry TOML file (conventions §3)")

@@ -89,6 +89,12 @@ _SCHEMA: dict[str, dict[str, str]] = {
 }
 
 
+#: The optional ``[legs]`` table: per-leg mass data overriding the shared
+#: ``[active_link]`` / ``[passive_link]`` values, each an array of 3 (leg 1, 2, 3).
+_LEG_SCHEMA: dict[str, str] = {f"{part}_{key}": ("nonnegative3" if key == "com" else "positive3")
+                               for part in ("active", "passive") for key in ("mass", "com", "inertia")}
+
+
 #: Tables a geometry file may hold for other readers: ``[trajectory]`` is the
 #: reference ``ansmc generate`` checks (see :func:`ansmc.sim.trajectory.trajectory_from_toml`).
 _OPTIONAL_TABLES = ("trajectory",)
@@ -111,6 +117,11 @@ class Geometry:
     home : tuple of 3 float
         Home pose (x, y, phi) in m, m, rad: the robot's initial pose, the
         starting guess of forward kinematics.
+    legs : tuple of (key, (3 floats)) pairs
+        Per-leg mass data (the optional ``[legs]`` table, sorted by key:
+        ``active_mass``, ``passive_inertia``, ...); empty when every leg uses the
+        shared tables. Read the links of each leg through :attr:`active_links`
+        and :attr:`passive_links`.
 
     Raises
     ------
@@ -127,6 +138,7 @@ class Geometry:
     passive_link: Link
     branch: tuple[int, int, int]
     home: tuple[float, float, float]
+    legs: tuple[tuple[str, tuple[float, float, float]], ...] = ()
     content_hash: str = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -198,6 +210,7 @@ class Geometry:
                 passive_link=Link(*(float(pa[k]) for k in ("length", "mass", "com", "inertia"))),
                 branch=tuple(int(b) for b in kin["branch"]),  # type: ignore[arg-type]
                 home=tuple(float(h) for h in kin["home"]),  # type: ignore[arg-type]
+                legs=tuple(sorted((k, tuple(float(x) for x in v)) for k, v in data.get("legs", {}).items())),
             )
         except GeometryError as err:
             raise GeometryError(str(err).replace(f"geometry {name!r}", source, 1)) from None
@@ -214,7 +227,7 @@ class Geometry:
             "active_link": _link_dict(self.active_link),
             "passive_link": _link_dict(self.passive_link),
             "kinematics": {"branch": list(self.branch), "home": list(self.home)},
-        }
+        } | ({"legs": {key: list(values) for key, values in self.legs}} if self.legs else {})
 
     def to_toml(self) -> str:
         """The geometry as a TOML file text (floats written with full precision)."""
@@ -225,6 +238,22 @@ class Geometry:
             lines.append(f"\n[{table}]")
             lines += [f"{key} = {_toml_value(value)}" for key, value in entries.items()]
         return "\n".join(lines) + "\n"
+
+    @property
+    def active_links(self) -> tuple[Link, Link, Link]:
+        """The active link of each leg: the shared table with the ``[legs]`` overrides."""
+        return self._leg_links("active", self.active_link)
+
+    @property
+    def passive_links(self) -> tuple[Link, Link, Link]:
+        """The passive link of each leg: the shared table with the ``[legs]`` overrides."""
+        return self._leg_links("passive", self.passive_link)
+
+    def _leg_links(self, part: str, shared: Link) -> tuple[Link, Link, Link]:
+        given = dict(self.legs)
+        return tuple(Link(shared.length, *(given.get(f"{part}_{key}", (getattr(shared, key),) * 3)[i]
+                                          for key in ("mass", "com", "inertia")))
+                     for i in range(3))  # type: ignore[return-value]
 
     def vertex_offsets(self) -> tuple[tuple[float, float], ...]:
         """Platform vertices C_i - P in the platform frame, (3, 2) in m."""
@@ -238,8 +267,14 @@ def _check_keys(data: Mapping[str, Any], source: str) -> None:
     if not isinstance(data, Mapping):
         raise GeometryError(f"{source}: expected a table of tables, got {type(data).__name__}")
     for table in data:
-        if table not in ("name", *_OPTIONAL_TABLES) and table not in _SCHEMA:
+        if table not in ("name", "legs", *_OPTIONAL_TABLES) and table not in _SCHEMA:
             raise GeometryError(f"{source}: unknown table [{table}]{_suggest(table, _SCHEMA)}")
+    if "legs" in data:
+        if not isinstance(data["legs"], Mapping):
+            raise GeometryError(f"{source}: [legs] must be a table, got {type(data['legs']).__name__}")
+        for key in data["legs"]:
+            if key not in _LEG_SCHEMA:
+                raise GeometryError(f"{source}: unknown key [legs].{key}{_suggest(key, _LEG_SCHEMA)}")
     for table, keys in _SCHEMA.items():
         if table not in data:
             raise GeometryError(f"{source}: missing table [{table}]")
@@ -257,6 +292,10 @@ def _check_values(data: Mapping[str, Any], source: str) -> None:
     for table, keys in _SCHEMA.items():
         for key, kind in keys.items():
             _check_value(data[table][key], kind, f"{source}: [{table}].{key}")
+    for key, value in data.get("legs", {}).items():
+        where = f"{source}: [legs].{key}"
+        for j, v in enumerate(_sequence(value, 3, where)):
+            _check_value(v, _LEG_SCHEMA[key][:-1], f"{where}[{j}]")
 
 
 def _check_value(value: Any, kind: str, where: str) -> None:

@@ -456,17 +456,31 @@ def fk_batch(geom: Geometry, theta_a: np.ndarray, X_guess: np.ndarray | None = N
     theta_a = np.asarray(theta_a, dtype=float)
     X = np.tile(_as_pose(geom.home if X_guess is None else X_guess, "X_guess"), (theta_a.shape[0], 1))
     done = np.zeros(theta_a.shape[0], dtype=bool)
-    with np.errstate(invalid="ignore"):
+
+    def residual_of(poses: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Residuals (n, 3) and the mask of reachable poses (n,)."""
+        with np.errstate(invalid="ignore"):
+            legs = _legs(geom, poses)
+            reach = np.all([np.abs(leg.cos_p) <= 1.0 for leg in legs], axis=0)
+            angles = np.stack([leg_angles(np, leg)[0] for leg in legs], axis=-1)
+        return wrap_angle(np.where(reach[:, None], theta_a - np.nan_to_num(angles), 0.0)), reach
+
+    residual, reach = residual_of(X)
+    if reach.all():
         for _ in range(iterations):
-            legs = _legs(geom, X)
-            if any(np.any(np.abs(leg.cos_p) > 1.0) for leg in legs):
-                break
-            residual = wrap_angle(theta_a - np.stack([leg_angles(np, leg)[0] for leg in legs], axis=-1))
             done = np.max(np.abs(residual), axis=-1) < tol
             if done.all():
                 return X
             A, B = jacobian_matrices(geom, X)
-            X = X + np.linalg.solve(B, A @ residual[..., None])[..., 0]
+            step = np.linalg.solve(B, A @ residual[..., None])[..., 0]
+            for _halving in range(20):                   # halve the step of samples that leave the workspace
+                trial = X + step
+                trial_residual, reach = residual_of(trial)
+                if reach.all():
+                    break
+                step[~reach] *= 0.5
+            X, residual = np.where(reach[:, None], trial, X), np.where(reach[:, None], trial_residual, residual)
+        done = np.max(np.abs(residual), axis=-1) < tol
     for k in np.flatnonzero(~done):
         X[k] = fk(geom, theta_a[k], X[k - 1] if k else X_guess)
     return X

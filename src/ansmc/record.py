@@ -96,14 +96,17 @@ def _walkthrough(geom: Geometry, model: SymbolicModel, cert: SkewCertificate, ch
         "|---|---|---|",
     ]
     meaning = {"l_1": "active link length, m", "l_2": "passive link length, m",
-               "r_a": "active link centre of mass from A_i, m", "r_p": "passive link centre of mass from B_i, m",
-               "m_a": "active link mass, kg", "m_p": "passive link mass, kg", "m_P": "platform mass, kg",
-               "I_a": "active link inertia about its com, kg m^2", "I_p": "passive link inertia about its com, kg m^2",
-               "I_P": "platform inertia about P, kg m^2"}
+               "r_a": "active link {} centre of mass from A_{}, m", "r_p": "passive link {} centre of mass from B_{}, m",
+               "m_a": "active link {} mass, kg", "m_p": "passive link {} mass, kg", "m_P": "platform mass, kg",
+               "I_a": "active link {} inertia about its com, kg m^2",
+               "I_p": "passive link {} inertia about its com, kg m^2", "I_P": "platform inertia about P, kg m^2"}
     for name, value in values.items():
         leg, axis = name[2:3], name[3:]
-        what = meaning.get(name, f"base joint A_{leg}, {axis}, m" if name.startswith("a_")
-                           else f"vertex C_{leg} - P in the platform frame, {axis}, m")
+        if name[:3] in meaning and name not in meaning:              # per-leg mass data: m_a1, r_p3, ...
+            what = meaning[name[:3]].format(name[3], name[3])
+        else:
+            what = meaning.get(name, f"base joint A_{leg}, {axis}, m" if name.startswith("a_")
+                               else f"vertex C_{leg} - P in the platform frame, {axis}, m")
         out.append(f"| ${sp.latex(model.params[name])}$ | {what} | {value:.10g} |")
     out += ["", "## 2. Bodies", "",
             "Each body's centre of mass and absolute angle as functions of q:", ""]
@@ -140,9 +143,9 @@ def _walkthrough(geom: Geometry, model: SymbolicModel, cert: SkewCertificate, ch
             "$$M = \\sum_i G_i^T M_i G_i + J_X^T M_P J_X, \\qquad "
             "C = \\sum_i G_i^T(M_i\\dot G_i + C_i G_i) + J_X^T M_P \\dot J_X,$$",
             "",
-            "$$M_i = \\begin{bmatrix} I_a + m_a r_a^2 + m_p l_1^2 & m_p l_1 r_p\\cos\\theta_{pi} \\\\ "
-            "m_p l_1 r_p\\cos\\theta_{pi} & I_p + m_p r_p^2\\end{bmatrix}, \\quad "
-            "C_i = m_p l_1 r_p\\sin\\theta_{pi}\\begin{bmatrix} 0 & -\\dot\\psi_i \\\\ \\dot\\theta_{ai} & 0\\end{bmatrix}, "
+            "$$M_i = \\begin{bmatrix} I_{ai} + m_{ai} r_{ai}^2 + m_{pi} l_1^2 & m_{pi} l_1 r_{pi}\\cos\\theta_{pi} \\\\ "
+            "m_{pi} l_1 r_{pi}\\cos\\theta_{pi} & I_{pi} + m_{pi} r_{pi}^2\\end{bmatrix}, \\quad "
+            "C_i = m_{pi} l_1 r_{pi}\\sin\\theta_{pi}\\begin{bmatrix} 0 & -\\dot\\psi_i \\\\ \\dot\\theta_{ai} & 0\\end{bmatrix}, "
             "\\quad M_P = \\mathrm{diag}(m_P, m_P, I_P).$$",
             "",
             "The tests check that both routes give the same M and C (and that they agree with "

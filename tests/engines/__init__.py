@@ -67,6 +67,8 @@ class Geometry:
         IK branch signs (+1: θp_i ∈ (0, π); −1: the mirror).
     home : np.ndarray, shape (3,)
         Home pose (x, y, φ).
+    legs : np.ndarray, shape (3, 6), or None
+        Per-leg (m1, c1, I1, m2, c2, I2) when the file has a ``[legs]`` table.
     """
 
     A: np.ndarray
@@ -84,6 +86,13 @@ class Geometry:
     I3: float
     branch: np.ndarray
     home: np.ndarray
+    legs: np.ndarray | None = None
+
+    def leg(self, i: int) -> tuple[float, ...]:
+        """(m1, c1, I1, m2, c2, I2) of leg i (0-based)."""
+        if self.legs is not None:
+            return tuple(float(v) for v in self.legs[i])
+        return (self.m1, self.c1, self.I1, self.m2, self.c2, self.I2)
 
 
 def parse_geometry(geom: Mapping[str, Any] | Geometry) -> Geometry:
@@ -128,7 +137,17 @@ def parse_geometry(geom: Mapping[str, Any] | Geometry) -> Geometry:
         I3=float(plat["inertia"]),
         branch=branch,
         home=np.asarray(kin.get("home", [np.nan] * 3), dtype=float),
+        legs=_legs(geom.get("legs"), act, pas),
     )
+
+
+def _legs(table: Mapping[str, Any] | None, act: Mapping[str, Any], pas: Mapping[str, Any]) -> np.ndarray | None:
+    """The ``[legs]`` overrides as a (3, 6) array of (m1, c1, I1, m2, c2, I2), or None."""
+    if not table:
+        return None
+    columns = [np.asarray(table.get(f"{part}_{key}", [shared[key]] * 3), dtype=float)
+               for part, shared in (("active", act), ("passive", pas)) for key in ("mass", "com", "inertia")]
+    return np.column_stack(columns)
 
 
 def _wrap(angle: np.ndarray | float) -> np.ndarray:

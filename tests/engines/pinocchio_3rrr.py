@@ -104,11 +104,12 @@ def _build(g: Geometry) -> PinRobot:
         # The active joint frame sits at A_i with its x axis along the link at θa = 0,
         # so the joint coordinate *is* the absolute angle θa_i.
         ja = model.addJoint(0, pin.JointModelRZ(), _translation(*g.A[i]), f"active_{i + 1}")
-        model.appendBodyToJoint(ja, _inertia(g.m1, g.c1, g.I1), pin.SE3.Identity())
+        m1, c1, I1, m2, c2, I2 = g.leg(i)
+        model.appendBodyToJoint(ja, _inertia(m1, c1, I1), pin.SE3.Identity())
         # The passive joint sits at B_i in the active link frame: its coordinate is the
         # relative angle θp_i, exactly the convention of conventions §2.
         jp = model.addJoint(ja, pin.JointModelRZ(), _translation(g.l1, 0.0), f"passive_{i + 1}")
-        model.appendBodyToJoint(jp, _inertia(g.m2, g.c2, g.I2), pin.SE3.Identity())
+        model.appendBodyToJoint(jp, _inertia(m2, c2, I2), pin.SE3.Identity())
         tip_frames.append(
             model.addFrame(pin.Frame(f"tip_{i + 1}", jp, _translation(g.l2, 0.0), pin.FrameType.OP_FRAME))
         )
@@ -158,7 +159,8 @@ def _key(g: Geometry) -> tuple:
     """Hashable fingerprint of a geometry (for the model cache)."""
     return tuple(
         np.concatenate(
-            [g.A.ravel(), [g.l1, g.l2, g.l3], g.alpha, [g.m1, g.c1, g.I1, g.m2, g.c2, g.I2, g.m3, g.I3]]
+            [g.A.ravel(), [g.l1, g.l2, g.l3], g.alpha, [g.m1, g.c1, g.I1, g.m2, g.c2, g.I2, g.m3, g.I3],
+             np.ravel([g.leg(i) for i in range(3)])]
         ).tolist()
     )
 
@@ -169,7 +171,7 @@ def _build_cached(key: tuple) -> PinRobot:
     g = Geometry(
         A=k[0:6].reshape(3, 2), l1=k[6], l2=k[7], l3=k[8], alpha=k[9:12],
         m1=k[12], c1=k[13], I1=k[14], m2=k[15], c2=k[16], I2=k[17], m3=k[18], I3=k[19],
-        branch=np.ones(3), home=np.full(3, np.nan),
+        branch=np.ones(3), home=np.full(3, np.nan), legs=k[20:38].reshape(3, 6),
     )
     return _build(g)
 

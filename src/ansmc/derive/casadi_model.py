@@ -150,16 +150,18 @@ def model_terms(geom: Geometry) -> ModelTerms:
     M_P = ca.diag(ca.DM([plat.mass, plat.mass, plat.inertia]))
     # Legs in (theta_a_i, psi_i): the active link turns about A_i, the passive
     # link is the second link of a 2R arm.
-    m_a_eff = act.inertia + act.mass * act.com ** 2 + pas.mass * act.length ** 2
-    m_p_eff = pas.inertia + pas.mass * pas.com ** 2
-    coupling = pas.mass * act.length * pas.com
+    # Per leg (the [legs] table of the geometry may give each leg its own mass data).
+    m_a_eff = [a.inertia + a.mass * a.com ** 2 + p.mass * a.length ** 2
+               for a, p in zip(geom.active_links, geom.passive_links)]
+    m_p_eff = [p.inertia + p.mass * p.com ** 2 for p in geom.passive_links]
+    coupling = [p.mass * act.length * p.com for p in geom.passive_links]
     M = J_X.T @ M_P @ J_X
     for i, leg in enumerate(legs):
         e_i = ca.DM.zeros(1, 3)
         e_i[i] = 1.0
         G = ca.vertcat(e_i, g[i])
-        M_leg = ca.vertcat(ca.horzcat(m_a_eff, coupling * leg.cos_p),
-                           ca.horzcat(coupling * leg.cos_p, m_p_eff))
+        M_leg = ca.vertcat(ca.horzcat(m_a_eff[i], coupling[i] * leg.cos_p),
+                           ca.horzcat(coupling[i] * leg.cos_p, m_p_eff[i]))
         M += G.T @ M_leg @ G
 
     def coriolis_times(w: ca.SX) -> ca.SX:
@@ -172,10 +174,10 @@ def model_terms(geom: Geometry) -> ModelTerms:
             # (a_i J_X) w = -l2 sin(theta_p) g_i w
             aJw = -pas.length * leg.sin_p * gw
             dgw = -(1.0 / pas.length) * ((da[i] @ Jw + a_rows[i] @ dJw) * inv_sp[i] + aJw * d_inv_sp[i])
-            h = coupling * leg.sin_p
+            h = coupling[i] * leg.sin_p
             # M_leg dG w + C_leg G w, with G w = [w_i; g_i w] and dG w = [0; dg_i w]
-            y0 = coupling * leg.cos_p * dgw - h * dpsi[i] * gw
-            y1 = m_p_eff * dgw + h * v[i] * w[i]
+            y0 = coupling[i] * leg.cos_p * dgw - h * dpsi[i] * gw
+            y1 = m_p_eff[i] * dgw + h * v[i] * w[i]
             out[i] += y0
             out += g[i].T * y1
         return out

@@ -86,9 +86,9 @@ def standard_parameters(geom: Geometry, viscous: tuple[float, ...] = (2.0, 2.0, 
     The centres of mass lie on the link axes (``MY = 0``) and at P for the
     platform; friction defaults to eq. (31).
     """
-    act, pas, plat = geom.active_link, geom.passive_link, geom.platform
+    plat = geom.platform
     out: list[float] = []
-    for link in (act, act, act, pas, pas, pas):
+    for link in (*geom.active_links, *geom.passive_links):            # per leg ([legs] of the geometry)
         out += _body_parameters(link.mass, link.com, 0.0, link.inertia)
     out += _body_parameters(plat.mass, 0.0, 0.0, plat.inertia)
     return np.concatenate([out, friction_parameters(viscous, coulomb)])

@@ -125,12 +125,14 @@ def derive() -> SymbolicModel:
 
     # Parameters
     l1, l2 = sp.symbols("l_1 l_2", positive=True)
-    r_a, r_p = sp.symbols("r_a r_p", nonnegative=True)            # com distances
-    m_a, m_p, m_P = sp.symbols("m_a m_p m_P", positive=True)
-    I_a, I_p, I_P = sp.symbols("I_a I_p I_P", positive=True)        # about the com
+    # Mass data per leg (a built robot's legs differ): com distances, masses, inertias about the com
+    r_a, r_p = ([sp.Symbol(f"r_{k}{i + 1}", nonnegative=True) for i in range(3)] for k in ("a", "p"))
+    m_a, m_p = ([sp.Symbol(f"m_{k}{i + 1}", positive=True) for i in range(3)] for k in ("a", "p"))
+    I_a, I_p = ([sp.Symbol(f"I_{k}{i + 1}", positive=True) for i in range(3)] for k in ("a", "p"))
+    m_P, I_P = sp.symbols("m_P I_P", positive=True)
     A = [sp.Matrix(sp.symbols(f"a_{i + 1}x a_{i + 1}y", real=True)) for i in range(3)]
     c = [sp.Matrix(sp.symbols(f"c_{i + 1}x c_{i + 1}y", real=True)) for i in range(3)]
-    params = {str(s): s for s in (l1, l2, r_a, r_p, m_a, m_p, m_P, I_a, I_p, I_P)}
+    params = {str(s): s for s in (l1, l2, *r_a, *r_p, *m_a, *m_p, m_P, *I_a, *I_p, I_P)}
     params |= {str(s): s for v in (*A, *c) for s in v}
 
     # 2. Bodies
@@ -140,8 +142,8 @@ def derive() -> SymbolicModel:
     for i in range(3):
         psi = theta_a[i] + theta_p[i]                     # absolute angle of the passive link
         B = A[i] + l1 * _unit(theta_a[i])
-        bodies.append(Body(f"active link {i + 1}", m_a, I_a, A[i] + r_a * _unit(theta_a[i]), theta_a[i]))
-        bodies.append(Body(f"passive link {i + 1}", m_p, I_p, B + r_p * _unit(psi), psi))
+        bodies.append(Body(f"active link {i + 1}", m_a[i], I_a[i], A[i] + r_a[i] * _unit(theta_a[i]), theta_a[i]))
+        bodies.append(Body(f"passive link {i + 1}", m_p[i], I_p[i], B + r_p[i] * _unit(psi), psi))
         tips.append(B + l2 * _unit(psi))
     bodies.append(Body("platform", m_P, I_P, P, phi))
 
@@ -164,12 +166,12 @@ def derive() -> SymbolicModel:
 
 def parameter_values(geom: Geometry) -> dict[str, float]:
     """Values of the symbolic parameters of :func:`derive` for a geometry (SI)."""
-    values = {
-        "l_1": geom.active_link.length, "l_2": geom.passive_link.length,
-        "r_a": geom.active_link.com, "r_p": geom.passive_link.com,
-        "m_a": geom.active_link.mass, "m_p": geom.passive_link.mass, "m_P": geom.platform.mass,
-        "I_a": geom.active_link.inertia, "I_p": geom.passive_link.inertia, "I_P": geom.platform.inertia,
-    }
+    values = {"l_1": geom.active_link.length, "l_2": geom.passive_link.length}
+    for k, links in (("a", geom.active_links), ("p", geom.passive_links)):
+        values |= {f"r_{k}{i + 1}": link.com for i, link in enumerate(links)}
+        values |= {f"m_{k}{i + 1}": link.mass for i, link in enumerate(links)}
+        values |= {f"I_{k}{i + 1}": link.inertia for i, link in enumerate(links)}
+    values |= {"m_P": geom.platform.mass, "I_P": geom.platform.inertia}
     for i, ((ax, ay), (cx, cy)) in enumerate(zip(geom.base, geom.vertex_offsets())):
         values |= {f"a_{i + 1}x": ax, f"a_{i + 1}y": ay, f"c_{i + 1}x": cx, f"c_{i + 1}y": cy}
     return values

@@ -73,7 +73,7 @@ def symbolic_base() -> tuple[dict[str, sp.Expr], dict[str, sp.Symbol]]:
     l1, l2 = sp.Symbol("l_1", positive=True), sp.Symbol("l_2", positive=True)
     c = [(sp.Symbol(f"c_{i + 1}x", real=True), sp.Symbol(f"c_{i + 1}y", real=True)) for i in range(3)]
     V = sp.Matrix([[1, 1, 1], [c[0][0], c[1][0], c[2][0]], [c[0][1], c[1][1], c[2][1]]])
-    dm = V.LUsolve(sp.Matrix([p["M_P"], p["MX_P"], p["MY_P"]])).applyfunc(sp.simplify)
+    dm = V.adjugate() / V.det() * sp.Matrix([p["M_P"], p["MX_P"], p["MY_P"]])
     base: dict[str, sp.Expr] = {}
     for i in range(3):
         base[f"ZZR_a{i + 1}"] = p[f"ZZ_a{i + 1}"] + l1 ** 2 * (p[f"M_p{i + 1}"] + dm[i])
@@ -91,11 +91,18 @@ def symbolic_base() -> tuple[dict[str, sp.Expr], dict[str, sp.Symbol]]:
 
 def base_map(geom: Geometry) -> np.ndarray:
     """K, (19, 34): base parameters ``beta = K pi`` of the standard ones for a geometry."""
-    base, p = symbolic_base()
+    symbols, K = _base_jacobian()
     values = geometry_substitution(geom)
-    symbols = [p[name] for name in PARAMETER_NAMES]
-    K = sp.Matrix([list(base.values())]).T.jacobian(symbols).subs(values)
-    return np.array(K.tolist(), dtype=float)
+    return np.array(K(*(values[s] for s in symbols)), dtype=float)
+
+
+@lru_cache(maxsize=1)
+def _base_jacobian() -> tuple[tuple[sp.Symbol, ...], object]:
+    """K as a compiled function of the geometry symbols it depends on."""
+    base, p = symbolic_base()
+    J = sp.Matrix([list(base.values())]).T.jacobian([p[name] for name in PARAMETER_NAMES])
+    symbols = tuple(sorted(J.free_symbols, key=str))
+    return symbols, sp.lambdify(symbols, J, modules="numpy")
 
 
 def base_regressor(Y: np.ndarray) -> np.ndarray:

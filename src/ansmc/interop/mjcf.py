@@ -143,15 +143,15 @@ def mjcf_xml(geom: Geometry, settings: MujocoSettings = MujocoSettings()) -> str
     legs = "".join(f"""
     <body name="active{i + 1}" pos="{_f(ax)} {_f(ay)} 0">
       <joint name="a{i + 1}" type="hinge" axis="0 0 1"/>
-      <inertial pos="{_f(act.com)} 0 0" mass="{_f(act.mass)}" diaginertia="{_vec([act.inertia] * 3)}"/>
+      <inertial pos="{_f(a.com)} 0 0" mass="{_f(a.mass)}" diaginertia="{_vec([a.inertia] * 3)}"/>
       <geom {capsule} fromto="0 0 0 {_f(act.length)} 0 0" rgba="0.12 0.47 0.71 1"/>
       <body name="passive{i + 1}" pos="{_f(act.length)} 0 0">
         <joint name="p{i + 1}" type="hinge" axis="0 0 1"/>
-        <inertial pos="{_f(pas.com)} 0 0" mass="{_f(pas.mass)}" diaginertia="{_vec([pas.inertia] * 3)}"/>
+        <inertial pos="{_f(p.com)} 0 0" mass="{_f(p.mass)}" diaginertia="{_vec([p.inertia] * 3)}"/>
         <geom {capsule} fromto="0 0 0 {_f(pas.length)} 0 0" rgba="1 0.5 0.05 1"/>
         <site name="tip{i + 1}" pos="{_f(pas.length)} 0 0"/>
       </body>
-    </body>""" for i, (ax, ay) in enumerate(geom.base))
+    </body>""" for i, ((ax, ay), a, p) in enumerate(zip(geom.base, geom.active_links, geom.passive_links)))
     vertices = "".join(f"""
       <site name="vertex{i + 1}" pos="{_f(cx)} {_f(cy)} 0"/>""" for i, (cx, cy) in enumerate(offsets))
     edges = "".join(f"""
