@@ -356,13 +356,59 @@ def _cmd_generate(args: argparse.Namespace) -> int:
     return 1 if failed else 0
 
 
-def _mujoco_robot_logger(*args: object, **kwargs: object) -> tuple[dict, float]:
-    """The MuJoCo robot that ``ansmc identify --mujoco-log`` logs (loaded when used)."""
-    try:
-        from ansmc.interop.mujoco_log import cli_logger
-    except ImportError as err:
-        raise ValueError(f"--mujoco-log needs the mujoco package ({err}): python3 -m pip install -e '.[mujoco]'") from None
-    return cli_logger(*args, **kwargs)
+def _given(args: argparse.Namespace, **names: str) -> dict[str, object]:
+    """The options the user gave, as keyword arguments (the dataclasses' defaults hold otherwise)."""
+    return {field: getattr(args, flag) for field, flag in names.items() if getattr(args, flag) is not None}
+
+
+def _cmd_identify(args: argparse.Namespace) -> int:
+    # The identification stack (SymPy, cvxpy, SciPy's filters) loads here, not at every CLI start-up.
+    from ansmc.identify.design import DesignLimits, DesignOptions, design_excitation
+    from ansmc.identify.log import FilterOptions, JointLog, read_log, write_log
+    from ansmc.identify.report import identify, write_report
+    from ansmc.sim.fourier import read_trajectory, write_trajectory
+
+    geom = _geometry(args.geometry)
+    start = time.perf_counter()
+    inputs = {"geometry": args.geometry, "log": args.log, "validate": args.validate, "trajectory": args.mujoco_log}
+    if sum(x is not None and x is not False for x in (args.log, args.mujoco_log, args.design or None)) != 1:
+        raise ValueError("ansmc identify: give exactly one of LOG, --design or --mujoco-log TRAJ")
+    with output_folder(args.out, "identify", inputs, _options(args)) as stage:
+        if args.design:
+            limits = DesignLimits(**_given(args, speed="speed", torque="torque"))
+            options = DesignOptions(**_given(args, period="period", harmonics="harmonics", restarts="restarts",
+                                             seed="seed"))
+            _say(f"designing an excitation for {geom.name}: {options.harmonics} harmonics of {options.period:g} s, "
+                 f"{options.restarts} starts of Powell's method ...")
+            design = design_excitation(geom, limits, options,
+                                       progress=lambda line: _say(f"  {line} ({time.perf_counter() - start:.0f} s)"))
+            written = [write_trajectory(design.trajectory, stage / "excitation.toml", design.summary())]
+            m = design.metrics
+            print(f"condition number {m['condition_number']:.4g}; |sin theta_p| >= {m['serial_min']:.3g}, "
+                  f"parallel measure >= {m['parallel_min']:.3g}, |dtheta| <= {m['speed_max']:.3g} rad/s, "
+                  f"|tau| <= {m['torque_max']:.3g} N m")
+        elif args.mujoco_log:
+            try:
+                from ansmc.interop.mujoco_log import RobotLogOptions, log_robot
+            except ImportError as err:
+                raise ValueError(f"--mujoco-log needs the mujoco package ({err}): "
+                                 "python3 -m pip install -e '.[mujoco]'") from None
+            options = RobotLogOptions(**_given(args, duration="duration", noise="noise", seed="seed"))
+            _say(f"logging the MuJoCo robot {geom.name} along {args.mujoco_log} for {options.duration:g} s ...")
+            columns, truth = log_robot(geom, read_trajectory(args.mujoco_log), options,
+                                       progress=lambda f: _say(f"  {100 * f:.0f} % ({time.perf_counter() - start:.0f} s)"))
+            written = [write_log(JointLog(columns["t"], columns["theta_a"], columns["tau"]), stage / "log.csv")]
+            print(f"{columns['t'].size} samples; loop closure <= {truth.loop_closure_max:.2g} m")
+        else:
+            log = read_log(args.log)
+            held_out = read_log(args.validate) if args.validate else None
+            ident = identify(geom, log, held_out, FilterOptions(**_given(args, cutoff="cutoff")),
+                             progress=lambda line: _say(f"  {line} ({time.perf_counter() - start:.1f} s)"))
+            written = write_report(ident, stage)
+            print((stage / "identification.md").read_text())
+    _say(f"wrote {', '.join(p.name for p in written)} to {args.out}/ in {time.perf_counter() - start:.1f} s")
+    return 0
+
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -394,7 +440,7 @@ def _parser() -> argparse.ArgumentParser:
 
     register_codegen_cli(sub)
     register_mcu_cli(sub)
-    register_identify_cli(sub, _mujoco_robot_logger)
+    register_identify_cli(sub, _cmd_identify)
 
     p = sub.add_parser("generate", help="from a geometry file to a verified model and compiled C, with a report")
     p.add_argument("--geometry", metavar="FILE", required=True, help="geometry TOML file (conventions §3)")

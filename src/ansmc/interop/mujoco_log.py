@@ -35,7 +35,7 @@ from ansmc.kinematics import wrap_angle
 from ansmc.sim.plant import PlantOptions
 from ansmc.sim.trajectory import joint_reference
 
-__all__ = ["RobotLogOptions", "TrueSignals", "log_robot", "cli_logger"]
+__all__ = ["RobotLogOptions", "TrueSignals", "log_robot"]
 
 
 @dataclass(frozen=True)
@@ -158,10 +158,3 @@ def log_robot(geom: Geometry, trajectory: Any, options: RobotLogOptions = RobotL
     truth = TrueSignals(true["theta_a"], true["dtheta_a"], true["ddtheta_a"], tau_log, theta_d, closure)
     return {"t": t, "theta_a": theta_m_log, "tau": measured}, truth
 
-
-def cli_logger(geom: Geometry, trajectory: Any, options: dict[str, Any],
-               progress: Callable[[float], None] | None = None) -> tuple[dict[str, np.ndarray], float]:
-    """:func:`log_robot` for ``ansmc identify --mujoco-log``: options as keyword arguments of
-    :class:`RobotLogOptions`; returns the log columns and the largest loop-closure error, m."""
-    columns, truth = log_robot(geom, trajectory, RobotLogOptions(**options), progress)
-    return columns, truth.loop_closure_max
