@@ -44,15 +44,15 @@ def test_variant_certificate_holds(runs, mode: str) -> None:
     """No sample outside Ω with V̇ > tol, the claimed inequality and the envelope hold at every sample."""
     check = check_certificate(runs["ansmc_sigma", mode])
     m = check.summary()
-    assert check.claim.sigma_K == check.claim.sigma_W == 1e-3
+    assert check.claim.sigma_K == check.claim.sigma_W == 1e-4
     assert m["n_violations_outside"] == 0
     assert m["n_inequality_violations"] == 0
     assert m["n_envelope_violations"] == 0
     assert m["final_within_ultimate_bound"]
     assert check.holds
     assert m["fraction_vdot_nonpositive"] >= 0.999           # measured 1.0
-    assert m["n_outside"] > 0                                  # the check is not vacuous
-    assert 0.0 < m["rho"] < 1.0 and m["alpha"] == pytest.approx(1e-3)
+    assert m["n_outside"] > 0.5 * m["n_samples"]                 # the claim is tested (20 s runs: 70-82 % outside)
+    assert 0.0 < m["rho"] < 0.1 and m["alpha"] == pytest.approx(1e-4)
     # the set's bound on |s| contains the trajectory's
     assert np.all(np.array(m["s_abs_max_final"]) < np.array(m["s_bound_of_omega"]))
 

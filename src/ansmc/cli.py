@@ -12,7 +12,7 @@ from functools import partial
 from pathlib import Path
 from typing import Sequence
 
-from ansmc.controllers import CONTROLLER_NAMES, default_gains, gains_from_toml, with_overrides
+from ansmc.controllers import CONTROLLER_NAMES, SigmaGains, default_gains, gains_from_toml, with_overrides
 from ansmc.errors import (CompilationError, CompilerNotFoundError, GeometryError, MissingToolError,
                           NonFiniteOutputError)
 from ansmc.export import register_cli as register_codegen_cli
@@ -34,8 +34,10 @@ from ansmc.sweep.params import PRESETS as SWEEP_PRESETS
 
 __all__ = ["main"]
 
-#: The controllers of the certificate check: the paper's proposed one and its certified variant.
-CERTIFIED = ("ansmc_itsm", "ansmc_sigma")
+#: The runs of the certificate check: the paper's proposed controller, its certified variant, and
+#: (not with --small) the variant with other leakage rates sigma_K = sigma_W, 1e-5 to 1e-2 /s.
+CERTIFIED = (("ansmc_itsm", None), ("ansmc_sigma", None))
+SIGMAS = (1e-5, 1e-3, 1e-2)
 
 # The commands import their modules when they run (derive, verify, analysis, sweep, pipeline,
 # bench, readme): start-up time only, for SymPy, matplotlib, pyarrow and Dask. Nothing imports
@@ -329,8 +331,10 @@ def _cmd_lyapunov_map(args: argparse.Namespace) -> int:
              "(cached after the first time) ...")
         rows, files = run_map(geom, panels, stage, MODES, duration, args.workers)
         _say("certificate check: the proposed controller and its sigma-modification, both modes ...")
+        runs = [*CERTIFIED, *([] if args.small else [("ansmc_sigma", SigmaGains(sigma_K=v, sigma_W=v)) for v in SIGMAS])]
         checks = [check_certificate(lyapunov_monitor(geom, simulate(geom, Scenario(
-            controller=name, mode=mode, duration=duration), backend="c"))) for name in CERTIFIED for mode in MODES]
+            controller=name, gains=gains, mode=mode, duration=duration), backend="c"))) for name, gains in runs
+            for mode in MODES]
         write_json(stage / "certificate.json", [c.summary() for c in checks])
     map_page = next((p for p in args.readme or [] if "<!-- BEGIN lyapunov-map -->" in Path(p).read_text(encoding="utf-8")),
                     None)

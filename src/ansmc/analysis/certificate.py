@@ -233,9 +233,9 @@ def certificate_markdown(checks: Sequence[CertificateReport]) -> str:
     str
     """
     lines = ["| controller | mode | claim | samples with V̇ ≤ tol | samples outside Ω | outside Ω with V̇ > tol "
-             "| time inside Ω (s) | max V, last 5 s / claimed bound (J) | E per joint (rad) "
-             "| chattering per joint (N m/s) | claim holds |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| time inside Ω (s) | max V, last 5 s / claimed bound (J) | max \\|s\\|, last 5 s / bound of Ω (rad/s) "
+             "| E per joint (rad) | chattering per joint (N m/s) | claim holds |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for c in checks:
         m, result = c.summary(), c.report.result
         sc = result.scenario
@@ -246,6 +246,7 @@ def certificate_markdown(checks: Sequence[CertificateReport]) -> str:
             f"| {sc.controller} | {sc.mode} | {claim} | {m['fraction_vdot_nonpositive']:.1%} "
             f"| {m['n_outside']} of {m['n_samples']} | {m['n_violations_outside']} | {m['time_inside']:.2f} "
             f"| {m['V_final_max']:.6g} / {bound} "
+            f"| {max(m['s_abs_max_final']):.2g} / {max(m['s_bound_of_omega']):.2g} "
             f"| {', '.join(f'{v:.3g}' for v in rms_errors(result.t, result.e))} "
             f"| {', '.join(f'{v:.3g}' for v in total_variation_rate(result.t, result.signals['tau']))} "
             f"| {'yes' if c.holds else 'no'} |")

@@ -39,14 +39,15 @@ class SigmaGains(ITSMGains):
     Parameters
     ----------
     sigma_K : float
-        Leakage rate of K̂ in dK̂/dt = γ|s| − σ_K K̂, 1/s, positive. Default 1e-3 (a time constant
-        of 1000 s: K̂ stays bounded by max|s|·γ/σ_K, the tracking is that of `ansmc_itsm`).
+        Leakage rate of K̂ in dK̂/dt = γ|s| − σ_K K̂, 1/s, positive. Default 1e-4 (a time constant
+        of 10⁴ s: K̂ stays bounded by max(K̂(0), γ max|s| / σ_K), the tracking is that of `ansmc_itsm`;
+        with a smaller σ the set Ω of the claim is smaller, see docs/certified_variant.md).
     sigma_W : float
-        Leakage rate of Ŵ in dŴ/dt = σsᵀΦ − σ_W Ŵ, 1/s, positive. Default 1e-3.
+        Leakage rate of Ŵ in dŴ/dt = σsᵀΦ − σ_W Ŵ, 1/s, positive. Default 1e-4.
     """
 
-    sigma_K: float = 1e-3
-    sigma_W: float = 1e-3
+    sigma_K: float = 1e-4
+    sigma_W: float = 1e-4
 
     def __post_init__(self) -> None:
         super().__post_init__()
