@@ -27,6 +27,7 @@ SECTIONS = {
     "lyapunov-map": "docs/lyapunov_map.md",        # ansmc lyapunov-map --readme ... --readme ...
     "robustness": "docs/robustness.md",            # benchmarks/sweep.py --readme, ansmc sweep --readme
     "mcu": "docs/firmware.md",                     # ansmc mcu --readme docs/firmware.md
+    "identification": "docs/identification.md",    # benchmarks/identify.py --readme
 }
 
 #: Text files that may cite the conventions.

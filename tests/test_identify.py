@@ -126,3 +126,24 @@ def test_consistent_estimate_is_feasible_where_ols_is_not(table_i) -> None:
     for b in range(7):
         assert np.linalg.eigvalsh(pseudo_inertia(phys.standard[4 * b:4 * b + 4])).min() > 0
     assert np.all(phys.standard[28:] >= -1e-9)                   # friction >= 0
+
+
+def test_cli_identifies_from_a_log_file_and_writes_the_robot_file(tmp_path, table_i, short_log) -> None:
+    from ansmc import cli
+
+    columns, _ = short_log
+    log = write_log(JointLog(columns["t"], columns["theta_a"], columns["tau"]), tmp_path / "log.parquet")
+    assert cli.main(["identify", str(log), "--out", str(tmp_path / "id")]) == 0
+    for name in ("identified.toml", "identification.json", "identification.md", "validation.png"):
+        assert (tmp_path / "id" / name).is_file(), name
+    robot = Geometry.from_toml(tmp_path / "id" / "identified.toml")
+    assert robot.legs and len(robot.passive_links) == 3
+    assert all(abs(p.mass - table_i.passive_link.mass) < 0.1 * table_i.passive_link.mass for p in robot.passive_links)
+    # the identified file is a robot for the simulator and the controllers: 1.2 closed-loop seconds on it
+    assert cli.main(["simulate", "--geometry", str(tmp_path / "id" / "identified.toml"), "--duration", "1.2",
+                     "--trajectory", str(EXCITATION), "--out", str(tmp_path / "sim")]) == 0
+    assert (tmp_path / "sim" / "table3.json").is_file()
+    # a bad log is one line naming the file and the column
+    bad = tmp_path / "bad.csv"
+    bad.write_text("t,theta_a1\n0,0\n")
+    assert cli.main(["identify", str(bad), "--out", str(tmp_path / "id2")]) != 0

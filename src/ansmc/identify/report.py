@@ -37,7 +37,8 @@ from ansmc.identify.estimate import (Estimate, consistent, is_feasible, ols, pse
                                      stacked_regressor, wls)
 from ansmc.identify.log import FilterOptions, JointLog, Samples, prepare
 
-__all__ = ["WELL_EXCITED", "Identification", "identify", "robot_geometry", "write_report", "validation_errors"]
+__all__ = ["WELL_EXCITED", "Identification", "identify", "robot_geometry", "write_report", "validation_errors",
+           "accuracy"]
 
 #: Largest WLS relative standard deviation of a well-excited base parameter.
 WELL_EXCITED = 0.015
@@ -87,6 +88,26 @@ class Identification:
 def validation_errors(W_b: np.ndarray, tau: np.ndarray, beta: np.ndarray) -> np.ndarray:
     """``RMS(W_b beta - tau) / RMS(tau)`` per joint, (3,)."""
     return np.sqrt(np.mean((W_b @ beta - tau) ** 2, axis=0) / np.mean(tau ** 2, axis=0))
+
+
+def accuracy(ident: Identification, truth: np.ndarray, method: str = "WLS") -> dict[str, object]:
+    """How close an estimate is to known true base parameters (for data a simulator wrote).
+
+    Returns
+    -------
+    dict
+        ``well_excited`` (names), ``inertial_max`` (largest relative error of the well-excited
+        inertial base parameters), ``friction_max`` (of the six friction coefficients),
+        ``held_out_max`` (largest relative RMS torque error on the held-out data), and
+        ``relative`` (name -> relative error, None where the true value is 0).
+    """
+    beta = ident.estimates[method].beta
+    rel = {n: (float((b - t) / abs(t)) if t != 0 else None) for n, b, t in zip(BASE_NAMES, beta, truth)}
+    well = [n for n, w in zip(BASE_NAMES, ident.well_excited()) if w]
+    inertial = [abs(rel[n]) for n in well if not n.startswith("F") and rel[n] is not None]
+    return {"well_excited": well, "inertial_max": max(inertial), "relative": rel,
+            "friction_max": max(abs(rel[n]) for n in BASE_NAMES if n.startswith("F")),
+            "held_out_max": float(np.max(ident.validation[method]))}
 
 
 def robot_geometry(geom: Geometry, standard: np.ndarray, name: str | None = None) -> Geometry:
