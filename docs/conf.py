@@ -5,10 +5,12 @@ from __future__ import annotations
 import os
 import re
 import sys
+import tempfile
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "src"))
+sys.path.insert(0, str(HERE / "_ext"))
 
 import ansmc  # noqa: E402  (after the path, so that the tree being documented is imported)
 
@@ -18,6 +20,7 @@ copyright = "the ansmc authors"
 release = version = ansmc.__version__
 
 extensions = [
+    "ansmc_api",  # docs/_ext: fails the build when a public name is missing from the API reference
     "myst_nb",
     "numpydoc",
     "sphinx.ext.autodoc",
@@ -38,21 +41,22 @@ myst_enable_extensions = ["dollarmath", "colon_fence"]
 myst_heading_anchors = 3
 suppress_warnings = ["myst.header"]
 
-# Notebooks: executed at build time from a clean kernel, cached between builds; their files go to
-# the build folder, never into the repository.
+# Notebooks: executed at build time from a clean kernel, cached between builds; what they write
+# goes to a temporary folder removed after the build, never into the repository.
 nb_execution_mode = os.environ.get("ANSMC_DOCS_EXECUTE", "cache")
 nb_execution_cache_path = str(HERE / "_build" / ".jupyter_cache")
 nb_execution_timeout = 900
 nb_execution_raise_on_error = True
 nb_merge_streams = True
-os.environ.setdefault("ANSMC_NOTEBOOK_OUTPUT", str(HERE / "_build" / "notebook_output"))
+_NOTEBOOK_OUTPUT = tempfile.TemporaryDirectory(prefix="ansmc-docs-notebooks-")
+os.environ.setdefault("ANSMC_NOTEBOOK_OUTPUT", _NOTEBOOK_OUTPUT.name)
 
 # API reference: one page per public module, one per public name, from ``__all__``.
 autosummary_generate = True
 autosummary_ignore_module_all = False
 autosummary_imported_members = True
 autodoc_default_options = {"member-order": "bysource"}
-autodoc_typehints = "none"
+autodoc_typehints = "signature"
 numpydoc_show_class_members = False
 numpydoc_xref_param_type = False
 numpydoc_validation_checks: set[str] = set()
@@ -64,16 +68,25 @@ html_static_path: list[str] = []
 
 
 # Docstrings are written for help() as much as for this site: |x| there is an absolute value
-# or a norm, which reStructuredText would read as a substitution reference. Escape the bars
-# outside inline literals and roles, so that the text shows as written.
+# or a norm, which reStructuredText would read as a substitution reference. Escape the bars in
+# running text (not in inline literals and roles, doctest blocks or literal blocks), so that the
+# text shows as written.
 _LITERAL = re.compile(r"(``.*?``|:\w+:`[^`]*`|`[^`]*`)")
 
 
 def _escape_bars(app, what, name, obj, options, lines: list[str]) -> None:
+    literal_indent = None  # indentation of the paragraph that opened a literal block (::)
+    in_doctest = False
     for i, line in enumerate(lines):
-        if "|" in line:
+        stripped, indent = line.strip(), len(line) - len(line.lstrip())
+        if literal_indent is not None and stripped and indent <= literal_indent:
+            literal_indent = None
+        in_doctest = stripped.startswith(">>>") or (in_doctest and bool(stripped))
+        if "|" in line and literal_indent is None and not in_doctest:
             parts = _LITERAL.split(line)
             lines[i] = "".join(p if k % 2 else p.replace("|", r"\|") for k, p in enumerate(parts))
+        if stripped.endswith("::") and literal_indent is None:
+            literal_indent = indent
 
 
 # Result files that the commands write without a heading get one here, so that they can be pages.

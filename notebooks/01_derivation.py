@@ -30,8 +30,8 @@
 #    Jacobians) that the C code is generated from;
 # 7. a **drawing** of the robot at a few poses.
 #
-# Everything comes from the package's public API: `ansmc.derive.symbolic.derive()`,
-# `ansmc.derive.numeric.SymPyModel`, `ansmc.kinematics` and `ansmc.Robot`. Units are SI throughout
+# Everything comes from the package's public API: `ansmc.derive.derive()`,
+# `ansmc.derive.SymPyModel`, `ansmc.kinematics` and `ansmc.Robot`. Units are SI throughout
 # (m, kg, rad, s, N m). Run time: about 10 s, most of it SymPy.
 
 # %%
@@ -46,8 +46,7 @@ from IPython.display import Math, display
 
 import ansmc
 from ansmc import kinematics
-from ansmc.derive.numeric import SymPyModel
-from ansmc.derive.symbolic import derive, parameter_values
+from ansmc.derive import SymPyModel, derive, parameter_values
 
 HERE = Path(__file__).resolve().parent if "__file__" in globals() else Path.cwd()
 OUT = Path(os.environ.get("ANSMC_NOTEBOOK_OUTPUT", HERE / "_output")) / "01_derivation"

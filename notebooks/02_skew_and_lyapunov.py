@@ -19,14 +19,14 @@
 # notebook you will see:
 #
 # 1. **why** `Ṁ − 2C` is skew-symmetric for the Christoffel choice of `C`, in full coordinates and after
-#    the reduction to the active joints, proved by SymPy (`ansmc.derive.skew.prove_skew_symmetry`);
+#    the reduction to the active joints, proved by SymPy (`ansmc.derive.prove_skew_symmetry`);
 # 2. the **numeric check** on the model the controllers use (`ansmc.verify.skew_check`), a hands-on
 #    finite-difference version, and why the property belongs to the *choice* of `C`;
 # 3. the **proof of eqs. 21-28 walked through**, with the paper's typos pointed out and checked with
 #    numbers (conventions §4, §6, §8): the Gaussian's missing minus sign, the order `Φσsᵀ`, the shapes in
 #    `tr(W̃ᵀΦ⁻¹W̃)`, and `M̂` written where `dM̂/dt` is meant;
 # 4. the **Lyapunov monitor** on a 4 s run of the proposed controller
-#    (`ansmc.analysis.lyapunov.lyapunov_monitor`): where `V̇ > 0`, which term causes it, and why;
+#    (`ansmc.analysis.lyapunov_monitor`): where `V̇ > 0`, which term causes it, and why;
 # 5. the same monitor on a run where the proof's assumptions are made true.
 #
 # Units: `s` in rad/s, torques in N m, `V` in J, `V̇` in W. Run time: about 10 s.
@@ -43,14 +43,10 @@ from IPython.display import Image, Math, display
 
 import ansmc
 from ansmc import kinematics
-from ansmc.analysis.lyapunov import lyapunov_monitor
-from ansmc.analysis.lyapunov_figures import write_lyapunov
-from ansmc.controllers import RBFParams, default_gains, with_overrides
-from ansmc.controllers.rbf import sigma_numpy, weight_rate
-from ansmc.derive.skew import prove_skew_symmetry
-from ansmc.derive.symbolic import derive
-from ansmc.sim.plant import PlantOptions
-from ansmc.sim.scenario import Scenario
+from ansmc.analysis import lyapunov_monitor, write_lyapunov
+from ansmc.controllers import RBFParams, default_gains, sigma_numpy, weight_rate, with_overrides
+from ansmc.derive import derive, prove_skew_symmetry
+from ansmc.sim import PlantOptions, Scenario
 from ansmc.verify import skew_check
 
 HERE = Path(__file__).resolve().parent if "__file__" in globals() else Path.cwd()
@@ -190,7 +186,7 @@ for label, x in [("x = 0 (on the trajectory)", np.zeros(6)),
 # `Ŵ` is `L × 3` (7 × 3), `σ` is `7 × 1`, `s` is `3 × 1` and `Φ = diag(Φ_1, Φ_2, Φ_3)` is `3 × 3`, so
 # `Φσ` is `(3 × 3)(7 × 1)`: undefined. The law that makes the proof work (see typo 3) is
 # `Ŵ̇ = σsᵀΦ` (7 × 3). With Table II's `Φ = 500 I` both readings give `500 σsᵀ`, so the paper's numbers
-# are not affected. `ansmc.controllers.rbf.weight_rate` implements `σsᵀΦ`:
+# are not affected. `ansmc.controllers.weight_rate` implements `σsᵀΦ`:
 
 # %%
 rng = np.random.default_rng(2)
@@ -301,7 +297,7 @@ for v in report.violations[:5]:
 #
 # The figure shows `V` and its terms, `V̇` with the intervals where it is positive shaded, and the
 # non-vanishing terms of eq. 27. `write_lyapunov` stores the report as `lyapunov.json` and draws the figure
-# (`ansmc.analysis.lyapunov_figures.lyapunov_figure`) as `lyapunov_ansmc_itsm.png`.
+# (`ansmc.analysis.lyapunov_figure`) as `lyapunov_ansmc_itsm.png`.
 
 # %%
 written = write_lyapunov({"ansmc_itsm": report}, OUT)

@@ -18,11 +18,11 @@
 # radius 3 cm at π rad/s (eq. 30) with joint friction (eq. 31), a 10 % model error and, from t = 8 s,
 # an external disturbance (eq. 32); ode5 at 1 ms for 20 s. In this notebook you will:
 #
-# 1. run the three controllers on that scenario (`ansmc.analysis.table3.run_controllers`): classic SMC
+# 1. run the three controllers on that scenario (`ansmc.analysis.run_controllers`): classic SMC
 #    (eq. 7), the paper's method [20] (eq. 29) and the proposed ANSMC (eq. 18), Table II gains;
 # 2. put our **Table III** beside the paper's (`table3`, `table3_markdown`);
 # 3. draw **Figs. 5-10** (`ansmc.analysis.figures`);
-# 4. run a few **sensitivities** (`ansmc.analysis.study.Case`, `run_cases`) that explain why our errors
+# 4. run a few **sensitivities** (`ansmc.analysis.Case`, `run_cases`) that explain why our errors
 #    are larger than the paper's: viscous friction off, and a larger learning rate Φ = 2500;
 # 5. make an **animation** of the robot tracking the circle (a GIF).
 #
@@ -43,11 +43,8 @@ from matplotlib.animation import FuncAnimation, PillowWriter
 
 import ansmc
 from ansmc import kinematics
-from ansmc.analysis.figures import save_figures
-from ansmc.analysis.metrics import PAPER_TABLE_III
-from ansmc.analysis.study import Case, run_cases
-from ansmc.analysis.table3 import LABELS, run_controllers, table3, table3_markdown
-from ansmc.sim.scenario import Scenario
+from ansmc.analysis import LABELS, PAPER_TABLE_III, Case, run_cases, run_controllers, save_figures, table3, table3_markdown
+from ansmc.sim import Scenario
 
 HERE = Path(__file__).resolve().parent if "__file__" in globals() else Path.cwd()
 OUT = Path(os.environ.get("ANSMC_NOTEBOOK_OUTPUT", HERE / "_output")) / "03_reproduction"

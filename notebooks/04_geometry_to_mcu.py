@@ -49,9 +49,7 @@ from IPython.display import Markdown, display
 import ansmc
 from ansmc import kinematics
 from ansmc.pipeline import generate_robot
-from ansmc.sim.closed_loop import simulate
-from ansmc.sim.scenario import Scenario
-from ansmc.sim.trajectory import trajectory_from_toml
+from ansmc.sim import Scenario, simulate, trajectory_from_toml
 
 HERE = Path(__file__).resolve().parent if "__file__" in globals() else Path.cwd()
 OUT = Path(os.environ.get("ANSMC_NOTEBOOK_OUTPUT", HERE / "_output")) / "04_geometry_to_mcu"

@@ -21,6 +21,19 @@ Hierarchy::
     ├── CompilerNotFoundError        no usable C compiler
     ├── CompilationError             the C compiler failed
     └── MissingToolError             a firmware target's tool is not installed
+
+Catch the family, or the case:
+
+>>> import ansmc
+>>> from ansmc import kinematics
+>>> from ansmc.errors import GeometryError, SingularPoseError
+>>> try:
+...     kinematics.check_pose(ansmc.Geometry.table_i(), [0.25, 0.38, 0.0])
+... except GeometryError as err:
+...     print(type(err).__name__, isinstance(err, ValueError))
+SingularPoseError True
+>>> kinematics.SingularPoseError is SingularPoseError
+True
 """
 
 from __future__ import annotations

@@ -129,6 +129,22 @@ class Geometry:
         On construction, if a value is non-finite or non-positive where it
         must be positive, if base joints coincide, or if the home pose cannot
         be reached or is near a singularity.
+
+    Examples
+    --------
+    >>> import dataclasses
+    >>> import ansmc
+    >>> geom = ansmc.Geometry.table_i()
+    >>> geom.name, geom.active_link.length, geom.branch
+    ('table_i', 0.2, (1, 1, 1))
+    >>> longer = dataclasses.replace(geom, name="longer",
+    ...                              active_link=dataclasses.replace(geom.active_link, length=0.25))
+    >>> longer.content_hash == geom.content_hash
+    False
+    >>> dataclasses.replace(geom, home=(0.9, 0.1, 0.0))
+    Traceback (most recent call last):
+    ...
+    ansmc...GeometryError: geometry 'table_i': [kinematics].home [0.9, 0.1, 0.0]: ...
     """
 
     name: str
@@ -154,7 +170,14 @@ class Geometry:
     # ------------------------------------------------------------------ builders
     @classmethod
     def table_i(cls) -> "Geometry":
-        """The paper's robot: Table I with the base and conventions of conventions §1."""
+        """The paper's robot: Table I with the base and conventions of conventions §1.
+
+        Examples
+        --------
+        >>> import ansmc
+        >>> ansmc.Geometry.table_i().home
+        (0.25, 0.14433756729740643, 0.0)
+        """
         s3 = math.sqrt(3.0)
         return cls(
             name="table_i",
@@ -176,6 +199,19 @@ class Geometry:
             Naming the file, the key and the problem, for a file that cannot
             be read or parsed, a missing or unknown key, a value of the wrong
             type or range, or a home pose that cannot be assembled.
+
+        Examples
+        --------
+        >>> from pathlib import Path
+        >>> import ansmc
+        >>> _ = Path("robot.toml").write_text(ansmc.Geometry.table_i().to_toml().replace("0.072", "0.08"))
+        >>> ansmc.Geometry.from_toml("robot.toml").platform.circumradius
+        0.08
+        >>> _ = Path("bad.toml").write_text(ansmc.Geometry.table_i().to_toml().replace("mass = 0.5028", "mass = -1"))
+        >>> ansmc.Geometry.from_toml("bad.toml")
+        Traceback (most recent call last):
+        ...
+        ansmc...GeometryError: bad.toml: [active_link].mass: must be positive, got -1
         """
         path = Path(path)
         try:
@@ -190,7 +226,15 @@ class Geometry:
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], source: str = "geometry") -> "Geometry":
-        """Build from the parsed TOML structure of conventions §3 (see :meth:`to_dict`)."""
+        """Build from the parsed TOML structure of conventions §3 (see :meth:`to_dict`).
+
+        Examples
+        --------
+        >>> import ansmc
+        >>> geom = ansmc.Geometry.table_i()
+        >>> ansmc.Geometry.from_dict(geom.to_dict()) == geom
+        True
+        """
         _check_keys(data, source)
         _check_values(data, source)
         name = data.get("name", Path(source).stem)
@@ -217,7 +261,14 @@ class Geometry:
 
     # --------------------------------------------------------------- accessors
     def to_dict(self) -> dict[str, Any]:
-        """The TOML structure of conventions §3 (round-trips through :meth:`from_dict`)."""
+        """The TOML structure of conventions §3 (round-trips through :meth:`from_dict`).
+
+        Examples
+        --------
+        >>> import ansmc
+        >>> ansmc.Geometry.table_i().to_dict()["kinematics"]
+        {'branch': [1, 1, 1], 'home': [0.25, 0.14433756729740643, 0.0]}
+        """
         return {
             "name": self.name,
             "base": {"A": [list(p) for p in self.base]},
@@ -230,7 +281,14 @@ class Geometry:
         } | ({"legs": {key: list(values) for key, values in self.legs}} if self.legs else {})
 
     def to_toml(self) -> str:
-        """The geometry as a TOML file text (floats written with full precision)."""
+        """The geometry as a TOML file text (floats written with full precision).
+
+        Examples
+        --------
+        >>> import ansmc
+        >>> print(ansmc.Geometry.table_i().to_toml().splitlines()[-3:])
+        ['[kinematics]', 'branch = [1, 1, 1]', 'home = [0.25, 0.14433756729740643, 0.0]']
+        """
         lines = [f'name = "{self.name}"']
         for table, entries in self.to_dict().items():
             if table == "name":
@@ -256,7 +314,17 @@ class Geometry:
                      for i in range(3))  # type: ignore[return-value]
 
     def vertex_offsets(self) -> tuple[tuple[float, float], ...]:
-        """Platform vertices C_i - P in the platform frame, (3, 2) in m."""
+        """Platform vertices C_i - P in the platform frame, (3, 2) in m.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import ansmc
+        >>> np.array(ansmc.Geometry.table_i().vertex_offsets()).round(4)
+        array([[-0.0624, -0.036 ],
+               [ 0.0624, -0.036 ],
+               [ 0.    ,  0.072 ]])
+        """
         r = self.platform.circumradius
         return tuple((r * math.cos(math.radians(a)), r * math.sin(math.radians(a)))
                      for a in self.platform.vertex_angles_deg)

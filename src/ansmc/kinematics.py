@@ -145,7 +145,15 @@ def leg_accelerations(geom: Geometry, leg: Leg, dX: tuple[Any, Any, Any],
 
 # ---------------------------------------------------------------- NumPy API
 def wrap_angle(angle: np.ndarray) -> np.ndarray:
-    """Wrap angles to (-pi, pi], rad."""
+    """Wrap angles to (-pi, pi], rad.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ansmc import kinematics
+    >>> kinematics.wrap_angle([np.pi, -np.pi, 1.5 * np.pi]).round(4)
+    array([ 3.1416,  3.1416, -1.5708])
+    """
     return np.pi - np.mod(np.pi - np.asarray(angle, dtype=float), 2.0 * np.pi)
 
 
@@ -193,6 +201,19 @@ def ik(geom: Geometry, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     ------
     UnreachablePoseError
         Naming the leg that cannot reach.
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc import kinematics
+    >>> geom = ansmc.Geometry.table_i()
+    >>> theta_a, theta_p = kinematics.ik(geom, [0.26, 0.15, 0.05])
+    >>> theta_a.round(4), theta_p.round(4)
+    (array([-0.456,  1.54 , -2.555]), array([1.9268, 2.0281, 2.0291]))
+    >>> kinematics.ik(geom, [0.25, 0.5, 0.0])
+    Traceback (most recent call last):
+    ...
+    ansmc...UnreachablePoseError: leg 1 cannot reach pose [0.25, 0.5, 0.0]: ...
     """
     X = _as_pose(X)
     legs = _legs(geom, X)
@@ -224,13 +245,35 @@ def jacobian_matrices(geom: Geometry, X: np.ndarray) -> tuple[np.ndarray, np.nda
 
 
 def velocity_map(geom: Geometry, X: np.ndarray, dtheta_a: np.ndarray) -> np.ndarray:
-    """Platform velocity ``dX = B^-1 A dtheta_a``, (..., 3) in m/s, m/s, rad/s."""
+    """Platform velocity ``dX = B^-1 A dtheta_a``, (..., 3) in m/s, m/s, rad/s.
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc import kinematics
+    >>> geom = ansmc.Geometry.table_i()
+    >>> kinematics.velocity_map(geom, geom.home, [0.1, 0.0, 0.0]).round(4)
+    array([ 0.0006,  0.0121, -0.1003])
+    """
     A, B = jacobian_matrices(geom, X)
     return np.linalg.solve(B, (A @ np.asarray(dtheta_a, dtype=float)[..., None]))[..., 0]
 
 
 def joint_rates(geom: Geometry, X: np.ndarray, dX: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Joint rates ``(dtheta_a, dtheta_p)`` for a platform velocity dX, rad/s, (..., 3) each."""
+    """Joint rates ``(dtheta_a, dtheta_p)`` for a platform velocity dX, rad/s, (..., 3) each.
+
+    Examples
+    --------
+    The inverse of :func:`velocity_map`:
+
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc import kinematics
+    >>> geom = ansmc.Geometry.table_i()
+    >>> dtheta_a, _ = kinematics.joint_rates(geom, geom.home, [0.01, 0.0, 0.0])
+    >>> bool(np.allclose(kinematics.velocity_map(geom, geom.home, dtheta_a), [0.01, 0.0, 0.0]))
+    True
+    """
     X, dX = _as_pose(X), _as_pose(dX, "dX")
     legs = _legs(geom, X)
     _check_reach(legs, X)
@@ -257,7 +300,16 @@ def joint_accelerations(geom: Geometry, X: np.ndarray, dX: np.ndarray,
 
 
 def serial_measure(geom: Geometry, X: np.ndarray) -> np.ndarray:
-    """|sin theta_p| of each leg, (..., 3): 0 at a serial (type I) singularity."""
+    """|sin theta_p| of each leg, (..., 3): 0 at a serial (type I) singularity.
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc import kinematics
+    >>> geom = ansmc.Geometry.table_i()
+    >>> kinematics.serial_measure(geom, geom.home).round(4)
+    array([0.9107, 0.9107, 0.9107])
+    """
     X = _as_pose(X)
     legs = _legs(geom, X)
     _check_reach(legs, X)
@@ -269,6 +321,14 @@ def parallel_measure(geom: Geometry, X: np.ndarray) -> np.ndarray:
 
     ``B diag(1, 1, 1/l3)`` (its rotation column made dimensionless by the
     platform's circumradius); 0 at a parallel (type II) singularity, 1 at best.
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc import kinematics
+    >>> geom = ansmc.Geometry.table_i()
+    >>> round(float(kinematics.parallel_measure(geom, geom.home)), 4)
+    0.8412
     """
     _, B = jacobian_matrices(geom, X)
     Bn = B * np.array([1.0, 1.0, 1.0 / geom.platform.circumradius])
@@ -283,6 +343,17 @@ def check_pose(geom: Geometry, X: np.ndarray) -> None:
     ------
     UnreachablePoseError, SingularPoseError
         Naming the leg or the singularity type, the measure and the threshold.
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc import kinematics
+    >>> geom = ansmc.Geometry.table_i()
+    >>> kinematics.check_pose(geom, geom.home)  # clear: returns None
+    >>> kinematics.check_pose(geom, [0.25, 0.38, 0.0])
+    Traceback (most recent call last):
+    ...
+    ansmc...SingularPoseError: near a serial singularity: leg 3 has |sin theta_p| = 0.0948 < threshold 0.1 (...)
     """
     X = _as_pose(X)
     problem = singularity_problem(serial_measure(geom, X), float(parallel_measure(geom, X)))
@@ -327,6 +398,20 @@ def check_path(geom: Geometry, X: np.ndarray, t: np.ndarray) -> dict[str, float]
     ------
     UnreachablePoseError, SingularPoseError
         Naming the first time, the leg or the singularity type, the margin and the threshold.
+
+    Examples
+    --------
+    The paper's circle (eq. 30) about the home pose:
+
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc import kinematics
+    >>> geom = ansmc.Geometry.table_i()
+    >>> t = np.linspace(0.0, 2.0, 201)
+    >>> X = np.stack([0.25 + 0.03 * np.cos(np.pi * t), geom.home[1] + 0.03 * np.sin(np.pi * t), 0 * t], axis=-1)
+    >>> margins = kinematics.check_path(geom, X, t)
+    >>> round(margins["serial_min"], 4), round(margins["parallel_min"], 4)
+    (0.8255, 0.7418)
     """
     X = _as_pose(X)
     legs = _legs(geom, X)
@@ -376,6 +461,15 @@ def fk(geom: Geometry, theta_a: np.ndarray, X_guess: np.ndarray | None = None,
     ------
     FKConvergenceError
         If Newton does not converge in ``max_iter`` iterations.
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc import kinematics
+    >>> geom = ansmc.Geometry.table_i()
+    >>> theta_a, _ = kinematics.ik(geom, [0.26, 0.15, 0.05])
+    >>> kinematics.fk(geom, theta_a).round(9)
+    array([0.26, 0.15, 0.05])
     """
     theta_a = np.asarray(theta_a, dtype=float)
     if theta_a.shape != (3,) or not np.all(np.isfinite(theta_a)):

@@ -18,6 +18,16 @@ smoke run) become FAIL rows of the report. A passing run is cached under the
 geometry's content hash (and the hashes of the ansmc sources and the CasADi
 version) with the SHA-256 of every file; an entry is verified before use and
 rebuilt when damaged, and an unwritable cache only costs the caching.
+
+Examples
+--------
+>>> from pathlib import Path
+>>> import ansmc
+>>> from ansmc.pipeline import generate_robot
+>>> _ = Path("robot.toml").write_text(ansmc.Geometry.table_i().to_toml().replace('"table_i"', '"my_robot"'))
+>>> result = generate_robot("robot.toml", "out", say=lambda line: None)
+>>> result.passed, sorted(p.name for p in Path("out").iterdir() if not p.name.startswith("."))
+(True, ['derivation', 'generated', 'report.json', 'report.md'])
 """
 
 from __future__ import annotations
@@ -62,6 +72,7 @@ class GenerateResult:
 
     @property
     def passed(self) -> bool:
+        """Whether every check passed."""
         return all(c.passed for c in self.checks)
 
 

@@ -74,6 +74,18 @@ class Robot:
         Default :meth:`Geometry.table_i`.
     backend : {"casadi", "numpy", "c"}
         What evaluates the dynamics (see :data:`BACKENDS`).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import ansmc
+    >>> robot = ansmc.Robot(ansmc.Geometry.table_i())
+    >>> robot
+    Robot('table_i', backend='casadi')
+    >>> theta_a, theta_p = robot.ik(robot.geom.home)
+    >>> M = robot.mass_matrix(theta_a)
+    >>> M.shape, bool(np.allclose(M, M.T)), bool(np.linalg.eigvalsh(M).min() > 0)
+    ((3, 3), True, True)
     """
 
     def __init__(self, geom: Geometry | None = None, backend: str = "casadi") -> None:
@@ -88,11 +100,56 @@ class Robot:
 
     # ------------------------------------------------------------ kinematics
     def ik(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Closed-form inverse kinematics on the geometry's branch: ``(theta_a, theta_p)``."""
+        """Closed-form inverse kinematics on the geometry's branch.
+
+        Parameters
+        ----------
+        X : array_like, (3,)
+            Platform pose (x, y, phi) in m, m, rad.
+
+        Returns
+        -------
+        theta_a, theta_p : ndarray, (3,)
+            Active (absolute) and passive (relative) joint angles, rad.
+
+        Examples
+        --------
+        >>> import ansmc
+        >>> robot = ansmc.Robot()
+        >>> theta_a, theta_p = robot.ik(robot.geom.home)
+        >>> theta_a.round(4), theta_p.round(4)
+        (array([-0.4748,  1.6196, -2.5691]), array([1.9967, 1.9967, 1.9967]))
+        """
         return kinematics.ik(self.geom, X)
 
     def fk(self, theta_a: np.ndarray, X_guess: np.ndarray | None = None) -> np.ndarray:
-        """Forward kinematics by Newton from ``X_guess`` (default home): ``X``."""
+        """Forward kinematics by Newton from ``X_guess`` (default: the home pose).
+
+        Parameters
+        ----------
+        theta_a : array_like, (3,)
+            Active joint angles, rad.
+        X_guess : array_like, (3,), optional
+            Starting pose; it selects the assembly mode.
+
+        Returns
+        -------
+        X : ndarray, (3,)
+            Platform pose (x, y, phi), m, m, rad.
+
+        Raises
+        ------
+        FKConvergenceError
+            If Newton does not converge.
+
+        Examples
+        --------
+        >>> import ansmc
+        >>> robot = ansmc.Robot()
+        >>> theta_a, _ = robot.ik([0.26, 0.15, 0.05])
+        >>> robot.fk(theta_a).round(9)
+        array([0.26, 0.15, 0.05])
+        """
         return kinematics.fk(self.geom, theta_a, X_guess)
 
     def pose(self, theta_a: np.ndarray, X: np.ndarray | None = None) -> np.ndarray:
@@ -102,6 +159,18 @@ class Robot:
         ------
         ValueError
             If a given ``X`` does not belong to ``theta_a`` (IK differs by more than 1e-8 rad).
+
+        Examples
+        --------
+        >>> import ansmc
+        >>> robot = ansmc.Robot()
+        >>> theta_a, _ = robot.ik(robot.geom.home)
+        >>> robot.pose(theta_a).round(6)
+        array([0.25    , 0.144338, 0.      ])
+        >>> robot.pose(theta_a, X=[0.26, 0.14, 0.0])
+        Traceback (most recent call last):
+        ...
+        ValueError: X = [0.26, 0.14, 0.0] is not the pose of theta_a = [...]: IK(X) differs by 0.0588 rad
         """
         theta_a = _vector(theta_a, "theta_a")
         if X is None:
@@ -115,17 +184,53 @@ class Robot:
 
     # -------------------------------------------------------------- dynamics
     def mass_matrix(self, theta_a: np.ndarray, X: np.ndarray | None = None) -> np.ndarray:
-        """Mass matrix M(theta_a), (3, 3), kg m^2, symmetric positive definite."""
+        """Mass matrix M(theta_a), (3, 3), kg m^2, symmetric positive definite.
+
+        Examples
+        --------
+        >>> import ansmc
+        >>> robot = ansmc.Robot()
+        >>> theta_a, _ = robot.ik(robot.geom.home)
+        >>> robot.mass_matrix(theta_a).round(4)
+        array([[ 0.0553, -0.0045, -0.0045],
+               [-0.0045,  0.0553, -0.0045],
+               [-0.0045, -0.0045,  0.0553]])
+        """
         return self._model.mass_matrix(self.pose(theta_a, X))
 
     def coriolis_matrix(self, theta_a: np.ndarray, dtheta_a: np.ndarray,
                         X: np.ndarray | None = None) -> np.ndarray:
-        """Coriolis matrix C(theta_a, dtheta_a), (3, 3), kg m^2/s; ``dM/dt - 2C`` is skew."""
+        """Coriolis matrix C(theta_a, dtheta_a), (3, 3), kg m^2/s; ``dM/dt - 2C`` is skew.
+
+        Only ``C dtheta_a`` is fixed by the dynamics; this C is the one for which ``dM/dt - 2C``
+        is skew-symmetric (conventions §4).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import ansmc
+        >>> robot = ansmc.Robot()
+        >>> theta_a, _ = robot.ik(robot.geom.home)
+        >>> robot.coriolis_matrix(theta_a, np.ones(3)).round(4)
+        array([[-0.0217, -0.0476,  0.0041],
+               [ 0.0041, -0.0217, -0.0476],
+               [-0.0476,  0.0041, -0.0217]])
+        """
         return self._model.coriolis_matrix(self.pose(theta_a, X), _vector(dtheta_a, "dtheta_a"))
 
     def forward_dynamics(self, theta_a: np.ndarray, dtheta_a: np.ndarray, tau: np.ndarray,
                          X: np.ndarray | None = None) -> np.ndarray:
-        """Accelerations of the ideal robot ``M^-1 (tau - C dtheta_a)``, (3,), rad/s^2."""
+        """Accelerations of the ideal robot ``M^-1 (tau - C dtheta_a)``, (3,), rad/s^2.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import ansmc
+        >>> robot = ansmc.Robot()
+        >>> theta_a, _ = robot.ik(robot.geom.home)
+        >>> robot.forward_dynamics(theta_a, np.zeros(3), [0.1, 0.0, 0.0]).round(4)
+        array([1.8347, 0.1627, 0.1627])
+        """
         X = self.pose(theta_a, X)
         dtheta_a = _vector(dtheta_a, "dtheta_a")
         rhs = _vector(tau, "tau") - self._model.coriolis_matrix(X, dtheta_a) @ dtheta_a
@@ -133,7 +238,21 @@ class Robot:
 
     def inverse_dynamics(self, theta_a: np.ndarray, dtheta_a: np.ndarray, ddtheta_a: np.ndarray,
                          X: np.ndarray | None = None) -> np.ndarray:
-        """Torques ``M ddtheta_a + C dtheta_a`` of the ideal robot, (3,), N m."""
+        """Torques ``M ddtheta_a + C dtheta_a`` of the ideal robot, (3,), N m.
+
+        Examples
+        --------
+        The inverse of :meth:`forward_dynamics`:
+
+        >>> import numpy as np
+        >>> import ansmc
+        >>> robot = ansmc.Robot()
+        >>> theta_a, _ = robot.ik(robot.geom.home)
+        >>> dtheta_a, tau = np.array([0.3, -0.2, 0.1]), np.array([0.1, 0.0, -0.2])
+        >>> ddtheta_a = robot.forward_dynamics(theta_a, dtheta_a, tau)
+        >>> bool(np.allclose(robot.inverse_dynamics(theta_a, dtheta_a, ddtheta_a), tau, atol=1e-12))
+        True
+        """
         X = self.pose(theta_a, X)
         dtheta_a = _vector(dtheta_a, "dtheta_a")
         return (self._model.mass_matrix(X) @ _vector(ddtheta_a, "ddtheta_a")
@@ -141,7 +260,16 @@ class Robot:
 
     def kinetic_energy(self, theta_a: np.ndarray, dtheta_a: np.ndarray,
                        X: np.ndarray | None = None) -> float:
-        """``1/2 dtheta_a^T M dtheta_a``, J."""
+        """``1/2 dtheta_a^T M dtheta_a``, J.
+
+        Examples
+        --------
+        >>> import ansmc
+        >>> robot = ansmc.Robot()
+        >>> theta_a, _ = robot.ik(robot.geom.home)
+        >>> round(robot.kinetic_energy(theta_a, [1.0, 0.0, 0.0]), 6)
+        0.027652
+        """
         dtheta_a = _vector(dtheta_a, "dtheta_a")
         return 0.5 * float(dtheta_a @ self.mass_matrix(theta_a, X) @ dtheta_a)
 

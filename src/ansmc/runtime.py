@@ -21,6 +21,19 @@ an input), :class:`~ansmc.kinematics.UnreachablePoseError` and
 (fk's residual) and :class:`NonFiniteOutputError`. Each carries ``status``
 (the code), ``status_name`` and ``function``. :meth:`CFunction.evaluate` returns
 the status instead of raising.
+
+Examples
+--------
+The compiled model agrees with the CasADi functions it was generated from:
+
+>>> import numpy as np
+>>> import ansmc
+>>> from ansmc.runtime import CModel
+>>> geom = ansmc.Geometry.table_i()
+>>> c, casadi = CModel(geom), ansmc.Robot(geom)
+>>> theta_a, _ = casadi.ik(geom.home)
+>>> float(np.abs(c.mass_matrix(np.array(geom.home)) - casadi.mass_matrix(theta_a)).max())
+0.0
 """
 
 from __future__ import annotations

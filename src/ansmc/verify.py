@@ -13,6 +13,14 @@ checked and returns its figure beside the threshold it must meet:
   gives the reduced model's accelerations;
 * ``energy``: free motion (tau = 0) conserves kinetic energy under ode5;
 * ``fk_ik``: Newton FK inverts the closed-form IK.
+
+Examples
+--------
+>>> import ansmc
+>>> from ansmc.verify import skew_check
+>>> check = skew_check(ansmc.Geometry.table_i(), n_states=50)
+>>> check.name, check.passed, check.value < 1e-12
+('skew_numeric', True, True)
 """
 
 from __future__ import annotations
@@ -43,9 +51,11 @@ class Check:
 
     @property
     def passed(self) -> bool:
+        """Whether the figure is within its threshold."""
         return bool(self.value <= self.threshold)
 
     def as_dict(self) -> dict:
+        """JSON-ready fields, with ``passed``."""
         return asdict(self) | {"passed": self.passed}
 
 

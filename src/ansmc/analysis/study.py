@@ -50,6 +50,7 @@ class Case:
     controllers: tuple[str, ...] = CONTROLLER_NAMES
 
     def build(self, controller: str) -> Scenario:
+        """The paper's scenario for ``controller`` with this case's changes applied."""
         base = Scenario(controller=controller)
         plant = dataclasses.replace(base.plant, **self.plant)
         return base.replace(plant=plant, gains=with_overrides(base.gains, self.gains), **self.scenario)

@@ -9,6 +9,15 @@ holds ``ansmc codegen``. Every C symbol is prefixed ``ansmc_<name>_``
 is a checked entry point that returns a status (:mod:`ansmc.codegen.guards`:
 non-finite inputs, unreachable or singular poses, FK non-convergence, non-finite
 outputs). :mod:`ansmc.runtime` compiles the rendered text.
+
+>>> import ansmc
+>>> from ansmc.codegen import model_group, render_group, symbol_prefix
+>>> geom = ansmc.Geometry.table_i()
+>>> symbol_prefix(geom)
+'ansmc_table_i_'
+>>> code = render_group(geom, "model", "double", model_group(geom))
+>>> [f.symbol for f in code.functions][:4]
+['ansmc_table_i_ik', 'ansmc_table_i_velocity_map', 'ansmc_table_i_mass_matrix', 'ansmc_table_i_coriolis_matrix']
 """
 
 from .generate import GenerationError, render_files, render_group, symbol_prefix, write_files

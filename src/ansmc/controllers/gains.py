@@ -21,6 +21,7 @@ from typing import Any, Callable, TypeAlias
 
 Triple: TypeAlias = tuple[float, float, float]
 
+#: The paper's three controllers, in the order of its tables.
 CONTROLLER_NAMES: tuple[str, str, str] = ("smc", "ansmc_pid", "ansmc_itsm")
 
 _N_JOINTS = 3

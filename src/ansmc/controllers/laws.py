@@ -28,9 +28,11 @@ from . import adaptive, rbf, sigma, surfaces
 from .gains import Gains, ITSMGains, PIDGains, SMCGains, gains_class
 
 _N = 3
+#: Inputs of every controller function, in order.
 INPUT_NAMES: tuple[str, ...] = (
     "xc", "theta_d", "dtheta_d", "ddtheta_d", "theta_a", "dtheta_a", "M_hat", "C_hat",
 )
+#: Outputs of every controller function, in order.
 OUTPUT_NAMES: tuple[str, ...] = ("tau", "dxc", "s", "f_hat")
 #: How a law sees the controller's model: ``a -> M_hat a`` or ``b -> C_hat b``, (3,) -> (3,).
 Product = Callable[[ca.SX], ca.SX]

@@ -18,6 +18,8 @@ from ansmc.leanmath import reciprocal
 
 from .gains import RBFParams
 
+__all__ = ["sigma", "output", "weight_rate", "sigma_numpy"]
+
 
 def sigma(x: ca.SX, params: RBFParams) -> ca.SX:
     """Hidden-layer activations σ_j = exp(−‖x − z_j‖² / b²).

@@ -51,6 +51,7 @@ class SkewCertificate:
 
     @property
     def holds(self) -> bool:
+        """Whether all three identities hold: the proof is complete."""
         return (self.full_symmetric_part_is_zero and self.reduction_identity_holds
                 and self.reduced_symmetric_part_is_zero)
 

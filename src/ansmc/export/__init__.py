@@ -5,6 +5,19 @@
 ``generated/<name>/`` through the engine (:mod:`ansmc.codegen`), :func:`render` gives
 the same files in memory, :func:`load` compiles one group with :mod:`ansmc.runtime`.
 :func:`register_cli` adds ``ansmc codegen``.
+
+>>> import numpy as np
+>>> import ansmc
+>>> from ansmc.export import GROUPS, load, render
+>>> geom = ansmc.Geometry.table_i()
+>>> list(GROUPS)[:4]
+['model', 'smc', 'ansmc_pid', 'ansmc_itsm']
+>>> files = render(geom, groups=["model"])
+>>> sorted(name for name in files if name.startswith("double/"))
+['double/ansmc_model.c', 'double/ansmc_model.h']
+>>> model = load(geom, "model")              # compiled on demand, cached
+>>> model["mass_matrix"](np.array(geom.home)).shape
+(3, 3)
 """
 
 from .catalogue import GROUPS, build_group

@@ -9,6 +9,12 @@
   drive MuJoCo (:func:`~ansmc.interop.mujoco_plant.simulate_mujoco`, a drop-in for
   :func:`ansmc.sim.closed_loop.simulate`), and a drawing of the run. It needs the
   ``mujoco`` package, so it is not imported here.
+
+>>> import ansmc
+>>> from ansmc.interop import mjcf_xml
+>>> xml = mjcf_xml(ansmc.Geometry.table_i())
+>>> xml.splitlines()[0], xml.count("<joint"), xml.count("<connect")
+('<mujoco model="table_i">', 9, 3)
 """
 
 from ansmc.interop.control import (

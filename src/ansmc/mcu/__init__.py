@@ -19,6 +19,12 @@ bare-metal test harness that runs the paper's plant in C. This package, by conce
 The host build links newlib's own libm compiled from Debian's ``newlib-source``, as every
 Cortex-M build does: with glibc's libm every transcendental function differs from newlib's
 in the last bits, and the double build could not agree bit for bit.
+
+>>> from ansmc.mcu import DEFAULT_TARGET, TARGETS
+>>> sorted(TARGETS) == sorted(["m0", "m3", "m4f", "m7", "m33", "m55", "rv32imafc"]), DEFAULT_TARGET
+(True, 'm4f')
+>>> TARGETS["m4f"].core, TARGETS["m4f"].machine
+('Cortex-M4F', 'mps2-an386')
 """
 
 from ansmc.mcu.cli import main, register_cli

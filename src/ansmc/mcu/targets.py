@@ -24,6 +24,7 @@ __all__ = [
 
 #: Controllers and precisions the firmware is built for.
 CONTROLLERS: tuple[str, ...] = ("smc", "ansmc_pid", "ansmc_itsm")
+#: The precisions the firmware is built in.
 PRECISIONS: tuple[str, ...] = ("float", "double")
 #: The control loop's rate, Hz.
 LOOP_HZ = 1000.0

@@ -28,6 +28,7 @@ class Tableau:
 
     @property
     def stages(self) -> int:
+        """Number of stages (right-hand side evaluations per step)."""
         return len(self.b)
 
 
@@ -36,6 +37,7 @@ def _tableau(name: str, c: list, a: list, b: list) -> Tableau:
                    tuple(float(x) for x in b))
 
 
+#: Dormand-Prince 5th order with a fixed step, Simulink's ode5 (6 stages, 5th-order weights).
 ODE5 = _tableau(
     "ode5",
     c=[0, F(1, 5), F(3, 10), F(4, 5), F(8, 9), 1],
@@ -44,8 +46,10 @@ ODE5 = _tableau(
        [F(9017, 3168), F(-355, 33), F(46732, 5247), F(49, 176), F(-5103, 18656)]],
     b=[F(35, 384), 0, F(500, 1113), F(125, 192), F(-2187, 6784), F(11, 84)],
 )
+#: The classic 4-stage Runge-Kutta method.
 RK4 = _tableau("rk4", c=[0, F(1, 2), F(1, 2), 1], a=[[], [F(1, 2)], [0, F(1, 2)], [0, 0, 1]],
                b=[F(1, 6), F(1, 3), F(1, 3), F(1, 6)])
+#: The integrators by name, as ``Scenario.integrator`` and ``--integrator`` name them.
 TABLEAUS = {"ode5": ODE5, "rk4": RK4}
 
 

@@ -80,6 +80,7 @@ class Scenario:
 
     @property
     def n_steps(self) -> int:
+        """Number of integration steps, ``duration / h``."""
         return int(round(self.duration / self.h))
 
     @property

@@ -56,6 +56,7 @@ class Circle:
             raise ValueError(f"Circle.radius must be non-negative, got {self.radius}")
 
     def centre_for(self, geom: Geometry) -> tuple[float, float]:
+        """The circle's centre (x, y) in m: :attr:`center`, or the home position of ``geom``."""
         return (geom.home[0], geom.home[1]) if self.center is None else self.center
 
     def pose(self, xp: Any, geom: Geometry, t: Any,

@@ -53,6 +53,7 @@ STATUS_BASE = 16
 #: rad and s: a run is also diverged if max |e| over the last FINAL_WINDOW s exceeds E_FINAL.
 E_FINAL = 0.05
 FINAL_WINDOW = 5.0
+#: The stability criterion in words, as the reports state it.
 CRITERION = (f"diverged if at any 1 ms step the state or e becomes non-finite, any |e_i| > {E_ABORT} rad, or "
              f"the pose leaves the workspace or comes near a singularity (|sin theta_p| < {SERIAL_THRESHOLD} "
              f"or parallel measure < {PARALLEL_THRESHOLD}, as ansmc.kinematics.check_pose; the generated "

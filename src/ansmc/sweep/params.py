@@ -120,6 +120,7 @@ class RunParams:
                 self.disturbance_scale, self.disturbance_onset]
 
     def to_dict(self) -> dict[str, Any]:
+        """JSON-ready fields."""
         return dataclasses.asdict(self)
 
 
@@ -186,6 +187,7 @@ class Study:
 
     @property
     def axes(self) -> list[str]:
+        """Names of the grid's parameters, in order."""
         return list(self.grid)
 
     def cells(self) -> list[tuple[str, dict[str, Any]]]:
@@ -212,6 +214,7 @@ class Study:
         return runs
 
     def to_dict(self) -> dict[str, Any]:
+        """JSON-ready fields."""
         return dataclasses.asdict(self)
 
 
@@ -245,6 +248,21 @@ PRESETS: dict[str, Study] = {
 
 
 def preset(name: str) -> Study:
+    """The study preset ``name`` (one of :data:`PRESETS`).
+
+    Raises
+    ------
+    ValueError
+        For an unknown name, listing the presets.
+
+    Examples
+    --------
+    >>> from ansmc.sweep import PRESETS, preset
+    >>> sorted(PRESETS)
+    ['digital', 'paper', 'quick', 'robustness']
+    >>> preset("robustness").axes
+    ['delta_M', 'disturbance_scale']
+    """
     if name not in PRESETS:
         raise ValueError(f"unknown preset {name!r}; available: {', '.join(PRESETS)}")
     return PRESETS[name]

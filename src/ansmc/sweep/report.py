@@ -21,6 +21,8 @@ __all__ = ["SweepOutput", "run_sweep", "markdown"]
 
 @dataclass(frozen=True)
 class SweepOutput:
+    """What :func:`run_sweep` returns: the table's rows, the summary and the files it wrote."""
+
     rows: list[dict[str, Any]]
     summary: dict[str, Any]
     files: list[Path]
