@@ -15,6 +15,7 @@ from ansmc.mcu.run import run
 from ansmc.mcu.sources import write_firmware_sources
 from ansmc.mcu.targets import CONTROLLERS, PRECISIONS, TARGETS, MissingToolError
 from ansmc.readme import replace_section
+from ansmc.sim.fourier import read_trajectory
 
 __all__ = ["register_cli", "main"]
 
@@ -42,12 +43,13 @@ def _robot(args: argparse.Namespace) -> tuple[Geometry | None, Path | None]:
 def _run_cli(args: argparse.Namespace) -> int:
     try:
         geom, generated = _robot(args)
+        trajectory = read_trajectory(args.trajectory) if args.trajectory else None
         if args.write_sources:
-            for path in write_firmware_sources(args.work or firmware_dir(), geom):
+            for path in write_firmware_sources(args.work or firmware_dir(), geom, trajectory):
                 print(f"wrote {path}")
             return 0
         result = run(args.target, args.controller, args.precision, steps=args.steps, fk_steps=args.fk_steps,
-                     jobs=args.jobs, work=args.work, geometry=geom, generated=generated)
+                     jobs=args.jobs, work=args.work, geometry=geom, generated=generated, trajectory=trajectory)
     except MissingToolError as err:
         print(f"ansmc mcu: {err}", file=sys.stderr)
         return 2
@@ -98,6 +100,8 @@ def register_cli(subparsers: argparse._SubParsersAction) -> argparse.ArgumentPar
     p.add_argument("--precision", action="append", choices=PRECISIONS, help="precision (repeatable; default both)")
     p.add_argument("--geometry", metavar="FILE", help="the robot: a geometry TOML file (default the paper's Table I)")
     p.add_argument("--robot", metavar="DIR", help="the robot: an `ansmc generate` output folder")
+    p.add_argument("--trajectory", metavar="FILE",
+                   help="the reference: a trajectory file (ansmc identify --design; default the paper's circle)")
     p.add_argument("--json", action="store_true", help="print JSON instead of Markdown")
     p.add_argument("--steps", type=int, default=2000, help="samples per run at 1 kHz (default 2000 = 2 s)")
     p.add_argument("--fk-steps", type=int, default=1, help="Newton FK steps per sample (default 1)")

@@ -27,7 +27,7 @@ from ansmc.mcu.files import firmware_dir
 from ansmc.mcu.targets import CONTROLLERS
 from ansmc.sim.closed_loop import build_closed_loop
 from ansmc.sim.scenario import Scenario
-from ansmc.sim.trajectory import joint_reference_expr
+from ansmc.sim.trajectory import Circle, joint_reference_expr
 
 __all__ = ["render_firmware_sources", "write_firmware_sources"]
 
@@ -67,7 +67,9 @@ def _reference_group(geom: Geometry, scenario: Any) -> Any:
     theta_d, dtheta_d, ddtheta_d = joint_reference_expr(geom, scenario.trajectory, t)
     f = ca.Function("reference", [t], [theta_d, dtheta_d, ddtheta_d], ["t"],
                     ["theta_d", "dtheta_d", "ddtheta_d"], {"cse": True})
-    return Group({"reference": f}, ("The reference circle of eq. (30) about the home pose.",))
+    what = ("The reference circle of eq. (30) about the home pose." if isinstance(scenario.trajectory, Circle) else
+            "The reference of a trajectory file (a Fourier series of the pose, ansmc.sim.fourier).")
+    return Group({"reference": f}, (what,))
 
 
 def _plant_group(geom: Geometry, scenario: Any) -> Any:
@@ -138,13 +140,16 @@ def _robot_header(geom: Geometry) -> str:
     ])
 
 
-def render_firmware_sources(geom: Geometry | None = None) -> dict[str, str]:
+def render_firmware_sources(geom: Geometry | None = None, trajectory: Any = None) -> dict[str, str]:
     """The files of ``firmware/gen/``, in memory.
 
     Parameters
     ----------
     geom : Geometry, optional
         Default the paper's Table I robot (the firmware links ``generated/table_i``).
+    trajectory : Circle or FourierTrajectory, optional
+        The reference the firmware follows (a trajectory file, :mod:`ansmc.sim.fourier`);
+        default the paper's circle.
 
     Returns
     -------
@@ -154,7 +159,7 @@ def render_firmware_sources(geom: Geometry | None = None) -> dict[str, str]:
     """
 
     geom = Geometry.table_i() if geom is None else geom
-    scenario = Scenario()
+    scenario = Scenario() if trajectory is None else Scenario(trajectory=trajectory)
     files: dict[str, str] = {}
     with _documented():
         reference = _reference_group(geom, scenario)
@@ -168,7 +173,8 @@ def render_firmware_sources(geom: Geometry | None = None) -> dict[str, str]:
     return {rel: text.replace(*_REGENERATE, 1) for rel, text in files.items()}
 
 
-def write_firmware_sources(folder: str | Path | None = None, geom: Geometry | None = None) -> list[Path]:
+def write_firmware_sources(folder: str | Path | None = None, geom: Geometry | None = None,
+                           trajectory: Any = None) -> list[Path]:
     """Write :func:`render_firmware_sources` into ``<folder>/gen/``; unchanged files are not touched.
 
     Returns
@@ -178,7 +184,7 @@ def write_firmware_sources(folder: str | Path | None = None, geom: Geometry | No
     """
     root = (firmware_dir() if folder is None else Path(folder)) / "gen"
     written = []
-    for rel, text in render_firmware_sources(geom).items():
+    for rel, text in render_firmware_sources(geom, trajectory).items():
         path = root / rel
         path.parent.mkdir(parents=True, exist_ok=True)
         data = text.encode("utf-8")
