@@ -1,9 +1,10 @@
 # firmware/: the control loop on emulated microcontrollers, and the same C on the host.
 #
 #   make TARGET=m4f       build everything for one target (port/<target>/target.mk: m0, m3,
-#                         m4f, m7, m33, m55, rv32imafc): for each controller (smc ansmc_pid
-#                         ansmc_itsm) and precision (float double) the harness for the host and
-#                         for the target (QEMU, semihosting), and the stand-alone firmware image
+#                         m4f, m7, m33, m55, rv32imafc): for each controller (CTRLS: every
+#                         registered one, gen/controllers.mk) and precision (float double) the
+#                         harness for the host and for the target (QEMU, semihosting), and the
+#                         stand-alone firmware image
 #   make TARGET=m4f run   run all harnesses (the target's under QEMU -icount shift=0) and the
 #                         firmware images: build/{host,<target>}/<ctrl>_<real>.log,
 #                         build/<target>/<ctrl>_<real>_fw.status
@@ -26,7 +27,8 @@ STEPS ?= 2000
 FK_STEPS ?= 1
 PYTHON ?= python3
 BUILD ?= build
-CTRLS ?= smc ansmc_pid ansmc_itsm
+# CTRLS (the registered controllers) and GEN_STEMS (their generated C), written by `ansmc mcu`.
+include gen/controllers.mk
 REALS ?= float double
 
 ifeq ($(wildcard port/$(TARGET)/target.mk),)
@@ -105,7 +107,6 @@ $(shell mkdir -p $(BUILD) && printf '#define ANSMC_HARNESS_STEPS %s\n#define ANS
     '$(STEPS)' '$(FK_STEPS)' > $(OPTIONS_H).new && \
     (cmp -s $(OPTIONS_H).new $(OPTIONS_H) || mv $(OPTIONS_H).new $(OPTIONS_H)); rm -f $(OPTIONS_H).new)
 
-GEN_STEMS := ansmc_model ansmc_smc ansmc_ansmc_pid ansmc_ansmc_itsm
 INC = -Iinclude -Isrc -I$(GEN)/$(1) -Igen/$(1) -Igen
 
 # $(call precision_rules,PLATFORM,REAL): generated model, laws and reference, harness.
@@ -124,7 +125,7 @@ endef
 
 # $(call controller_rules,PLATFORM,REAL,CTRL): the control loop and its harness.
 define controller_rules
-$(BUILD)/$(1)/$(2)/$(3)/ansmc_ctrl.o: src/ansmc_ctrl.c include/ansmc_ctrl.h gen/ansmc_scenario.h gen/ansmc_robot.h $(OPTIONS_H)
+$(BUILD)/$(1)/$(2)/$(3)/ansmc_ctrl.o: src/ansmc_ctrl.c include/ansmc_ctrl.h gen/ansmc_scenario.h gen/ansmc_robot.h gen/ansmc_controllers.h $(OPTIONS_H)
 	@mkdir -p $$(@D)
 	$$(CC_$(1)) $(WARN) $(WARN_$(2)) $$(CFLAGS_$(1)) $(call INC,$(2)) -DANSMC_CTRL_$(shell echo $(3) | tr a-z A-Z) \
 	    -include $(OPTIONS_H) -c $$< -o $$@

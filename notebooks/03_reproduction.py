@@ -43,7 +43,8 @@ from matplotlib.animation import FuncAnimation, PillowWriter
 
 import ansmc
 from ansmc import kinematics
-from ansmc.analysis import LABELS, PAPER_TABLE_III, Case, run_cases, run_controllers, save_figures, table3, table3_markdown
+from ansmc.analysis import PAPER_TABLE_III, Case, run_cases, run_controllers, save_figures, table3, table3_markdown
+from ansmc.controllers import get, names
 from ansmc.sim import Scenario
 
 HERE = Path(__file__).resolve().parent if "__file__" in globals() else Path.cwd()
@@ -51,6 +52,11 @@ OUT = Path(os.environ.get("ANSMC_NOTEBOOK_OUTPUT", HERE / "_output")) / "03_repr
 OUT.mkdir(parents=True, exist_ok=True)
 geom = ansmc.Geometry.table_i()
 print(f"ansmc {ansmc.__version__}; robot {geom.name!r}; outputs go to {OUT}")
+# The paper's three of the registered controllers (`ansmc reproduce` runs the others beside them),
+# with the label each one is registered with.
+PAPER = names(paper_only=True)
+LABELS = {name: get(name).title for name in PAPER}
+print("registered controllers:", ", ".join(names()), "; the paper's:", ", ".join(PAPER))
 
 # %% [markdown]
 # ## Step 1: the scenario and the three runs
@@ -72,7 +78,7 @@ print("workspace margins along the reference:",
       {k: round(v, 3) for k, v in scenario.check_workspace(geom).items()})
 
 t0 = time.perf_counter()
-results = run_controllers(geom, scenario, progress=False)
+results = run_controllers(geom, scenario, PAPER, progress=False)
 print(f"three 20 s runs: {time.perf_counter() - t0:.1f} s")
 
 # %% [markdown]
@@ -164,12 +170,12 @@ display(Image(filename=str(paths["fig10_gains"]), width=850))
 
 # %%
 cases = [
-    Case("viscous friction off", plant={"viscous": (0.0, 0.0, 0.0)}),
+    Case("viscous friction off", plant={"viscous": (0.0, 0.0, 0.0)}, controllers=PAPER),
     Case("Φ = 2500", gains={"rbf.Phi": "2500"}, controllers=("ansmc_pid", "ansmc_itsm")),
 ]
 t0 = time.perf_counter()
 sensitivity = run_cases(geom, cases)
-print(f"{sum(len(c.controllers) for c in cases)} runs of 20 s: {time.perf_counter() - t0:.1f} s")
+print(f"{sum(len(c.concerns()) for c in cases)} runs of 20 s: {time.perf_counter() - t0:.1f} s")
 
 rows = {"paper scenario": {name: m for name, m in table["controllers"].items()}} | sensitivity
 lines = ["| case | controller | E1, E2, E3 (rad) | ours / paper (per joint) |", "|---|---|---|---|"]

@@ -19,7 +19,8 @@ import ansmc
 from ansmc import Geometry
 from ansmc.codegen import Group, render_group
 from ansmc.codegen import docs
-from ansmc.export import GROUPS, generate, group_code, register_cli, render
+from ansmc.codegen import render_files
+from ansmc.export import build_group, catalogue, generate, group_code, register_cli, render
 from ansmc.codegen.cfloat import double_constructs, float_literal, to_single_precision
 from ansmc.codegen.ctext import silence_unused_parameters
 from ansmc.codegen.opcount import count_operations
@@ -98,7 +99,7 @@ def test_double_constructs_are_found() -> None:
     assert found == ["line 2: exp", "line 3: 2.", "line 4: double", "line 5: 1e5"]
 
 
-@pytest.mark.parametrize("group", list(GROUPS))
+@pytest.mark.parametrize("group", list(catalogue()))
 def test_float_sources_have_no_double_left(group: str, table_i: Geometry) -> None:
     single, double = (group_code(table_i, group, real) for real in ("float", "double"))
     for text in (single.source, single.header):
@@ -202,7 +203,7 @@ def test_every_file_has_the_banner(fresh: Path, table_i: Geometry) -> None:
             assert f"Precision: {rel.split('/')[0]}" in head, rel
 
 
-@pytest.mark.parametrize("group", list(GROUPS))
+@pytest.mark.parametrize("group", list(catalogue()))
 def test_header_documents_and_declares_every_function(group: str, table_i: Geometry) -> None:
     code = group_code(table_i, group, "float")
     for fn in code.functions:
@@ -278,14 +279,14 @@ def test_generate_owns_its_precision_folder(tmp_path: Path, table_i: Geometry) -
     assert "ansmc_model" not in (tmp_path / "table_i" / "Makefile").read_text()
 
 
-def test_a_new_group_is_one_entry(monkeypatch: pytest.MonkeyPatch, table_i: Geometry) -> None:
+def test_a_new_group_needs_its_docs(monkeypatch: pytest.MonkeyPatch, table_i: Geometry) -> None:
     X = ca.SX.sym("X", 3)
     f = ca.Function("pose_norm", [X], [ca.norm_2(X)], ["X"], ["T"])
-    monkeypatch.setitem(GROUPS, "extra", lambda geom: Group({"pose_norm": f}))
+    extra = Group({"pose_norm": f})
     with pytest.raises(KeyError, match="add it to ansmc.codegen.docs.FUNCTIONS"):
-        render_group(table_i, "extra", "double", Group({"pose_norm": f}))
+        render_group(table_i, "extra", "double", extra)
     monkeypatch.setitem(docs.FUNCTIONS, "pose_norm", "a test function")
-    files = render(table_i, "float", ["model", "extra"])
+    files = render_files(table_i, "float", {"model": build_group(table_i, "model"), "extra": extra})
     assert "int ansmc_table_i_pose_norm(const float** arg" in files["float/ansmc_extra.h"]
     assert "sqrtf(" in files["float/ansmc_extra.c"]
 

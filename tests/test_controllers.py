@@ -11,7 +11,6 @@ import numpy as np
 import pytest
 
 from ansmc.controllers import (
-    CONTROLLER_NAMES,
     INPUT_NAMES,
     AdaptParams,
     ITSMGains,
@@ -22,6 +21,7 @@ from ansmc.controllers import (
     from_dict,
     gains_from_toml,
     make_controller,
+    names,
 )
 from ansmc.controllers import adaptive, rbf
 from ansmc.controllers.reference import ref_law, ref_sigma
@@ -59,7 +59,7 @@ def assert_close(got, ref, what):
     np.testing.assert_allclose(got, ref, rtol=RTOL, atol=RTOL * scale, err_msg=what)
 
 
-@pytest.fixture(scope="module", params=CONTROLLER_NAMES)
+@pytest.fixture(scope="module", params=names(paper_only=True))  # ref_law: the paper's
 def ctrl(request):
     return make_controller(request.param)
 
@@ -98,7 +98,7 @@ def test_step_is_forward_euler(ctrl):
 
 
 def test_common_signature():
-    for name in CONTROLLER_NAMES:
+    for name in names():
         c = make_controller(name)
         assert c.rate.name() == f"{name}_rate" and c.step.name() == f"{name}_step"
         assert tuple(c.rate.name_in()) == INPUT_NAMES

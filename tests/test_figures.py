@@ -14,8 +14,6 @@ from matplotlib.figure import Figure
 from ansmc import Geometry
 from ansmc.analysis import figures
 from ansmc.analysis.figures import (
-    COLORS,
-    LABELS,
     fig5_xy,
     fig6_phi,
     fig7_errors,
@@ -24,12 +22,16 @@ from ansmc.analysis.figures import (
     fig10_gains,
     save_figures,
 )
+from ansmc.controllers import get
 from ansmc.sim.closed_loop import SimResult, simulate
 from ansmc.sim.plant import PlantOptions
 from ansmc.sim.scenario import Scenario
 
 ALL = ("smc", "ansmc_pid", "ansmc_itsm")
 NEURAL = ("ansmc_pid", "ansmc_itsm")
+#: What the figures call and colour each controller: its registered title and colour.
+LABELS = {name: get(name).title for name in ALL}
+COLORS = {name: get(name).color for name in ALL}
 DURATION = 2.0
 ONSET = 1.0           # the disturbance starts inside the short run, so its marker is drawn
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
@@ -114,9 +116,9 @@ def test_input_errors(runs, table_i) -> None:
         fig7_errors({"smc": runs["ansmc_pid"]}, table_i)
     with pytest.raises(ValueError, match="no results"):
         fig6_phi({}, table_i)
-    with pytest.raises(ValueError, match="ansmc_pid, ansmc_itsm"):
+    with pytest.raises(ValueError, match=r"neural controller \(a state with W and K\), got smc"):
         fig9_uncertainty({"smc": runs["smc"]}, table_i)
-    with pytest.raises(ValueError, match="ansmc_pid, ansmc_itsm"):
+    with pytest.raises(ValueError, match=r"neural controller \(a state with W and K\), got smc"):
         fig10_gains({"smc": runs["smc"]}, table_i)
     with pytest.raises(TypeError, match="mapping"):
         fig5_xy([runs["smc"]], table_i)

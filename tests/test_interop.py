@@ -19,7 +19,7 @@ import pytest
 from ansmc import Geometry
 from ansmc.analysis.metrics import summary
 from ansmc.analysis.table3 import run_controllers, table3
-from ansmc.controllers import CONTROLLER_NAMES, ITSMGains, SMCGains, make_controller
+from ansmc.controllers import ITSMGains, SMCGains, make_controller, names
 from ansmc.interop.control import closed_loop_response, closed_loop_system, linearize_plant, plant_system
 from ansmc.interop.mjcf import JOINT_NAMES, MujocoSettings, build_model, mjcf_xml, spec_indices
 from ansmc.interop.mujoco_plant import (MujocoResult, MujocoRobot, compiled_step, draw_mujoco_run,
@@ -180,7 +180,7 @@ def test_mujoco_ordering_and_model_plant(runs: dict[str, dict], record_property)
     """On MuJoCo, smc > ansmc_pid > ansmc_itsm on every joint, and every RMS error is
     within PLANT_RATIO of the model plant's."""
     E = {plant: {name: np.array(summary(r)["E"]) for name, r in results.items()} for plant, results in runs.items()}
-    for name in CONTROLLER_NAMES:
+    for name in names():
         ratio = E["mujoco"][name] / E["model"][name]
         record_property(f"{name}_E_mujoco", E["mujoco"][name].tolist())
         record_property(f"{name}_E_ratio_mujoco_over_model", ratio.tolist())
@@ -210,7 +210,7 @@ def test_mujoco_result_layout(runs: dict[str, dict], table_i: Geometry) -> None:
     # f_true uses MuJoCo's accelerations, soft-constrained (NOTES: ~5e-5 from rigid).
     np.testing.assert_allclose(mj.signals["f_true"][0], model.signals["f_true"][0], rtol=1e-3)
     table = json.loads(json.dumps(table3(runs["mujoco"])))
-    assert table["mode"] == "sampled" and set(table["controllers"]) == set(CONTROLLER_NAMES)
+    assert table["mode"] == "sampled" and set(table["controllers"]) == set(names())
     # The platform pose in x is MuJoCo's, which the controller's FK of the joints tracks.
     assert np.max(np.abs(mj.x[:, :3] - mj.mujoco.qpos[:, 6:])) == 0.0
     assert np.max(np.abs(mj.mujoco.qpos[:, :3] - mj.signals["theta_a"])) < 1e-12

@@ -16,6 +16,7 @@ import pytest
 
 from ansmc import Geometry, mcu
 from ansmc.mcu.build import make
+from ansmc.controllers import names
 
 STEPS = 200
 
@@ -26,7 +27,7 @@ def result(request: pytest.FixtureRequest) -> mcu.McuResult:
     missing = mcu.missing_packages(target)
     if missing:
         pytest.skip(f"{request.param}: apt-get install -y {' '.join(missing)}")
-    controllers = mcu.CONTROLLERS if request.param == "m4f" else ("ansmc_itsm",)
+    controllers = names() if request.param == "m4f" else ("ansmc_itsm",)
     return mcu.run(target, controllers, steps=STEPS)
 
 

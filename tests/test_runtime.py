@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from ansmc import Geometry
-from ansmc.export import GROUPS, load
+from ansmc.export import catalogue, load
 from ansmc.derive.casadi_model import model_functions
 from ansmc.kinematics import ik, sample_workspace
 from ansmc.runtime import (
@@ -45,7 +45,7 @@ FLOAT_RTOL_CLOSED_LOOP = 5e-5
 # fk's residual is a convergence diagnostic at rounding level (1e-16 rad in double,
 # 1e-7 in float): checked absolutely.
 RESIDUAL_ATOL = {"double": 1e-13, "float": 1e-5}
-FUNCTIONS = [(group, name) for group, build in GROUPS.items()
+FUNCTIONS = [(group, name) for group, build in catalogue().items()
              for name in build(Geometry.table_i()).functions]
 
 
@@ -136,7 +136,7 @@ def _sliding_rate_scale(columns: list[np.ndarray]) -> np.ndarray:
 def _compare(group: str, name: str, real: str, samples: dict[str, np.ndarray], record_property) -> None:
     """Assert the C of ``real`` precision agrees with CasADi; record the worst case."""
     geom = Geometry.table_i()
-    reference = GROUPS[group](geom).functions[name]
+    reference = catalogue()[group](geom).functions[name]
     f = load(geom, group, real)[name]
     exact = _arguments(f, samples)
     # The float build rounds its inputs: against the reference at the rounded inputs its
@@ -187,7 +187,7 @@ def test_float_c_within_1e5_of_casadi(group: str, name: str, samples, record_pro
 def test_metadata_matches_casadi_and_library(real: str, table_i: Geometry) -> None:
     import ctypes
 
-    for group, build in GROUPS.items():
+    for group, build in catalogue().items():
         functions = build(table_i).functions
         loaded = load(table_i, group, real)
         assert list(loaded) == list(functions)

@@ -27,7 +27,7 @@ import numpy as np
 
 from ansmc.codegen import Group, render_group
 from ansmc.codegen.opcount import count_operations
-from ansmc.controllers import CONTROLLER_NAMES, make_controller
+from ansmc.controllers import make_controller, names
 from ansmc.derive.casadi_model import fk_functions, model_functions
 from ansmc.geometry import Geometry
 from ansmc.runtime import COMPILE_FLAGS, CClosedLoop, compile_group
@@ -131,7 +131,7 @@ def run_benchmarks(geom: Geometry | None = None, numpy_duration: float = 20.0,
                                          [X, v, np.zeros(3)], 200_000),
         "fk": _ns_per_call(geom, "fk", model["fk"], [theta_a, np.asarray(geom.home)], 100_000),
     }
-    for name in CONTROLLER_NAMES:
+    for name in names():
         ctrl = make_controller(name)
         inputs = [ctrl.initial_state(), theta_a + 1e-3, v, v, theta_a, v, 0.9 * M, 0.9 * C, np.array([1e-3])]
         ns[f"{name}_step"] = _ns_per_call(geom, f"{name}_step", ctrl.step, inputs, 200_000)

@@ -1,4 +1,11 @@
-"""Command-line interface: ``ansmc <command> [options]`` (or ``python -m ansmc``)."""
+"""Command-line interface: ``ansmc <command> [options]`` (or ``python -m ansmc``).
+
+``ansmc --controller-file FILE.py <command> ...`` registers the controllers a plugin file
+defines (``CONTROLLERS``, a tuple of :class:`ansmc.controllers.ControllerType`) before the
+command runs, so ``simulate``, ``reproduce``, ``codegen``, ``sweep``... treat them as their
+own; the option may be repeated. Installed distributions can register controllers with
+the entry-point group ``ansmc.controllers`` instead (:mod:`ansmc.controllers.registry`).
+"""
 
 from __future__ import annotations
 
@@ -12,7 +19,8 @@ from functools import partial
 from pathlib import Path
 from typing import Sequence
 
-from ansmc.controllers import CONTROLLER_NAMES, SigmaGains, default_gains, gains_from_toml, with_overrides
+from ansmc.controllers import (SigmaGains, controllers, default_gains, gains_from_toml, get, load_file, names,
+                               with_overrides)
 from ansmc.errors import (CompilationError, CompilerNotFoundError, GeometryError, MissingToolError,
                           NonFiniteOutputError)
 from ansmc.export import register_cli as register_codegen_cli
@@ -109,7 +117,8 @@ def _add_scenario_options(p: argparse.ArgumentParser, full: bool) -> None:
                         "controllers (sampled mode; needs the mujoco package)")
     if not full:
         return
-    p.add_argument("--controller", choices=CONTROLLER_NAMES, default="ansmc_itsm")
+    p.add_argument("--controller", choices=names(unlisted=True), default="ansmc_itsm",
+                   help="a registered controller (default ansmc_itsm; plugins: ansmc --controller-file FILE.py)")
     p.add_argument("--duration", type=float, default=20.0, help="s (default 20)")
     p.add_argument("--h", type=float, default=1e-3, help="fixed step, s (default 1e-3)")
     p.add_argument("--integrator", choices=tuple(TABLEAUS), default="ode5")
@@ -173,7 +182,7 @@ def _write_run(results: dict, geom: Geometry, out: Path) -> list[Path]:
 def _compare_with_model_plant(geom: Geometry, scenario: Scenario, mujoco: dict, out: Path) -> list[Path]:
     """Run the model plant on the same scenario; write mujoco.json and mujoco_vs_model.md."""
     from ansmc.analysis.metrics import summary
-    from ansmc.analysis.table3 import LABELS, run_controllers
+    from ansmc.analysis.table3 import run_controllers
 
     model = run_controllers(geom, scenario, tuple(mujoco), simulate_fn=partial(simulate, backend="c"))
     rows = ["| controller | E on MuJoCo (rad) | E on the model plant (rad) | MuJoCo / model | max loop closure (m) |",
@@ -183,7 +192,7 @@ def _compare_with_model_plant(geom: Geometry, scenario: Scenario, mujoco: dict, 
         e_mj, e_model = summary(r)["E"], summary(model[name])["E"]
         closure = float(r.mujoco.loop_closure.max())
         data[name] = {"E_mujoco": e_mj, "E_model": e_model, "loop_closure_max_m": closure}
-        rows.append(f"| {LABELS[name]} | " + ", ".join(f"{v:.4g}" for v in e_mj) + " | "
+        rows.append(f"| {get(name).title} | " + ", ".join(f"{v:.4g}" for v in e_mj) + " | "
                     + ", ".join(f"{v:.4g}" for v in e_model) + " | "
                     + ", ".join(f"{a / b:.4f}" for a, b in zip(e_mj, e_model)) + f" | {closure:.2g} |")
     write_json(out / "mujoco.json", data)
@@ -197,7 +206,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     geom = _geometry(args.geometry)
     scenario = _scenario(args)
-    names = (scenario.controller,) if args.command == "simulate" else CONTROLLER_NAMES
+    chosen = (scenario.controller,) if args.command == "simulate" else names()
     start = time.perf_counter()
     if args.plant == "mujoco":
         if scenario.mode != "sampled":
@@ -214,16 +223,17 @@ def _cmd_run(args: argparse.Namespace) -> int:
         simulate_fn = partial(simulate, backend=args.backend)
     with output_folder(args.out, args.command, {"geometry": args.geometry, "gains": getattr(args, "gains", None)},
                        _options(args)) as stage:
-        results = run_controllers(geom, scenario, names, simulate_fn=simulate_fn)
+        results = run_controllers(geom, scenario, chosen, simulate_fn=simulate_fn)
         written = _write_run(results, geom, stage)
         if args.plant == "mujoco":
-            written.append(draw_mujoco_run(results[names[-1]], geom, stage / "mujoco_run.png"))
+            written.append(draw_mujoco_run(results[chosen[-1]], geom, stage / "mujoco_run.png"))
             written += _compare_with_model_plant(geom, scenario, results, stage)
         elif args.command == "reproduce" or args.lyapunov:
             from ansmc.analysis.lyapunov import lyapunov_monitor
             from ansmc.analysis.lyapunov_figures import write_lyapunov
 
-            written += write_lyapunov({n: lyapunov_monitor(geom, r) for n, r in results.items()}, stage)
+            written += write_lyapunov({n: lyapunov_monitor(geom, r) for n, r in results.items()
+                                       if get(n).lyapunov is not None}, stage)
     print(table3_markdown(table3(results)))
     _say(f"wrote {len(written)} files to {args.out}/ in {time.perf_counter() - start:.1f} s: "
          + ", ".join(p.name for p in written))
@@ -247,9 +257,10 @@ def _cmd_report(args: argparse.Namespace) -> int:
         write_json(stage / "report.json", data)
         from ansmc.analysis.lyapunov import lyapunov_markdown, lyapunov_monitor
 
-        _say("Lyapunov monitor on the paper's scenario (both neural controllers, both modes) ...")
+        adaptive = [c.name for c in controllers() if c.lyapunov is not None and c.lyapunov.adaptive]
+        _say(f"Lyapunov monitor on the paper's scenario ({', '.join(adaptive)}: the adaptive laws, both modes) ...")
         lyapunov = lyapunov_markdown([lyapunov_monitor(geom, Scenario(controller=name, mode=mode))
-                                      for name in ("ansmc_itsm", "ansmc_pid") for mode in MODES])
+                                      for name in adaptive for mode in MODES])
         (stage / "lyapunov.md").write_text(lyapunov)
     if args.readme:
         from ansmc.readme import replace_sections
@@ -414,12 +425,26 @@ def _cmd_identify(args: argparse.Namespace) -> int:
     return 0
 
 
+def _plugin_option(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--controller-file", action="append", default=[], metavar="FILE.py",
+                        help="register the controllers of a plugin file (it defines CONTROLLERS, a tuple of "
+                             "ansmc.controllers.ControllerType); before the command, repeatable")
+
+
+def _load_plugins(argv: Sequence[str] | None) -> None:
+    """Register the ``--controller-file`` plugins first: the parser's choices list their controllers."""
+    pre = argparse.ArgumentParser(add_help=False, allow_abbrev=False)   # --controller is not --controller-file
+    _plugin_option(pre)
+    for path in pre.parse_known_args(argv)[0].controller_file:
+        load_file(path)
+
 
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="ansmc", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter,
         epilog="exit status:\n" + "\n".join(f"  {code:>3}  {what}" for code, what in EXIT_CODES.items()))
     parser.add_argument("--debug", action="store_true", help="print the traceback of an error")
+    _plugin_option(parser)
     sub = parser.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("derive", help="derive the model and write derivation/<name>/")
@@ -469,7 +494,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--runs", type=_positive_int, default=1000, metavar="N", help="number of runs (default 1000)")
     p.add_argument("--out", default="results/sweep", metavar="DIR",
                    help="output folder: runs.parquet (or .csv), summary.json, summary.md, heat maps")
-    p.add_argument("--controllers", nargs="+", choices=CONTROLLER_NAMES, help="restrict the study's controllers")
+    p.add_argument("--controllers", nargs="+", choices=names(unlisted=True), help="restrict the study's controllers")
     p.add_argument("--geometry", metavar="FILE", help="geometry TOML file (default: Table I)")
     p.add_argument("--workers", type=_positive_int, default=None, help="processes (default: all cores)")
     p.add_argument("--dask", action="store_true", help="run on Dask distributed (a LocalCluster)")
@@ -562,6 +587,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     is printed only with ``--debug``.
     """
     install_interrupts()
+    try:
+        _load_plugins(argv)
+    except ValueError as err:                   # a bad plugin file: before any command
+        _say(f"ansmc: error: {err}")
+        return 2
     parser = _parser()
     try:
         args = parser.parse_args(argv)

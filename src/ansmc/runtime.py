@@ -378,7 +378,7 @@ def load_group(geom: Geometry, group: str, real: str, built: Group) -> dict[str,
     ----------
     geom : Geometry
     group : str
-        The group's name (file ``ansmc_<group>.c``; :data:`ansmc.export.GROUPS` names the
+        The group's name (file ``ansmc_<group>.c``; :func:`ansmc.export.catalogue` names the
         catalogue's, :func:`ansmc.export.load` loads one of them).
     real : {"double", "float"}
     built : Group

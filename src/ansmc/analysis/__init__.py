@@ -27,9 +27,10 @@ from .table3 import table3
 __all__, __getattr__, __dir__ = lazy_exports(__name__, {
     "PAPER_TABLE_III": "metrics", "rms_errors": "metrics", "total_variation_rate": "metrics",
     "convergence_time": "metrics", "summary": "metrics",
-    "LABELS": "table3", "run_controllers": "table3", "table3": "table3", "table3_markdown": "table3",
+    "run_controllers": "table3", "table3": "table3", "table3_markdown": "table3",
     "FIGURES": "figures", "fig5_xy": "figures", "fig6_phi": "figures", "fig7_errors": "figures",
     "fig8_torques": "figures", "fig9_uncertainty": "figures", "fig10_gains": "figures", "save_figures": "figures",
+    "is_neural": "figures",
     "Case": "study", "SETTINGS": "study", "SENSITIVITIES": "study", "run_cases": "study",
     "reproduction_report": "study",
     "LyapunovReport": "lyapunov", "Violation": "lyapunov", "fit_network": "lyapunov",

@@ -1,7 +1,8 @@
 """The paper's Figs. 5-10 from simulation runs (section IV).
 
-Every function takes a mapping ``{controller_name: SimResult}`` (any subset of
-``smc``, ``ansmc_pid``, ``ansmc_itsm``) and the robot geometry, and returns a
+Every function takes a mapping ``{controller_name: SimResult}`` (any registered
+controllers: the paper's ``smc``, ``ansmc_pid``, ``ansmc_itsm`` and the others, in the
+registry's order, each in its registered colour with its label) and the robot geometry, and returns a
 :class:`matplotlib.figure.Figure` built with the object-oriented API on the Agg
 canvas: nothing touches ``pyplot``'s global state, so calls are independent and
 safe in tests and batch runs. :func:`save_figures` writes all six as PNG files.
@@ -15,8 +16,9 @@ safe in tests and batch runs. :func:`save_figures` writes all six as PNG files.
 | :func:`fig9_uncertainty` | ``fig9_uncertainty.png`` | network estimate f_hat against the true lumped uncertainty f |
 | :func:`fig10_gains` | ``fig10_gains.png`` | adaptive sliding gains K_hat_i(t), and abs(s_i) against lambda_i |
 
-Figs. 9 and 10 exist only for the neural controllers (``ansmc_pid``,
-``ansmc_itsm``); ``smc`` results passed to them are ignored.
+Figs. 9 and 10 exist only for the neural controllers (:func:`is_neural`: a state with
+network weights ``W`` and an adaptive gain ``K``, as ``ansmc_pid`` and ``ansmc_itsm``); the
+other results passed to them are ignored.
 """
 
 from __future__ import annotations
@@ -29,14 +31,11 @@ from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from ansmc.controllers import get, names
 from ansmc.geometry import Geometry
 from ansmc.sim.closed_loop import SimResult
 
 __all__ = [
-    "COLORS",
-    "LABELS",
-    "ORDER",
-    "NEURAL",
     "FIGURES",
     "fig5_xy",
     "fig6_phi",
@@ -44,17 +43,9 @@ __all__ = [
     "fig8_torques",
     "fig9_uncertainty",
     "fig10_gains",
+    "is_neural",
     "save_figures",
 ]
-
-#: Controllers in the paper's order (SMC, method [20], proposed).
-ORDER = ("smc", "ansmc_pid", "ansmc_itsm")
-#: The controllers with an RBF network and an adaptive gain (Figs. 9, 10).
-NEURAL = ("ansmc_pid", "ansmc_itsm")
-#: One colour per controller, the same in every figure.
-COLORS = {"smc": "#d62728", "ansmc_pid": "#1f77b4", "ansmc_itsm": "#2ca02c"}
-#: Legend labels, in the paper's words.
-LABELS = {"smc": "SMC", "ansmc_pid": "method [20] (ANSMC-PID)", "ansmc_itsm": "proposed (ANSMC-ITSM)"}
 #: Line style of the desired trajectory.
 DESIRED = {"color": "black", "linestyle": "--", "linewidth": 1.2, "label": "desired"}
 
@@ -79,21 +70,28 @@ def new_figure(width: float, height: float) -> Figure:
     return fig
 
 
-def _ordered(results: Results, allowed: tuple[str, ...] = ORDER) -> list[tuple[str, SimResult]]:
-    """The results in the paper's order, restricted to ``allowed``; unknown names are an error."""
+def is_neural(result: SimResult) -> bool:
+    """Whether the run's controller has network weights ``W`` and an adaptive gain ``K`` (Figs. 9, 10)."""
+    return {"W", "K"} <= set(result.controller.layout)
+
+
+def _ordered(results: Results, neural: bool = False) -> list[tuple[str, SimResult]]:
+    """The results in the registry's order (the paper's first), only the neural ones with
+    ``neural``; unregistered names are an error."""
     if not isinstance(results, Mapping):
         raise TypeError(f"results must be a mapping {{controller_name: SimResult}}, got {type(results).__name__}")
-    unknown = [name for name in results if name not in ORDER]
+    order = names()
+    unknown = [name for name in results if name not in order]
     if unknown:
-        raise ValueError(f"unknown controller name(s) {', '.join(map(repr, unknown))}; expected some of {', '.join(ORDER)}")
+        raise ValueError(f"unknown controller name(s) {', '.join(map(repr, unknown))}; expected some of {', '.join(order)}")
     for name, result in results.items():
         actual = getattr(getattr(result, "scenario", None), "controller", None)
         if actual != name:
             raise ValueError(f"results[{name!r}] is a run of controller {actual!r}, not {name!r}")
-    chosen = [(name, results[name]) for name in allowed if name in results]
+    chosen = [(name, results[name]) for name in order if name in results and (not neural or is_neural(results[name]))]
     if not chosen:
-        raise ValueError(f"no results to plot: need at least one of {', '.join(allowed)}, got "
-                         f"{', '.join(results) or 'none'}")
+        raise ValueError("no results to plot: need at least one " + ("neural controller (a state with W and K), "
+                         if neural else "run, ") + f"got {', '.join(results) or 'none'}")
     return chosen
 
 
@@ -159,12 +157,12 @@ def fig5_xy(results: Results, geom: Geometry, reach: float = REACH) -> Figure:
     desired = _desired_poses(ref, geom)
     ticks = np.arange(1, 6) * reach / 5          # equal-time markers in the zoom
     for name, r in runs:
-        ax.plot(r.X[:, 0], r.X[:, 1], color=COLORS[name], linewidth=1.1, label=LABELS[name])
+        ax.plot(r.X[:, 0], r.X[:, 1], color=get(name).color, linewidth=1.1, label=get(name).title)
         w = _window(r.t, 0, 2 * reach)
-        zoom.plot(r.X[w, 0], r.X[w, 1], color=COLORS[name], linewidth=1.3, label=LABELS[name])
+        zoom.plot(r.X[w, 0], r.X[w, 1], color=get(name).color, linewidth=1.3, label=get(name).title)
         k = np.searchsorted(r.t, ticks - 1e-12)
         k = k[k < r.t.size]
-        zoom.plot(r.X[k, 0], r.X[k, 1], marker="o", markersize=4, linestyle="none", color=COLORS[name])
+        zoom.plot(r.X[k, 0], r.X[k, 1], marker="o", markersize=4, linestyle="none", color=get(name).color)
     # The desired path on top, so it shows where the lines converge onto it.
     ax.plot(desired[:, 0], desired[:, 1], zorder=5, **DESIRED)
     w = _window(ref.t, 0, 2 * reach)
@@ -225,7 +223,7 @@ def fig6_phi(results: Results, geom: Geometry, zoom_end: float = 1.0) -> Figure:
     for a, (t0, t1) in ((ax, (0.0, ref.t[-1])), (zoom, (0.0, zoom_end))):
         for name, r in runs:
             w = _window(r.t, t0, t1)
-            a.plot(r.t[w], scale * r.X[w, 2], color=COLORS[name], linewidth=1.0, label=LABELS[name])
+            a.plot(r.t[w], scale * r.X[w, 2], color=get(name).color, linewidth=1.0, label=get(name).title)
         w = _window(ref.t, t0, t1)
         a.plot(ref.t[w], scale * desired[w], zorder=5, **DESIRED)
         a.set_xlim(t0, t1)
@@ -261,9 +259,9 @@ def fig7_errors(results: Results, geom: Geometry, floor: float = ERROR_FLOOR,
         ax, zoom = axes[i]
         for name, r in runs:
             err = np.maximum(np.abs(r.e[:, i]), floor)
-            ax.plot(r.t, err, color=COLORS[name], linewidth=0.8, label=LABELS[name])
+            ax.plot(r.t, err, color=get(name).color, linewidth=0.8, label=get(name).title)
             w = _window(r.t, 0, zoom_end)
-            zoom.plot(r.t[w], err[w], color=COLORS[name], linewidth=1.0)
+            zoom.plot(r.t[w], err[w], color=get(name).color, linewidth=1.0)
         ax.set_yscale("log")
         mark_onset(ax, onset, ref.t[-1], label=(i == 0))
         ax.set_xlim(0, ref.t[-1])
@@ -305,7 +303,7 @@ def fig8_torques(results: Results, geom: Geometry, window: float = CHATTER_WINDO
         for j, (name, r) in enumerate(runs):
             ax = axes[i, j]
             tau = r.signals["tau"][:, i]
-            ax.plot(r.t, tau, color=COLORS[name], linewidth=0.6)
+            ax.plot(r.t, tau, color=get(name).color, linewidth=0.6)
             ax.set_ylim(lo, hi)
             ax.set_xlim(0, ref.t[-1])
             ax.grid(True, alpha=0.3)
@@ -316,13 +314,13 @@ def fig8_torques(results: Results, geom: Geometry, window: float = CHATTER_WINDO
                         transform=ax.transAxes, fontsize=7, color="0.3", va="top")
             inset = ax.inset_axes([0.5, 0.62, 0.48, 0.35])
             w = _window(r.t, t_zoom, t_zoom + window)
-            inset.plot(r.t[w], tau[w], color=COLORS[name], linewidth=0.8, marker=".", markersize=1.5)
+            inset.plot(r.t[w], tau[w], color=get(name).color, linewidth=0.8, marker=".", markersize=1.5)
             inset.set_xlim(t_zoom, t_zoom + window)
             inset.tick_params(labelsize=6)
             inset.set_title(f"{t_zoom:g}\u2013{t_zoom + window:g} s", fontsize=7, pad=2)
             inset.grid(True, alpha=0.3)
             if i == 0:
-                ax.set_title(LABELS[name], color=COLORS[name], fontsize=11)
+                ax.set_title(get(name).title, color=get(name).color, fontsize=11)
             if j == 0:
                 ax.set_ylabel(f"\u03c4$_{i + 1}$ (N m)")
             if i == 2:
@@ -340,7 +338,7 @@ def fig9_uncertainty(results: Results, geom: Geometry) -> Figure:
     f with margin; where f_hat's reaching transient leaves it, its peak is
     written in the panel and an inset shows the first 0.5 s in full.
     """
-    runs = _ordered(results, NEURAL)
+    runs = _ordered(results, neural=True)
     ref = _reference(runs)
     n = len(runs)
     fig = new_figure(5.6 * n + 0.6, 9.0)
@@ -354,7 +352,7 @@ def fig9_uncertainty(results: Results, geom: Geometry) -> Figure:
             ax = axes[i, j]
             f_hat, f_true = r.signals["f_hat"][:, i], r.signals["f_true"][:, i]
             # Estimate wide and coloured, truth dashed on top: both show where they coincide.
-            ax.plot(r.t, f_hat, color=COLORS[name], linewidth=2.2, alpha=0.8, label="estimate $\\hat{f}$")
+            ax.plot(r.t, f_hat, color=get(name).color, linewidth=2.2, alpha=0.8, label="estimate $\\hat{f}$")
             ax.plot(r.t, f_true, color="black", linewidth=0.9, linestyle="--", label="true f")
             late = r.t >= min(1.0, 0.5 * r.t[-1])
             rms = float(np.sqrt(np.mean((f_true[late] - f_hat[late]) ** 2)))
@@ -371,14 +369,14 @@ def fig9_uncertainty(results: Results, geom: Geometry) -> Figure:
             if cut:
                 inset = ax.inset_axes([0.62, 0.6, 0.36, 0.37])
                 w = _window(r.t, 0, REACH)
-                inset.plot(r.t[w], f_hat[w], color=COLORS[name], linewidth=1.6, alpha=0.8)
+                inset.plot(r.t[w], f_hat[w], color=get(name).color, linewidth=1.6, alpha=0.8)
                 inset.plot(r.t[w], f_true[w], color="black", linewidth=0.8, linestyle="--")
                 inset.set_xlim(0, REACH)
                 inset.tick_params(labelsize=6)
                 inset.set_title(f"0\u2013{REACH:g} s", fontsize=7, pad=2)
                 inset.grid(True, alpha=0.3)
             if i == 0:
-                ax.set_title(LABELS[name], color=COLORS[name], fontsize=11)
+                ax.set_title(get(name).title, color=get(name).color, fontsize=11)
                 ax.legend(loc="upper left", fontsize=8, ncol=2, framealpha=0.9)
             if j == 0:
                 ax.set_ylabel(f"f$_{i + 1}$ (N m)")
@@ -405,7 +403,7 @@ def fig10_gains(results: Results, geom: Geometry, zoom_end: float = 1.0, floor: 
     so abs(s_i) is drawn on a log scale over ``0 <= t <= zoom_end`` against the
     threshold lambda_i (dotted).
     """
-    runs = _ordered(results, NEURAL)
+    runs = _ordered(results, neural=True)
     ref = _reference(runs)
     fig = new_figure(12.0, 8.6)
     axes = fig.subplots(3, 2, sharex="col", gridspec_kw={"width_ratios": [2, 1]})
@@ -416,10 +414,10 @@ def fig10_gains(results: Results, geom: Geometry, zoom_end: float = 1.0, floor: 
         for k, (name, r) in enumerate(runs):
             K = r.controller_state("K")[:, i]
             # The lines may coincide (both at K_hat(0)): the later one dashed so both show.
-            ax.plot(r.t, K, color=COLORS[name], linewidth=1.4, linestyle="-" if k == 0 else "--",
-                    label=f"{LABELS[name]}: final {K[-1]:.3g} N m")
+            ax.plot(r.t, K, color=get(name).color, linewidth=1.4, linestyle="-" if k == 0 else "--",
+                    label=f"{get(name).title}: final {K[-1]:.3g} N m")
             w = _window(r.t, 0, zoom_end)
-            sax.plot(r.t[w], np.maximum(np.abs(r.signals["s"][w, i]), floor), color=COLORS[name], linewidth=1.0)
+            sax.plot(r.t[w], np.maximum(np.abs(r.signals["s"][w, i]), floor), color=get(name).color, linewidth=1.0)
             lam = _lambda(r)
             if lam is not None:
                 lams.add(float(lam[i]))
@@ -473,7 +471,7 @@ def save_figures(results: Results, geom: Geometry, out_dir: str | Path, dpi: int
     runs = dict(_ordered(results))
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    has_neural = any(name in runs for name in NEURAL)
+    has_neural = any(is_neural(r) for r in runs.values())
     written = []
     for filename, (make, neural_only) in FIGURES.items():
         if neural_only and not has_neural:

@@ -66,6 +66,7 @@ import casadi as ca
 import numpy as np
 from numpy.typing import NDArray
 
+from ansmc.controllers import ControllerType, LyapunovTerms, get
 from ansmc.controllers.rbf import output, sigma, sigma_numpy
 from ansmc.geometry import Geometry
 from ansmc.sim.closed_loop import ClosedLoop, SimResult, build_closed_loop, simulate
@@ -83,6 +84,7 @@ __all__ = [
     "fit_network",
     "lyapunov_markdown",
     "lyapunov_monitor",
+    "monitored",
     "monitor_functions",
 ]
 
@@ -193,6 +195,19 @@ def fit_network(result: SimResult, window: tuple[float, float] | None = None,
     return W_star, f - S @ W_star
 
 
+def _terms_of(kind: ControllerType) -> LyapunovTerms:
+    """The controller type's :class:`~ansmc.controllers.LyapunovTerms`, or a ValueError naming it."""
+    if kind.lyapunov is None:
+        raise ValueError(f"controller {kind.name!r} states no Lyapunov terms (ControllerType.lyapunov): "
+                         "the monitor of eqs. 23-27 does not apply to it")
+    return kind.lyapunov
+
+
+def monitored(name: str) -> bool:
+    """Whether the Lyapunov monitor applies to registered controller ``name`` (it states its terms)."""
+    return get(name).lyapunov is not None
+
+
 def _monitor(loop: ClosedLoop, W_star: NDArray[np.float64] | None, zeta_N: NDArray[np.float64]) -> ca.Function:
     """``(t, x) -> (V_terms, V_dot_terms, rate_terms, dM_hat)`` with the proof's constants fixed.
 
@@ -201,18 +216,19 @@ def _monitor(loop: ClosedLoop, W_star: NDArray[np.float64] | None, zeta_N: NDArr
     dM̂/dt (kg m²/s). ``W_star`` None (``smc``): V is ½sᵀM̂s alone and ζ = f.
     """
     ctrl, gains = loop.controller, loop.controller.gains
+    lyap = _terms_of(ctrl.kind)
     t, x = ca.SX.sym("t"), ca.SX.sym("x", loop.x0.size)
     dx = loop.rhs(t, x)
     theta_a, dtheta_a, theta_d, dtheta_d, _tau, s, _f_hat, f_true, M_hat, C_hat = loop.signals(t, x)
     dM_hat = ca.reshape(ca.jtimes(ca.vec(M_hat), x, dx), 3, 3)
     V = {"sliding": _sliding_energy(s, M_hat), "weights": ca.SX(0), "gain": ca.SX(0)}
-    terms = {"skew": 0.5 * ca.bilin(dM_hat - 2 * C_hat, s, s), "damping": -ca.dot(ca.DM(gains.H) * s, s),
-             "weights": ca.SX(0), "gain": ca.SX(0)}
+    terms = {"skew": 0.5 * ca.bilin(dM_hat - 2 * C_hat, s, s),
+             "damping": -ca.dot(ca.DM(lyap.damping(gains)) * s, s), "weights": ca.SX(0), "gain": ca.SX(0)}
+    xc, dxc = x[6:], dx[6:]
+    terms["switching"] = -ca.dot(lyap.switching_gain(gains, ctrl.layout, xc), ca.fabs(s))
     if W_star is None:
         zeta = f_true
-        terms["switching"] = -ca.dot(ca.DM(gains.kappa), ca.fabs(s))
     else:
-        xc, dxc = x[6:], dx[6:]
         n_nodes = gains.rbf.n_nodes
         W, dW = (ca.reshape(v[ctrl.layout["W"]], n_nodes, 3) for v in (xc, dxc))
         K, dK = xc[ctrl.layout["K"]], dxc[ctrl.layout["K"]]
@@ -222,7 +238,6 @@ def _monitor(loop: ClosedLoop, W_star: NDArray[np.float64] | None, zeta_N: NDArr
         zeta = f_true - output(ca.DM(W_star), sig)
         V["weights"] = 0.5 * ca.dot(ca.sum1(W_tilde * W_tilde).T, inv_phi)
         V["gain"] = 0.5 * ca.dot(K_tilde * K_tilde, inv_gamma)
-        terms["switching"] = -ca.dot(K, ca.fabs(s))
         terms["weights"] = ca.dot(s, output(W_tilde, sig)) - ca.dot(ca.sum1(W_tilde * dW).T, inv_phi)
         terms["gain"] = -ca.dot(K_tilde, inv_gamma * dK)
     terms["residual"] = ca.dot(s, zeta)
@@ -458,7 +473,7 @@ def lyapunov_monitor(geom: Geometry, run: SimResult | Scenario, tol: float = TOL
     result = run if isinstance(run, SimResult) else simulate(geom, run)
     sc = result.scenario
     window = (float(result.t[0]), float(result.t[-1])) if fit_window is None else fit_window
-    if result.controller.n_state:
+    if _terms_of(result.controller.kind).adaptive:
         W_star, zeta = fit_network(result, window, rcond)
     else:
         W_star, zeta = None, result.signals["f_true"]

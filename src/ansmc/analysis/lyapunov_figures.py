@@ -15,8 +15,9 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from ansmc.analysis.figures import COLORS, DPI, LABELS, mark_onset, new_figure, disturbance_onset
+from ansmc.analysis.figures import DPI, mark_onset, new_figure, disturbance_onset
 from ansmc.analysis.lyapunov import DEFINITION, LyapunovReport
+from ansmc.controllers import get
 
 __all__ = ["DPI", "lyapunov_figure", "write_lyapunov"]
 
@@ -92,7 +93,7 @@ def lyapunov_figure(report: LyapunovReport) -> Figure:
     ax_v.set_title("Lyapunov function of eq. (23)", loc="left", fontsize=10)
 
     thresh = _linthresh(report.V_dot)
-    ax_dv.plot(t, report.V_dot, color=COLORS.get(sc.controller, "black"), linewidth=0.8, label="V̇ (AD)")
+    ax_dv.plot(t, report.V_dot, color=get(sc.controller).color, linewidth=0.8, label="V̇ (AD)")
     ax_dv.axhline(0.0, color="0.3", linewidth=0.6)
     _symlog(ax_dv, thresh, [report.V_dot])
     _shade(ax_dv, report, label=True)
@@ -121,7 +122,7 @@ def lyapunov_figure(report: LyapunovReport) -> Figure:
         ax.grid(True, which="major", alpha=0.3)
         ax.legend(loc="upper left", bbox_to_anchor=(1.005, 1.0), fontsize=8, framealpha=0.9)
     ax_terms.set_xlim(t[0], t[-1])
-    fig.suptitle(f"Lyapunov monitor: {LABELS.get(sc.controller, sc.controller)}, {sc.mode} mode, "
+    fig.suptitle(f"Lyapunov monitor: {get(sc.controller).title}, {sc.mode} mode, "
                  f"ζ_N = [{', '.join(f'{z:.2f}' for z in report.zeta_N)}] N m", fontsize=12)
     return fig
 

@@ -15,8 +15,7 @@ from dataclasses import dataclass, field
 from typing import Any, Callable, Mapping, Sequence
 
 from ansmc.analysis.metrics import PAPER_TABLE_III, summary
-from ansmc.analysis.table3 import LABELS
-from ansmc.controllers import CONTROLLER_NAMES, with_overrides
+from ansmc.controllers import get, names, with_overrides
 from ansmc.geometry import Geometry
 from ansmc.interrupts import process_pool
 from ansmc.sim.closed_loop import simulate
@@ -39,15 +38,19 @@ class Case:
         :class:`~ansmc.sim.plant.PlantOptions` fields to replace.
     gains : dict
         Gain overrides as for :func:`~ansmc.controllers.with_overrides`.
-    controllers : tuple of str
-        Which controllers the case concerns.
+    controllers : tuple of str, optional
+        Which controllers the case concerns; default every registered one.
     """
 
     label: str
     scenario: Mapping[str, Any] = field(default_factory=dict)
     plant: Mapping[str, Any] = field(default_factory=dict)
     gains: Mapping[str, str] = field(default_factory=dict)
-    controllers: tuple[str, ...] = CONTROLLER_NAMES
+    controllers: tuple[str, ...] | None = None
+
+    def concerns(self) -> tuple[str, ...]:
+        """The controllers of this case: ``controllers``, or every one registered now."""
+        return names() if self.controllers is None else self.controllers
 
     def build(self, controller: str) -> Scenario:
         """The paper's scenario for ``controller`` with this case's changes applied."""
@@ -99,7 +102,7 @@ def run_cases(geom: Geometry, cases: Sequence[Case], processes: int | None = Non
     Every scenario is built (and so validated) and checked against the
     workspace before the first run.
     """
-    tasks = [(geom, case, name) for case in cases for name in case.controllers]
+    tasks = [(geom, case, name) for case in cases for name in case.concerns()]
     for _, case, name in tasks:
         case.build(name).check_workspace(geom)
     out: dict[str, dict[str, dict[str, Any]]] = {case.label: {} for case in cases}
@@ -115,6 +118,12 @@ def _ratios(E: Sequence[float], name: str) -> list[float]:
     return [e / p for e, p in zip(E, PAPER_TABLE_III[name])]
 
 
+def _columns(data: Mapping[str, Mapping[str, Any]]) -> list[str]:
+    """The controllers in ``data``, in the registry's order (the paper's first)."""
+    present = {name for runs in data.values() for name in runs}
+    return [name for name in names() if name in present]
+
+
 def _gmean(values: Sequence[float]) -> float:
     return math.exp(sum(math.log(v) for v in values) / len(values))
 
@@ -124,35 +133,40 @@ def _settings_table(data: Mapping[str, Mapping[str, Any]]) -> list[str]:
              "|---|---|---|---|---|---|---|---|---|"]
     for label, runs in data.items():
         for name, m in runs.items():
-            ratios = ", ".join(f"{r:.2g}" for r in _ratios(m["E"], name))
+            ratios = (", ".join(f"{r:.2g}" for r in _ratios(m["E"], name)) if name in PAPER_TABLE_III
+                      else "not in the paper")
             t_conv = "never" if m["t_conv"] is None else f"{m['t_conv']:.3f}"
-            lines.append(f"| {label} | {LABELS[name]} | " + " | ".join(f"{e:.3e}" for e in m["E"])
+            lines.append(f"| {label} | {get(name).title} | " + " | ".join(f"{e:.3e}" for e in m["E"])
                          + f" | {ratios} | {sum(m['tv']) / 3:.3g} | {t_conv} | {max(m['tau_peak']):.3g} |")
-    paper = " | ".join(f"{LABELS[n]}: " + ", ".join(f"{e:.3e}" for e in PAPER_TABLE_III[n]) for n in CONTROLLER_NAMES)
+    paper = " | ".join(f"{get(n).title}: " + ", ".join(f"{e:.3e}" for e in PAPER_TABLE_III[n])
+                       for n in _columns(data) if n in PAPER_TABLE_III)
     return lines + ["", f"Paper (Table III): {paper}. TV(τ) is the mean over the joints, peak |τ| the largest."]
 
 
 def _sensitivity_table(data: Mapping[str, Mapping[str, Any]]) -> list[str]:
-    header = "| case | " + " | ".join(f"{LABELS[n]}: E (rad), ours / paper" for n in CONTROLLER_NAMES) + " |"
-    lines = [header, "|---|" + "---|" * len(CONTROLLER_NAMES)]
+    columns = _columns(data)
+    header = "| case | " + " | ".join(f"{get(n).title}: E (rad)" + (", ours / paper" if n in PAPER_TABLE_III else "")
+                                     for n in columns) + " |"
+    lines = [header, "|---|" + "---|" * len(columns)]
     for label, runs in data.items():
         cells = []
-        for name in CONTROLLER_NAMES:
+        for name in columns:
             m = runs.get(name)
             cells.append("–" if m is None else ", ".join(f"{e:.2e}" for e in m["E"])
-                         + f" ({_gmean(_ratios(m['E'], name)):.2g}×)")
+                         + (f" ({_gmean(_ratios(m['E'], name)):.2g}×)" if name in PAPER_TABLE_III else ""))
         lines.append(f"| {label} | " + " | ".join(cells) + " |")
-    return lines + ["", "The factor in brackets is the geometric mean over the joints of ours / paper."]
+    return lines + ["", "The factor in brackets is the geometric mean over the joints of ours / paper "
+                    "(none for a controller not in the paper)."]
 
 
 def _explanations(sens: Mapping[str, Mapping[str, Any]]) -> list[str]:
     base = sens["paper scenario"]
     lines = []
-    for name in CONTROLLER_NAMES:
+    for name in (n for n in _columns(sens) if n in PAPER_TABLE_III):
         ratios = _ratios(base[name]["E"], name)
         worst = max(ratios, key=lambda r: abs(math.log(r)))
         if abs(math.log(worst)) <= math.log(2.0):
-            lines.append(f"- **{LABELS[name]}**: within a factor of 2 of the paper on every joint "
+            lines.append(f"- **{get(name).title}**: within a factor of 2 of the paper on every joint "
                          f"(ours / paper = {', '.join(f'{r:.2g}' for r in ratios)}).")
             continue
         moves = []
@@ -165,7 +179,7 @@ def _explanations(sens: Mapping[str, Mapping[str, Any]]) -> list[str]:
         (_, best, g_best, E_best), (_, second, g_second, _) = moves[0], moves[1]
         flat = [m for m in moves if abs(math.log(m[2] / _gmean(ratios))) < math.log(1.1)]
         lines.append(
-            f"- **{LABELS[name]}**: ours / paper = {', '.join(f'{r:.2g}' for r in ratios)} on the paper's "
+            f"- **{get(name).title}**: ours / paper = {', '.join(f'{r:.2g}' for r in ratios)} on the paper's "
             f"scenario (geometric mean {_gmean(ratios):.2g}×). The single change that brings it closest to "
             f"the paper is *{best}*: E = {', '.join(f'{e:.2e}' for e in E_best)} rad, {g_best:.2g}× the paper; "
             f"next is *{second}* ({g_second:.2g}×). "

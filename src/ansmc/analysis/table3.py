@@ -1,8 +1,10 @@
-"""Table III: the three controllers on one scenario, beside the paper's numbers.
+"""Table III: the registered controllers on one scenario, beside the paper's numbers.
 
 ``run_controllers`` simulates each controller (validating every scenario
 before the first run), ``table3`` collects the metrics in the JSON layout of
-``table3.json``, and ``table3_markdown`` renders it with the ratios to the paper.
+``table3.json``, and ``table3_markdown`` renders it with the ratios to the paper. A
+controller the paper does not have gets its own row, marked "not in the paper" (``"in_paper":
+false`` in the JSON, no paper columns).
 """
 
 from __future__ import annotations
@@ -10,21 +12,20 @@ from __future__ import annotations
 from typing import Any, Callable, Mapping, Sequence
 
 from ansmc.analysis.metrics import PAPER_TABLE_III, summary
-from ansmc.controllers import CONTROLLER_NAMES
+from ansmc.controllers import get, names
 from ansmc.geometry import Geometry
 from ansmc.sim.closed_loop import SimResult, progress_bar, simulate
 from ansmc.sim.scenario import Scenario
 
-__all__ = ["LABELS", "run_controllers", "table3", "table3_markdown"]
-
-#: How the paper names the controllers.
-LABELS = {"smc": "SMC (eq. 7)", "ansmc_pid": "Method [20] (eq. 29)", "ansmc_itsm": "Proposed ANSMC (eq. 18)"}
+__all__ = ["run_controllers", "table3", "table3_markdown"]
 
 
-def run_controllers(geom: Geometry, scenario: Scenario, controllers: Sequence[str] = CONTROLLER_NAMES,
+def run_controllers(geom: Geometry, scenario: Scenario, controllers: Sequence[str] | None = None,
                     progress: bool = True,
                     simulate_fn: Callable[[Geometry, Scenario, Any], SimResult] = simulate) -> dict[str, SimResult]:
-    """Simulate ``scenario`` with each controller (Table II gains unless the scenario's match)."""
+    """Simulate ``scenario`` with each controller (default every registered one; its default
+    gains unless it is the scenario's controller)."""
+    controllers = names() if controllers is None else controllers
     scenarios = {name: scenario if name == scenario.controller else scenario.replace(controller=name)
                  for name in controllers}
     for sc in scenarios.values():
@@ -40,7 +41,8 @@ def table3(results: Mapping[str, SimResult]) -> dict[str, Any]:
     return {
         "mode": first["mode"],
         "scenario": common,
-        "controllers": {name: summary(r) | {"gains": r.scenario.to_dict()["gains"]} for name, r in results.items()},
+        "controllers": {name: summary(r) | {"gains": r.scenario.to_dict()["gains"], "in_paper": get(name).in_paper}
+                        for name, r in results.items()},
     }
 
 
@@ -54,15 +56,18 @@ def table3_markdown(table: Mapping[str, Any], title: str | None = None) -> str:
              "| controller | E1 (rad) | E2 (rad) | E3 (rad) | paper E1 | paper E2 | paper E3 | ours / paper |",
              "|---|---|---|---|---|---|---|---|"]
     for name, m in table["controllers"].items():
+        ours = " | ".join(f"{v:.3e}" for v in m["E"])
+        if name not in PAPER_TABLE_III:
+            lines.append(f"| {get(name).title} | {ours} | – | – | – | not in the paper |")
+            continue
         paper = PAPER_TABLE_III[name]
         ratios = ", ".join(_ratio(o, p) for o, p in zip(m["E"], paper))
-        lines.append(f"| {LABELS[name]} | " + " | ".join(f"{v:.3e}" for v in m["E"]) + " | "
-                     + " | ".join(f"{v:.3e}" for v in paper) + f" | {ratios} |")
+        lines.append(f"| {get(name).title} | {ours} | " + " | ".join(f"{v:.3e}" for v in paper) + f" | {ratios} |")
     lines += ["", "| controller | chattering TV(τ) (N m/s) | t_conv (s) | peak \\|τ\\| (N m) | RMS f (N m) | RMS f − f̂ (N m) |",
               "|---|---|---|---|---|---|"]
     for name, m in table["controllers"].items():
         t_conv = "never" if m["t_conv"] is None else f"{m['t_conv']:.3f}"
-        lines.append(f"| {LABELS[name]} | " + ", ".join(f"{v:.3g}" for v in m["tv"]) + f" | {t_conv} | "
+        lines.append(f"| {get(name).title} | " + ", ".join(f"{v:.3g}" for v in m["tv"]) + f" | {t_conv} | "
                      + ", ".join(f"{v:.3g}" for v in m["tau_peak"]) + " | "
                      + ", ".join(f"{v:.3g}" for v in m["f_rms"]) + " | "
                      + ", ".join(f"{v:.3g}" for v in m["f_err_rms"]) + " |")

@@ -1,10 +1,14 @@
 """Words for the generated documentation: what each function and argument means.
 
 Arguments are documented by name (the CasADi ``name_in``/``name_out``), the same
-meaning wherever the name appears; functions by their CasADi name.
+meaning wherever the name appears; functions by their CasADi name. The functions of a
+registered controller (``<name>_rate``, ``<name>_step``, ``<name>_closed_loop_step``) are
+described with the controller's ``description`` (:class:`ansmc.controllers.ControllerType`).
 """
 
 from __future__ import annotations
+
+from ansmc.controllers import get, names
 
 __all__ = ["ARGUMENTS", "FUNCTIONS", "argument", "function"]
 
@@ -65,10 +69,13 @@ ARGUMENTS: dict[str, tuple[str, str]] = {
     "e": ("tracking error theta_d - theta_a", "rad"),
 }
 
-_CONTROLLERS = {
-    "smc": "classic sliding mode control (eq. 7)",
-    "ansmc_pid": "adaptive neural PID sliding mode control, method [20] (eq. 29)",
-    "ansmc_itsm": "adaptive neural integral terminal sliding mode control (eqs. 9, 18-20)",
+#: The functions every registered controller has (:mod:`ansmc.controllers`), described with
+#: its ``description``: suffix of the name -> text.
+_CONTROLLER_FUNCTIONS = {
+    "_closed_loop_step": "one ode5 step (h = 1 ms) of the paper's scenario closed by {law}: true plant "
+                         "(friction, 10 % model error, disturbance from 8 s) and controller evaluated in every stage",
+    "_rate": "{law}, continuous time: torque and controller state rate",
+    "_step": "{law}, sampled: torque and the controller state at the next sample (forward Euler)",
 }
 
 #: Function name -> one-line description.
@@ -86,13 +93,6 @@ FUNCTIONS: dict[str, str] = {
     "fk": "forward kinematics: 6 Newton steps from X_guess, and the final residual",
     "pose_margins": "what decides whether a pose X is usable: cos theta_p of each leg and the parallel "
                     "singularity measure (the checks of the functions of X)",
-    **{f"{name}_rate": f"{law}, continuous time: torque and controller state rate"
-       for name, law in _CONTROLLERS.items()},
-    **{f"{name}_step": f"{law}, sampled: torque and the controller state at the next sample "
-                       "(forward Euler)" for name, law in _CONTROLLERS.items()},
-    **{f"{name}_closed_loop_step": f"one ode5 step (h = 1 ms) of the paper's scenario closed by {law}: "
-                                   "true plant (friction, 10 % model error, disturbance from 8 s) and "
-                                   "controller evaluated in every stage" for name, law in _CONTROLLERS.items()},
     "sliding_energy": "the measurable Lyapunov term V_s = 1/2 s' M_hat s (eq. 23)",
     "sliding_energy_rate": "its rate dV_s/dt = s' M_hat ds + 1/2 s' dM_hat s",
     "certificate_check": "the Lyapunov certificate at one sample: V, dV/dt, the claim's margin Q - rho and a "
@@ -118,13 +118,17 @@ def argument(name: str) -> tuple[str, str]:
 
 
 def function(name: str) -> str:
-    """One-line description of function ``name``.
+    """One-line description of function ``name`` (:data:`FUNCTIONS`, else a registered controller's).
 
     Raises
     ------
     KeyError
         Naming the entry to add to :data:`FUNCTIONS`.
     """
-    if name not in FUNCTIONS:
-        raise KeyError(f"function {name!r} is undocumented: add it to ansmc.codegen.docs.FUNCTIONS")
-    return FUNCTIONS[name]
+    if name in FUNCTIONS:
+        return FUNCTIONS[name]
+    for suffix, text in _CONTROLLER_FUNCTIONS.items():
+        controller = name[:-len(suffix)]
+        if name.endswith(suffix) and controller in names():
+            return text.format(law=get(controller).description)
+    raise KeyError(f"function {name!r} is undocumented: add it to ansmc.codegen.docs.FUNCTIONS")

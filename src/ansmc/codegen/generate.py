@@ -98,7 +98,7 @@ def render_group(geom: Geometry, group: str, real: str, built: Group) -> GroupCo
     geom : Geometry
     group : str
         The group's name: the file is ``ansmc_<group>.c``, its information functions
-        ``<prefix><group>_...`` (the catalogue's names: :data:`ansmc.export.GROUPS`).
+        ``<prefix><group>_...`` (the catalogue's names: :func:`ansmc.export.catalogue`).
     real : {"double", "float"}
     built : Group
         The group's functions.

@@ -1,7 +1,11 @@
-"""Controllers of the 3-RRR robot: `smc` (eq. 7), `ansmc_pid` (method [20], eq. 29) and the
-proposed `ansmc_itsm` (eqs. 9, 18-20), as CasADi functions with one common signature.
+"""Controllers of the 3-RRR robot: a protocol (:class:`ControllerType`), a registry, and the
+control laws as CasADi functions with one common signature.
 
-See :func:`make_controller` and conventions §6.
+The paper's `smc` (eq. 7), `ansmc_pid` (method [20], eq. 29) and the proposed `ansmc_itsm`
+(eqs. 9, 18-20) are in :mod:`ansmc.controllers.library.paper`; every module of
+:mod:`ansmc.controllers.library` and every plugin (``--controller-file FILE.py``, entry-point
+group ``ansmc.controllers``) is registered the same way (:mod:`ansmc.controllers.registry`).
+:func:`make_controller` builds any of them. See conventions §6.
 
 >>> from ansmc.controllers import default_gains, make_controller, with_overrides
 >>> gains = with_overrides(default_gains("smc"), {"kappa": "1.2"})
@@ -12,42 +16,54 @@ SMCGains(c=(10.0, 10.0, 10.0), kappa=(1.2, 1.2, 1.2), H=(5.0, 5.0, 5.0))
 """
 
 from .gains import (
-    CONTROLLER_NAMES,
     AdaptParams,
     ITSMGains,
     PIDGains,
     RBFParams,
     SMCGains,
+    controller_of,
     default_gains,
     from_dict,
     gains_class,
     gains_from_toml,
+    positive_per_joint,
     with_overrides,
 )
-from .gains import GAINS_CLASSES
 from .laws import INPUT_NAMES, OUTPUT_NAMES, Controller, make_controller
+from .protocol import ControllerType, LyapunovTerms, Product, no_state, zero_state
 from .rbf import sigma_numpy, weight_rate
-from .sigma import NAME as _SIGMA, SigmaGains
-
-GAINS_CLASSES[_SIGMA] = SigmaGains      # the certified variant, outside the paper's CONTROLLER_NAMES
+from .registry import controllers, get, load_file, names, register, unregister
+from .sigma import SigmaGains
 
 __all__ = [
-    "CONTROLLER_NAMES",
     "INPUT_NAMES",
     "OUTPUT_NAMES",
     "AdaptParams",
     "Controller",
+    "ControllerType",
     "ITSMGains",
+    "LyapunovTerms",
     "PIDGains",
+    "Product",
     "RBFParams",
     "SMCGains",
     "SigmaGains",
+    "controller_of",
+    "controllers",
     "default_gains",
     "from_dict",
     "gains_class",
     "gains_from_toml",
+    "get",
+    "load_file",
     "make_controller",
+    "names",
+    "no_state",
+    "positive_per_joint",
+    "register",
     "sigma_numpy",
+    "unregister",
     "weight_rate",
     "with_overrides",
+    "zero_state",
 ]

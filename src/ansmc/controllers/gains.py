@@ -1,12 +1,14 @@
 """Controller gains: validated, immutable, Table II defaults.
 
-Every gain of the three controllers (conventions §6, paper Table II) lives in a frozen dataclass.
+Every gain of the paper's three controllers (conventions §6, paper Table II) lives in a frozen dataclass.
 Per-joint gains are tuples of 3 floats (the diagonals of the paper's diagonal matrices); a
 scalar given for a per-joint gain is broadcast to all three joints. Validation happens in
 ``__post_init__`` and raises :class:`ValueError` naming the field and the offending value.
 
-Gains can be built from a mapping (for instance a TOML table) with :func:`from_dict` or from a
-TOML file with :func:`gains_from_toml`; unknown keys are rejected with a close-match suggestion.
+Gains of any registered controller (:mod:`ansmc.controllers.registry`) can be built from a
+mapping (for instance a TOML table) with :func:`from_dict` or from a TOML file with
+:func:`gains_from_toml`; unknown keys are rejected with a close-match suggestion. A field whose
+default is itself a dataclass (``rbf``, ``adapt``) is a nested table.
 """
 
 from __future__ import annotations
@@ -15,16 +17,16 @@ import difflib
 import math
 import tomllib
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import MISSING, asdict, dataclass, field, fields, is_dataclass
 from os import PathLike
 from typing import Any, Callable, TypeAlias
 
+from .registry import controllers, get, names
+
 Triple: TypeAlias = tuple[float, float, float]
 
-#: The paper's three controllers, in the order of its tables.
-CONTROLLER_NAMES: tuple[str, str, str] = ("smc", "ansmc_pid", "ansmc_itsm")
-
 _N_JOINTS = 3
+_POSITIVE = "positive and finite"
 
 
 def _number(owner: str, name: str, value: Any) -> float:
@@ -75,11 +77,19 @@ def _positive(v: float) -> bool:
     return v > 0.0
 
 
+def positive_per_joint(obj: Any, *names: str) -> None:
+    """Validate and normalise per-joint gains ``names`` of the frozen dataclass ``obj``.
+
+    Each becomes a tuple of 3 positive finite floats (a scalar is broadcast to the three
+    joints); otherwise :class:`ValueError` names the class, the field and the value. For the
+    ``__post_init__`` of a controller's gains (:class:`ansmc.controllers.ControllerType`).
+    """
+    for name in names:
+        _set_vector(obj, name, _positive, _POSITIVE)
+
+
 def _any(v: float) -> bool:
     return True
-
-
-_POSITIVE = "positive and finite"
 
 
 @dataclass(frozen=True)
@@ -246,13 +256,9 @@ class ITSMGains:
         _check_nested(self)
 
 
-Gains: TypeAlias = SMCGains | PIDGains | ITSMGains
-
-GAINS_CLASSES: dict[str, type[SMCGains] | type[PIDGains] | type[ITSMGains]] = {
-    "smc": SMCGains,
-    "ansmc_pid": PIDGains,
-    "ansmc_itsm": ITSMGains,
-}
+#: The gains of a controller: an instance of its type's ``gains`` dataclass (these three
+#: for the paper's controllers).
+Gains: TypeAlias = Any
 
 _NESTED: dict[str, type[RBFParams] | type[AdaptParams]] = {"rbf": RBFParams, "adapt": AdaptParams}
 
@@ -273,27 +279,29 @@ def _suggest(word: str, choices: list[str]) -> str:
     return f"; did you mean {close[0]!r}?" if close else ""
 
 
-def gains_class(name: str) -> type[SMCGains] | type[PIDGains] | type[ITSMGains]:
+def gains_class(name: str) -> type:
     """Gains dataclass of controller ``name``.
 
     Raises
     ------
     ValueError
-        If ``name`` is not one of :data:`CONTROLLER_NAMES` (with a close-match suggestion).
+        If ``name`` is not a registered controller (with a close-match suggestion).
     """
-    if name not in GAINS_CLASSES:
-        raise ValueError(
-            f"unknown controller {name!r}; expected one of {CONTROLLER_NAMES}"
-            + _suggest(name, list(CONTROLLER_NAMES))
-        )
-    return GAINS_CLASSES[name]
+    return get(name).gains
+
+
+def _nested_class(f: Any) -> type | None:
+    """The dataclass of a nested table field (one whose default is a dataclass), else None."""
+    default = f.default_factory() if f.default_factory is not MISSING else f.default
+    return type(default) if is_dataclass(default) and not isinstance(default, type) else None
 
 
 def _build(cls: type, mapping: Mapping[str, Any], where: str) -> Any:
     """Instantiate dataclass ``cls`` from ``mapping``, recursing into nested parameter tables."""
     if not isinstance(mapping, Mapping):
         raise ValueError(f"{where} must be a table of gains, got {mapping!r}")
-    known = [f.name for f in fields(cls)]
+    by_name = {f.name: f for f in fields(cls)}
+    known = list(by_name)
     kwargs: dict[str, Any] = {}
     for key, value in mapping.items():
         if key not in known:
@@ -301,46 +309,51 @@ def _build(cls: type, mapping: Mapping[str, Any], where: str) -> Any:
                 f"unknown key {key!r} in {where}; known keys: {', '.join(known)}"
                 + _suggest(key, known)
             )
-        nested = _NESTED.get(key)
+        nested = _nested_class(by_name[key])
         kwargs[key] = _build(nested, value, f"{where}.{key}") if nested else value
     return cls(**kwargs)
 
 
 def default_gains(name: str) -> Gains:
-    """Table II gains of controller ``name``.
-
-    Parameters
-    ----------
-    name : str
-        One of :data:`CONTROLLER_NAMES`.
-
-    Returns
-    -------
-    SMCGains | PIDGains | ITSMGains
-        The default gains.
+    """Default gains of controller ``name`` (Table II for the paper's controllers).
 
     Raises
     ------
     ValueError
-        If ``name`` is not a known controller.
+        If ``name`` is not a registered controller.
     """
     return gains_class(name)()
 
 
+def controller_of(gains: Gains) -> str:
+    """The name of the registered controller whose gains class ``gains`` is an instance of.
+
+    Raises
+    ------
+    ValueError
+        No registered controller has this gains class.
+    """
+    for controller in controllers(unlisted=True):
+        if type(gains) is controller.gains:
+            return controller.name
+    raise ValueError(f"{type(gains).__name__} is the gains class of no registered controller")
+
+
 def from_dict(name: str, mapping: Mapping[str, Any]) -> Gains:
-    """Build the gains of controller ``name`` from a mapping; absent keys keep Table II values.
+    """Build the gains of controller ``name`` from a mapping; absent keys keep the defaults.
 
     Parameters
     ----------
     name : str
-        One of :data:`CONTROLLER_NAMES`.
+        A registered controller.
     mapping : Mapping
-        Gain fields of the matching dataclass; ``rbf`` and ``adapt`` are nested mappings
-        of :class:`RBFParams` and :class:`AdaptParams` fields.
+        Gain fields of its gains dataclass; a nested dataclass field (``rbf``, ``adapt``)
+        is a nested mapping of its fields.
 
     Returns
     -------
-    SMCGains | PIDGains | ITSMGains
+    object
+        An instance of the controller's gains class.
 
     Raises
     ------
@@ -372,19 +385,23 @@ def gains_from_toml(path: str | PathLike[str]) -> Gains:
 
     Returns
     -------
-    SMCGains | PIDGains | ITSMGains
+    object
+        An instance of the controller's gains class.
 
     Raises
     ------
     ValueError
-        Missing ``controller`` key, or any error of :func:`from_dict`.
+        Missing ``controller`` key, or any error of :func:`from_dict` (the message names the file).
     """
     with open(path, "rb") as fh:
         table = tomllib.load(fh)
     name = table.pop("controller", None)
     if not isinstance(name, str):
-        raise ValueError(f"{path}: missing string key 'controller' (one of {CONTROLLER_NAMES})")
-    return from_dict(name, table)
+        raise ValueError(f"{path}: missing string key 'controller' (one of {', '.join(names(unlisted=True))})")
+    try:
+        return from_dict(name, table)
+    except ValueError as err:
+        raise ValueError(f"{path}: {err}") from None
 
 
 def with_overrides(gains: Gains, overrides: Mapping[str, str]) -> Gains:
@@ -392,7 +409,8 @@ def with_overrides(gains: Gains, overrides: Mapping[str, str]) -> Gains:
 
     Parameters
     ----------
-    gains : SMCGains | PIDGains | ITSMGains
+    gains : object
+        Gains of a registered controller.
     overrides : Mapping[str, str]
         ``field -> value``; nested fields are dotted (``"rbf.Phi"``, ``"adapt.K0"``);
         per-joint values are one number (all joints) or three separated by commas.
@@ -402,7 +420,7 @@ def with_overrides(gains: Gains, overrides: Mapping[str, str]) -> Gains:
     ValueError
         An unknown field or a value that is not a number (naming it), or an invalid gain.
     """
-    name = next(n for n, cls in GAINS_CLASSES.items() if type(gains) is cls)
+    name = controller_of(gains)
     mapping = asdict(gains)
     for key, text in overrides.items():
         try:

@@ -1,7 +1,8 @@
-"""The three control laws as CasADi functions with one common signature (conventions §6).
+"""A registered controller as CasADi functions with one common signature (conventions §6).
 
-:func:`make_controller` builds, for `smc` (eq. 7), `ansmc_pid` (method [20], eq. 29) or
-`ansmc_itsm` (proposed, eqs. 9, 18-20), the continuous-time function
+:func:`make_controller` builds, for any registered controller type
+(:mod:`ansmc.controllers.registry`; the paper's `smc`, `ansmc_pid`, `ansmc_itsm` in
+:mod:`ansmc.controllers.library.paper`), the continuous-time function
 
     rate(xc, theta_d, dtheta_d, ddtheta_d, theta_a, dtheta_a, M_hat, C_hat) -> (tau, dxc, s, f_hat)
 
@@ -24,8 +25,9 @@ import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import adaptive, rbf, sigma, surfaces
-from .gains import Gains, ITSMGains, PIDGains, SMCGains, gains_class
+from .gains import Gains
+from .protocol import ControllerType
+from .registry import get
 
 _N = 3
 #: Inputs of every controller function, in order.
@@ -34,8 +36,6 @@ INPUT_NAMES: tuple[str, ...] = (
 )
 #: Outputs of every controller function, in order.
 OUTPUT_NAMES: tuple[str, ...] = ("tau", "dxc", "s", "f_hat")
-#: How a law sees the controller's model: ``a -> M_hat a`` or ``b -> C_hat b``, (3,) -> (3,).
-Product = Callable[[ca.SX], ca.SX]
 
 
 @dataclass(frozen=True, eq=False)
@@ -45,15 +45,15 @@ class Controller:
     Attributes
     ----------
     name : str
-        Controller name, one of ``CONTROLLER_NAMES``.
-    gains : SMCGains | PIDGains | ITSMGains
-        The gains the functions were built with.
+        Controller name, a registered one.
+    gains : object
+        The gains the functions were built with (an instance of ``kind.gains``).
     n_state : int
         Length of the controller state xc (0 for `smc`, 3 + 3L + 3 = 27 for the neural ones).
     layout : Mapping[str, slice]
-        Slices of xc: ``"integral"`` (3; ∫e dt for `ansmc_pid`, ∫|e|^n sgn(e) dt for
-        `ansmc_itsm`), ``"W"`` (3L; vec(Ŵ), column-major of the L×3 Ŵ, N m), ``"K"``
-        (3; K̂, N m). Empty for `smc`.
+        Slices of xc, from ``kind.layout``. The paper's: ``"integral"`` (3; ∫e dt for
+        `ansmc_pid`, ∫|e|^n sgn(e) dt for `ansmc_itsm`), ``"W"`` (3L; vec(Ŵ), column-major
+        of the L×3 Ŵ, N m), ``"K"`` (3; K̂, N m). Empty for `smc`.
     rate : casadi.Function
         ``(xc, theta_d, dtheta_d, ddtheta_d, theta_a, dtheta_a, M_hat, C_hat)`` ->
         ``(tau, dxc, s, f_hat)``. Joint vectors are (3, 1) in rad, rad/s, rad/s²; M_hat,
@@ -65,8 +65,10 @@ class Controller:
     law : callable
         The SX expressions behind ``rate``, with the model entering as products:
         ``law(xc, theta_d, dtheta_d, ddtheta_d, theta_a, dtheta_a, M_hat_times, C_hat_times)
-        -> (tau, dxc, s, f_hat)`` with ``M_hat_times(a) = M_hat a`` (:data:`Product`). A closed
+        -> (tau, dxc, s, f_hat)`` with ``M_hat_times(a) = M_hat a`` (:data:`~ansmc.controllers.protocol.Product`). A closed
         loop that forms ``C_hat b`` more cheaply than ``C_hat`` itself builds on this.
+    kind : ControllerType
+        The registered type the controller was built from (label, colour, Lyapunov terms...).
     """
 
     name: str
@@ -76,19 +78,20 @@ class Controller:
     rate: ca.Function
     step: ca.Function
     law: Callable[..., tuple[ca.SX, ca.SX, ca.SX, ca.SX]]
+    kind: ControllerType
 
     def initial_state(self) -> NDArray[np.float64]:
-        """Controller state at t = 0: integrals 0, Ŵ(0) = W0·eye(L, 3), K̂(0) = K0.
+        """Controller state at t = 0 (``kind.initial_state``; the paper's: integrals 0,
+        Ŵ(0) = W0·eye(L, 3), K̂(0) = K0).
 
         Returns
         -------
         numpy.ndarray, shape (n_state,)
         """
-        xc = np.zeros(self.n_state)
-        if self.n_state:
-            g = self.gains
-            xc[self.layout["W"]] = g.rbf.W0 * np.eye(g.rbf.n_nodes, _N).ravel(order="F")
-            xc[self.layout["K"]] = g.adapt.K0
+        xc = np.asarray(self.kind.initial_state(self.gains, self.layout), dtype=float).reshape(-1)
+        if xc.shape != (self.n_state,):
+            raise ValueError(f"controller {self.name!r}: initial_state has {xc.size} values, "
+                             f"the layout {self.n_state}")
         return xc
 
     def unpack(self, xc: ArrayLike) -> dict[str, NDArray[np.float64]]:
@@ -101,7 +104,9 @@ class Controller:
         Returns
         -------
         dict
-            ``"integral"`` (3,), ``"W"`` (L, 3) and ``"K"`` (3,); empty for `smc`.
+            One array per part of the layout; ``"W"`` (the weights, by convention the
+            column-major vec of an L×3 matrix) reshaped to (L, 3). Paper's: ``"integral"``
+            (3,), ``"W"`` (L, 3) and ``"K"`` (3,); empty for `smc`.
         """
         xc = np.asarray(xc, dtype=float).reshape(self.n_state)
         parts = {key: xc[sl] for key, sl in self.layout.items()}
@@ -110,66 +115,15 @@ class Controller:
         return parts
 
 
-def _layout(gains: Gains) -> dict[str, slice]:
-    """State slices of the controller with these gains (empty without a neural network)."""
-    if isinstance(gains, SMCGains):
-        return {}
-    n_w = gains.rbf.n_nodes * _N
-    return {"integral": slice(0, _N), "W": slice(_N, _N + n_w), "K": slice(_N + n_w, 2 * _N + n_w)}
-
-
-def _surface(gains: Gains, e: ca.SX, de: ca.SX, z: ca.SX) -> surfaces.Surface:
-    if isinstance(gains, ITSMGains):
-        return surfaces.itsm(e, de, z, gains)
-    if isinstance(gains, PIDGains):
-        return surfaces.pid(e, de, z, gains)
-    return surfaces.linear(e, de, gains)
-
-
-def _law(gains: Gains, layout: Mapping[str, slice], xc: ca.SX, theta_d: ca.SX, dtheta_d: ca.SX,
-         ddtheta_d: ca.SX, theta_a: ca.SX, dtheta_a: ca.SX, M_hat_times: Product,
-         C_hat_times: Product) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
-    """``(tau, dxc, s, f_hat)`` of the control law as SX, the model entering as products."""
-    e, de = theta_d - theta_a, dtheta_d - dtheta_a
-    integral = xc[layout["integral"]] if layout else ca.SX(0, 1)
-    surf = _surface(gains, e, de, integral)
-    s = de + surf.rho
-
-    if layout:  # neural controllers: f̂ = Ŵᵀσ, adaptive K̂ (eqs. 17-20)
-        W = ca.reshape(xc[layout["W"]], gains.rbf.n_nodes, _N)
-        K = xc[layout["K"]]
-        sig = rbf.sigma(ca.vertcat(e, de), gains.rbf)
-        f_hat = rbf.output(W, sig)
-        if isinstance(gains, sigma.SigmaGains):
-            W_dot, K_dot = sigma.update_rates(sig, s, W, K, gains)
-        else:
-            W_dot, K_dot = rbf.weight_rate(sig, s, gains.rbf), adaptive.gain_rate(s, gains.adapt)
-        dxc = ca.vertcat(surf.z_dot, ca.vec(W_dot), K_dot)
-        switching = K * ca.sign(s)
-    else:
-        f_hat = ca.SX.zeros(_N, 1)
-        dxc = ca.SX(0, 1)
-        switching = ca.DM(gains.kappa) * ca.sign(s)
-
-    tau = (
-        M_hat_times(ddtheta_d + surf.rho_dot)
-        + C_hat_times(dtheta_d + surf.rho)
-        + f_hat
-        + switching
-        + ca.DM(gains.H) * s
-    )
-    return tau, dxc, s, f_hat
-
-
 def make_controller(name: str, gains: Gains | None = None) -> Controller:
-    """Build controller ``name`` with ``gains`` (Table II defaults when None).
+    """Build registered controller ``name`` with ``gains`` (its defaults when None).
 
     Parameters
     ----------
     name : str
-        ``"smc"``, ``"ansmc_pid"`` or ``"ansmc_itsm"``.
-    gains : SMCGains | PIDGains | ITSMGains, optional
-        Gains of the matching class.
+        A registered controller (``"smc"``, ``"ansmc_pid"``, ``"ansmc_itsm"``...).
+    gains : object, optional
+        Gains of the controller's gains class.
 
     Returns
     -------
@@ -178,17 +132,19 @@ def make_controller(name: str, gains: Gains | None = None) -> Controller:
     Raises
     ------
     ValueError
-        Unknown ``name``, or ``gains`` of the wrong class for ``name``.
+        Unknown ``name``, ``gains`` of the wrong class for ``name``, or a layout whose
+        slices do not tile 0..n_state.
     """
-    cls = gains_class(name)
+    kind = get(name)
+    cls = kind.gains
     if gains is None:
         gains = cls()
     elif type(gains) is not cls:
         raise ValueError(f"controller {name!r} needs {cls.__name__}, got {type(gains).__name__}")
-    layout = _layout(gains)
-    n_state = sum(sl.stop - sl.start for sl in layout.values())
+    layout = dict(kind.layout(gains))
+    n_state = _check_layout(name, layout)
 
-    law = partial(_law, gains, layout)
+    law = partial(kind.law, gains, layout)
     xc = ca.SX.sym("xc", n_state, 1)
     theta_d, dtheta_d, ddtheta_d, theta_a, dtheta_a = (
         ca.SX.sym(key, _N) for key in INPUT_NAMES[1:6]
@@ -207,4 +163,16 @@ def make_controller(name: str, gains: Gains | None = None) -> Controller:
         [*INPUT_NAMES, "h"],
         ["tau", "xc_next", "s", "f_hat"],
     )
-    return Controller(name, gains, n_state, MappingProxyType(layout), rate, step, law)
+    return Controller(name, gains, n_state, MappingProxyType(layout), rate, step, law, kind)
+
+
+def _check_layout(name: str, layout: Mapping[str, slice]) -> int:
+    """The state length of ``layout``, whose slices must tile 0..n with unit step, in order."""
+    stop = 0
+    for part, sl in layout.items():
+        if not (isinstance(sl, slice) and sl.start == stop and sl.stop is not None and sl.stop > stop
+                and sl.step in (None, 1)):
+            raise ValueError(f"controller {name!r}: layout part {part!r} = {sl!r} must be the slice "
+                             f"{stop}:n that follows the previous part")
+        stop = sl.stop
+    return stop

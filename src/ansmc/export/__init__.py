@@ -1,16 +1,16 @@
 """What is generated for a robot, above the simulation and the analysis it exports.
 
-:data:`GROUPS` is the catalogue (``model``, one group per controller, ``closed_loop``,
-``lyapunov_monitor``): group name -> builder ``geom -> Group``. :func:`generate` writes
+:func:`catalogue` lists what is generated (``model``, one group per registered controller,
+``closed_loop``, ``lyapunov_monitor``): group name -> builder ``geom -> Group``. :func:`generate` writes
 ``generated/<name>/`` through the engine (:mod:`ansmc.codegen`), :func:`render` gives
 the same files in memory, :func:`load` compiles one group with :mod:`ansmc.runtime`.
 :func:`register_cli` adds ``ansmc codegen``.
 
 >>> import numpy as np
 >>> import ansmc
->>> from ansmc.export import GROUPS, load, render
+>>> from ansmc.export import catalogue, load, render
 >>> geom = ansmc.Geometry.table_i()
->>> list(GROUPS)[:4]
+>>> list(catalogue())[:4]
 ['model', 'smc', 'ansmc_pid', 'ansmc_itsm']
 >>> files = render(geom, groups=["model"])
 >>> sorted(name for name in files if name.startswith("double/"))
@@ -20,8 +20,8 @@ the same files in memory, :func:`load` compiles one group with :mod:`ansmc.runti
 (3, 3)
 """
 
-from .catalogue import GROUPS, build_group
+from .catalogue import build_group, catalogue
 from .cli import register_cli
 from .files import generate, group_code, load, render
 
-__all__ = ["GROUPS", "build_group", "generate", "group_code", "load", "register_cli", "render"]
+__all__ = ["build_group", "catalogue", "generate", "group_code", "load", "register_cli", "render"]

@@ -3,8 +3,9 @@
 A group is a name and a builder ``geom -> Group`` (:class:`ansmc.codegen.Group`); the
 engine (:mod:`ansmc.codegen`) turns each into C. The catalogue sits above the
 simulation and the analysis because it exports their functions (the closed loop, the
-Lyapunov monitor); nothing below it imports it. Adding a group is one entry in
-:data:`GROUPS`::
+Lyapunov monitor); nothing below it imports it. :func:`catalogue` lists the groups: the
+model, one per registered controller (:mod:`ansmc.controllers.registry`, plugins included),
+the closed loops and the Lyapunov monitor. Adding another group is one entry there::
 
     "closed_loop": _closed_loop,
 
@@ -20,23 +21,26 @@ from functools import partial
 from ansmc.analysis.certificate import certificate_function
 from ansmc.analysis.lyapunov import monitor_functions
 from ansmc.codegen import Group, model_group
-from ansmc.controllers import CONTROLLER_NAMES, make_controller
+from ansmc.controllers import make_controller, names
 from ansmc.geometry import Geometry
 from ansmc.sim.closed_loop import LOG, build_closed_loop
 from ansmc.sim.scenario import Scenario
 
-__all__ = ["GROUPS", "build_group"]
+__all__ = ["build_group", "catalogue"]
 
 
 def _controller(name: str, geom: Geometry) -> Group:
     # The control laws do not depend on the geometry: their model enters as M_hat, C_hat.
     del geom
     ctrl = make_controller(name)
-    notes = [f"Gains compiled in (the Table II defaults): `{ctrl.gains!r}`."]
+    source = "the Table II defaults" if ctrl.kind.in_paper else "its defaults"
+    notes = [f"Gains compiled in ({source}): `{ctrl.gains!r}`."]
     if ctrl.n_state:
         layout = ", ".join(f"`{key}` = xc[{sl.start}:{sl.stop}]" for key, sl in ctrl.layout.items())
-        notes.append(f"State layout: {layout} (W is the column-major vec of the {ctrl.gains.rbf.n_nodes}×3 "
-                     f"weight matrix). Initial state xc(0) = "
+        weights = ctrl.layout.get("W")
+        matrix = (f" (W is the column-major vec of the {(weights.stop - weights.start) // 3}×3 weight matrix)"
+                  if weights is not None else "")
+        notes.append(f"State layout: {layout}{matrix}. Initial state xc(0) = "
                      f"`{{{', '.join(f'{v:g}' for v in ctrl.initial_state())}}}`.")
     else:
         notes.append("No controller state: `xc` is empty (0×1); pass NULL.")
@@ -44,7 +48,7 @@ def _controller(name: str, geom: Geometry) -> Group:
 
 
 def _closed_loop(geom: Geometry) -> Group:
-    loops = {name: build_closed_loop(geom, Scenario(controller=name)) for name in CONTROLLER_NAMES}
+    loops = {name: build_closed_loop(geom, Scenario(controller=name)) for name in names()}
     notes = ("The paper's scenario (conventions §5) compiled in: reference circle of eq. (30) about the home "
              "pose, friction (eq. 31), controller model 0.9 M, 0.9 C, disturbance (eq. 32) from t = 8 s, "
              "ode5 with h = 1 ms, controller evaluated in every stage (continuous mode). Start from "
@@ -68,13 +72,15 @@ def _lyapunov_monitor(geom: Geometry) -> Group:
         "Table II's, compiled in.",))
 
 
-#: Group name -> builder. The generated files are ``ansmc_<group>.c`` and ``.h``.
-GROUPS: dict[str, Callable[[Geometry], Group]] = {
-    "model": model_group,
-    **{name: partial(_controller, name) for name in CONTROLLER_NAMES},
-    "closed_loop": _closed_loop,
-    "lyapunov_monitor": _lyapunov_monitor,
-}
+def catalogue() -> dict[str, Callable[[Geometry], Group]]:
+    """Group name -> builder, for the controllers registered now. The generated files are
+    ``ansmc_<group>.c`` and ``.h``."""
+    return {
+        "model": model_group,
+        **{name: partial(_controller, name) for name in names()},
+        "closed_loop": _closed_loop,
+        "lyapunov_monitor": _lyapunov_monitor,
+    }
 
 
 def build_group(geom: Geometry, group: str) -> Group:
@@ -83,8 +89,9 @@ def build_group(geom: Geometry, group: str) -> Group:
     Raises
     ------
     ValueError
-        ``group`` is not in :data:`GROUPS`.
+        ``group`` is not in the :func:`catalogue`.
     """
-    if group not in GROUPS:
-        raise ValueError(f"unknown group {group!r}; available: {', '.join(GROUPS)}")
-    return GROUPS[group](geom)
+    groups = catalogue()
+    if group not in groups:
+        raise ValueError(f"unknown group {group!r}; available: {', '.join(groups)}")
+    return groups[group](geom)

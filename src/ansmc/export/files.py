@@ -1,6 +1,6 @@
 """The catalogue's groups as C: in memory, on disk, or compiled and loaded.
 
-:func:`render` and :func:`generate` hand the groups of :data:`ansmc.export.GROUPS`
+:func:`render` and :func:`generate` hand the groups of :func:`ansmc.export.catalogue`
 to the engine (:func:`ansmc.codegen.render_files`, :func:`ansmc.codegen.write_files`);
 :func:`load` compiles one with :func:`ansmc.runtime.load_group`.
 """
@@ -15,13 +15,13 @@ from ansmc.codegen import Group, GroupCode, render_files, render_group, write_fi
 from ansmc.geometry import Geometry
 from ansmc.runtime import CFunction, load_group
 
-from .catalogue import GROUPS, build_group
+from .catalogue import build_group, catalogue
 
 __all__ = ["generate", "group_code", "load", "render"]
 
 
 def _built(geom: Geometry, groups: Iterable[str] | None) -> dict[str, Group]:
-    names = list(GROUPS) if groups is None else list(dict.fromkeys(groups))
+    names = list(catalogue()) if groups is None else list(dict.fromkeys(groups))
     return {name: build_group(geom, name) for name in names}
 
 
@@ -33,7 +33,7 @@ def render(geom: Geometry, real: str = "double", groups: Iterable[str] | None = 
     geom : Geometry
     real : {"double", "float"}
     groups : iterable of str, optional
-        Group names; default all of :data:`~ansmc.export.GROUPS`.
+        Group names; default the whole :func:`~ansmc.export.catalogue`.
 
     Returns
     -------
@@ -57,7 +57,7 @@ def generate(geom: Geometry, out_root: str | Path = "generated", real: str = "do
         Parent folder, default ``generated``.
     real : {"double", "float"}
     groups : iterable of str, optional
-        Default all groups of :data:`~ansmc.export.GROUPS`.
+        Default the whole :func:`~ansmc.export.catalogue`.
 
     Returns
     -------

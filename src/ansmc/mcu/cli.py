@@ -8,12 +8,13 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from ansmc.controllers import names
 from ansmc.geometry import Geometry
 from ansmc.mcu.files import firmware_dir
 from ansmc.mcu.report import report_markdown
 from ansmc.mcu.run import run
 from ansmc.mcu.sources import write_firmware_sources
-from ansmc.mcu.targets import CONTROLLERS, PRECISIONS, TARGETS, MissingToolError
+from ansmc.mcu.targets import PRECISIONS, TARGETS, MissingToolError
 from ansmc.readme import replace_section
 from ansmc.sim.fourier import read_trajectory
 
@@ -96,7 +97,8 @@ def register_cli(subparsers: argparse._SubParsersAction) -> argparse.ArgumentPar
     p.add_argument("--target", action="append", metavar="NAME",
                    help=f"target ({', '.join(TARGETS)}, a QEMU machine name, or 'all'); repeat or comma-separate "
                         "for several (default m4f)")
-    p.add_argument("--controller", action="append", choices=CONTROLLERS, help="controller (repeatable; default all)")
+    p.add_argument("--controller", action="append", choices=names(),
+                   help="controller (repeatable; default every registered one)")
     p.add_argument("--precision", action="append", choices=PRECISIONS, help="precision (repeatable; default both)")
     p.add_argument("--geometry", metavar="FILE", help="the robot: a geometry TOML file (default the paper's Table I)")
     p.add_argument("--robot", metavar="DIR", help="the robot: an `ansmc generate` output folder")

@@ -14,13 +14,14 @@ from typing import Any
 
 import numpy as np
 
+from ansmc.controllers import names
 from ansmc.export import generate
 from ansmc.geometry import Geometry
 from ansmc.mcu.build import image_size, make
 from ansmc.mcu.files import firmware_dir, work_folder
 from ansmc.mcu.logs import parse_log, parse_map, parse_stack
 from ansmc.mcu.sources import write_firmware_sources
-from ansmc.mcu.targets import (CONTROLLERS, FLOAT_TOLERANCE, OTHER_LIBM_TOLERANCE, PRECISIONS, TARGETS, Target,
+from ansmc.mcu.targets import (FLOAT_TOLERANCE, OTHER_LIBM_TOLERANCE, PRECISIONS, TARGETS, Target,
                                require_tools, resolve_targets, tool_version)
 from ansmc.sim.closed_loop import simulate
 from ansmc.sim.scenario import Scenario
@@ -277,7 +278,7 @@ def run(targets: Sequence[str | Target] | None = None, controllers: Sequence[str
         Target names or QEMU machines (:data:`~ansmc.mcu.targets.TARGETS`), ``"all"``;
         default the M4F.
     controllers, precisions : sequence of str, optional
-        Default all (:data:`CONTROLLERS`, :data:`PRECISIONS`).
+        Default all (every registered controller, :data:`PRECISIONS`).
     steps : int
         Samples per harness run, h = 1 ms (default 2000: 2 s of the scenario).
     fk_steps : int
@@ -314,9 +315,9 @@ def run(targets: Sequence[str | Target] | None = None, controllers: Sequence[str
     if steps < 1 or fk_steps < 1:
         raise ValueError(f"steps and fk_steps must be positive, got {steps}, {fk_steps}")
     chosen = resolve_targets(targets)
-    ctrls = list(CONTROLLERS if controllers is None else controllers)
+    ctrls = list(names() if controllers is None else controllers)
     reals = list(PRECISIONS if precisions is None else precisions)
-    for name, values, known in (("controller", ctrls, CONTROLLERS), ("precision", reals, PRECISIONS)):
+    for name, values, known in (("controller", ctrls, names()), ("precision", reals, PRECISIONS)):
         bad = [v for v in values if v not in known]
         if bad or not values:
             raise ValueError(f"unknown {name} {', '.join(bad) or '(none)'}: one of {', '.join(known)}")

@@ -20,11 +20,10 @@ import numpy as np
 from ansmc import kinematics
 from ansmc.codegen import Group, docs, render_group
 from ansmc.codegen.templates import banner, c_comment
-from ansmc.controllers import make_controller
+from ansmc.controllers import make_controller, names
 from ansmc.derive.casadi_model import model_functions
 from ansmc.geometry import Geometry
 from ansmc.mcu.files import firmware_dir
-from ansmc.mcu.targets import CONTROLLERS
 from ansmc.sim.closed_loop import build_closed_loop
 from ansmc.sim.scenario import Scenario
 from ansmc.sim.trajectory import Circle, joint_reference_expr
@@ -111,7 +110,7 @@ def _scenario_header(geom: Geometry, scenario: Any) -> str:
         f"/* Home pose (m, m, rad), the FK's cold start, and its active joint angles (rad). */\n"
         f"#define ANSMC_SCN_HOME {_c_list(geom.home)}\n#define ANSMC_SCN_THETA_HOME {_c_list(theta_home)}",
     ]
-    for name in CONTROLLERS:
+    for name in names():
         ctrl = make_controller(name)
         key = name.upper()
         xc0 = ctrl.initial_state()
@@ -140,6 +139,37 @@ def _robot_header(geom: Geometry) -> str:
     ])
 
 
+def _controllers_header(geom: Geometry) -> str:
+    """The control law ``ansmc_ctrl.c`` links, chosen by ``-DANSMC_CTRL_<NAME>``: one branch per
+    registered controller (:mod:`ansmc.controllers.registry`)."""
+    lines = [c_comment(banner(geom, "ansmc_controllers.h") + [
+                 "", "The control law of the loop, one per registered controller: the build defines",
+                 "ANSMC_CTRL_<NAME> (firmware/Makefile, from gen/controllers.mk). Include it after",
+                 "ansmc_robot.h (ANSMC_FN) and ansmc_scenario.h. Written by `ansmc mcu`."]),
+             "#ifndef ANSMC_CONTROLLERS_H\n#define ANSMC_CONTROLLERS_H\n"]
+    for k, name in enumerate(names()):
+        key = name.upper()
+        lines.append(f"#{'if' if k == 0 else 'elif'} defined(ANSMC_CTRL_{key})\n"
+                     f'#include "ansmc_{name}.h"\n'
+                     f"#define CTRL_LAW ANSMC_FN({name}_step)\n"
+                     f"#define CTRL_SZ_ARG ANSMC_FN({name}_step_SZ_ARG)\n"
+                     f"#define CTRL_SZ_RES ANSMC_FN({name}_step_SZ_RES)\n"
+                     f'#define CTRL_NAME "{name}"\n'
+                     f"#define CTRL_NXC ANSMC_SCN_{key}_NXC\n"
+                     f"#define CTRL_XC0 ANSMC_SCN_{key}_XC0")
+    lines.append(f'#else\n#error "define ANSMC_CTRL_<NAME> for one of: {" ".join(names())}"\n#endif\n'
+                 "\n#endif /* ANSMC_CONTROLLERS_H */\n")
+    return "\n".join(lines)
+
+
+def _controllers_make() -> str:
+    """``gen/controllers.mk``: the registered controllers the Makefile builds, and their objects."""
+    return ("# GENERATED FILE, DO NOT EDIT. Regenerate with `ansmc mcu --write-sources`.\n"
+            "# The registered controllers (ansmc.controllers.names()) and the generated C the loop links.\n"
+            f"CTRLS ?= {' '.join(names())}\n"
+            f"GEN_STEMS := ansmc_model {' '.join(f'ansmc_{name}' for name in names())}\n")
+
+
 def render_firmware_sources(geom: Geometry | None = None, trajectory: Any = None) -> dict[str, str]:
     """The files of ``firmware/gen/``, in memory.
 
@@ -155,7 +185,7 @@ def render_firmware_sources(geom: Geometry | None = None, trajectory: Any = None
     -------
     dict
         Path relative to ``firmware/gen/`` (``"float/ansmc_reference.c"``, ``"plant/ansmc_plant.h"``,
-        ``"ansmc_scenario.h"``, ``"ansmc_robot.h"``) -> text.
+        ``"ansmc_scenario.h"``, ``"ansmc_robot.h"``, ``"ansmc_controllers.h"``, ``"controllers.mk"``) -> text.
     """
 
     geom = Geometry.table_i() if geom is None else geom
@@ -170,6 +200,8 @@ def render_firmware_sources(geom: Geometry | None = None, trajectory: Any = None
         files[f"plant/{code.stem}.c"], files[f"plant/{code.stem}.h"] = code.source, code.header
     files["ansmc_scenario.h"] = _scenario_header(geom, scenario)
     files["ansmc_robot.h"] = _robot_header(geom)
+    files["ansmc_controllers.h"] = _controllers_header(geom)
+    files["controllers.mk"] = _controllers_make()
     return {rel: text.replace(*_REGENERATE, 1) for rel, text in files.items()}
 
 

@@ -17,14 +17,12 @@ from pathlib import Path
 from ansmc.errors import MissingToolError
 
 __all__ = [
-    "CONTROLLERS", "PRECISIONS", "LOOP_HZ", "FLOAT_TOLERANCE", "OTHER_LIBM_TOLERANCE", "NEWLIB_SOURCE", "Target", "TARGETS",
+    "PRECISIONS", "LOOP_HZ", "FLOAT_TOLERANCE", "OTHER_LIBM_TOLERANCE", "NEWLIB_SOURCE", "Target", "TARGETS",
     "DEFAULT_TARGET", "MissingToolError", "resolve_targets", "missing_tools", "missing_packages",
     "require_tools", "tool_version",
 ]
 
-#: Controllers and precisions the firmware is built for.
-CONTROLLERS: tuple[str, ...] = ("smc", "ansmc_pid", "ansmc_itsm")
-#: The precisions the firmware is built in.
+#: The precisions the firmware is built in (for every listed controller, ansmc.controllers.names()).
 PRECISIONS: tuple[str, ...] = ("float", "double")
 #: The control loop's rate, Hz.
 LOOP_HZ = 1000.0

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from ansmc import kinematics
-from ansmc.controllers import default_gains, gains_class
+from ansmc.controllers import default_gains, gains_class, get
 from ansmc.geometry import Geometry
 from ansmc.sim.integrators import TABLEAUS
 from ansmc.sim.plant import PlantOptions
@@ -61,7 +61,7 @@ class Scenario:
     integrator: str = "ode5"
 
     def __post_init__(self) -> None:
-        gains_class(self.controller)            # an unknown name raises, naming the known ones
+        get(self.controller)                    # ValueError naming the registered controllers
         if self.gains is None:
             object.__setattr__(self, "gains", default_gains(self.controller))
         elif type(self.gains) is not gains_class(self.controller):

@@ -21,7 +21,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from ansmc.controllers import CONTROLLER_NAMES
+from ansmc.controllers import get, names
 
 __all__ = ["RunParams", "Study", "PRESETS", "MODEL_ERROR_RANGE", "load_study", "preset"]
 
@@ -86,8 +86,7 @@ class RunParams:
     delay: int = 0
 
     def __post_init__(self) -> None:
-        if self.controller not in CONTROLLER_NAMES:
-            raise ValueError(f"unknown controller {self.controller!r}; available: {', '.join(CONTROLLER_NAMES)}")
+        get(self.controller)                    # ValueError naming the registered controllers
         for name in _REAL_FIELDS:
             value = getattr(self, name)
             if not _is_number(value):
@@ -143,6 +142,7 @@ class Study:
     Attributes
     ----------
     controllers : tuple of str
+        Registered controller names; default every one registered when the study is made.
     grid : dict
         Parameter -> levels; the first two are the heat maps' axes.
     random : dict
@@ -153,7 +153,7 @@ class Study:
     """
 
     name: str = "custom"
-    controllers: tuple[str, ...] = CONTROLLER_NAMES
+    controllers: tuple[str, ...] = field(default_factory=names)
     grid: dict[str, list[Any]] = field(default_factory=dict)
     random: dict[str, list[Any]] = field(default_factory=dict)
     fixed: dict[str, Any] = field(default_factory=dict)
@@ -162,8 +162,7 @@ class Study:
     def __post_init__(self) -> None:
         object.__setattr__(self, "controllers", tuple(self.controllers))
         for c in self.controllers:
-            if c not in CONTROLLER_NAMES:
-                raise ValueError(f"unknown controller {c!r}; available: {', '.join(CONTROLLER_NAMES)}")
+            get(c)
         if not self.controllers:
             raise ValueError("a study needs at least one controller")
         for part in ("grid", "random", "fixed"):
@@ -248,7 +247,7 @@ PRESETS: dict[str, Study] = {
 
 
 def preset(name: str) -> Study:
-    """The study preset ``name`` (one of :data:`PRESETS`).
+    """The study preset ``name`` (one of :data:`PRESETS`) over every controller listed now (plugins included).
 
     Raises
     ------
@@ -265,7 +264,7 @@ def preset(name: str) -> Study:
     """
     if name not in PRESETS:
         raise ValueError(f"unknown preset {name!r}; available: {', '.join(PRESETS)}")
-    return PRESETS[name]
+    return dataclasses.replace(PRESETS[name], controllers=names())
 
 
 def load_study(path: str | Path) -> Study:

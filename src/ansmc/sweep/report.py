@@ -102,7 +102,8 @@ def markdown(summary: dict[str, Any], figures: list[str], figure_dir: str = "",
         "`ansmc sweep --preset robustness --runs N --out DIR` writes `DIR/runs.parquet` (one row per run: "
         "parameters, RMS error and chattering per joint, max |e|, stable flag, divergence time, wall time), "
         "`summary.json`, `summary.md` and the heat maps; `--dask` or `--scheduler ADDRESS` runs the same "
-        "study on Dask distributed, `--study FILE.toml` any grid. The paper's nominal point is run 0–2; "
+        "study on Dask distributed, `--study FILE.toml` any grid. The paper's nominal point is the first run "
+        "of each controller; "
         "it equals `ansmc simulate --mode sampled` (same torques, errors to 1e-16 rad).",
         "",
         f"Study `{study['name']}`: {summary['runs']} runs of the 20 s paper scenario in the digital loop "

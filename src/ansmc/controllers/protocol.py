@@ -1,0 +1,161 @@
+"""What a controller is: one declarative object, :class:`ControllerType`.
+
+A controller type states once everything the rest of ansmc needs of a control law:
+
+* its identity: ``name`` (a C identifier: the generated files are ``ansmc_<name>.c``), a
+  ``label`` for tables and legends, the ``reference`` in the paper (``None``: not in the
+  paper, and every output marks it so) and a plot ``color``;
+* its ``gains``: a frozen dataclass whose defaults are the controller's gains, whose fields
+  are the controller's TOML table (:func:`ansmc.controllers.gains_from_toml`; a field whose
+  type is another dataclass is a nested table) and whose ``__post_init__`` validates,
+  raising :class:`ValueError` naming the field;
+* its state: ``layout(gains)``, the named slices of the controller state xc (contiguous
+  from 0; empty without a state), and ``initial_state(gains)``, xc(0);
+* its ``law`` in CasADi SX with the model entering as products::
+
+      law(gains, layout, xc, theta_d, dtheta_d, ddtheta_d, theta_a, dtheta_a,
+          M_hat_times, C_hat_times) -> (tau, dxc, s, f_hat)
+
+  with ``M_hat_times(a) = M_hat a`` and ``C_hat_times(b) = C_hat b`` (:data:`Product`),
+  each called exactly once, and tau = M_hat_times(a) + C_hat_times(b) + terms free of the
+  model (the closed loop merges the products with the plant's; it checks this). The
+  closed loop hands the law (e, 0) for (theta_d, theta_a) (e computed without the wrap at
+  ±π), so a law may use the angles only through e = theta_d − theta_a. Joint
+  vectors are (3, 1): rad, rad/s, rad/s²; tau and f_hat N m; s is the law's sliding (or
+  filtered error) variable, rad/s; f_hat its estimate of the lumped uncertainty (zeros
+  without one); dxc the state rate (n_state, 1). Only SX operations, so that the law
+  generates to C;
+* optionally its ``lyapunov`` terms (:class:`LyapunovTerms`), for the monitor of
+  :mod:`ansmc.analysis.lyapunov`.
+
+Register a type with :func:`ansmc.controllers.register`; everything above the controllers
+(simulation, Table III, figures, C export, firmware, sweeps) iterates the registry.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import casadi as ca
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["ControllerType", "Law", "LyapunovTerms", "Product", "no_state", "zero_state"]
+
+#: How a law sees the controller's model: ``a -> M_hat a`` or ``b -> C_hat b``, (3,) -> (3,).
+Product = Callable[[ca.SX], ca.SX]
+#: ``law(gains, layout, xc, theta_d, dtheta_d, ddtheta_d, theta_a, dtheta_a, M_hat_times,
+#: C_hat_times) -> (tau, dxc, s, f_hat)``, see the module docstring.
+Law = Callable[..., tuple[ca.SX, ca.SX, ca.SX, ca.SX]]
+
+_NAME = re.compile(r"[a-z][a-z0-9_]*")
+
+
+def no_state(gains: Any) -> dict[str, slice]:
+    """The layout of a controller without a state: no slices (xc is empty)."""
+    del gains
+    return {}
+
+
+def zero_state(gains: Any, layout: Mapping[str, slice]) -> NDArray[np.float64]:
+    """xc(0) = 0 for every slice of ``layout``."""
+    del gains
+    return np.zeros(max((sl.stop for sl in layout.values()), default=0))
+
+
+@dataclass(frozen=True)
+class LyapunovTerms:
+    """What the Lyapunov monitor needs of a sliding-mode law (paper eqs. 23-27).
+
+    The monitor takes V = ½ sᵀM̂s, plus ½ tr(W̃Φ⁻¹W̃ᵀ) + ½ K̃ᵀγ⁻¹K̃ for an ``adaptive`` law,
+    and splits V̇ into the terms of eq. (27) for a law of the form
+    τ = M̂(θ̈d + ρ̇) + Ĉ(θ̇d + ρ) + f̂ + diag(k) sgn(s) + H s.
+
+    Attributes
+    ----------
+    switching_gain : callable
+        ``(gains, layout, xc) -> k``, the per-joint gain of the switching term, (3, 1) SX
+        or DM, N m (κ for ``smc``, K̂ = xc["K"] for the neural laws).
+    damping : callable
+        ``gains -> H``, the per-joint linear reaching gain (3 floats), N m s/rad.
+    adaptive : bool
+        The state holds Ŵ (``"W"``, vec of the L×3 weights) and K̂ (``"K"``) adapted by
+        eqs. (19)-(20) with ``gains.rbf`` and ``gains.adapt``: V gets their terms.
+    """
+
+    switching_gain: Callable[[Any, Mapping[str, slice], ca.SX], ca.SX]
+    damping: Callable[[Any], tuple[float, ...]]
+    adaptive: bool = False
+
+
+@dataclass(frozen=True)
+class ControllerType:
+    """A control law and everything stated once about it (see the module docstring).
+
+    Attributes
+    ----------
+    name : str
+        Registry key and C name: lower case letters, digits and ``_``, starting with a letter.
+    label : str
+        Human name in tables and legends, e.g. ``"SMC"``.
+    reference : str or None
+        Where the paper defines it (``"eq. 7"``); None for a controller not in the paper.
+    color : str
+        Matplotlib colour of its curves.
+    gains : type
+        Frozen dataclass; ``gains()`` are the defaults.
+    law : Law
+    layout : callable
+        ``gains -> {part: slice}``; default :func:`no_state`.
+    initial_state : callable
+        ``(gains, layout) -> xc(0)``, (n_state,); default :func:`zero_state`.
+    lyapunov : LyapunovTerms or None
+        For the monitor; None: the monitor does not apply to this law.
+    description : str
+        What the law is, in a few words starting lower case: the generated C documents
+        ``<name>_rate`` as "<description>, continuous time: ..." (default: the label).
+    listed : bool
+        True: one of the controllers the commands run side by side (``reproduce``, ``codegen``,
+        ``mcu``, ``sweep``, ``report``). False: registered for use by name only
+        (``simulate --controller``, Python), e.g. a variant studied on a page of its own.
+    """
+
+    name: str
+    label: str
+    reference: str | None
+    color: str
+    gains: type
+    law: Law
+    layout: Callable[[Any], Mapping[str, slice]] = no_state
+    initial_state: Callable[[Any, Mapping[str, slice]], NDArray[np.float64]] = zero_state
+    lyapunov: LyapunovTerms | None = None
+    description: str = ""
+    listed: bool = True
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.name, str) or not _NAME.fullmatch(self.name):
+            raise ValueError(f"controller name {self.name!r}: use lower case letters, digits and _ "
+                             "(it names C files and symbols), starting with a letter")
+        if not (isinstance(self.gains, type) and dataclasses.is_dataclass(self.gains)):
+            raise ValueError(f"controller {self.name!r}: gains must be a dataclass type, got {self.gains!r}")
+        for key in ("label", "color"):
+            if not isinstance(getattr(self, key), str) or not getattr(self, key):
+                raise ValueError(f"controller {self.name!r}: {key} must be a non-empty string")
+        if self.reference is not None and not isinstance(self.reference, str):
+            raise ValueError(f"controller {self.name!r}: reference must be a string or None")
+        if not self.description:
+            object.__setattr__(self, "description", self.label)
+
+    @property
+    def in_paper(self) -> bool:
+        """Whether the paper defines this controller (it has a ``reference``)."""
+        return self.reference is not None
+
+    @property
+    def title(self) -> str:
+        """The label with its source: ``"SMC (eq. 7)"`` or ``"CTC (not in the paper)"``."""
+        return f"{self.label} ({self.reference if self.in_paper else 'not in the paper'})"
