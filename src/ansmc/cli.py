@@ -297,11 +297,13 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         check_sections(args.readme, ("robustness",))
     engine = "dask" if (args.dask or args.scheduler) else "local"
     interrupted = None
-    with output_folder(args.out, "sweep", {"geometry": args.geometry, "study": args.study}, _options(args)) as stage:
+    with output_folder(args.out, "sweep", {"geometry": args.geometry, "study": args.study,
+                                           "trajectory": args.trajectory}, _options(args)) as stage:
         _say(f"sweep {study.name}: {args.runs} runs on the {engine} engine ...")
         try:
             output = run_sweep(geom, study, args.runs, stage, engine=engine, workers=args.workers,
-                               scheduler=args.scheduler, progress=progress_bar(f"sweep {study.name}"))
+                               scheduler=args.scheduler, progress=progress_bar(f"sweep {study.name}"),
+                               trajectory=read_trajectory(args.trajectory) if args.trajectory else None)
         except SweepInterrupted as err:
             if err.output is None:
                 raise
@@ -496,6 +498,8 @@ def _parser() -> argparse.ArgumentParser:
                    help="output folder: runs.parquet (or .csv), summary.json, summary.md, heat maps")
     p.add_argument("--controllers", nargs="+", choices=names(unlisted=True), help="restrict the study's controllers")
     p.add_argument("--geometry", metavar="FILE", help="geometry TOML file (default: Table I)")
+    p.add_argument("--trajectory", metavar="FILE",
+                   help="the reference: a trajectory file (ansmc identify --design; default the paper's circle)")
     p.add_argument("--workers", type=_positive_int, default=None, help="processes (default: all cores)")
     p.add_argument("--dask", action="store_true", help="run on Dask distributed (a LocalCluster)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="run on the Dask scheduler at ADDRESS (implies --dask)")
@@ -509,6 +513,8 @@ def _parser() -> argparse.ArgumentParser:
                    help="output folder: map.json, one PNG per panel, certificate.json")
     p.add_argument("--small", action="store_true", help="the small grid of the tests, 3 s runs")
     p.add_argument("--geometry", metavar="FILE", help="geometry TOML file (default: Table I)")
+    p.add_argument("--trajectory", metavar="FILE",
+                   help="the reference: a trajectory file (ansmc identify --design; default the paper's circle)")
     p.add_argument("--workers", type=_positive_int, default=None, help="processes (default: all cores)")
     p.add_argument("--readme", metavar="FILE", action="append",
                    help="also replace the lyapunov-map and certificate sections in these pages (repeat it: "

@@ -40,7 +40,7 @@ def _batches(runs: Sequence[RunParams], workers: int, batch_size: int | None) ->
 
 def execute(geom: Geometry, runs: Sequence[RunParams], engine: str = "local", workers: int | None = None,
             scheduler: str | None = None, batch_size: int | None = None,
-            progress: Progress | None = None) -> list[dict[str, Any]]:
+            progress: Progress | None = None, trajectory: Any = None) -> list[dict[str, Any]]:
     """Run ``runs``; returns their rows sorted by run id.
 
     Parameters
@@ -53,6 +53,8 @@ def execute(geom: Geometry, runs: Sequence[RunParams], engine: str = "local", wo
         Address of a running Dask scheduler (implies ``engine="dask"``).
     batch_size : int, optional
         Runs per task (default: about 8 tasks per worker, at most 50 runs each).
+    trajectory : FourierTrajectory, optional
+        The reference of a trajectory file (:mod:`ansmc.sim.fourier`) instead of the paper's circle.
     """
     if engine not in ENGINES:
         raise ValueError(f"unknown engine {engine!r}; available: {', '.join(ENGINES)}")
@@ -60,7 +62,7 @@ def execute(geom: Geometry, runs: Sequence[RunParams], engine: str = "local", wo
         engine = "dask"
     workers = workers or os.cpu_count() or 1
     # Compile in this process first: the workers then only load the cached libraries.
-    libraries = {c: library_for(geom, c) for c in sorted({r.controller for r in runs})}
+    libraries = {c: library_for(geom, c, trajectory) for c in sorted({r.controller for r in runs})}
     batches = _batches(runs, workers, batch_size)
     rows: list[dict[str, Any]] = []
 

@@ -25,6 +25,7 @@ exceeds :data:`E_FINAL`.
 from __future__ import annotations
 
 import ctypes
+import hashlib
 import math
 import os
 import time
@@ -136,9 +137,11 @@ int {prefix}sweep_run(const double* x0, const double* p, int n, int ratio, int d
 MAX_DELAY = 63
 
 
-def paper_scenario(controller: str) -> Scenario:
-    """The scenario a sweep varies: the paper's, in the sampled mode."""
-    return Scenario(controller=controller, mode="sampled")
+def paper_scenario(controller: str, trajectory: Any = None) -> Scenario:
+    """The scenario a sweep varies: the paper's, in the sampled mode (with ``trajectory``, a
+    trajectory file's reference instead of the circle: :mod:`ansmc.sim.fourier`)."""
+    extra = {} if trajectory is None else {"trajectory": trajectory}
+    return Scenario(controller=controller, mode="sampled", **extra)
 
 
 @dataclass(frozen=True)
@@ -152,15 +155,18 @@ class LoopLibrary:
     x0: tuple[float, ...]
     h: float
     n_steps: int
+    trajectory: Any = None
 
 
-def _build(geom: Geometry, controller: str) -> tuple[LoopLibrary, ctypes.CDLL]:
-    scenario = paper_scenario(controller)
+def _build(geom: Geometry, controller: str, trajectory: Any = None) -> tuple[LoopLibrary, ctypes.CDLL]:
+    scenario = paper_scenario(controller, trajectory)
     loop = build_closed_loop(geom, scenario, parametric=True)
     # tracking_error takes the pose X: render_group adds the pose_margins its check calls.
     fns = {"sweep_control": loop.control, "sweep_plant_step": loop.plant_step,
            "sweep_tracking_error": loop.tracking_error}
-    code = render_group(geom, f"sweep_{controller}", "double", Group(fns))
+    name = f"sweep_{controller}" if trajectory is None else \
+        f"sweep_{controller}_{hashlib.sha256(repr(trajectory).encode()).hexdigest()[:8]}"
+    code = render_group(geom, name, "double", Group(fns))
     sym = {fn.name: fn.symbol for fn in code.functions}
     prefix = sym["sweep_control"][:-len("sweep_control")]
     n_xc = loop.controller.n_state
@@ -172,14 +178,15 @@ def _build(geom: Geometry, controller: str) -> tuple[LoopLibrary, ctypes.CDLL]:
                            sz_res=max(fn.work.sz_res for fn in code.functions))
     lib = compile_group(code, {"driver.c": driver}, "sweep")
     info = LoopLibrary(geom, controller, lib._name, f"{prefix}sweep_run", tuple(loop.x0.tolist()),
-                       scenario.h, scenario.n_steps)
+                       scenario.h, scenario.n_steps, trajectory)
     return info, lib
 
 
 @lru_cache(maxsize=None)
-def library_for(geom: Geometry, controller: str) -> LoopLibrary:
-    """Compile (or reuse from the cache) the sweep loop of ``controller``; once per process."""
-    info, lib = _build(geom, controller)
+def library_for(geom: Geometry, controller: str, trajectory: Any = None) -> LoopLibrary:
+    """Compile (or reuse from the cache) the sweep loop of ``controller``; once per process.
+    ``trajectory``: the reference of a trajectory file instead of the paper's circle."""
+    info, lib = _build(geom, controller, trajectory)
     _LOADED[info] = SweepLoop(info, lib)
     return info
 
@@ -192,7 +199,7 @@ class SweepLoop:
 
     def __init__(self, info: LoopLibrary, lib: ctypes.CDLL | None = None) -> None:
         if lib is None:
-            lib = ctypes.CDLL(info.path) if os.path.exists(info.path) else _build(info.geom, info.controller)[1]
+            lib = ctypes.CDLL(info.path) if os.path.exists(info.path) else _build(info.geom, info.controller, info.trajectory)[1]
         self.info = info
         self._run = getattr(lib, info.symbol)
         self._run.restype = ctypes.c_int

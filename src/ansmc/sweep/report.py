@@ -30,9 +30,10 @@ class SweepOutput:
 
 def run_sweep(geom: Geometry, study: Study, n_runs: int, out: Path, engine: str = "local",
               workers: int | None = None, scheduler: str | None = None,
-              progress: Callable[[float], None] | None = None) -> SweepOutput:
+              progress: Callable[[float], None] | None = None, trajectory: Any = None) -> SweepOutput:
     """Run ``n_runs`` of ``study`` and write ``out/runs.parquet`` (or .csv), ``summary.json``,
-    ``summary.md`` and the heat maps (when the study has two grid axes).
+    ``summary.md`` and the heat maps (when the study has two grid axes). ``trajectory``: the
+    reference of a trajectory file instead of the paper's circle (:mod:`ansmc.sim.fourier`).
 
     Raises
     ------
@@ -44,7 +45,8 @@ def run_sweep(geom: Geometry, study: Study, n_runs: int, out: Path, engine: str 
     runs = study.runs(n_runs)
     start = time.perf_counter()
     try:
-        rows = execute(geom, runs, engine=engine, workers=workers, scheduler=scheduler, progress=progress)
+        rows = execute(geom, runs, engine=engine, workers=workers, scheduler=scheduler, progress=progress,
+                       trajectory=trajectory)
     except SweepInterrupted as err:
         if err.rows:
             try:
