@@ -9,7 +9,10 @@ study and the Lyapunov monitor.
 * :mod:`~ansmc.analysis.study`: :class:`Case`, :func:`run_cases` and
   :func:`reproduction_report` (both modes, friction on and off, the sensitivities);
 * :mod:`~ansmc.analysis.lyapunov`: :func:`lyapunov_monitor` (V and V̇ along a run, eqs. 23-28,
-  conventions §8), :func:`lyapunov_markdown`, :func:`write_lyapunov`.
+  conventions §8), :func:`lyapunov_markdown`, :func:`write_lyapunov`;
+* :mod:`~ansmc.analysis.certificate`: :func:`check_certificate`, a controller's Lyapunov claim
+  (:class:`Claim`, :func:`claim_of`) checked along a run with the run's own bounds,
+  :func:`certificate_markdown`, and :func:`certificate_function` for firmware.
 
 The names load their module on first use (matplotlib only when a figure is drawn).
 
@@ -36,4 +39,6 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
     "LyapunovReport": "lyapunov", "Violation": "lyapunov", "fit_network": "lyapunov",
     "lyapunov_markdown": "lyapunov", "lyapunov_monitor": "lyapunov", "write_lyapunov": "lyapunov_figures",
     "lyapunov_figure": "lyapunov_figures",
+    "Claim": "certificate", "CertificateReport": "certificate", "check_certificate": "certificate",
+    "claim_of": "certificate", "certificate_markdown": "certificate", "certificate_function": "certificate",
 })

@@ -5,7 +5,9 @@
   (sampling, quantisation, noise, saturation, delay) and the stability criterion;
 * :mod:`ansmc.sweep.execute`: local processes or Dask distributed;
 * :mod:`ansmc.sweep.table`: the tidy table and ``summary.json``;
-* :mod:`ansmc.sweep.figures`: heat maps; :mod:`ansmc.sweep.report`: all of it in one call.
+* :mod:`ansmc.sweep.figures`: heat maps; :mod:`ansmc.sweep.report`: all of it in one call;
+* :mod:`ansmc.sweep.certificate`: the Lyapunov map, V̇ ≤ tol, E and chattering over the design
+  parameters (:data:`MAP_PANELS`, :func:`run_map`, :func:`map_markdown`).
 """
 
 from __future__ import annotations
@@ -17,7 +19,8 @@ from typing import Any
 # table and the figures (matplotlib, pyarrow) cost most of a second to import.
 _HOME = {"CRITERION": "loop", "PRESETS": "params", "RunParams": "params", "Study": "params",
          "load_study": "params", "preset": "params", "SweepOutput": "report", "markdown": "report",
-         "run_sweep": "report"}
+         "run_sweep": "report", "DesignPoint": "certificate", "Panel": "certificate", "MAP_PANELS": "certificate",
+         "run_map": "certificate", "map_markdown": "certificate"}
 
 __all__ = sorted(_HOME)
 

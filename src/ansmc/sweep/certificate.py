@@ -139,9 +139,11 @@ class Panel:
         return {k: self.fixed.get(k, getattr(DesignPoint(), k)) for k in DESIGN_KEYS if k not in (self.x, self.y)}
 
     def point(self, mode: str, x: float, y: float, duration: float = 20.0) -> DesignPoint:
+        """The run of this panel at ``x``, ``y`` in ``mode``."""
         return DesignPoint(mode=mode, duration=duration, **{**self.fixed, self.x: x, self.y: y})
 
     def points(self, mode: str, duration: float = 20.0) -> list[DesignPoint]:
+        """Every run of this panel in ``mode``, y-major."""
         return [self.point(mode, x, y, duration) for y in self.y_levels for x in self.x_levels]
 
 
