@@ -33,7 +33,7 @@ from .laws import INPUT_NAMES, OUTPUT_NAMES, Controller, make_controller
 from .protocol import ControllerType, LyapunovTerms, Product, no_state, zero_state
 from .rbf import sigma_numpy, weight_rate
 from .registry import controllers, get, load_file, names, register, unregister
-from .sigma import SigmaGains
+from .library.certified import SigmaGains
 
 __all__ = [
     "INPUT_NAMES",
