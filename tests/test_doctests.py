@@ -58,6 +58,10 @@ def test_the_api_has_examples() -> None:
 
 #: The functions and classes a user starts from: each must show an example.
 ENTRY_POINTS = [
-    "ansmc.Geometry",
-    "ansmc.Robot",
+    "ansmc.Geometry", "ansmc.Geometry.from_toml", "ansmc.Robot", "ansmc.Robot.mass_matrix",
+    "ansmc.Robot.forward_dynamics", "ansmc.kinematics.ik", "ansmc.kinematics.fk", "ansmc.kinematics.check_pose",
+    "ansmc.derive.model_functions", "ansmc.derive.SymPyModel", "ansmc.controllers.make_controller",
+    "ansmc.controllers.default_gains", "ansmc.controllers.gains_from_toml", "ansmc.sim.Scenario",
+    "ansmc.sim.simulate", "ansmc.analysis.rms_errors", "ansmc.verify.skew_check", "ansmc.export.render",
+    "ansmc.export.load", "ansmc.runtime.CModel", "ansmc.interop.linearize_plant", "ansmc.interop.mjcf_xml",
 ]

@@ -424,6 +424,17 @@ class CModel:
     ----------
     functions : dict[str, CFunction]
         All functions of the ``model`` group (ik, mass_matrix, fk...).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc.runtime import CModel
+    >>> geom = ansmc.Geometry.table_i()
+    >>> CModel(geom).mass_matrix(np.array(geom.home)).round(4)
+    array([[ 0.0553, -0.0045, -0.0045],
+           [-0.0045,  0.0553, -0.0045],
+           [-0.0045, -0.0045,  0.0553]])
     """
 
     def __init__(self, geom: Geometry, real: str = "double") -> None:

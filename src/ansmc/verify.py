@@ -95,6 +95,14 @@ def skew_check(geom: Geometry, n_states: int = 1000, seed: int = 0,
 
     Evaluated by CasADi alone (no BLAS), so the figure is reproducible to the bit.
     ``states`` passes the ``(X, V)`` of :func:`random_states` when already drawn.
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.verify import skew_check
+    >>> check = skew_check(ansmc.Geometry.table_i(), n_states=50)
+    >>> check.passed, check.value < 1e-12
+    (True, True)
     """
     X, V = random_states(geom, n_states, seed)[:2] if states is None else states
     K = skew_residual_function(geom).map(n_states)(X.T, V.T).full().reshape(3, n_states, 3)

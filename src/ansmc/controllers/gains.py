@@ -321,6 +321,12 @@ def default_gains(name: str) -> Gains:
     ------
     ValueError
         If ``name`` is not a registered controller.
+
+    Examples
+    --------
+    >>> from ansmc.controllers import default_gains
+    >>> default_gains("smc")
+    SMCGains(c=(10.0, 10.0, 10.0), kappa=(0.9, 0.9, 0.9), H=(5.0, 5.0, 5.0))
     """
     return gains_class(name)()
 
@@ -392,6 +398,14 @@ def gains_from_toml(path: str | PathLike[str]) -> Gains:
     ------
     ValueError
         Missing ``controller`` key, or any error of :func:`from_dict` (the message names the file).
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from ansmc.controllers import gains_from_toml
+    >>> _ = Path("gains.toml").write_text('controller = "smc"\\nkappa = 1.5\\n')
+    >>> gains_from_toml("gains.toml")
+    SMCGains(c=(10.0, 10.0, 10.0), kappa=(1.5, 1.5, 1.5), H=(5.0, 5.0, 5.0))
     """
     with open(path, "rb") as fh:
         table = tomllib.load(fh)

@@ -134,6 +134,13 @@ def make_controller(name: str, gains: Gains | None = None) -> Controller:
     ValueError
         Unknown ``name``, ``gains`` of the wrong class for ``name``, or a layout whose
         slices do not tile 0..n_state.
+
+    Examples
+    --------
+    >>> from ansmc.controllers import make_controller
+    >>> controller = make_controller("ansmc_itsm")
+    >>> controller.n_state, dict(controller.layout)
+    (27, {'integral': slice(0, 3, None), 'W': slice(3, 24, None), 'K': slice(24, 27, None)})
     """
     kind = get(name)
     cls = kind.gains

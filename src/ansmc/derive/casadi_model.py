@@ -203,6 +203,20 @@ def model_functions(geom: Geometry, terms: ModelTerms | None = None) -> dict[str
     ``forward_dynamics(X, dtheta_a, tau) -> ddtheta_a``;
     ``inverse_dynamics(X, dtheta_a, ddtheta_a) -> tau``;
     ``kinetic_energy(X, dtheta_a) -> T``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc.derive import model_functions
+    >>> geom = ansmc.Geometry.table_i()
+    >>> f = model_functions(geom)
+    >>> sorted(f)
+    ['coriolis_matrix', 'forward_dynamics', 'ik', 'inverse_dynamics', 'kinetic_energy', 'mass_and_coriolis', 'mass_matrix', 'velocity_map']
+    >>> f["mass_matrix"](np.array(geom.home)).full().round(4)
+    array([[ 0.0553, -0.0045, -0.0045],
+           [-0.0045,  0.0553, -0.0045],
+           [-0.0045, -0.0045,  0.0553]])
     """
     m = model_terms(geom) if terms is None else terms
     tau = ca.SX.sym("tau", 3)

@@ -33,6 +33,19 @@ class SymPyModel:
 
     Configuration arguments are the platform pose ``X`` (3,); full
     coordinates ``q`` (9,) follow from the closed-form IK.
+
+    Examples
+    --------
+    The SymPy derivation against the CasADi model (a second, independent derivation):
+
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc.derive import SymPyModel, model_functions
+    >>> geom = ansmc.Geometry.table_i()
+    >>> X = np.array(geom.home)
+    >>> M_sympy = SymPyModel(geom).mass_matrix(X)
+    >>> bool(np.allclose(M_sympy, model_functions(geom)["mass_matrix"](X).full(), rtol=1e-12, atol=0))
+    True
     """
 
     def __init__(self, geom: Geometry, model: SymbolicModel | None = None) -> None:

@@ -40,6 +40,14 @@ def render(geom: Geometry, real: str = "double", groups: Iterable[str] | None = 
     dict
         Path relative to ``generated/<name>/`` (``"double/ansmc_model.c"``, ``"README.md"``…)
         -> file text.
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.export import render
+    >>> files = render(ansmc.Geometry.table_i(), groups=["model"])
+    >>> sorted(files)
+    ['.gitignore', 'CMakeLists.txt', 'Makefile', 'README.md', 'double/ansmc_model.c', 'double/ansmc_model.h', 'example.c']
     """
     return render_files(geom, real, _built(geom, groups))
 
@@ -81,5 +89,15 @@ def load(geom: Geometry, group: str, real: str = "double") -> dict[str, CFunctio
     dict
         CasADi function name -> :class:`~ansmc.runtime.CFunction`
         (:func:`ansmc.runtime.load_group`).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc.export import load
+    >>> geom = ansmc.Geometry.table_i()
+    >>> model = load(geom, "model")
+    >>> model["mass_matrix"](np.array(geom.home)).shape
+    (3, 3)
     """
     return load_group(geom, group, real, build_group(geom, group))

@@ -262,6 +262,15 @@ def linearize_plant(geom: Geometry, X: np.ndarray, dtheta_a: np.ndarray, tau: np
     -------
     control.StateSpace
         A (6, 6), B (6, 3), C (9, 6), D (9, 3) with the plant's signal names.
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.interop import linearize_plant
+    >>> geom = ansmc.Geometry.table_i()
+    >>> lin = linearize_plant(geom, geom.home, [0.1, -0.1, 0.0], [0.0, 0.0, 0.0])
+    >>> lin.A.shape, lin.B.shape
+    ((6, 6), (6, 3))
     """
     plant = plant_system(geom, options)
     x0 = np.concatenate([np.asarray(X, dtype=float), np.asarray(dtheta_a, dtype=float)])

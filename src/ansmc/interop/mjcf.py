@@ -136,6 +136,13 @@ def mjcf_xml(geom: Geometry, settings: MujocoSettings = MujocoSettings()) -> str
         ``vertex<i>``; equalities ``loop<i>``; motors ``m<i>``; keyframe ``home``.
         Inertias about x and y equal the one about z (a valid inertia that does not
         enter planar motion).
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.interop import mjcf_xml
+    >>> mjcf_xml(ansmc.Geometry.table_i()).splitlines()[0]
+    '<mujoco model="table_i">'
     """
     act, pas, plat = geom.active_link, geom.passive_link, geom.platform
     offsets = geom.vertex_offsets()

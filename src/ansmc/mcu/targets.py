@@ -168,6 +168,12 @@ def missing_tools(targets: Sequence[Target] | None = None) -> list[str]:
     -------
     list of str
         Empty when everything is installed.
+
+    Examples
+    --------
+    >>> from ansmc.mcu import TARGETS, missing_tools
+    >>> isinstance(missing_tools([TARGETS["m4f"]]), list)     # empty when everything is installed
+    True
     """
     wanted = resolve_targets(None) if targets is None else list(targets)
     missing: list[str] = []

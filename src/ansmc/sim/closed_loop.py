@@ -321,6 +321,18 @@ def simulate(geom: Geometry, scenario: Scenario, progress: Progress | None = Non
         If the reference leaves the workspace or nears a singularity.
     FloatingPointError
         If the state stops being finite (the closed loop diverged).
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.analysis import rms_errors
+    >>> from ansmc.sim import Scenario, simulate
+    >>> geom = ansmc.Geometry.table_i()
+    >>> result = simulate(geom, Scenario(controller="ansmc_itsm", duration=2.0))
+    >>> float(result.t[-1]), result.e.shape
+    (2.0, (2001, 3))
+    >>> [f"{E:.2e}" for E in rms_errors(result.t, result.e, window=(1.0, 2.0))]
+    ['8.28e-06', '6.68e-06', '6.89e-06']
     """
     if isinstance(backend, str) and backend not in BACKENDS:
         raise ValueError(f"unknown backend {backend!r}; available: {', '.join(BACKENDS)}")

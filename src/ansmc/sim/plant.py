@@ -42,6 +42,12 @@ class PlantOptions:
         Multiplies its amplitudes.
     disturbance_onset : float
         s; the disturbance acts for ``t >= onset`` (paper: 8 s).
+
+    Examples
+    --------
+    >>> from ansmc.sim import PlantOptions
+    >>> PlantOptions()
+    PlantOptions(model_error=0.1, friction=True, friction_scale=1.0, viscous=(2.0, 2.0, 2.0), coulomb=(0.01, 0.01, 0.01), disturbance=True, disturbance_scale=1.0, disturbance_onset=8.0)
     """
 
     model_error: float = 0.1

@@ -49,6 +49,17 @@ class Scenario:
         Fixed step, s.
     mode : {"continuous", "sampled"}
     integrator : {"ode5", "rk4"}
+
+    Examples
+    --------
+    >>> import dataclasses
+    >>> from ansmc.sim import Scenario
+    >>> paper = Scenario()
+    >>> paper.controller, paper.mode, paper.integrator, paper.h, paper.n_steps
+    ('ansmc_itsm', 'continuous', 'ode5', 0.001, 20000)
+    >>> no_friction = dataclasses.replace(paper, plant=dataclasses.replace(paper.plant, friction=False))
+    >>> no_friction.plant.friction, paper.plant.friction
+    (False, True)
     """
 
     controller: str = "ansmc_itsm"
