@@ -12,6 +12,8 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "src"))
 sys.path.insert(0, str(HERE / "_ext"))
 
+from docutils.nodes import make_id  # noqa: E402
+
 import ansmc  # noqa: E402  (after the path, so that the tree being documented is imported)
 
 project = "ansmc"
@@ -70,11 +72,20 @@ html_static_path: list[str] = []
 # Docstrings are written for help() as much as for this site: |x| there is an absolute value
 # or a norm, which reStructuredText would read as a substitution reference. Escape the bars in
 # running text (not in inline literals and roles, doctest blocks or literal blocks), so that the
-# text shows as written.
+# text shows as written; and make each "conventions §N" a link to that section of the page.
 _LITERAL = re.compile(r"(``.*?``|:\w+:`[^`]*`|`[^`]*`)")
+_CITATION = re.compile(r"conventions §(\d+)")
+_SECTIONS = {int(n): make_id(title) for n, title in
+             re.findall(r"^## (\d+)\. (.+)$", (HERE / "conventions.md").read_text(encoding="utf-8"), re.M)}
 
 
-def _escape_bars(app, what, name, obj, options, lines: list[str]) -> None:
+def _running_text(part: str) -> str:
+    part = part.replace("|", r"\|")
+    return _CITATION.sub(lambda m: (f"`conventions §{m.group(1)} <../conventions.html#{_SECTIONS[int(m.group(1))]}>`__"
+                                    if int(m.group(1)) in _SECTIONS else m.group(0)), part)
+
+
+def _docstring_text(app, what, name, obj, options, lines: list[str]) -> None:
     literal_indent = None  # indentation of the paragraph that opened a literal block (::)
     in_doctest = False
     for i, line in enumerate(lines):
@@ -82,9 +93,9 @@ def _escape_bars(app, what, name, obj, options, lines: list[str]) -> None:
         if literal_indent is not None and stripped and indent <= literal_indent:
             literal_indent = None
         in_doctest = stripped.startswith(">>>") or (in_doctest and bool(stripped))
-        if "|" in line and literal_indent is None and not in_doctest:
+        if ("|" in line or "§" in line) and literal_indent is None and not in_doctest:
             parts = _LITERAL.split(line)
-            lines[i] = "".join(p if k % 2 else p.replace("|", r"\|") for k, p in enumerate(parts))
+            lines[i] = "".join(p if k % 2 else _running_text(p) for k, p in enumerate(parts))
         if stripped.endswith("::") and literal_indent is None:
             literal_indent = indent
 
@@ -103,5 +114,5 @@ def _title_generated(app, docname: str, source: list[str]) -> None:
 
 
 def setup(app) -> None:
-    app.connect("autodoc-process-docstring", _escape_bars, priority=100)
+    app.connect("autodoc-process-docstring", _docstring_text, priority=100)
     app.connect("source-read", _title_generated)
