@@ -147,3 +147,19 @@ def test_cli_identifies_from_a_log_file_and_writes_the_robot_file(tmp_path, tabl
     bad = tmp_path / "bad.csv"
     bad.write_text("t,theta_a1\n0,0\n")
     assert cli.main(["identify", str(bad), "--out", str(tmp_path / "id2")]) != 0
+
+
+def test_mujoco_plant_takes_the_controllers_model_from_another_robot_file(table_i) -> None:
+    from ansmc.interop.model_comparison import scaled_masses
+    from ansmc.interop.mujoco_plant import simulate_mujoco
+    from ansmc.sim.scenario import Scenario
+
+    scenario = Scenario(controller="smc", mode="sampled", duration=0.3)
+    same = simulate_mujoco(table_i, scenario)
+    heavier = simulate_mujoco(table_i, scenario, model_geom=scaled_masses(table_i, 1.2))
+    # the plant is the same robot; the law's model M_hat grows by 20 %, so the torques differ from the first sample
+    assert np.array_equal(same.signals["theta_a"][0], heavier.signals["theta_a"][0])
+    assert not np.allclose(same.signals["tau"][1:], heavier.signals["tau"][1:], rtol=1e-3)
+    other = Geometry.from_toml(ROOT / "examples" / "geometries" / "asymmetric.toml")
+    with pytest.raises(ValueError, match="other kinematics"):
+        simulate_mujoco(table_i, scenario, model_geom=other)

@@ -183,8 +183,13 @@ def _external_torque(options: PlantOptions) -> ca.Function:
     return ca.Function("external_torque", [t, v], [friction_expr(options, v) + disturbance_expr(options, t)])
 
 
+def _kinematics(geom: Geometry) -> tuple:
+    """What FK and IK depend on: the base, the platform's vertices, the link lengths, the branch."""
+    return (geom.base, geom.vertex_offsets(), geom.active_link.length, geom.passive_link.length, geom.branch)
+
+
 def simulate_mujoco(geom: Geometry, scenario: Scenario, progress: Callable[[float], None] | None = None,
-                    settings: MujocoSettings = MujocoSettings()) -> MujocoResult:
+                    settings: MujocoSettings = MujocoSettings(), model_geom: Geometry | None = None) -> MujocoResult:
     """Run ``scenario`` with MuJoCo as the plant (a drop-in for :func:`ansmc.sim.closed_loop.simulate`).
 
     Parameters
@@ -199,6 +204,10 @@ def simulate_mujoco(geom: Geometry, scenario: Scenario, progress: Callable[[floa
     settings : MujocoSettings
         MuJoCo's options; the defaults are RK4 at 0.25 ms with the stiffest constraints
         MuJoCo accepts at that step.
+    model_geom : Geometry, optional
+        The robot the controller believes in: its compiled model gives ``M_hat`` and ``C_hat``
+        (still scaled by ``1 - model_error``), for instance a robot file of ``ansmc identify``.
+        It must have the plant's kinematics. Default ``geom``.
 
     Returns
     -------
@@ -208,7 +217,7 @@ def simulate_mujoco(geom: Geometry, scenario: Scenario, progress: Callable[[floa
     Raises
     ------
     ValueError
-        Continuous mode, or h not a multiple of the MuJoCo timestep.
+        Continuous mode, h not a multiple of the MuJoCo timestep, or a model robot of other kinematics.
     ansmc.kinematics.KinematicsError
         The reference leaves the workspace, or FK of the measured joints fails
         (:data:`FK_TOLERANCE`).
@@ -229,7 +238,10 @@ def simulate_mujoco(geom: Geometry, scenario: Scenario, progress: Callable[[floa
     qa, va = robot.idx_q[:3], robot.idx_v[:3]
     ctrl = make_controller(scenario.controller, scenario.gains)
     step = compiled_step(geom, ctrl)
-    model = load(geom, "model")
+    model_geom = geom if model_geom is None else model_geom
+    if _kinematics(model_geom) != _kinematics(geom):
+        raise ValueError(f"the model robot {model_geom.name!r} has other kinematics than the plant {geom.name!r}")
+    model = load(model_geom, "model")
     fk, mass_matrix, coriolis_matrix = model["fk"], model["mass_matrix"], model["coriolis_matrix"]
     external = _external_torque(scenario.plant)
     k_hat = 1.0 - scenario.plant.model_error
