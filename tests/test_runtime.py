@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -267,3 +268,111 @@ def test_parallel_processes_share_the_cache(tmp_path: Path) -> None:
     assert [p.returncode for p in procs] == [0, 0, 0]
     assert outs == ["ansmc_table_i_smc_rate"] * 3
     assert len(list(tmp_path.glob("*.so"))) == 1
+
+
+# ----------------------------------------------------------------- the cache checks itself
+_SOURCE = {"f.c": "int f(void) { return 7; }\n"}
+
+
+def _call_f(path: Path) -> int:
+    import ctypes
+
+    return ctypes.CDLL(str(path)).f()
+
+
+@needs_cc
+def test_cache_entry_has_a_manifest_of_hashes(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    import hashlib
+    import json
+
+    monkeypatch.setenv("ANSMC_CACHE", str(tmp_path))
+    path = compile_library(_SOURCE, "m", meta={"answer": 7})
+    manifest = json.loads(path.with_suffix(".json").read_text())
+    assert manifest["files"] == {path.name: {"sha256": hashlib.sha256(path.read_bytes()).hexdigest(),
+                                             "size": path.stat().st_size}}
+    assert manifest["meta"] == {"answer": 7}
+
+
+@needs_cc
+@pytest.mark.parametrize("damage", ["truncated", "overwritten", "manifest missing", "manifest garbled",
+                                    "library missing"])
+def test_a_damaged_cache_entry_is_rebuilt(monkeypatch: pytest.MonkeyPatch, tmp_path: Path, damage: str) -> None:
+    monkeypatch.setenv("ANSMC_CACHE", str(tmp_path))
+    path = compile_library(_SOURCE, "d")
+    manifest = path.with_suffix(".json")
+    good = path.read_bytes()
+    if damage == "truncated":
+        path.write_bytes(good[:len(good) // 3])
+    elif damage == "overwritten":
+        path.write_bytes(bytes(len(good)))          # same size, other content
+    elif damage == "manifest missing":
+        manifest.unlink()
+    elif damage == "manifest garbled":
+        manifest.write_text("{not json")
+    else:
+        path.unlink()
+    again = compile_library(_SOURCE, "d")
+    assert again == path and again.read_bytes() == good and manifest.is_file()
+    assert _call_f(again) == 7
+
+
+@needs_cc
+def test_a_truncated_closed_loop_is_rebuilt_and_runs(monkeypatch: pytest.MonkeyPatch, tmp_path: Path,
+                                                     table_i: Geometry) -> None:
+    from ansmc.runtime import compiled_closed_loop
+    from ansmc.sim.closed_loop import simulate
+    from ansmc.sim.scenario import Scenario
+
+    # Another process built the entry (a process must not truncate a library it has loaded).
+    code = ("from ansmc import Geometry; from ansmc.runtime import compiled_closed_loop; "
+            "from ansmc.sim.scenario import Scenario; "
+            "compiled_closed_loop(Geometry.table_i(), Scenario(controller='smc'))")
+    subprocess.run([sys.executable, "-c", code], env={**os.environ, "ANSMC_CACHE": str(tmp_path)}, check=True)
+    (library,) = tmp_path.glob("closed_loop_*.so")
+    library.write_bytes(library.read_bytes()[:4096])
+    monkeypatch.setenv("ANSMC_CACHE", str(tmp_path))
+    scenario = Scenario(controller="smc", duration=0.05)
+    loop, x0 = compiled_closed_loop(table_i, scenario)
+    xs, logs = loop.run(x0, 0, 50)
+    reference = simulate(table_i, scenario, backend="casadi")
+    np.testing.assert_allclose(xs, reference.x, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(logs[:, 12:15], reference.signals["tau"][:50], rtol=0, atol=1e-9)
+
+
+@needs_cc
+def test_a_cached_closed_loop_is_loaded_without_building_the_graph(monkeypatch: pytest.MonkeyPatch,
+                                                                    tmp_path: Path, table_i: Geometry) -> None:
+    import ansmc.runtime as runtime
+    from ansmc.sim.closed_loop import simulate
+    from ansmc.sim.scenario import Scenario
+
+    monkeypatch.setenv("ANSMC_CACHE", str(tmp_path))
+    scenario = Scenario(controller="ansmc_pid", duration=0.2)
+    first = simulate(table_i, scenario, backend="c")
+
+    def refuse(*args: object, **kwargs: object) -> None:
+        raise AssertionError("build_closed_loop called on a cache hit")
+
+    monkeypatch.setattr(runtime, "build_closed_loop", refuse)
+    second = simulate(table_i, scenario.replace(duration=0.3), backend="c")   # the duration is not in the key
+    assert np.array_equal(second.x[:first.t.size], first.x)
+    assert np.array_equal(second.signals["tau"][:first.t.size], first.signals["tau"])
+    with pytest.raises(AssertionError, match="cache hit"):       # other gains: another graph
+        simulate(table_i, scenario.replace(h=2e-3), backend="c")
+
+
+@needs_cc
+def test_an_unwritable_cache_is_bypassed_with_a_warning(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    import ansmc.runtime as runtime
+    from ansmc.runtime import CacheWarning
+
+    blocker = tmp_path / "a-file"
+    blocker.write_text("not a folder\n")
+    monkeypatch.setenv("ANSMC_CACHE", str(blocker / "cache"))     # mkdir fails: NotADirectoryError, even as root
+    monkeypatch.setattr(runtime, "_TEMPORARY", [])
+    with pytest.warns(CacheWarning, match=r"cannot be written.*set ANSMC_CACHE to a writable folder"):
+        path = compile_library(_SOURCE, "u")
+    assert _call_f(path) == 7 and blocker.read_text() == "not a folder\n"
+    assert path.parent == runtime._TEMPORARY[0] and path.with_suffix(".json").is_file()
+    assert compile_library(_SOURCE, "u") == path                   # reused within the process, warned once
+    shutil.rmtree(runtime._TEMPORARY[0])

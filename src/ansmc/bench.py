@@ -6,7 +6,13 @@ continuous mode, ode5 at 1 ms) is timed on
 * ``numpy``: the NumPy reference loop (:mod:`ansmc.sim.reference`), Python per stage;
 * ``casadi``: :func:`ansmc.sim.closed_loop.simulate` in CasADi's virtual machine;
 * ``c``: the same, the chunks running in compiled C (Python collects the log);
-* ``c_loop``: the compiled loop alone, all 20,000 steps in one C call.
+* ``c_loop``: the compiled loop alone, all 20,000 steps in one C call;
+* ``mujoco_rk4``, ``mujoco_euler``: the peer a user would otherwise pick, MuJoCo's native
+  ``mujoco.rollout`` of the project's MJCF of the same robot (:mod:`ansmc.interop.mjcf`), the plant
+  alone (no controller, zero torque) at 1 ms, RK4 and Euler, 20,000 steps in one call.
+
+``c_loop`` and the MuJoCo rollouts are timed in turns, best of five each, so that a loaded
+machine slows them alike; ``vs_mujoco_rk4`` is the compiled loop's speed over MuJoCo RK4's.
 
 Compilation is done (and cached) before timing. ``ns_per_call`` times the
 generated C functions in a C loop (no Python per call). Speed is only ever
@@ -84,6 +90,36 @@ def _ns_per_call(geom: Geometry, name: str, function: Any, inputs: list[np.ndarr
     return float(min(bench(arg, res, n) for _ in range(5)))
 
 
+def mujoco_rollout(geom: Geometry, integrator: str, n_steps: int, h: float = 1e-3) -> Any:
+    """A function that runs ``n_steps`` of MuJoCo's native rollout of the robot's MJCF, plant alone.
+
+    From the ``home`` keyframe at rest, zero motor torque, ``integrator`` (``"RK4"`` or
+    ``"Euler"``) at step ``h``; the loop-closure constraints at the stiffest time constant
+    MuJoCo accepts at that step (2 h). Returns None without the mujoco package.
+    """
+    try:
+        import mujoco
+        from mujoco import rollout
+    except ImportError:
+        return None
+    from ansmc.interop.mjcf import MujocoSettings, build_model
+
+    model = build_model(geom, MujocoSettings(timestep=h, integrator=integrator, solref=(2.0 * h, 1.0)))
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, 0)
+    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    state = np.empty(mujoco.mj_stateSize(model, spec))
+    mujoco.mj_getState(model, data, state, spec)
+    control = np.zeros((1, n_steps, model.nu))
+    out = np.empty((1, n_steps, state.size))
+
+    def run() -> np.ndarray:
+        rollout.rollout(model, data, state[None], control, state=out)
+        return out
+
+    return run
+
+
 def _timed(fn: Any) -> tuple[float, Any]:
     start = time.perf_counter()
     out = fn()
@@ -112,7 +148,16 @@ def run_benchmarks(geom: Geometry | None = None, numpy_duration: float = 20.0,
     wall["casadi"], _ = _timed(lambda: simulate(geom, scenario))
     say("c: the same with the compiled closed loop ...")
     wall["c"], _ = _timed(lambda: simulate(geom, scenario, backend="c"))
-    wall["c_loop"] = min(_timed(lambda: compiled.run(loop.x0, 0, scenario.n_steps))[0] for _ in range(5))
+    peers = {name: mujoco_rollout(geom, integrator, scenario.n_steps)
+             for name, integrator in (("mujoco_rk4", "RK4"), ("mujoco_euler", "Euler"))}
+    peers = {name: run for name, run in peers.items() if run is not None}
+    say("c_loop beside MuJoCo's rollout (plant alone, RK4 and Euler at 1 ms), in turns ...")
+    turns: dict[str, list[float]] = {"c_loop": [], **{name: [] for name in peers}}
+    for _ in range(5):
+        turns["c_loop"].append(_timed(lambda: compiled.run(loop.x0, 0, scenario.n_steps))[0])
+        for name, run in peers.items():
+            turns[name].append(_timed(run)[0])
+    wall.update({name: min(times) for name, times in turns.items()})
     say(f"numpy: {numpy_duration:g} s of the NumPy reference loop ...")
     t_numpy, _ = _timed(lambda: simulate_numpy(geom, scenario.replace(duration=numpy_duration)))
     wall["numpy"] = t_numpy * scenario.duration / numpy_duration
@@ -145,6 +190,8 @@ def run_benchmarks(geom: Geometry | None = None, numpy_duration: float = 20.0,
         "scenario_wall_s": wall,
         "realtime_factor": {k: scenario.duration / t for k, t in wall.items()},
         "speedup_vs_numpy": {k: wall["numpy"] / t for k, t in wall.items()},
+        "vs_mujoco_rk4": wall["mujoco_rk4"] / wall["c_loop"] if "mujoco_rk4" in wall else None,
+        "vs_mujoco_euler": wall["mujoco_euler"] / wall["c_loop"] if "mujoco_euler" in wall else None,
         "ns_per_call": ns,
         "operations_per_step": {"total": ops.total, "arithmetic": ops.arithmetic,
                                 "math_calls": ops.math_calls, "other": ops.other},
@@ -158,15 +205,22 @@ def markdown(result: dict[str, Any]) -> str:
     what = {"numpy": "NumPy reference loop (SymPy model, Python per stage)",
             "casadi": "CasADi VM (`simulate`, backend casadi)",
             "c": "compiled C, Python collects the log (`simulate`, backend c)",
-            "c_loop": "compiled C loop alone (one call for 20,000 steps)"}
+            "c_loop": "compiled C loop alone (one call for 20,000 steps)",
+            "mujoco_rk4": "MuJoCo `rollout`, plant alone, RK4 at 1 ms (no controller)",
+            "mujoco_euler": "MuJoCo `rollout`, plant alone, Euler at 1 ms (no controller)"}
     ops = result["operations_per_step"]
     lines = [f"Measured {result['date']} on {result['machine']} with `ansmc bench` "
              f"(C built with `{result['compile_flags']}`); {result['scenario']}"
              + ("" if result["numpy_simulated_s"] >= 20 else
                 f", NumPy loop timed over {result['numpy_simulated_s']:g} s and scaled") + ".",
              "", "| backend | wall time of the 20 s scenario | real-time factor | vs NumPy |", "|---|---|---|---|"]
-    for key in ("numpy", "casadi", "c", "c_loop"):
-        lines.append(f"| {what[key]} | {wall[key]:.3g} s | {rtf[key]:.3g}× | {speed[key]:.3g}× |")
+    for key in ("numpy", "casadi", "c", "c_loop", "mujoco_rk4", "mujoco_euler"):
+        if key in wall:
+            lines.append(f"| {what[key]} | {wall[key]:.3g} s | {rtf[key]:.3g}× | {speed[key]:.3g}× |")
+    if result.get("vs_mujoco_rk4"):
+        lines += ["", f"The compiled closed loop (plant, model and controller, ode5) runs "
+                  f"{result['vs_mujoco_rk4']:.2g}× as fast as MuJoCo's RK4 and {result['vs_mujoco_euler']:.2g}× as "
+                  "fast as its Euler on the plant alone at the same step, timed in turns in the same run."]
     lines += ["", f"One closed-loop ode5 step (6 stages of plant, model and controller): {ops['total']} operations "
               f"({ops['arithmetic']} arithmetic, {ops['math_calls']} math calls, {ops['other']} other), "
               f"{result['ns_per_call']['closed_loop_step']:.0f} ns.", "",

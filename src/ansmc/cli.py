@@ -31,6 +31,7 @@ from ansmc.interrupts import install as install_interrupts
 from ansmc.mcu import register_cli as register_mcu_cli
 from ansmc.outputs import OutputError, output_folder, write_json
 from ansmc.readme import check_sections
+from ansmc.runtime import find_compiler
 from ansmc.sim.closed_loop import BACKENDS as SIM_BACKENDS
 from ansmc.sim.closed_loop import progress_bar, simulate
 from ansmc.sim.integrators import TABLEAUS
@@ -110,8 +111,9 @@ def _add_scenario_options(p: argparse.ArgumentParser, full: bool) -> None:
     p.add_argument("--mode", choices=MODES, default="continuous",
                    help="controller evaluated in every stage (continuous, the paper's) or held per sample")
     p.add_argument("--out", default="results", metavar="DIR", help="output folder (default: results)")
-    p.add_argument("--backend", choices=SIM_BACKENDS, default="casadi",
-                   help="run the closed loop in CasADi's VM or in generated, compiled C (default casadi)")
+    p.add_argument("--backend", choices=("auto", *SIM_BACKENDS), default="auto",
+                   help="run the closed loop in generated, compiled C or in CasADi's VM (default auto: C where a "
+                        "C compiler is found, else CasADi)")
     p.add_argument("--plant", choices=("model", "mujoco"), default="model",
                    help="the rigid model integrated by ode5 (default), or MuJoCo driven by the compiled "
                         "controllers (sampled mode; needs the mujoco package)")
@@ -167,16 +169,40 @@ def _key_value(item: str) -> tuple[str, str]:
     return key.strip(), value.strip()
 
 
-def _write_run(results: dict, geom: Geometry, out: Path) -> list[Path]:
+def _backend(choice: str) -> str:
+    """``auto``: the compiled C where a C compiler is found, else CasADi's VM with a one-line note."""
+    if choice != "auto":
+        return choice
+    try:
+        find_compiler()
+        return "c"
+    except CompilerNotFoundError as err:
+        _say(f"note: running the closed loop in CasADi's VM (slower than compiled C): {err}")
+        return "casadi"
+
+
+def _write_run(results: dict, geom: Geometry, out: Path, lyapunov: bool) -> list[Path]:
+    """table3.json, table3.md, Figs. 5-10 and (with ``lyapunov``) lyapunov.json and its figures.
+
+    Every figure is drawn in one pool of processes (:func:`ansmc.analysis.figures.render_figures`).
+    """
+    from ansmc.analysis.figures import figure_jobs, render_figures
     from ansmc.analysis.table3 import table3, table3_markdown
 
     table = table3(results)
     written = [write_json(out / "table3.json", table), out / "table3.md"]
     written[1].write_text(table3_markdown(table))
-    from ansmc.analysis.figures import save_figures
+    jobs = figure_jobs(results, geom, out)
+    n_figures = len(jobs)
+    if lyapunov:
+        from ansmc.analysis.lyapunov import lyapunov_monitor, monitored
+        from ansmc.analysis.lyapunov_figures import lyapunov_jobs, write_lyapunov
 
-    written += save_figures(results, geom, out)
-    return written
+        reports = {n: lyapunov_monitor(geom, r) for n, r in results.items() if monitored(n)}
+        written += write_lyapunov(reports, out, figures=False)
+        jobs += lyapunov_jobs(reports, out)
+    figures = render_figures(jobs)
+    return written[:2] + figures[:n_figures] + written[2:] + figures[n_figures:]
 
 
 def _compare_with_model_plant(geom: Geometry, scenario: Scenario, mujoco: dict, out: Path) -> list[Path]:
@@ -220,20 +246,15 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
         simulate_fn = simulate_mujoco
     else:
-        simulate_fn = partial(simulate, backend=args.backend)
+        simulate_fn = partial(simulate, backend=_backend(args.backend))
+    lyapunov = args.plant != "mujoco" and (args.command == "reproduce" or args.lyapunov)
     with output_folder(args.out, args.command, {"geometry": args.geometry, "gains": getattr(args, "gains", None)},
                        _options(args)) as stage:
         results = run_controllers(geom, scenario, chosen, simulate_fn=simulate_fn)
-        written = _write_run(results, geom, stage)
+        written = _write_run(results, geom, stage, lyapunov)
         if args.plant == "mujoco":
             written.append(draw_mujoco_run(results[chosen[-1]], geom, stage / "mujoco_run.png"))
             written += _compare_with_model_plant(geom, scenario, results, stage)
-        elif args.command == "reproduce" or args.lyapunov:
-            from ansmc.analysis.lyapunov import lyapunov_monitor
-            from ansmc.analysis.lyapunov_figures import write_lyapunov
-
-            written += write_lyapunov({n: lyapunov_monitor(geom, r) for n, r in results.items()
-                                       if get(n).lyapunov is not None}, stage)
     print(table3_markdown(table3(results)))
     _say(f"wrote {len(written)} files to {args.out}/ in {time.perf_counter() - start:.1f} s: "
          + ", ".join(p.name for p in written))

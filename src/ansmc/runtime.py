@@ -5,6 +5,20 @@
 into a shared library cached under ``$ANSMC_CACHE`` (default
 ``~/.cache/ansmc``) and keyed by the hash of the sources, the compiler and its
 flags, loads it with ctypes and returns one :class:`CFunction` per function.
+
+**The cache checks itself.** Each entry is the library ``<name>-<key>.so`` and
+its manifest ``<name>-<key>.json`` (the library's SHA-256 and size, and the
+entry's metadata). An entry is used only when the library matches its
+manifest; a damaged one (truncated, missing manifest, unreadable JSON) is
+rebuilt in place. When the cache folder cannot be written the library is
+built in a temporary folder of the process instead, with a
+:class:`CacheWarning`: nothing is reused across processes then.
+
+**The closed loop without CasADi.** :func:`compiled_closed_loop` keys the
+compiled loop of a scenario by what determines its graph (the ansmc sources,
+the robot, the scenario but its duration, CasADi's version, the compiler):
+on a hit it loads the library and reads ``n_x``, ``n_log``, the symbol and
+``x0`` from the manifest, with no CasADi function built.
 A :class:`CFunction` is called like the CasADi function it was generated from,
 on NumPy arrays. :class:`CModel` is the model backend on the C code.
 
@@ -38,32 +52,41 @@ The compiled model agrees with the CasADi functions it was generated from:
 
 from __future__ import annotations
 
+import atexit
 import ctypes
 import hashlib
+import json
 import os
 import shlex
 import shutil
 import subprocess
 import tempfile
+import warnings
 from collections.abc import Mapping
 from functools import lru_cache
 from pathlib import Path
+from typing import Any, Callable
 
 import casadi as ca
 import numpy as np
 
+import ansmc
 from ansmc.codegen import GeneratedFunction, Group, GroupCode, model_group, render_group
 from ansmc.codegen.guards import FK_TOLERANCE, POSE_INPUT, POSE_MARGINS, STATUSES
 from ansmc.geometry import Geometry
-from ansmc.sim.closed_loop import BACKENDS, Run
 from ansmc.errors import (CompilationError, CompilerNotFoundError, FKConvergenceError, NonFiniteInputError,
                           NonFiniteOutputError, SingularPoseError, UnreachablePoseError)
 from ansmc.kinematics import singularity_problem
+from ansmc.sim.closed_loop import BACKENDS, LOADERS, Advance, Run, build_closed_loop
+from ansmc.sim.scenario import Scenario
 
 __all__ = [
     "CFunction",
     "CModel",
     "CClosedLoop",
+    "CSampleMap",
+    "CacheWarning",
+    "c_loader",
     "c_runner",
     "CompilationError",
     "CompilerNotFoundError",
@@ -73,9 +96,13 @@ __all__ = [
     "cache_dir",
     "compile_group",
     "compile_library",
+    "closed_loop_key",
+    "compiled_closed_loop",
+    "compiled_sample_map",
     "find_compiler",
     "load_code",
     "load_group",
+    "package_digest",
 ]
 
 #: Flags of the shared library; ISO C mode and no FMA contraction, so the double
@@ -85,6 +112,10 @@ __all__ = [
 COMPILE_FLAGS: tuple[str, ...] = ("-std=c99", "-O3", "-march=native", "-ffp-contract=off", "-fno-math-errno",
                                   "-fPIC", "-shared")
 _DTYPES = {"double": np.float64, "float": np.float32}
+
+
+class CacheWarning(UserWarning):
+    """The cache folder cannot be written: libraries are built per process, nothing is reused."""
 
 
 #: Status code -> (its name, the exception raised for it).
@@ -136,36 +167,59 @@ def find_compiler() -> list[str]:
         "e.g. `export CC=gcc`.")
 
 
-def compile_library(sources: Mapping[str, str], name: str) -> Path:
-    """Compile C sources into a cached shared library.
+@lru_cache(maxsize=None)
+def package_digest() -> str:
+    """SHA-256 of the ansmc sources: whatever was built from them is stale once they change."""
+    digest = hashlib.sha256()
+    root = Path(ansmc.__file__).parent
+    for source in sorted(root.rglob("*.py")):
+        digest.update(f"\0{source.relative_to(root).as_posix()}\0".encode())
+        digest.update(source.read_bytes())
+    return digest.hexdigest()
 
-    Parameters
-    ----------
-    sources : Mapping[str, str]
-        File name -> text; every ``.c`` is compiled, the others (headers) are
-        only written next to them.
-    name : str
-        Stem of the library file (the key is appended).
 
-    Returns
-    -------
-    Path
-        ``<cache_dir>/<name>-<key>.so``, key = hash of the sources, compiler and flags.
-        Written atomically, so parallel processes may compile the same library.
+def _file_digest(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
 
-    Raises
-    ------
-    CompilerNotFoundError, CompilationError
-    """
-    compiler = find_compiler()
-    command = [*compiler, *COMPILE_FLAGS]
-    digest = hashlib.sha256("\0".join(command).encode())
-    for file in sorted(sources):
-        digest.update(f"\0{file}\0{sources[file]}".encode())
-    target = cache_dir() / f"{name}-{digest.hexdigest()[:20]}.so"
-    if target.exists():
-        return target
-    target.parent.mkdir(parents=True, exist_ok=True)
+
+def _verified(library: Path) -> dict[str, Any] | None:
+    """The metadata of a cache entry whose library matches its manifest, else None (absent or damaged)."""
+    try:
+        manifest = json.loads(library.with_suffix(".json").read_text(encoding="utf-8"))
+        expected = manifest["files"][library.name]
+        if library.stat().st_size != expected["size"] or _file_digest(library) != expected["sha256"]:
+            return None
+        return dict(manifest["meta"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+
+
+_TEMPORARY: list[Path] = []
+
+
+def _writable_cache() -> Path:
+    """The cache folder, or a temporary folder of this process (with a warning) when it cannot be written."""
+    folder = cache_dir()
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        tempfile.TemporaryFile(dir=folder).close()
+        return folder
+    except OSError as err:
+        if not _TEMPORARY:
+            _TEMPORARY.append(Path(tempfile.mkdtemp(prefix="ansmc-cache-")))
+            atexit.register(shutil.rmtree, _TEMPORARY[0], True)
+            warnings.warn(f"the cache folder {folder} cannot be written ({err.strerror or err}): compiled "
+                          f"libraries go to {_TEMPORARY[0]} for this process only and are rebuilt next time; "
+                          "set ANSMC_CACHE to a writable folder to reuse them", CacheWarning, stacklevel=3)
+        return _TEMPORARY[0]
+
+
+def _command() -> list[str]:
+    return [*find_compiler(), *COMPILE_FLAGS]
+
+
+def _build(sources: Mapping[str, str], target: Path, command: list[str], meta: Mapping[str, Any]) -> None:
+    """Compile ``sources`` into ``target`` and write its manifest, each file replaced atomically."""
     with tempfile.TemporaryDirectory(dir=target.parent, prefix=".build-") as tmp:
         for file, text in sources.items():
             Path(tmp, file).write_text(text, encoding="utf-8")
@@ -175,7 +229,51 @@ def compile_library(sources: Mapping[str, str], name: str) -> Path:
                              capture_output=True, text=True)
         if run.returncode != 0:
             raise CompilationError(f"{shlex.join(command)} failed for {', '.join(c_files)}:\n{run.stderr}")
-        os.replace(built, target)  # atomic: readers see no library or a complete one
+        manifest = Path(tmp, "manifest.json")
+        manifest.write_text(json.dumps({"files": {target.name: {"sha256": _file_digest(built),
+                                                                  "size": built.stat().st_size}},
+                                        "meta": dict(meta)}, indent=1) + "\n", encoding="utf-8")
+        # The library first, then its manifest: a reader in between sees a mismatch and rebuilds.
+        os.replace(built, target)
+        os.replace(manifest, target.with_suffix(".json"))
+
+
+def compile_library(sources: Mapping[str, str], name: str, meta: Mapping[str, Any] | None = None,
+                    key: str | None = None) -> Path:
+    """Compile C sources into a cached shared library.
+
+    Parameters
+    ----------
+    sources : Mapping[str, str]
+        File name -> text; every ``.c`` is compiled, the others (headers) are
+        only written next to them.
+    name : str
+        Stem of the library file (the key is appended).
+    meta : Mapping[str, Any], optional
+        JSON-ready metadata stored in the entry's manifest.
+    key : str, optional
+        The entry's key; default the hash of the sources, the compiler and its flags.
+
+    Returns
+    -------
+    Path
+        ``<cache_dir>/<name>-<key>.so``, beside its manifest ``<name>-<key>.json``.
+        Reused when it matches its manifest, rebuilt when damaged. Written
+        atomically, so parallel processes may compile the same library.
+
+    Raises
+    ------
+    CompilerNotFoundError, CompilationError
+    """
+    command = _command()
+    if key is None:
+        digest = hashlib.sha256("\0".join(command).encode())
+        for file in sorted(sources):
+            digest.update(f"\0{file}\0{sources[file]}".encode())
+        key = digest.hexdigest()[:20]
+    target = _writable_cache() / f"{name}-{key}.so"
+    if _verified(target) is None:
+        _build(sources, target, command, meta or {})
     return target
 
 
@@ -343,7 +441,8 @@ def _model_code(geom: Geometry, real: str) -> GroupCode:
 
 
 def compile_group(code: GroupCode, extra_sources: Mapping[str, str] | None = None,
-                  tag: str | None = None) -> ctypes.CDLL:
+                  tag: str | None = None, meta: Mapping[str, Any] | None = None,
+                  key: str | None = None) -> ctypes.CDLL:
     """Compile (or reuse from the cache) one rendered group, plus extra C files, and load it.
 
     Parameters
@@ -354,6 +453,8 @@ def compile_group(code: GroupCode, extra_sources: Mapping[str, str] | None = Non
         More files compiled into the same library (a driver including the group's header).
     tag : str, optional
         Suffix of the library's file name; default the precision.
+    meta, key : optional
+        As :func:`compile_library`'s.
 
     Raises
     ------
@@ -361,13 +462,18 @@ def compile_group(code: GroupCode, extra_sources: Mapping[str, str] | None = Non
         No compiler, it failed, or the library's real and int sizes are not the expected ones.
     """
     sources = {f"{code.stem}.c": code.source, f"{code.stem}.h": code.header, **(extra_sources or {})}
-    path = compile_library(sources, f"{code.info_prefix}{tag or code.real}")
+    path = compile_library(sources, f"{code.info_prefix}{tag or code.real}", meta, key)
+    return _load(path, code.info_prefix, code.real)
+
+
+def _load(path: Path, info_prefix: str, real: str) -> ctypes.CDLL:
+    """Load a compiled group and check its real and int sizes."""
     library = ctypes.CDLL(str(path))
-    real_size = getattr(library, f"{code.info_prefix}casadi_real_size")()
-    int_size = getattr(library, f"{code.info_prefix}casadi_int_size")()
-    if (real_size, int_size) != (np.dtype(_DTYPES[code.real]).itemsize, ctypes.sizeof(ctypes.c_int)):
+    real_size = getattr(library, f"{info_prefix}casadi_real_size")()
+    int_size = getattr(library, f"{info_prefix}casadi_int_size")()
+    if (real_size, int_size) != (np.dtype(_DTYPES[real]).itemsize, ctypes.sizeof(ctypes.c_int)):
         raise CompilationError(f"{path}: built with sizeof(casadi_real) = {real_size}, "
-                               f"sizeof(casadi_int) = {int_size}; expected {code.real} and int")
+                               f"sizeof(casadi_int) = {int_size}; expected {real} and int")
     return library
 
 
@@ -495,15 +601,19 @@ class CClosedLoop:
         Names the generated symbols.
     h : float
         The step, s.
+
+    :func:`compiled_closed_loop` makes one from the cache without the step function.
     """
 
     def __init__(self, step: ca.Function, geom: Geometry, h: float) -> None:
-        code = render_group(geom, "simulation", "double", Group({"closed_loop_step": step}))
-        (fn,) = code.functions
-        self.n_x, self.n_log = fn.function.size1_in(0), fn.function.size1_out(1)
-        self.h = h
-        driver = _DRIVER.format(header=f"{code.stem}.h", step=fn.symbol, nx=self.n_x, nlog=self.n_log)
-        self._run = getattr(compile_group(code, {"driver.c": driver}, "closed_loop"), f"{fn.symbol}_run")
+        sources, meta = _closed_loop_sources(step, geom)
+        code_prefix, symbol = meta["info_prefix"], meta["symbol"]
+        path = compile_library(sources, f"{code_prefix}closed_loop")
+        self._bind(_load(path, code_prefix, "double"), symbol, meta["n_x"], meta["n_log"], h)
+
+    def _bind(self, library: ctypes.CDLL, symbol: str, n_x: int, n_log: int, h: float) -> None:
+        self.n_x, self.n_log, self.h = n_x, n_log, h
+        self._run = getattr(library, f"{symbol}_run")
         self._run.restype = ctypes.c_int
         self._run.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_double, ctypes.c_int,
                               ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p]
@@ -528,19 +638,200 @@ class CClosedLoop:
             raise ValueError(f"x0 must have shape ({self.n_x},), got {x0.shape}")
         xs = np.empty((n + 1, self.n_x))
         logs = np.empty((n, self.n_log))
-        status = self._run(x0.ctypes.data, k0, self.h, n, xs.ctypes.data, logs.ctypes.data,
+        xs[0] = x0
+        self.advance(xs, logs, 0, n, k0)
+        return xs, logs
+
+    def advance(self, xs: np.ndarray, logs: np.ndarray, k: int, n: int, k0: int | None = None) -> None:
+        """``n`` steps in place: from ``xs[k]`` the C writes ``xs[k + 1 : k + n + 1]`` and ``logs[k : k + n]``.
+
+        Parameters
+        ----------
+        xs, logs : numpy.ndarray
+            C-contiguous float64 arrays (rows, n_x) and (rows, n_log).
+        k : int
+            Row of the start state; ``t = k0 h`` there (``k0`` default ``k``).
+        n : int
+            Steps; rows up to ``k + n`` of xs and ``k + n - 1`` of logs must exist.
+
+        Raises
+        ------
+        ValueError, NonFiniteInputError, NonFiniteOutputError
+            As :meth:`run`'s (``states`` and ``logs`` of the error count from row k).
+        """
+        for a, width, rows, what in ((xs, self.n_x, k + n + 1, "xs"), (logs, self.n_log, k + n, "logs")):
+            if not (a.dtype == np.float64 and a.flags.c_contiguous and a.ndim == 2 and a.shape[1] == width
+                    and a.shape[0] >= rows):
+                raise ValueError(f"{what} must be a C-contiguous float64 array of at least {rows} rows of "
+                                 f"{width}, got {a.dtype} {a.shape}")
+        k0 = k if k0 is None else k0
+        start = xs[k].ctypes.data
+        status = self._run(start, k0, self.h, n, start, logs[k:].ctypes.data if n else None,
                            ctypes.addressof(self._failed))
         if status:
-            k = self._failed.value
-            t = (k0 + k) * self.h
-            what = {1: f"the state is not finite ({_values(xs[k])})",
+            j = self._failed.value
+            t = (k0 + j) * self.h
+            what = {1: f"the state is not finite ({_values(xs[k + j])})",
                     5: "the next state or the log is not finite: the run diverged"}.get(status, "")
             err = _status_error(status, "closed_loop_step",
-                                f"closed-loop step {k} (t = {t:.6g} s) returned status {status} "
+                                f"closed-loop step {j} (t = {t:.6g} s) returned status {status} "
                                 f"({STATUS_ERRORS.get(status, ('?',))[0]}): {what}")
-            err.step, err.states, err.logs = k, xs[:k + 1].copy(), logs[:k].copy()  # type: ignore[attr-defined]
+            err.step = j  # type: ignore[attr-defined]
+            err.states, err.logs = xs[k:k + j + 1].copy(), logs[k:k + j].copy()  # type: ignore[attr-defined]
             raise err
-        return xs, logs
+
+
+def _closed_loop_sources(step: ca.Function, geom: Geometry) -> tuple[dict[str, str], dict[str, Any]]:
+    """The C files of a closed loop (its step and the driver) and the manifest metadata that loads it."""
+    code = render_group(geom, "simulation", "double", Group({"closed_loop_step": step}))
+    (fn,) = code.functions
+    n_x, n_log = fn.function.size1_in(0), fn.function.size1_out(1)
+    driver = _DRIVER.format(header=f"{code.stem}.h", step=fn.symbol, nx=n_x, nlog=n_log)
+    sources = {f"{code.stem}.c": code.source, f"{code.stem}.h": code.header, "driver.c": driver}
+    return sources, {"info_prefix": code.info_prefix, "symbol": fn.symbol, "n_x": n_x, "n_log": n_log}
+
+
+def closed_loop_key(geom: Geometry, scenario: Scenario) -> str:
+    """Cache key of a scenario's compiled closed loop: hash of everything its graph and its build depend on.
+
+    The ansmc sources, the robot (its content hash and name, which names the C symbols), the
+    scenario without its duration (controller, gains, plant options, reference, step, mode,
+    integrator), CasADi's version, and the compiler with its flags.
+    """
+    text = json.dumps({"ansmc": package_digest(), "casadi": ca.__version__, "compiler": _command(),
+                       "geometry": geom.content_hash, "name": geom.name,
+                       "scenario": {**scenario.to_dict(), "duration": None}}, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:20]
+
+
+def compiled_closed_loop(geom: Geometry, scenario: Scenario) -> tuple[CClosedLoop, np.ndarray]:
+    """The compiled closed loop of ``scenario`` and its initial state, from the cache when it is there.
+
+    A verified cache entry (see the module's doc) is loaded with its manifest's metadata:
+    no CasADi function is built. Otherwise the loop is built
+    (:func:`ansmc.sim.closed_loop.build_closed_loop`), compiled and cached under
+    :func:`closed_loop_key`.
+
+    Returns
+    -------
+    loop : CClosedLoop
+    x0 : numpy.ndarray, (n_x,)
+        The initial state (at rest at home, the controller's initial state).
+
+    Raises
+    ------
+    CompilerNotFoundError, CompilationError
+    """
+    target = _writable_cache() / f"closed_loop_{geom.name}-{closed_loop_key(geom, scenario)}.so"
+    meta = _verified(target)
+    if meta is None:
+        loop = build_closed_loop(geom, scenario)
+        sources, meta = _closed_loop_sources(loop.step, geom)
+        meta["x0"] = loop.x0.tolist()
+        _build(sources, target, _command(), meta)
+    compiled = CClosedLoop.__new__(CClosedLoop)
+    compiled._bind(_load(target, meta["info_prefix"], "double"), meta["symbol"], meta["n_x"], meta["n_log"],
+                   scenario.h)
+    return compiled, np.asarray(meta["x0"], dtype=np.float64)
+
+
+# The driver of a function evaluated at every sample of a run: inputs (t, x, p), p shared.
+_MAP_DRIVER = """#include "{header}"
+
+/* {fn} at n samples: row k of out gets its outputs at (t[k], x[k], p), one after the other.
+   Returns how many samples gave a nonzero status (their outputs are what the function wrote). */
+int {fn}_map(const double* t, const double* x, const double* p, int n, double* out);
+
+int {fn}_map(const double* t, const double* x, const double* p, int n, double* out) {{
+  const double* arg[{fn}_SZ_ARG];
+  double* res[{fn}_SZ_RES];
+  int k, bad = 0;
+  for (k = 0; k < n; ++k) {{
+    arg[0] = t + k;
+    arg[1] = x + k * {nx};
+    arg[2] = p;
+{outputs}
+    if ({fn}(arg, res, 0, 0, 0)) ++bad;
+  }}
+  return bad;
+}}
+"""
+
+
+class CSampleMap:
+    """A function ``(t, x, p) -> outputs`` compiled to C and evaluated at every sample of a run.
+
+    Made by :func:`compiled_sample_map`. ``t`` is a scalar, ``x`` a vector, ``p`` a vector
+    shared by the samples; every output is dense.
+    """
+
+    def _bind(self, library: ctypes.CDLL, meta: Mapping[str, Any]) -> None:
+        self.n_x, self.n_p = int(meta["n_x"]), int(meta["n_p"])
+        self.sizes = tuple(int(v) for v in meta["sizes"])
+        self._map = getattr(library, f"{meta['symbol']}_map")
+        self._map.restype = ctypes.c_int
+        self._map.argtypes = [ctypes.c_void_p] * 3 + [ctypes.c_int, ctypes.c_void_p]
+
+    def __call__(self, t: np.ndarray, x: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, ...]:
+        """Outputs at every sample: one (n, size) array per output.
+
+        Parameters
+        ----------
+        t : numpy.ndarray, (n,)
+        x : numpy.ndarray, (n, n_x)
+        p : numpy.ndarray, (n_p,)
+        """
+        t = np.ascontiguousarray(t, dtype=np.float64)
+        x = np.ascontiguousarray(x, dtype=np.float64)
+        p = np.ascontiguousarray(np.ravel(p), dtype=np.float64)
+        n = t.size
+        if x.shape != (n, self.n_x) or p.size != self.n_p:
+            raise ValueError(f"expected t (n,), x (n, {self.n_x}) and p ({self.n_p},); got {t.shape}, {x.shape}, "
+                             f"{p.shape}")
+        out = np.empty((n, sum(self.sizes)))
+        self._map(t.ctypes.data, x.ctypes.data, p.ctypes.data if p.size else None, n, out.ctypes.data)
+        edges = np.cumsum((0, *self.sizes))
+        return tuple(out[:, a:b] for a, b in zip(edges[:-1], edges[1:]))
+
+
+def compiled_sample_map(geom: Geometry, name: str, key: str, build: Callable[[], ca.Function]) -> CSampleMap:
+    """``build()``'s function compiled to C with a per-sample driver, cached under ``name`` and ``key``.
+
+    Parameters
+    ----------
+    geom : Geometry
+        Names the generated symbols.
+    name : str
+        Name of the function and of the cache entry.
+    key : str
+        What the function depends on, hashed (with the ansmc sources, CasADi and the compiler)
+        into the entry's key. On a hit ``build`` is not called.
+    build : callable
+        Returns the CasADi function ``(t, x, p) -> outputs``.
+
+    Raises
+    ------
+    CompilerNotFoundError, CompilationError
+    """
+    digest = hashlib.sha256("\0".join([package_digest(), ca.__version__, *_command(), geom.content_hash,
+                                       geom.name, key]).encode()).hexdigest()[:20]
+    target = _writable_cache() / f"{name}_{geom.name}-{digest}.so"
+    meta = _verified(target)
+    if meta is None:
+        f = build()
+        code = render_group(geom, name, "double", Group({name: f}))
+        (fn,) = code.functions
+        sizes = [f.nnz_out(i) for i in range(f.n_out())]
+        offsets = np.cumsum([0, *sizes])
+        outputs = "\n".join(f"    res[{i}] = out + k * {offsets[-1]} + {offsets[i]};" for i in range(f.n_out()))
+        driver = _MAP_DRIVER.format(header=f"{code.stem}.h", fn=fn.symbol, nx=f.nnz_in(1), outputs=outputs)
+        meta = {"info_prefix": code.info_prefix, "symbol": fn.symbol, "n_x": f.nnz_in(1), "n_p": f.nnz_in(2),
+                "sizes": sizes}
+        _build({f"{code.stem}.c": code.source, f"{code.stem}.h": code.header, "driver.c": driver}, target,
+               _command(), meta)
+    compiled = CSampleMap.__new__(CSampleMap)
+    compiled._bind(_load(target, meta["info_prefix"], "double"), meta)
+    return compiled
 
 
 def c_runner(step: ca.Function, geom: Geometry, h: float) -> Run:
@@ -548,5 +839,13 @@ def c_runner(step: ca.Function, geom: Geometry, h: float) -> Run:
     return CClosedLoop(step, geom, h).run
 
 
+def c_loader(geom: Geometry, scenario: Scenario) -> tuple[Advance, np.ndarray]:
+    """A :data:`~ansmc.sim.closed_loop.Loader` on compiled C, from the cache without the CasADi graph
+    (:func:`compiled_closed_loop`)."""
+    compiled, x0 = compiled_closed_loop(geom, scenario)
+    return compiled.advance, x0
+
+
 # The simulation names its backends; the compiled one lives here, above it.
 BACKENDS["c"] = c_runner
+LOADERS["c"] = c_loader

@@ -23,6 +23,9 @@ other results passed to them are ignored.
 
 from __future__ import annotations
 
+import multiprocessing
+import os
+from functools import partial
 from pathlib import Path
 from typing import Callable, Mapping
 
@@ -44,6 +47,15 @@ __all__ = [
     "fig9_uncertainty",
     "fig10_gains",
     "is_neural",
+    "FigureJob",
+    "decimate_lines",
+    "figure_jobs",
+    "render_figures",
+    "save_figure",
+    "envelope_indices",
+    "figure_legend",
+    "figure_title",
+    "new_figure",
     "save_figures",
 ]
 #: Line style of the desired trajectory.
@@ -64,10 +76,102 @@ Results = Mapping[str, SimResult]
 
 # --------------------------------------------------------------------------- helpers
 
-def new_figure(width: float, height: float) -> Figure:
-    fig = Figure(figsize=(width, height), layout="constrained")
+#: Gap between the figure's top edge and its title, in.
+TITLE_PAD = 0.04
+
+
+def new_figure(width: float, height: float, margins: tuple[float, float, float, float],
+               grid: tuple[int, int] = (1, 1), gaps: tuple[float, float] = (0.0, 0.0)) -> Figure:
+    """An empty figure on the Agg canvas with a fixed layout, every length in inches.
+
+    The layout is set once here, for the subplots added afterwards: no layout engine runs
+    when the figure is drawn (the constrained layout spent half of the drawing time on
+    these figures). The margins and gaps reproduce what the constrained layout chose for
+    the paper's runs, in inches, so the figures keep their look at any size.
+
+    Parameters
+    ----------
+    width, height : float
+        Figure size, in.
+    margins : (left, right, top, bottom)
+        From the figure's edges to the subplot grid, in.
+    grid : (rows, columns)
+        Of the subplot grid the figure will get (``fig.subplots`` or ``fig.add_gridspec``).
+    gaps : (between columns, between rows)
+        In.
+    """
+    fig = Figure(figsize=(width, height))
     FigureCanvasAgg(fig)
+    left, right, top, bottom = margins
+    (rows, cols), (w_gap, h_gap) = grid, gaps
+    cell_w = (width - left - right - (cols - 1) * w_gap) / cols
+    cell_h = (height - top - bottom - (rows - 1) * h_gap) / rows
+    fig.subplots_adjust(left=left / width, right=1.0 - right / width, top=1.0 - top / height,
+                        bottom=bottom / height, wspace=w_gap / cell_w, hspace=h_gap / cell_h)
     return fig
+
+
+def figure_legend(fig: Figure, handles: list, labels: list[str], ncol: int, fontsize: float = 9) -> None:
+    """A legend centred under the subplots, at the figure's bottom edge."""
+    fig.legend(handles, labels, loc="lower center", bbox_to_anchor=(0.5, 0.0), ncol=ncol, fontsize=fontsize,
+               borderaxespad=0.3)
+
+
+def envelope_indices(x: np.ndarray, y: np.ndarray, x0: float, x1: float, columns: int) -> np.ndarray:
+    """Indices of the points of a line that draw it the same at ``columns`` pixel columns over [x0, x1].
+
+    Per column (M4 decimation): the first and the last point, and the ones with the smallest and
+    the largest y, in their order along the line; a non-finite y (a gap) is kept as it is. A line
+    drawn through these points covers the same pixels as the whole line: the exact min/max
+    envelope in every column, and the same segments between columns.
+
+    Parameters
+    ----------
+    x : numpy.ndarray, (n,)
+        Non-decreasing.
+    y : numpy.ndarray, (n,)
+    x0, x1 : float
+        The x range that the ``columns`` span.
+    columns : int
+
+    Returns
+    -------
+    numpy.ndarray of int
+        Increasing indices into x and y.
+    """
+    n = x.size
+    column = np.floor((x - x0) * (columns / (x1 - x0)))
+    gap = ~np.isfinite(y)
+    new = np.ones(n, dtype=bool)
+    new[1:] = (column[1:] != column[:-1]) | gap[1:] | gap[:-1]
+    starts = np.flatnonzero(new)
+    ends = np.append(starts[1:], n) - 1
+    group = np.cumsum(new)
+    order = np.lexsort((np.where(gap, 0.0, y), group))
+    return np.unique(np.concatenate([starts, ends, order[starts], order[ends]]))
+
+
+def decimate_lines(fig: Figure, dpi: float, oversample: float = 2.0) -> None:
+    """Reduce every long line of ``fig`` to its per-pixel envelope (:func:`envelope_indices`) before drawing.
+
+    Lines without markers whose x is non-decreasing and that have more than 4 points per pixel
+    column of their axes (at ``dpi``, ``oversample`` columns per pixel) are replaced by the points
+    of their envelope over the axes' x range: the picture is the same and a 20,000-sample line
+    becomes a few thousand points. The layout must be final (the axes' widths are read).
+    """
+    for ax in fig.axes:
+        if ax.get_xscale() != "linear":
+            continue
+        width = ax.get_position().width * fig.get_figwidth() * dpi * oversample
+        x0, x1 = ax.get_xlim()
+        for line in ax.get_lines():
+            if line.get_marker() not in (None, "", "None", " ", "none"):
+                continue
+            x, y = (np.asarray(v, dtype=float) for v in line.get_data())
+            if x.ndim != 1 or x.size <= 4 * width or x.size != y.size or not np.all(np.diff(x) >= 0):
+                continue
+            keep = envelope_indices(x, y, x0, x1, max(int(np.ceil(width)), 1))
+            line.set_data(x[keep], y[keep])
 
 
 def is_neural(result: SimResult) -> bool:
@@ -135,8 +239,13 @@ def _desired_poses(result: SimResult, geom: Geometry) -> np.ndarray:
     return result.scenario.trajectory.poses(geom, result.t)
 
 
+def figure_title(fig: Figure, text: str, fontsize: float = 13) -> None:
+    """The figure's title, its top :data:`TITLE_PAD` below the top edge."""
+    fig.suptitle(text, fontsize=fontsize, y=1.0 - TITLE_PAD / fig.get_figheight())
+
+
 def _title(fig: Figure, number: int, text: str) -> None:
-    fig.suptitle(f"Fig. {number} \u2013 {text}", fontsize=13)
+    figure_title(fig, f"Fig. {number} \u2013 {text}")
 
 
 # --------------------------------------------------------------------------- Fig. 5
@@ -149,7 +258,7 @@ def fig5_xy(results: Results, geom: Geometry, reach: float = REACH) -> Figure:
     """
     runs = _ordered(results)
     ref = _reference(runs)
-    fig = new_figure(12.0, 6.6)
+    fig = new_figure(12.0, 6.6, margins=(0.69, 0.23, 0.52, 0.04), grid=(2, 2), gaps=(1.04, 0.52))
     grid = fig.add_gridspec(2, 2, height_ratios=[1.0, 0.1])
     ax, zoom = fig.add_subplot(grid[0, 0]), fig.add_subplot(grid[0, 1])
     key = fig.add_subplot(grid[1, :])     # holds the legend: an "outside" figure legend overlaps square axes
@@ -216,7 +325,7 @@ def fig6_phi(results: Results, geom: Geometry, zoom_end: float = 1.0) -> Figure:
     """Fig. 6: desired and actual platform angle phi(t), in mrad; bottom: zoom on ``0 <= t <= zoom_end``."""
     runs = _ordered(results)
     ref = _reference(runs)
-    fig = new_figure(11.0, 7.6)
+    fig = new_figure(11.0, 7.6, margins=(0.75, 0.19, 0.52, 0.78), grid=(2, 1), gaps=(0.0, 0.73))
     ax, zoom = fig.subplots(2, 1)
     desired = _desired_poses(ref, geom)[:, 2]
     scale = 1e3     # rad -> mrad: phi stays within a few mrad
@@ -234,7 +343,7 @@ def fig6_phi(results: Results, geom: Geometry, zoom_end: float = 1.0) -> Figure:
     ax.set_title("whole run")
     zoom.set_title(f"zoom: first {zoom_end:g} s (reaching phase)")
     handles, labels = ax.get_legend_handles_labels()
-    fig.legend(handles, labels, loc="outside lower center", ncol=len(labels), fontsize=9)
+    figure_legend(fig, handles, labels, ncol=len(labels))
     _title(fig, 6, "desired and actual rotation angle \u03c6 of the platform")
     return fig
 
@@ -252,7 +361,7 @@ def fig7_errors(results: Results, geom: Geometry, floor: float = ERROR_FLOOR,
     """
     runs = _ordered(results)
     ref = _reference(runs)
-    fig = new_figure(12.0, 9.0)
+    fig = new_figure(12.0, 9.0, margins=(0.67, 0.15, 0.50, 0.78), grid=(3, 2), gaps=(0.378, 0.323))
     axes = fig.subplots(3, 2, sharex="col", sharey="row", gridspec_kw={"width_ratios": [3, 1]})
     onset = disturbance_onset(ref)
     for i in range(3):
@@ -274,7 +383,7 @@ def fig7_errors(results: Results, geom: Geometry, floor: float = ERROR_FLOOR,
     axes[-1, 0].set_xlabel("t (s)")
     axes[-1, 1].set_xlabel("t (s)")
     handles, labels = axes[0, 0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="outside lower center", ncol=len(labels), fontsize=9)
+    figure_legend(fig, handles, labels, ncol=len(labels))
     _title(fig, 7, "joint errors |e$_i$| (log scale)")
     return fig
 
@@ -292,7 +401,7 @@ def fig8_torques(results: Results, geom: Geometry, window: float = CHATTER_WINDO
     runs = _ordered(results)
     ref = _reference(runs)
     n = len(runs)
-    fig = new_figure(4.6 * n + 1.0, 9.0)
+    fig = new_figure(4.6 * n + 1.0, 9.0, margins=(0.536, 0.192, 0.507, 0.474), grid=(3, n), gaps=(0.546, 0.1575))
     axes = np.atleast_2d(fig.subplots(3, n, sharex=True, squeeze=False))
     onset = disturbance_onset(ref)
     t_zoom = onset if onset is not None and onset + window <= ref.t[-1] else 0.5 * ref.t[-1]
@@ -341,7 +450,7 @@ def fig9_uncertainty(results: Results, geom: Geometry) -> Figure:
     runs = _ordered(results, neural=True)
     ref = _reference(runs)
     n = len(runs)
-    fig = new_figure(5.6 * n + 0.6, 9.0)
+    fig = new_figure(5.6 * n + 0.6, 9.0, margins=(0.536, 0.19, 0.575, 0.474), grid=(3, n), gaps=(0.565, 0.1575))
     axes = np.atleast_2d(fig.subplots(3, n, sharex=True, squeeze=False))
     onset = disturbance_onset(ref)
     for i in range(3):
@@ -405,7 +514,7 @@ def fig10_gains(results: Results, geom: Geometry, zoom_end: float = 1.0, floor: 
     """
     runs = _ordered(results, neural=True)
     ref = _reference(runs)
-    fig = new_figure(12.0, 8.6)
+    fig = new_figure(12.0, 8.6, margins=(0.81, 0.15, 0.56, 0.475), grid=(3, 2), gaps=(0.90, 0.409))
     axes = fig.subplots(3, 2, sharex="col", gridspec_kw={"width_ratios": [2, 1]})
     onset = disturbance_onset(ref)
     for i in range(3):
@@ -462,22 +571,68 @@ FIGURES: dict[str, tuple[Callable[[Results, Geometry], Figure], bool]] = {
 }
 
 
-def save_figures(results: Results, geom: Geometry, out_dir: str | Path, dpi: int = DPI) -> list[Path]:
-    """Write Figs. 5-10 as PNG files into ``out_dir`` (created if needed).
+#: A figure to draw: a function that builds it, and the PNG file it goes to.
+FigureJob = tuple[Callable[[], Figure], Path]
+_JOBS: list[tuple[Callable[[], Figure], Path, int]] = []
+
+
+def save_figure(fig: Figure, path: Path, dpi: int = DPI) -> Path:
+    """Write ``fig`` as PNG at ``dpi``, its long lines reduced to what the pixels show first."""
+    decimate_lines(fig, dpi)
+    fig.savefig(path, dpi=dpi)
+    return path
+
+
+def _render(index: int) -> str:
+    make, path, dpi = _JOBS[index]
+    return str(save_figure(make(), path, dpi))
+
+
+def render_figures(jobs: list[FigureJob], dpi: int = DPI, processes: int | None = None) -> list[Path]:
+    """Build and write each figure of ``jobs``, in parallel processes where there are cores for it.
+
+    The processes are forked (where the platform has ``fork``), so they inherit the runs the
+    figures are drawn from and only file names travel back.
+
+    Parameters
+    ----------
+    jobs : list of (function building a Figure, Path)
+    dpi : int
+    processes : int, optional
+        Default: the cores this process may run on, at most one per figure.
+
+    Returns
+    -------
+    list of Path
+        The files written, in the order of ``jobs``.
+    """
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    processes = min(processes or cores, len(jobs))
+    if processes < 2 or "fork" not in multiprocessing.get_all_start_methods():
+        return [save_figure(make(), path, dpi) for make, path in jobs]
+    _JOBS[:] = [(make, path, dpi) for make, path in jobs]
+    try:
+        with multiprocessing.get_context("fork").Pool(processes) as pool:
+            return [Path(p) for p in pool.map(_render, range(len(jobs)), chunksize=1)]
+    finally:
+        _JOBS.clear()
+
+
+def figure_jobs(results: Results, geom: Geometry, out_dir: str | Path) -> list[FigureJob]:
+    """The jobs of Figs. 5-10 for :func:`render_figures` (Figs. 9 and 10 only with a neural controller)."""
+    runs = dict(_ordered(results))
+    out = Path(out_dir)
+    has_neural = any(is_neural(r) for r in runs.values())
+    return [(partial(make, runs, geom), out / filename) for filename, (make, neural_only) in FIGURES.items()
+            if has_neural or not neural_only]
+
+
+def save_figures(results: Results, geom: Geometry, out_dir: str | Path, dpi: int = DPI,
+                 processes: int | None = None) -> list[Path]:
+    """Write Figs. 5-10 as PNG files into ``out_dir`` (created if needed), in parallel where cores allow.
 
     Figs. 9 and 10 are skipped when ``results`` holds no neural controller.
     Returns the paths written, in figure order.
     """
-    runs = dict(_ordered(results))
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    has_neural = any(is_neural(r) for r in runs.values())
-    written = []
-    for filename, (make, neural_only) in FIGURES.items():
-        if neural_only and not has_neural:
-            continue
-        fig = make(runs, geom)
-        path = out / filename
-        fig.savefig(path, dpi=dpi)
-        written.append(path)
-    return written
+    Path(out_dir).mkdir(parents=True, exist_ok=True)
+    return render_figures(figure_jobs(results, geom, out_dir), dpi, processes)

@@ -69,6 +69,7 @@ from numpy.typing import NDArray
 from ansmc.controllers import ControllerType, LyapunovTerms, get
 from ansmc.controllers.rbf import output, sigma, sigma_numpy
 from ansmc.geometry import Geometry
+from ansmc.runtime import CompilerNotFoundError, closed_loop_key, compiled_sample_map
 from ansmc.sim.closed_loop import ClosedLoop, SimResult, build_closed_loop, simulate
 from ansmc.sim.scenario import Scenario
 
@@ -208,16 +209,19 @@ def monitored(name: str) -> bool:
     return get(name).lyapunov is not None
 
 
-def _monitor(loop: ClosedLoop, W_star: NDArray[np.float64] | None, zeta_N: NDArray[np.float64]) -> ca.Function:
-    """``(t, x) -> (V_terms, V_dot_terms, rate_terms, dM_hat)`` with the proof's constants fixed.
+def _monitor(loop: ClosedLoop) -> ca.Function:
+    """``(t, x, constants) -> (V_terms, V_dot_terms, rate_terms, dM_hat)``, the proof's constants an input p.
 
-    V_terms (3) as :data:`V_TERMS` and their rates by AD along ``loop.rhs`` (3); rate_terms (6)
-    the analytic terms of :data:`RATE_TERMS` without ``regularisation``; dM_hat (9), vec of
-    dM̂/dt (kg m²/s). ``W_star`` None (``smc``): V is ½sᵀM̂s alone and ζ = f.
+    ``p = [vec(W*); ζ_N]`` (W* (L, 3) column-major, N m) for an adaptive controller,
+    ``p = ζ_N`` otherwise (V is ½sᵀM̂s alone and ζ = f). V_terms (3) as :data:`V_TERMS` and
+    their rates by AD along ``loop.rhs`` (3); rate_terms (6) the analytic terms of
+    :data:`RATE_TERMS` without ``regularisation``; dM_hat (9), vec of dM̂/dt (kg m²/s).
     """
     ctrl, gains = loop.controller, loop.controller.gains
     lyap = _terms_of(ctrl.kind)
-    t, x = ca.SX.sym("t"), ca.SX.sym("x", loop.x0.size)
+    n_nodes = gains.rbf.n_nodes if lyap.adaptive else 0
+    t, x, p = ca.SX.sym("t"), ca.SX.sym("x", loop.x0.size), ca.SX.sym("constants", 3 * n_nodes + 3)
+    zeta_N = p[3 * n_nodes:]
     dx = loop.rhs(t, x)
     theta_a, dtheta_a, theta_d, dtheta_d, _tau, s, _f_hat, f_true, M_hat, C_hat = loop.signals(t, x)
     dM_hat = ca.reshape(ca.jtimes(ca.vec(M_hat), x, dx), 3, 3)
@@ -226,16 +230,16 @@ def _monitor(loop: ClosedLoop, W_star: NDArray[np.float64] | None, zeta_N: NDArr
              "damping": -ca.dot(ca.DM(lyap.damping(gains)) * s, s), "weights": ca.SX(0), "gain": ca.SX(0)}
     xc, dxc = x[6:], dx[6:]
     terms["switching"] = -ca.dot(lyap.switching_gain(gains, ctrl.layout, xc), ca.fabs(s))
-    if W_star is None:
+    if not lyap.adaptive:
         zeta = f_true
     else:
-        n_nodes = gains.rbf.n_nodes
+        W_star = ca.reshape(p[:3 * n_nodes], n_nodes, 3)
         W, dW = (ca.reshape(v[ctrl.layout["W"]], n_nodes, 3) for v in (xc, dxc))
         K, dK = xc[ctrl.layout["K"]], dxc[ctrl.layout["K"]]
         inv_phi, inv_gamma = 1.0 / ca.DM(gains.rbf.Phi), 1.0 / ca.DM(gains.adapt.gamma)
-        W_tilde, K_tilde = ca.DM(W_star) - W, ca.DM(zeta_N) - K
+        W_tilde, K_tilde = W_star - W, zeta_N - K
         sig = sigma(ca.vertcat(theta_d - theta_a, dtheta_d - dtheta_a), gains.rbf)
-        zeta = f_true - output(ca.DM(W_star), sig)
+        zeta = f_true - output(W_star, sig)
         V["weights"] = 0.5 * ca.dot(ca.sum1(W_tilde * W_tilde).T, inv_phi)
         V["gain"] = 0.5 * ca.dot(K_tilde * K_tilde, inv_gamma)
         terms["weights"] = ca.dot(s, output(W_tilde, sig)) - ca.dot(ca.sum1(W_tilde * dW).T, inv_phi)
@@ -243,9 +247,28 @@ def _monitor(loop: ClosedLoop, W_star: NDArray[np.float64] | None, zeta_N: NDArr
     terms["residual"] = ca.dot(s, zeta)
     V_vec = ca.vertcat(*[V[k] for k in V_TERMS])
     V_dot = ca.jtimes(V_vec, ca.vertcat(t, x), ca.vertcat(1, dx))
-    return ca.Function("lyapunov_monitor", [t, x],
+    return ca.Function("lyapunov_monitor", [t, x, p],
                        [V_vec, V_dot, ca.vertcat(*[terms[k] for k in RATE_TERMS[:-1]]), ca.vec(dM_hat)],
-                       ["t", "x"], ["V_terms", "V_dot_terms", "rate_terms", "dM_hat"], {"cse": True})
+                       ["t", "x", "constants"], ["V_terms", "V_dot_terms", "rate_terms", "dM_hat"], {"cse": True})
+
+
+def _evaluate_monitor(geom: Geometry, result: SimResult, p: NDArray[np.float64]) -> tuple[NDArray[np.float64], ...]:
+    """The outputs of :func:`_monitor` at every sample of the run, (n, size) each.
+
+    In compiled C where a C compiler is found (:func:`ansmc.runtime.compiled_sample_map`, cached:
+    on a hit no CasADi function is built), else in CasADi's VM.
+    """
+    scenario = result.scenario.replace(mode="continuous")
+
+    def build() -> ca.Function:
+        return _monitor(build_closed_loop(geom, scenario))
+
+    try:
+        monitor = compiled_sample_map(geom, "lyapunov_monitor", closed_loop_key(geom, scenario), build)
+    except CompilerNotFoundError:
+        n = result.t.size
+        return tuple(o.full().T for o in build().map(n)(result.t[None, :], result.x.T, p))
+    return monitor(result.t, result.x, p)
 
 
 def _increments(result: SimResult, sliding: NDArray[np.float64], W_star: NDArray[np.float64] | None,
@@ -478,10 +501,9 @@ def lyapunov_monitor(geom: Geometry, run: SimResult | Scenario, tol: float = TOL
     else:
         W_star, zeta = None, result.signals["f_true"]
     zeta_N = np.max(np.abs(zeta), axis=0)
-    loop = build_closed_loop(geom, sc.replace(mode="continuous"))
     n = result.t.size
-    V_terms, V_dot_terms, rate_terms, dM = (o.full().T for o in
-                                            _monitor(loop, W_star, zeta_N).map(n)(result.t[None, :], result.x.T))
+    p = zeta_N if W_star is None else np.concatenate([W_star.ravel(order="F"), zeta_N])
+    V_terms, V_dot_terms, rate_terms, dM = _evaluate_monitor(geom, result, p)
     ad = np.sum(V_dot_terms, axis=1)
     eq27 = np.sum(rate_terms, axis=1)
     singular = ~np.isfinite(ad)

@@ -9,17 +9,19 @@ from __future__ import annotations
 
 import json
 from collections.abc import Mapping
+from functools import partial
 from pathlib import Path
 
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from ansmc.analysis.figures import DPI, mark_onset, new_figure, disturbance_onset
+from ansmc.analysis.figures import (DPI, FigureJob, disturbance_onset, figure_title, mark_onset, new_figure,
+                                    render_figures)
 from ansmc.analysis.lyapunov import DEFINITION, LyapunovReport
 from ansmc.controllers import get
 
-__all__ = ["DPI", "lyapunov_figure", "write_lyapunov"]
+__all__ = ["DPI", "lyapunov_figure", "lyapunov_jobs", "write_lyapunov"]
 
 #: Colours of V's terms and of the eq. (27) terms.
 TERM_COLORS = {"sliding": "#1f77b4", "weights": "#9467bd", "gain": "#8c564b", "residual": "#d62728",
@@ -81,7 +83,7 @@ def lyapunov_figure(report: LyapunovReport) -> Figure:
     neural = report.W_star is not None
     labels = TERM_LABELS if neural else SMC_LABELS
     onset = disturbance_onset(report.result)
-    fig = new_figure(13.0, 9.5)
+    fig = new_figure(13.0, 9.5, margins=(0.80, 2.015, 0.486, 0.474), grid=(3, 1), gaps=(0.0, 0.365))
     ax_v, ax_dv, ax_terms = fig.subplots(3, 1, sharex=True)
 
     ax_v.semilogy(t, report.V, color="black", linewidth=1.6, label="V")
@@ -122,12 +124,18 @@ def lyapunov_figure(report: LyapunovReport) -> Figure:
         ax.grid(True, which="major", alpha=0.3)
         ax.legend(loc="upper left", bbox_to_anchor=(1.005, 1.0), fontsize=8, framealpha=0.9)
     ax_terms.set_xlim(t[0], t[-1])
-    fig.suptitle(f"Lyapunov monitor: {get(sc.controller).title}, {sc.mode} mode, "
-                 f"ζ_N = [{', '.join(f'{z:.2f}' for z in report.zeta_N)}] N m", fontsize=12)
+    figure_title(fig, f"Lyapunov monitor: {get(sc.controller).title}, {sc.mode} mode, "
+                      f"ζ_N = [{', '.join(f'{z:.2f}' for z in report.zeta_N)}] N m", fontsize=12)
     return fig
 
 
-def write_lyapunov(reports: Mapping[str, LyapunovReport], out_dir: str | Path) -> list[Path]:
+def lyapunov_jobs(reports: Mapping[str, LyapunovReport], out_dir: str | Path) -> list[FigureJob]:
+    """``lyapunov_<controller>.png`` of each report, as jobs for :func:`ansmc.analysis.figures.render_figures`."""
+    return [(partial(lyapunov_figure, report), Path(out_dir) / f"lyapunov_{name}.png")
+            for name, report in reports.items()]
+
+
+def write_lyapunov(reports: Mapping[str, LyapunovReport], out_dir: str | Path, figures: bool = True) -> list[Path]:
     """Write ``lyapunov.json`` and one figure per controller into ``out_dir`` (created if needed).
 
     Parameters
@@ -135,6 +143,9 @@ def write_lyapunov(reports: Mapping[str, LyapunovReport], out_dir: str | Path) -
     reports : Mapping[str, LyapunovReport]
         ``{controller_name: report}``, all of one mode.
     out_dir : str or Path
+    figures : bool
+        False: only ``lyapunov.json`` (the figures' jobs are :func:`lyapunov_jobs`, for one pool
+        with other figures).
 
     Returns
     -------
@@ -158,9 +169,4 @@ def write_lyapunov(reports: Mapping[str, LyapunovReport], out_dir: str | Path) -
     data = {"mode": modes.pop(), "definition": DEFINITION,
             "controllers": {name: r.summary() for name, r in reports.items()}}
     path.write_text(json.dumps(data, indent=2) + "\n")
-    written = [path]
-    for name, report in reports.items():
-        figure_path = out / f"lyapunov_{name}.png"
-        lyapunov_figure(report).savefig(figure_path, dpi=DPI)
-        written.append(figure_path)
-    return written
+    return [path, *(render_figures(lyapunov_jobs(reports, out)) if figures else [])]

@@ -63,6 +63,11 @@ ARGUMENTS: dict[str, tuple[str, str]] = {
     "p": ("run parameters delta_M, delta_C, payload, friction_scale, disturbance_scale, disturbance_onset",
           "1, 1, kg, 1, 1, s"),
     "eps": ("measured minus true joint angles", "rad"),
+    "constants": ("the Lyapunov proof's constants [vec(W*) (column-major, L x 3); zeta_N (3)]; zeta_N alone "
+                  "for smc", "N m"),
+    "V_terms": ("the terms of V (eq. 23): 1/2 s' M_hat s, 1/2 tr(W~ Phi^-1 W~'), 1/2 K~' gamma^-1 K~", "J"),
+    "V_dot_terms": ("their rates along the closed loop's right-hand side", "W"),
+    "rate_terms": ("the terms of eq. (27): skew, residual, switching, damping, weights, gain", "W"),
     "dtheta_m": ("measured joint rates", "rad/s"),
     "xp": ("plant state [X (3); dtheta_a (3)]", "m, m, rad; rad/s"),
     "xp_next": ("plant state one step h later", "as xp"),
@@ -98,6 +103,7 @@ FUNCTIONS: dict[str, str] = {
     "certificate_check": "the Lyapunov certificate at one sample: V, dV/dt, the claim's margin Q - rho and a "
                          "fault flag (docs/certified_variant.md)",
     "closed_loop_step": "one integrator step of a simulation scenario's closed loop",
+    "lyapunov_monitor": "V, its rate and the terms of eq. (27) at one sample of a run (analysis only)",
     "sweep_control": "the control law at a sample of the parametric digital loop, fed measured signals",
     "sweep_plant_step": "one ode5 step (h = 1 ms) of the parametric plant with tau held",
     "sweep_tracking_error": "the true tracking error and the joint angles",

@@ -35,7 +35,8 @@ from ansmc.sim.plant import disturbance_expr, friction_expr
 from ansmc.sim.scenario import Scenario
 from ansmc.sim.trajectory import reference_legs
 
-__all__ = ["BACKENDS", "LOG", "PARAMS", "ClosedLoop", "Run", "Runner", "SimResult", "build_closed_loop",
+__all__ = ["Advance", "BACKENDS", "LOADERS", "LOG", "Loader", "PARAMS", "ClosedLoop", "Run", "Runner", "SimResult",
+           "build_closed_loop",
            "casadi_runner", "progress_bar", "simulate"]
 
 #: Logged signals, each (3,): joint angles and rates, reference, torque,
@@ -289,11 +290,27 @@ def casadi_runner(step: ca.Function, geom: Geometry, h: float) -> Run:
 
     def run(x0: np.ndarray, k0: int, n: int) -> tuple[np.ndarray, np.ndarray]:
         chunk = chunks.setdefault(n, step.mapaccum("chunk", n))
-        t = (k0 + np.arange(n)) * h
-        x_all, log_all = chunk(x0, t[None, :])
+        x_all, log_all = chunk(x0, ((k0 + np.arange(n)) * h)[None, :])
         return np.vstack([x0, x_all.full().T]), log_all.full().T
 
     return run
+
+
+#: ``advance(xs, logs, k, n)``: n steps in place, from ``xs[k]`` at t = k h into
+#: ``xs[k + 1 : k + n + 1]`` and ``logs[k : k + n]``.
+Advance = Callable[[np.ndarray, np.ndarray, int, int], None]
+#: ``loader(geom, scenario) -> (advance, x0)``: a backend that makes a scenario's loop itself,
+#: without its CasADi step function (a compiled library from a cache, say).
+Loader = Callable[[Geometry, Scenario], tuple[Advance, np.ndarray]]
+
+
+def _advance(run: Run) -> Advance:
+    """The :data:`Advance` of a :data:`Run`: its states and log copied into place."""
+    def advance(xs: np.ndarray, logs: np.ndarray, k: int, n: int) -> None:
+        x_chunk, logs[k:k + n] = run(xs[k], k, n)
+        xs[k + 1:k + n + 1] = x_chunk[1:]
+
+    return advance
 
 
 #: Where the closed loop runs, by name -> :data:`Runner`: ``casadi`` (CasADi's virtual
@@ -301,6 +318,9 @@ def casadi_runner(step: ca.Function, geom: Geometry, h: float) -> Run:
 #: :func:`ansmc.runtime.c_runner`, which :mod:`ansmc.runtime` adds when it is imported: the
 #: runtime sits above the simulation; ``import ansmc`` imports it).
 BACKENDS: dict[str, Runner] = {"casadi": casadi_runner}
+#: Backends by name that load a scenario's loop without its step function, used before
+#: :data:`BACKENDS`: ``c`` (:func:`ansmc.runtime.c_loader`, the compiled library from the cache).
+LOADERS: dict[str, Loader] = {}
 
 
 def simulate(geom: Geometry, scenario: Scenario, progress: Progress | None = None,
@@ -309,9 +329,10 @@ def simulate(geom: Geometry, scenario: Scenario, progress: Progress | None = Non
 
     The reference is checked against the workspace first. The step function
     runs in chunks of ``chunk`` steps, reporting progress after each; with
-    ``backend="c"`` the chunks run in compiled C, with ``"casadi"`` in
-    CasADi's virtual machine (``mapaccum``); a :data:`Runner` may be given instead
-    of a name. Both evaluate the same step.
+    ``backend="c"`` the chunks run in compiled C, loaded from the cache without building
+    the CasADi graph (:data:`LOADERS`, :func:`ansmc.runtime.c_loader`) and writing states and
+    log into the result's arrays; with ``"casadi"`` in CasADi's virtual machine
+    (``mapaccum``); a :data:`Runner` may be given instead of a name. All evaluate the same step.
 
     Raises
     ------
@@ -338,24 +359,28 @@ def simulate(geom: Geometry, scenario: Scenario, progress: Progress | None = Non
         raise ValueError(f"unknown backend {backend!r}; available: {', '.join(BACKENDS)}")
     runner = BACKENDS[backend] if isinstance(backend, str) else backend
     scenario.check_workspace(geom)
-    loop = build_closed_loop(geom, scenario)
-    run = runner(loop.step, geom, scenario.h)
-    n, n_x = scenario.n_steps, loop.x0.size
+    if isinstance(backend, str) and backend in LOADERS:
+        advance, x0 = LOADERS[backend](geom, scenario)
+        controller = make_controller(scenario.controller, scenario.gains)
+    else:
+        loop = build_closed_loop(geom, scenario)
+        controller, x0 = loop.controller, loop.x0
+        advance = _advance(runner(loop.step, geom, scenario.h))
+    n, n_x = scenario.n_steps, x0.size
     t = scenario.times
-    xs = np.empty((n + 1, n_x))
+    xs = np.empty((n + 2, n_x))                 # the last row takes the state after t_n, unused
     logs = np.empty((n + 1, 3 * len(LOG)))
-    xs[0] = loop.x0
+    xs[0] = x0
     k = 0
-    while k < n:
-        size = min(chunk, n - k)
-        x_chunk, logs[k:k + size] = run(xs[k], k, size)
-        xs[k + 1:k + size + 1] = x_chunk[1:]
-        if not np.all(np.isfinite(xs[k + size])):
+    while k <= n:
+        size = min(chunk, n + 1 - k)            # the last step also logs the signals at t_n
+        advance(xs, logs, k, size)
+        end = min(k + size, n)
+        if not np.all(np.isfinite(xs[end])):
             raise FloatingPointError(f"{scenario.controller}: the closed loop diverged before t = "
-                                     f"{t[k + size]:.3f} s (non-finite state)")
+                                     f"{t[end]:.3f} s (non-finite state)")
+        if progress is not None and end > k:
+            progress(end / n)
         k += size
-        if progress is not None:
-            progress(k / n)
-    logs[n] = run(xs[n], n, 1)[1][0]
     signals = {name: logs[:, 3 * i:3 * i + 3] for i, name in enumerate(LOG)}
-    return SimResult(scenario, loop.controller, t, xs, signals)
+    return SimResult(scenario, controller, t, xs[:n + 1], signals)

@@ -11,6 +11,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -108,10 +109,11 @@ class Scenario:
     def check_workspace(self, geom: Geometry) -> dict[str, float]:
         """Check that the reference stays in the workspace (see :func:`kinematics.check_path`).
 
-        The reference is sampled at every step and at 4 points within it.
+        The reference is sampled at every step and at 4 points within it. The margins are
+        computed once per process for each robot, reference, duration and step (the
+        controllers of one comparison share them).
         """
-        t = np.linspace(0.0, self.duration, 4 * self.n_steps + 1)
-        return kinematics.check_path(geom, self.trajectory.poses(geom, t), t)
+        return dict(_check_reference(geom, self.trajectory, self.duration, self.n_steps))
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready description."""
@@ -122,3 +124,9 @@ class Scenario:
             "trajectory": dataclasses.asdict(self.trajectory),
             "duration": self.duration, "h": self.h, "mode": self.mode, "integrator": self.integrator,
         }
+
+
+@lru_cache(maxsize=32)
+def _check_reference(geom: Geometry, trajectory: Circle, duration: float, n_steps: int) -> dict[str, float]:
+    t = np.linspace(0.0, duration, 4 * n_steps + 1)
+    return kinematics.check_path(geom, trajectory.poses(geom, t), t)
