@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import multiprocessing
 import os
 import shutil
 import tempfile
@@ -53,7 +54,7 @@ from ansmc.export import load
 from ansmc.geometry import Geometry
 from ansmc.outputs import file_digest, output_folder, write_json
 from ansmc.record import write_record
-from ansmc.runtime import cache_dir
+from ansmc.runtime import cache_dir, compiled_closed_loop, package_digest
 from ansmc.sim.closed_loop import simulate
 from ansmc.sim.scenario import Scenario
 from ansmc.sim.trajectory import Circle, trajectory_from_toml
@@ -76,23 +77,14 @@ class GenerateResult:
         return all(c.passed for c in self.checks)
 
 
-def _package_digest() -> str:
-    """Hash of the ansmc sources: a cached result is stale once the code that made it changes."""
-    digest = hashlib.sha256()
-    for source in sorted(Path(ansmc.__file__).parent.rglob("*.py")):
-        digest.update(source.read_bytes())
-    return digest.hexdigest()
-
-
 def _cache_key(geom: Geometry, traj: Circle, real: str) -> str:
     text = json.dumps({"geometry": geom.content_hash, "name": geom.name, "trajectory": asdict(traj),
-                       "real": real, "ansmc": _package_digest(), "casadi": ca.__version__}, sort_keys=True)
+                       "real": real, "ansmc": package_digest(), "casadi": ca.__version__}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:24]
 
 
 def _compiled_vs_casadi(geom: Geometry, real: str, n: int = 200) -> Check:
     """Largest relative difference of the compiled model functions from CasADi's."""
-
     compiled = load(geom, "model", real)
     reference = model_functions(geom)
     rng = np.random.default_rng(1)
@@ -123,10 +115,32 @@ def _compiled_vs_casadi(geom: Geometry, real: str, n: int = 200) -> Check:
                  f"{n} random states, cond(M) up to {max(cond_M):.3g} (worst: {where})")
 
 
+def _smoke_scenario(traj: Circle) -> Scenario:
+    return Scenario(controller="ansmc_itsm", trajectory=traj, duration=1.0)
+
+
+def _compile(geom: Geometry, traj: Circle, real: str) -> None:
+    """Build the libraries of the compiled steps into the cache: the model group and the smoke loop."""
+    load(geom, "model", real)
+    compiled_closed_loop(geom, _smoke_scenario(traj))
+
+
+def _compile_ahead(geom: Geometry, traj: Circle, real: str) -> multiprocessing.process.BaseProcess | None:
+    """Start :func:`_compile` in a forked process, so that the C compiler runs while SymPy derives.
+
+    The later steps find the libraries in the cache (a failure there is met, and reported, again
+    by the step that needs the library). None where processes cannot be forked.
+    """
+    if "fork" not in multiprocessing.get_all_start_methods():
+        return None
+    process = multiprocessing.get_context("fork").Process(target=_compile, args=(geom, traj, real), daemon=True)
+    process.start()
+    return process
+
+
 def _smoke(geom: Geometry, traj: Circle) -> Check:
     """1 s of the compiled closed loop (ansmc_itsm, the paper's scenario on this robot)."""
-
-    result = simulate(geom, Scenario(controller="ansmc_itsm", trajectory=traj, duration=1.0), backend="c")
+    result = simulate(geom, _smoke_scenario(traj), backend="c")
     late = result.t >= 0.8 - 1e-9
     worst = float(np.max(np.abs(result.e[late]))) if np.all(np.isfinite(result.x)) else float("inf")
     return Check("smoke_closed_loop", worst, 1e-3,
@@ -167,7 +181,6 @@ def generate_robot(path: str | Path, out: str | Path | None = None, real: str = 
     ansmc.GeometryError
         For a malformed, degenerate or unreachable geometry or reference (nothing is written).
     """
-
     if real not in ("double", "float"):
         raise ValueError(f"unknown precision {real!r}; available: double, float")
     start = time.perf_counter()
@@ -211,7 +224,9 @@ def _build(geom: Geometry, traj: Circle, margins: dict[str, float], real: str, w
            step: Callable[[str], None]) -> list[Check]:
     """Derive, verify, generate and compile, smoke-run; write the reports into ``work``."""
 
-    step("deriving the model (SymPy, CasADi) and writing the derivation record")
+    ahead = _compile_ahead(geom, traj, real)
+    step("deriving the model (SymPy, CasADi) and writing the derivation record"
+         + ("; compiling the C meanwhile" if ahead else ""))
     write_record(geom, work / "derivation")
     step("verifying: skew-symmetry, SPD mass matrix, two derivations, KKT, energy, FK")
     checks = run_checks(geom)
@@ -222,8 +237,10 @@ def _build(geom: Geometry, traj: Circle, margins: dict[str, float], real: str, w
                            f"(serial min {margins['serial_min']:.3g}, parallel min {margins['parallel_min']:.3g}; "
                            f"at home {kinematics.serial_measure(geom, home).min():.3g}, "
                            f"{float(kinematics.parallel_measure(geom, home)):.3g})"))
-    step(f"generating the C ({real}) and compiling it")
+    step(f"generating the C ({real})" + (" and waiting for its compilation" if ahead else " and compiling it"))
     generate_c(geom, work / "generated", real)
+    if ahead:
+        ahead.join()
     checks.append(_late(f"compiled_c_{real}", lambda: _compiled_vs_casadi(geom, real),
                         1e-13 if real == "double" else 1e-5, "compiled model functions vs CasADi"))
     step("smoke simulation: 1 s of the compiled closed loop")

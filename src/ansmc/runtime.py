@@ -77,6 +77,7 @@ from ansmc.geometry import Geometry
 from ansmc.errors import (CompilationError, CompilerNotFoundError, FKConvergenceError, NonFiniteInputError,
                           NonFiniteOutputError, SingularPoseError, UnreachablePoseError)
 from ansmc.kinematics import singularity_problem
+from ansmc.outputs import file_digest
 from ansmc.sim.closed_loop import BACKENDS, LOADERS, Advance, Run, build_closed_loop
 from ansmc.sim.scenario import Scenario
 
@@ -178,16 +179,12 @@ def package_digest() -> str:
     return digest.hexdigest()
 
 
-def _file_digest(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
-
-
 def _verified(library: Path) -> dict[str, Any] | None:
     """The metadata of a cache entry whose library matches its manifest, else None (absent or damaged)."""
     try:
         manifest = json.loads(library.with_suffix(".json").read_text(encoding="utf-8"))
         expected = manifest["files"][library.name]
-        if library.stat().st_size != expected["size"] or _file_digest(library) != expected["sha256"]:
+        if library.stat().st_size != expected["size"] or file_digest(library) != expected["sha256"]:
             return None
         return dict(manifest["meta"])
     except (OSError, ValueError, KeyError, TypeError):
@@ -230,7 +227,7 @@ def _build(sources: Mapping[str, str], target: Path, command: list[str], meta: M
         if run.returncode != 0:
             raise CompilationError(f"{shlex.join(command)} failed for {', '.join(c_files)}:\n{run.stderr}")
         manifest = Path(tmp, "manifest.json")
-        manifest.write_text(json.dumps({"files": {target.name: {"sha256": _file_digest(built),
+        manifest.write_text(json.dumps({"files": {target.name: {"sha256": file_digest(built),
                                                                   "size": built.stat().st_size}},
                                         "meta": dict(meta)}, indent=1) + "\n", encoding="utf-8")
         # The library first, then its manifest: a reader in between sees a mismatch and rebuilds.
