@@ -52,6 +52,7 @@ from ansmc.derive.casadi_model import model_functions
 from ansmc.export import generate as generate_c
 from ansmc.export import load
 from ansmc.geometry import Geometry
+from ansmc.interrupts import worker_signals
 from ansmc.outputs import file_digest, output_folder, write_json
 from ansmc.record import write_record
 from ansmc.runtime import cache_dir, compiled_closed_loop, package_digest
@@ -120,7 +121,11 @@ def _smoke_scenario(traj: Circle) -> Scenario:
 
 
 def _compile(geom: Geometry, traj: Circle, real: str) -> None:
-    """Build the libraries of the compiled steps into the cache: the model group and the smoke loop."""
+    """Build the libraries of the compiled steps into the cache: the model group and the smoke loop.
+
+    Run in a worker process: it ignores SIGINT and dies on SIGTERM (:func:`ansmc.interrupts.worker_signals`).
+    """
+    worker_signals()
     load(geom, "model", real)
     compiled_closed_loop(geom, _smoke_scenario(traj))
 
@@ -129,13 +134,21 @@ def _compile_ahead(geom: Geometry, traj: Circle, real: str) -> multiprocessing.p
     """Start :func:`_compile` in a forked process, so that the C compiler runs while SymPy derives.
 
     The later steps find the libraries in the cache (a failure there is met, and reported, again
-    by the step that needs the library). None where processes cannot be forked.
+    by the step that needs the library). None where processes cannot be forked. The caller
+    terminates the process if it leaves early (:func:`_stopped`).
     """
     if "fork" not in multiprocessing.get_all_start_methods():
         return None
     process = multiprocessing.get_context("fork").Process(target=_compile, args=(geom, traj, real), daemon=True)
     process.start()
     return process
+
+
+def _stopped(process: multiprocessing.process.BaseProcess | None) -> None:
+    """Terminate and reap the process of :func:`_compile_ahead` if it still runs."""
+    if process is not None and process.is_alive():
+        process.terminate()
+        process.join()
 
 
 def _smoke(geom: Geometry, traj: Circle) -> Check:
@@ -225,22 +238,25 @@ def _build(geom: Geometry, traj: Circle, margins: dict[str, float], real: str, w
     """Derive, verify, generate and compile, smoke-run; write the reports into ``work``."""
 
     ahead = _compile_ahead(geom, traj, real)
-    step("deriving the model (SymPy, CasADi) and writing the derivation record"
-         + ("; compiling the C meanwhile" if ahead else ""))
-    write_record(geom, work / "derivation")
-    step("verifying: skew-symmetry, SPD mass matrix, two derivations, KKT, energy, FK")
-    checks = run_checks(geom)
-    home = np.asarray(geom.home)
-    checks.insert(0, Check("workspace", max(margins["serial_threshold"] / margins["serial_min"],
-                                            margins["parallel_threshold"] / margins["parallel_min"]), 1.0,
-                           "largest threshold / margin of the two singularity measures along the reference "
-                           f"(serial min {margins['serial_min']:.3g}, parallel min {margins['parallel_min']:.3g}; "
-                           f"at home {kinematics.serial_measure(geom, home).min():.3g}, "
-                           f"{float(kinematics.parallel_measure(geom, home)):.3g})"))
-    step(f"generating the C ({real})" + (" and waiting for its compilation" if ahead else " and compiling it"))
-    generate_c(geom, work / "generated", real)
-    if ahead:
-        ahead.join()
+    try:
+        step("deriving the model (SymPy, CasADi) and writing the derivation record"
+             + ("; compiling the C meanwhile" if ahead else ""))
+        write_record(geom, work / "derivation")
+        step("verifying: skew-symmetry, SPD mass matrix, two derivations, KKT, energy, FK")
+        checks = run_checks(geom)
+        home = np.asarray(geom.home)
+        checks.insert(0, Check("workspace", max(margins["serial_threshold"] / margins["serial_min"],
+                                                margins["parallel_threshold"] / margins["parallel_min"]), 1.0,
+                               "largest threshold / margin of the two singularity measures along the reference "
+                               f"(serial min {margins['serial_min']:.3g}, parallel min {margins['parallel_min']:.3g}; "
+                               f"at home {kinematics.serial_measure(geom, home).min():.3g}, "
+                               f"{float(kinematics.parallel_measure(geom, home)):.3g})"))
+        step(f"generating the C ({real})" + (" and waiting for its compilation" if ahead else " and compiling it"))
+        generate_c(geom, work / "generated", real)
+        if ahead:
+            ahead.join()
+    finally:
+        _stopped(ahead)          # an error or an interrupt: the compiler process goes with the command
     checks.append(_late(f"compiled_c_{real}", lambda: _compiled_vs_casadi(geom, real),
                         1e-13 if real == "double" else 1e-5, "compiled model functions vs CasADi"))
     step("smoke simulation: 1 s of the compiled closed loop")

@@ -36,6 +36,7 @@ from matplotlib.figure import Figure
 
 from ansmc.controllers import get, names
 from ansmc.geometry import Geometry
+from ansmc.interrupts import process_pool
 from ansmc.sim.closed_loop import SimResult
 
 __all__ = [
@@ -591,8 +592,9 @@ def _render(index: int) -> str:
 def render_figures(jobs: list[FigureJob], dpi: int = DPI, processes: int | None = None) -> list[Path]:
     """Build and write each figure of ``jobs``, in parallel processes where there are cores for it.
 
-    The processes are forked (where the platform has ``fork``), so they inherit the runs the
-    figures are drawn from and only file names travel back.
+    The workers are forked (:func:`ansmc.interrupts.process_pool`, where ``fork`` is the start
+    method), so they inherit the runs the figures are drawn from and only file names travel
+    back; an interrupt stops them with the command.
 
     Parameters
     ----------
@@ -608,12 +610,12 @@ def render_figures(jobs: list[FigureJob], dpi: int = DPI, processes: int | None 
     """
     cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
     processes = min(processes or cores, len(jobs))
-    if processes < 2 or "fork" not in multiprocessing.get_all_start_methods():
+    if processes < 2 or multiprocessing.get_start_method() != "fork":
         return [save_figure(make(), path, dpi) for make, path in jobs]
     _JOBS[:] = [(make, path, dpi) for make, path in jobs]
     try:
-        with multiprocessing.get_context("fork").Pool(processes) as pool:
-            return [Path(p) for p in pool.map(_render, range(len(jobs)), chunksize=1)]
+        with process_pool(processes) as pool:
+            return [Path(p) for p in pool.map(_render, range(len(jobs)))]
     finally:
         _JOBS.clear()
 
