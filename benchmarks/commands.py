@@ -7,7 +7,7 @@ each. The last column divides the warm time by the compiled closed loop's own ti
 paper's 20 s scenario (all 20,000 steps in one C call, best of 5, measured in this process),
 so the ratio shows how far a command is from the simulation it exists for.
 
-``--readme FILE`` replaces the ``bench-commands`` section of FILE with the table.
+``--readme`` writes the table into the ``bench-commands`` section of docs/benchmarks.md.
 """
 
 from __future__ import annotations
@@ -43,30 +43,31 @@ COMMANDS: dict[str, list[str]] = {
 }
 
 
-def _run(args: list[str], cache: Path, work: Path) -> float:
+def _run(args: list[str], cache: Path, work: Path, env: dict[str, str]) -> float:
     """Wall time of one fresh process, s; raises if it fails."""
     out = Path(tempfile.mkdtemp(dir=work)) / "out"
     argv = [sys.executable, *(a.replace("{out}", str(out)) for a in args)]
     start = time.perf_counter()
-    run = subprocess.run(argv, env=os.environ | {"ANSMC_CACHE": str(cache)}, capture_output=True, text=True,
-                         cwd=work)
+    run = subprocess.run(argv, env=env | {"ANSMC_CACHE": str(cache)}, capture_output=True, text=True, cwd=work)
     wall = time.perf_counter() - start
     if run.returncode != 0:
         raise RuntimeError(f"{' '.join(argv)} failed ({run.returncode}):\n{run.stderr}")
     return wall
 
 
-def time_commands(runs: int, commands: dict[str, list[str]]) -> dict[str, tuple[float, float]]:
-    """Median cold-cache and warm-cache wall time of each command, s."""
+def time_commands(runs: int, commands: dict[str, list[str]],
+                  source: Path | None = None) -> dict[str, tuple[float, float]]:
+    """Median cold-cache and warm-cache wall time of each command, s (``source``: another ansmc ``src/``)."""
+    env = dict(os.environ) if source is None else os.environ | {"PYTHONPATH": str(source)}
     times = {}
     with tempfile.TemporaryDirectory(prefix="ansmc-bench-commands-") as tmp:
         work = Path(tmp)
         warm = work / "warm-cache"
         for label, args in commands.items():
-            cold = statistics.median(_run(args, Path(tempfile.mkdtemp(dir=work)) / "cache", work)
+            cold = statistics.median(_run(args, Path(tempfile.mkdtemp(dir=work)) / "cache", work, env)
                                      for _ in range(runs))
-            _run(args, warm, work)                      # fills the warm cache
-            hot = statistics.median(_run(args, warm, work) for _ in range(runs))
+            _run(args, warm, work, env)                 # fills the warm cache
+            hot = statistics.median(_run(args, warm, work, env) for _ in range(runs))
             times[label] = (cold, hot)
             print(f"{label}: cold {cold:.2f} s, warm {hot:.2f} s", file=sys.stderr, flush=True)
     return times
@@ -99,17 +100,19 @@ def markdown(times: dict[str, tuple[float, float]], loop: float, runs: int, note
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--runs", type=int, default=3, help="runs per command and cache state (default 3)")
-    parser.add_argument("--readme", metavar="FILE", help="replace the bench-commands section of FILE")
+    parser.add_argument("--readme", action="store_true", help="write the table into docs/benchmarks.md")
     parser.add_argument("--note", default="", help="text added after the method, e.g. ', under load'")
+    parser.add_argument("--source", type=Path, metavar="DIR", help="time the ansmc package in DIR (a src/ "
+                        "folder, e.g. of an older checkout) instead of this one; the table is printed only")
     parser.add_argument("--only", nargs="+", metavar="LABEL_PART", help="time only the commands whose label "
                         "contains one of these")
     args = parser.parse_args()
     commands = {k: v for k, v in COMMANDS.items() if not args.only or any(part in k for part in args.only)}
-    times = time_commands(args.runs, commands)
+    times = time_commands(args.runs, commands, args.source)
     table = markdown(times, compiled_loop_time(), args.runs, args.note)
     print(table)
-    if args.readme:
-        replace_section(args.readme, "bench-commands", table)
+    if args.readme and args.source is None:
+        replace_section(ROOT / "docs" / "benchmarks.md", "bench-commands", table)
 
 
 if __name__ == "__main__":

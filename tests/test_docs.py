@@ -21,6 +21,7 @@ SECTIONS = {
     "bench-derive": "docs/benchmarks.md",          # benchmarks/derive_verify.py --readme
     "bench-generate": "docs/benchmarks.md",        # benchmarks/generate.py --readme
     "bench-backends": "docs/benchmarks.md",        # ansmc bench --readme docs/benchmarks.md
+    "bench-commands": "docs/benchmarks.md",        # benchmarks/commands.py --readme
     "reproduction-report": "docs/reproduction.md",  # ansmc report --readme ... --readme ...
     "lyapunov": "docs/lyapunov.md",                # ansmc report --readme ... --readme ...
     "certificate": "docs/lyapunov.md",             # ansmc lyapunov-map --readme ... --readme ...
@@ -56,7 +57,8 @@ def test_generated_sections_live_on_their_pages() -> None:
 
 def test_benchmark_scripts_write_the_pages_that_hold_their_sections() -> None:
     for script, names in {"derive_verify.py": ("bench-derive", "verify-figures"),
-                          "generate.py": ("bench-generate",), "sweep.py": ("robustness",)}.items():
+                          "generate.py": ("bench-generate",), "sweep.py": ("robustness",),
+                          "commands.py": ("bench-commands",)}.items():
         source = (ROOT / "benchmarks" / script).read_text(encoding="utf-8")
         assert "README.md" not in source, f"benchmarks/{script} still names README.md"
         for name in names:

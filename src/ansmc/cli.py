@@ -228,7 +228,7 @@ def _compare_with_model_plant(geom: Geometry, scenario: Scenario, mujoco: dict, 
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from ansmc.analysis.table3 import run_controllers, table3_markdown, table3
+    from ansmc.analysis.table3 import compile_ahead, controller_scenarios, run_controllers, table3, table3_markdown
 
     geom = _geometry(args.geometry)
     scenario = _scenario(args)
@@ -248,6 +248,11 @@ def _cmd_run(args: argparse.Namespace) -> int:
     else:
         simulate_fn = partial(simulate, backend=_backend(args.backend))
     lyapunov = args.plant != "mujoco" and (args.command == "reproduce" or args.lyapunov)
+    if args.plant != "mujoco" and simulate_fn.keywords["backend"] == "c":
+        needed = list(controller_scenarios(scenario, chosen).values())
+        for sc in needed:
+            sc.check_workspace(geom)     # a refused scenario before any compiler runs
+        compile_ahead(geom, needed, lyapunov)
     with output_folder(args.out, args.command, {"geometry": args.geometry, "gains": getattr(args, "gains", None)},
                        _options(args)) as stage:
         results = run_controllers(geom, scenario, chosen, simulate_fn=simulate_fn)

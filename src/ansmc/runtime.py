@@ -59,6 +59,7 @@ import json
 import os
 import shlex
 import shutil
+import signal
 import subprocess
 import tempfile
 import warnings
@@ -98,12 +99,15 @@ __all__ = [
     "compile_group",
     "compile_library",
     "closed_loop_key",
+    "closed_loop_library",
     "compiled_closed_loop",
     "compiled_sample_map",
     "find_compiler",
+    "is_cached",
     "load_code",
     "load_group",
     "package_digest",
+    "sample_map_library",
 ]
 
 #: Flags of the shared library; ISO C mode and no FMA contraction, so the double
@@ -222,8 +226,9 @@ def _build(sources: Mapping[str, str], target: Path, command: list[str], meta: M
             Path(tmp, file).write_text(text, encoding="utf-8")
         c_files = sorted(f for f in sources if f.endswith(".c"))
         built = Path(tmp, target.name)
-        run = subprocess.run([*command, *c_files, "-o", str(built), "-lm"], cwd=tmp,
-                             capture_output=True, text=True)
+        # The compiler takes Ctrl-C even when started by a worker that ignores it.
+        run = subprocess.run([*command, *c_files, "-o", str(built), "-lm"], cwd=tmp, capture_output=True,
+                             text=True, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
         if run.returncode != 0:
             raise CompilationError(f"{shlex.join(command)} failed for {', '.join(c_files)}:\n{run.stderr}")
         manifest = Path(tmp, "manifest.json")
@@ -701,6 +706,16 @@ def closed_loop_key(geom: Geometry, scenario: Scenario) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
+def closed_loop_library(geom: Geometry, scenario: Scenario) -> Path:
+    """Where the compiled closed loop of ``scenario`` is cached (see :func:`is_cached`)."""
+    return _writable_cache() / f"closed_loop_{geom.name}-{closed_loop_key(geom, scenario)}.so"
+
+
+def is_cached(library: Path) -> bool:
+    """Whether a cache entry is there and matches its manifest."""
+    return _verified(library) is not None
+
+
 def compiled_closed_loop(geom: Geometry, scenario: Scenario) -> tuple[CClosedLoop, np.ndarray]:
     """The compiled closed loop of ``scenario`` and its initial state, from the cache when it is there.
 
@@ -719,7 +734,7 @@ def compiled_closed_loop(geom: Geometry, scenario: Scenario) -> tuple[CClosedLoo
     ------
     CompilerNotFoundError, CompilationError
     """
-    target = _writable_cache() / f"closed_loop_{geom.name}-{closed_loop_key(geom, scenario)}.so"
+    target = closed_loop_library(geom, scenario)
     meta = _verified(target)
     if meta is None:
         loop = build_closed_loop(geom, scenario)
@@ -791,6 +806,13 @@ class CSampleMap:
         return tuple(out[:, a:b] for a, b in zip(edges[:-1], edges[1:]))
 
 
+def sample_map_library(geom: Geometry, name: str, key: str) -> Path:
+    """Where :func:`compiled_sample_map` caches ``name`` under ``key`` (see :func:`is_cached`)."""
+    digest = hashlib.sha256("\0".join([package_digest(), ca.__version__, *_command(), geom.content_hash,
+                                       geom.name, key]).encode()).hexdigest()[:20]
+    return _writable_cache() / f"{name}_{geom.name}-{digest}.so"
+
+
 def compiled_sample_map(geom: Geometry, name: str, key: str, build: Callable[[], ca.Function]) -> CSampleMap:
     """``build()``'s function compiled to C with a per-sample driver, cached under ``name`` and ``key``.
 
@@ -810,9 +832,7 @@ def compiled_sample_map(geom: Geometry, name: str, key: str, build: Callable[[],
     ------
     CompilerNotFoundError, CompilationError
     """
-    digest = hashlib.sha256("\0".join([package_digest(), ca.__version__, *_command(), geom.content_hash,
-                                       geom.name, key]).encode()).hexdigest()[:20]
-    target = _writable_cache() / f"{name}_{geom.name}-{digest}.so"
+    target = sample_map_library(geom, name, key)
     meta = _verified(target)
     if meta is None:
         f = build()

@@ -69,7 +69,7 @@ from numpy.typing import NDArray
 from ansmc.controllers import ControllerType, LyapunovTerms, get
 from ansmc.controllers.rbf import output, sigma, sigma_numpy
 from ansmc.geometry import Geometry
-from ansmc.runtime import CompilerNotFoundError, closed_loop_key, compiled_sample_map
+from ansmc.runtime import CompilerNotFoundError, CSampleMap, closed_loop_key, compiled_sample_map, sample_map_library
 from ansmc.sim.closed_loop import ClosedLoop, SimResult, build_closed_loop, simulate
 from ansmc.sim.scenario import Scenario
 
@@ -85,8 +85,10 @@ __all__ = [
     "fit_network",
     "lyapunov_markdown",
     "lyapunov_monitor",
+    "compiled_monitor",
     "monitored",
     "monitor_functions",
+    "monitor_library",
 ]
 
 #: The three terms of V (eq. 23), J: ½sᵀM̂s, ½tr(W̃Φ⁻¹W̃ᵀ), ½K̃ᵀγ⁻¹K̃.
@@ -252,22 +254,38 @@ def _monitor(loop: ClosedLoop) -> ca.Function:
                        ["t", "x", "constants"], ["V_terms", "V_dot_terms", "rate_terms", "dM_hat"], {"cse": True})
 
 
+def monitor_library(geom: Geometry, scenario: Scenario) -> Path:
+    """Where the compiled monitor of ``scenario``'s runs is cached (one per continuous-mode loop)."""
+    continuous = scenario.replace(mode="continuous")
+    return sample_map_library(geom, "lyapunov_monitor", closed_loop_key(geom, continuous))
+
+
+def compiled_monitor(geom: Geometry, scenario: Scenario) -> CSampleMap:
+    """The monitor of ``scenario``'s runs compiled to C (:func:`ansmc.runtime.compiled_sample_map`).
+
+    Cached: on a hit no CasADi function is built. The constants of the proof are an input, so
+    the library serves every run of the scenario.
+
+    Raises
+    ------
+    CompilerNotFoundError, CompilationError
+    """
+    continuous = scenario.replace(mode="continuous")
+    return compiled_sample_map(geom, "lyapunov_monitor", closed_loop_key(geom, continuous),
+                               lambda: _monitor(build_closed_loop(geom, continuous)))
+
+
 def _evaluate_monitor(geom: Geometry, result: SimResult, p: NDArray[np.float64]) -> tuple[NDArray[np.float64], ...]:
     """The outputs of :func:`_monitor` at every sample of the run, (n, size) each.
 
-    In compiled C where a C compiler is found (:func:`ansmc.runtime.compiled_sample_map`, cached:
-    on a hit no CasADi function is built), else in CasADi's VM.
+    In compiled C where a C compiler is found (:func:`compiled_monitor`), else in CasADi's VM.
     """
-    scenario = result.scenario.replace(mode="continuous")
-
-    def build() -> ca.Function:
-        return _monitor(build_closed_loop(geom, scenario))
-
     try:
-        monitor = compiled_sample_map(geom, "lyapunov_monitor", closed_loop_key(geom, scenario), build)
+        monitor = compiled_monitor(geom, result.scenario)
     except CompilerNotFoundError:
         n = result.t.size
-        return tuple(o.full().T for o in build().map(n)(result.t[None, :], result.x.T, p))
+        loop = build_closed_loop(geom, result.scenario.replace(mode="continuous"))
+        return tuple(o.full().T for o in _monitor(loop).map(n)(result.t[None, :], result.x.T, p))
     return monitor(result.t, result.x, p)
 
 

@@ -9,15 +9,54 @@ false`` in the JSON, no paper columns).
 
 from __future__ import annotations
 
+import os
 from typing import Any, Callable, Mapping, Sequence
 
+from ansmc.analysis.lyapunov import compiled_monitor, monitor_library, monitored
 from ansmc.analysis.metrics import PAPER_TABLE_III, summary
 from ansmc.controllers import get, names
 from ansmc.geometry import Geometry
+from ansmc.interrupts import process_pool
+from ansmc.runtime import closed_loop_library, compiled_closed_loop, is_cached
 from ansmc.sim.closed_loop import SimResult, progress_bar, simulate
 from ansmc.sim.scenario import Scenario
 
-__all__ = ["run_controllers", "table3", "table3_markdown"]
+__all__ = ["compile_ahead", "controller_scenarios", "run_controllers", "table3", "table3_markdown"]
+
+
+def controller_scenarios(scenario: Scenario, controllers: Sequence[str] | None = None) -> dict[str, Scenario]:
+    """``scenario`` for each controller (default every registered one; its default gains unless it is the
+    scenario's controller)."""
+    return {name: scenario if name == scenario.controller else scenario.replace(controller=name)
+            for name in (names() if controllers is None else controllers)}
+
+
+def _build_library(build: Callable[[Geometry, Scenario], Any], geom: Geometry, scenario: Scenario) -> None:
+    build(geom, scenario)
+
+
+def compile_ahead(geom: Geometry, scenarios: Sequence[Scenario], lyapunov: bool = False) -> int:
+    """Compile the C libraries that runs of ``scenarios`` need and the cache lacks, one compiler per core.
+
+    The closed loops (:func:`ansmc.runtime.compiled_closed_loop`) and, with ``lyapunov``, the
+    monitors (:func:`ansmc.analysis.lyapunov.compiled_monitor`) are independent: with two or
+    more missing they are built in parallel worker processes, each building its CasADi graph,
+    its C and running the compiler, and the runs then load them from the cache. Returns how
+    many were missing.
+
+    Raises
+    ------
+    CompilerNotFoundError, CompilationError
+    """
+    tasks = [(compiled_closed_loop, sc) for sc in scenarios if not is_cached(closed_loop_library(geom, sc))]
+    if lyapunov:
+        tasks += [(compiled_monitor, sc) for sc in scenarios
+                  if monitored(sc.controller) and not is_cached(monitor_library(geom, sc))]
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    if len(tasks) > 1 and cores > 1:
+        with process_pool(min(cores, len(tasks))) as pool:
+            list(pool.map(_build_library, *zip(*[(build, geom, sc) for build, sc in tasks])))
+    return len(tasks)
 
 
 def run_controllers(geom: Geometry, scenario: Scenario, controllers: Sequence[str] | None = None,
@@ -39,9 +78,7 @@ def run_controllers(geom: Geometry, scenario: Scenario, controllers: Sequence[st
                                                   >>> all(smc > itsm for smc, itsm in zip(E["smc"], E["ansmc_itsm"]))
                                                   True
                                                   """
-    controllers = names() if controllers is None else controllers
-    scenarios = {name: scenario if name == scenario.controller else scenario.replace(controller=name)
-                 for name in controllers}
+    scenarios = controller_scenarios(scenario, controllers)
     for sc in scenarios.values():
         sc.check_workspace(geom)         # every refusal before the first simulation
     return {name: simulate_fn(geom, sc, progress_bar(f"{name} ({sc.mode})") if progress else None)
