@@ -1,4 +1,10 @@
-"""Shared fixtures: the example geometries and seeded random workspace states."""
+"""Shared fixtures (the example geometries, seeded random workspace states) and the slow tests.
+
+``python3 -m pytest -m "not slow"`` is the fast subset for the edit-test loop: every module is
+still exercised, the tests listed in :data:`SLOW` (each of them several seconds, most of them
+whole 20 s scenarios, compiler runs or subprocesses) are left out. The full suite stays the
+command that counts.
+"""
 
 from __future__ import annotations
 
@@ -31,3 +37,111 @@ def states(geom: Geometry) -> tuple[np.ndarray, np.ndarray]:
     rng = np.random.default_rng(12345)
     X = sample_workspace(geom, 120, rng, half_width=(0.04, 0.04, 0.3))
     return X, rng.normal(0.0, 1.0, (120, 3))
+
+
+#: Test ids (file::name, without parameters: every parametrisation) marked ``slow``.
+SLOW: frozenset[str] = frozenset({
+    # test_bench.py
+    "test_bench.py::test_bench_json_structure",
+    # test_certificate.py
+    "test_certificate.py::test_variant_certificate_holds",
+    "test_certificate.py::test_paper_claim_fails_negative_control",
+    "test_certificate.py::test_variant_costs_little",
+    "test_certificate.py::test_firmware_check_agrees_with_the_monitor",
+    # test_codegen.py
+    "test_codegen.py::test_strict_compile",
+    "test_codegen.py::test_makefile_builds_both_libraries_and_the_example_runs",
+    "test_codegen.py::test_cmake_snippet_builds_with_add_subdirectory",
+    "test_codegen.py::test_regeneration_is_byte_identical_across_processes",
+    # test_figures.py
+    "test_figures.py::test_save_figures",
+    "test_figures.py::test_save_figures_smc_only",
+    "test_figures.py::test_figure_object",
+    "test_figures.py::test_neural_figures_without_smc",
+    "test_figures.py::test_no_pyplot_state",
+    "test_figures.py::test_consistent_colours",
+    # test_fuzz.py
+    "test_fuzz.py::test_fuzz_the_compiled_functions",
+    # test_generate.py
+    "test_generate.py::test_every_example_regenerates_and_agrees_with_pinocchio",
+    "test_generate.py::test_unchanged_robot_is_cached_and_a_changed_one_is_rederived",
+    "test_generate.py::test_float_build_of_a_mixed_branch_robot",
+    # test_hardening.py
+    "test_hardening.py::test_closed_loop_rejects_a_nonfinite_start",
+    "test_hardening.py::test_closed_loop_reports_the_step_that_diverged",
+    # test_identify.py
+    "test_identify.py::test_short_log_identifies_the_inertial_base_parameters",
+    "test_identify.py::test_consistent_estimate_is_feasible_where_ols_is_not",
+    # test_interop.py
+    "test_interop.py::test_mujoco_ordering_and_model_plant",
+    "test_interop.py::test_mujoco_loop_closure",
+    "test_interop.py::test_mujoco_result_layout",
+    "test_interop.py::test_mujoco_asymmetric_geometry",
+    "test_interop.py::test_draw_mujoco_run",
+    # test_interrupts.py
+    "test_interrupts.py::test_interrupt_midway",
+    "test_interrupts.py::test_an_interrupted_sweep_keeps_its_finished_runs",
+    "test_interrupts.py::test_random_interrupts",
+    # test_lyapunov.py
+    "test_lyapunov.py::test_vdot_nonpositive_when_the_assumptions_hold",
+    "test_lyapunov.py::test_paper_case_reports_where_vdot_is_positive",
+    "test_lyapunov.py::test_smc_monitor_is_the_sliding_energy",
+    "test_lyapunov.py::test_skew_term_vanishes_along_the_run",
+    "test_lyapunov.py::test_ad_rate_equals_eq27",
+    "test_lyapunov.py::test_monitor_functions_along_a_run",
+    "test_lyapunov.py::test_write_lyapunov",
+    "test_lyapunov.py::test_figure_panels",
+    "test_lyapunov.py::test_markdown",
+    # test_lyapunov_map.py
+    "test_lyapunov_map.py::test_a_row_is_the_monitor_of_the_run",
+    "test_lyapunov_map.py::test_small_map_command",
+    # test_mcu_install.py
+    "test_mcu_install.py::test_mcu_runs_from_an_installed_wheel",
+    # test_mcu_libm.py
+    "test_mcu_libm.py::test_picolibc_libm_differs_from_newlib_only_in_double_exp",
+    # test_mcu_targets.py
+    "test_mcu_targets.py::test_target_agrees_with_host",
+    "test_mcu_targets.py::test_figures_are_measured",
+    "test_mcu_targets.py::test_firmware_loop_is_the_python_scenario",
+    "test_mcu_targets.py::test_cli_json_has_the_figures",
+    "test_mcu_targets.py::test_another_robot_runs_through_the_same_firmware",
+    # test_notebooks.py
+    "test_notebooks.py::test_notebook_runs_from_a_clean_kernel",
+    # test_outputs.py
+    "test_outputs.py::test_generate_into_an_earlier_output_changes_only_that_folder",
+    "test_outputs.py::test_generate_never_touches_the_project",
+    # test_record.py
+    "test_record.py::test_committed_record_is_fresh",
+    "test_record.py::test_cli_derive_writes_record_for_a_geometry_file",
+    "test_record.py::test_cli_verify_exit_status",
+    "test_record.py::test_python_dash_m_works",
+    # test_runtime.py
+    "test_runtime.py::test_double_c_equals_casadi",
+    "test_runtime.py::test_float_c_within_1e5_of_casadi",
+    "test_runtime.py::test_parallel_processes_share_the_cache",
+    "test_runtime.py::test_a_truncated_closed_loop_is_rebuilt_and_runs",
+    "test_runtime.py::test_a_cached_closed_loop_is_loaded_without_building_the_graph",
+    # test_sim.py
+    "test_sim.py::test_ordering_of_the_controllers_on_every_joint",
+    "test_sim.py::test_committed_reproduction_is_fresh",
+    "test_sim.py::test_numpy_reference_loop_agrees_with_the_compiled_step",
+    "test_sim.py::test_c_backend_reproduces_table_iii",
+    # test_sweep.py
+    "test_sweep.py::test_local_and_dask_give_identical_tables",
+    "test_sweep.py::test_cli_writes_table_and_summary",
+})
+
+
+@pytest.hookimpl(tryfirst=True)          # before -k and -m deselect: every collected test is seen
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """Mark the tests of :data:`SLOW`; an entry of a collected file naming no test is an error (a stale list)."""
+    seen, files = set(), set()
+    for item in items:
+        key = f"{Path(item.fspath).name}::{item.originalname}"
+        files.add(key.split("::")[0])
+        if key in SLOW:
+            item.add_marker(pytest.mark.slow)
+            seen.add(key)
+    stale = sorted(k for k in SLOW - seen if k.split("::")[0] in files)
+    if stale:
+        raise pytest.UsageError(f"tests/conftest.py SLOW names tests that do not exist: {', '.join(stale)}")

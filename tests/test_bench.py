@@ -24,8 +24,7 @@ def test_the_mujoco_peer_simulates_the_robot_at_rest(table_i) -> None:
     import mujoco
     import numpy as np
 
-    from ansmc.bench import mujoco_rollout
-    from ansmc.interop.mjcf import MujocoSettings, build_model, spec_indices
+    from ansmc.interop.mjcf import MujocoSettings, build_model, mujoco_rollout, spec_indices
     from ansmc.kinematics import ik
 
     for integrator in ("RK4", "Euler"):

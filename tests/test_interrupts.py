@@ -100,18 +100,21 @@ def check_one(name: str, out: Path, after: float, sig: signal.Signals) -> str:
 
 @pytest.fixture(scope="module")
 def earlier(tmp_path_factory: pytest.TempPathFactory) -> dict[str, tuple[Path, float]]:
-    """One uninterrupted run of each command into its folder: the earlier output, and its duration."""
+    """Uninterrupted runs of each command into its folder: the earlier output, and the duration of
+    a run with the compiled libraries cached (the first run compiles them; the interrupted runs,
+    like the second, do not)."""
     base = tmp_path_factory.mktemp("interrupts")
     made = {}
     for name, args in COMMANDS.items():
         out = base / name / "out"
         out.parent.mkdir()
-        begin = time.perf_counter()
-        proc = start([*args, "--out", str(out)], base)
-        _, err = proc.communicate(timeout=600)
-        assert proc.returncode == 0, err
-        made[name] = (out, time.perf_counter() - begin)
-        assert_complete(out)
+        for _ in range(2):
+            begin = time.perf_counter()
+            proc = start([*args, "--out", str(out)], base)
+            _, err = proc.communicate(timeout=600)
+            assert proc.returncode == 0, err
+            made[name] = (out, time.perf_counter() - begin)
+            assert_complete(out)
     return made
 
 

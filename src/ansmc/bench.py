@@ -90,36 +90,6 @@ def _ns_per_call(geom: Geometry, name: str, function: Any, inputs: list[np.ndarr
     return float(min(bench(arg, res, n) for _ in range(5)))
 
 
-def mujoco_rollout(geom: Geometry, integrator: str, n_steps: int, h: float = 1e-3) -> Any:
-    """A function that runs ``n_steps`` of MuJoCo's native rollout of the robot's MJCF, plant alone.
-
-    From the ``home`` keyframe at rest, zero motor torque, ``integrator`` (``"RK4"`` or
-    ``"Euler"``) at step ``h``; the loop-closure constraints at the stiffest time constant
-    MuJoCo accepts at that step (2 h). Returns None without the mujoco package.
-    """
-    try:
-        import mujoco
-        from mujoco import rollout
-    except ImportError:
-        return None
-    from ansmc.interop.mjcf import MujocoSettings, build_model
-
-    model = build_model(geom, MujocoSettings(timestep=h, integrator=integrator, solref=(2.0 * h, 1.0)))
-    data = mujoco.MjData(model)
-    mujoco.mj_resetDataKeyframe(model, data, 0)
-    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
-    state = np.empty(mujoco.mj_stateSize(model, spec))
-    mujoco.mj_getState(model, data, state, spec)
-    control = np.zeros((1, n_steps, model.nu))
-    out = np.empty((1, n_steps, state.size))
-
-    def run() -> np.ndarray:
-        rollout.rollout(model, data, state[None], control, state=out)
-        return out
-
-    return run
-
-
 def _timed(fn: Any) -> tuple[float, Any]:
     start = time.perf_counter()
     out = fn()
@@ -127,7 +97,7 @@ def _timed(fn: Any) -> tuple[float, Any]:
 
 
 def run_benchmarks(geom: Geometry | None = None, numpy_duration: float = 20.0,
-                   say: Any = None) -> dict[str, Any]:
+                   say: Any = None, peers: dict[str, Any] | None = None) -> dict[str, Any]:
     """Run every benchmark; return the ``ansmc bench --json`` structure.
 
     Parameters
@@ -135,6 +105,10 @@ def run_benchmarks(geom: Geometry | None = None, numpy_duration: float = 20.0,
     numpy_duration : float
         Simulated seconds of the NumPy loop (slow: about 8 s of wall time per
         simulated second); its wall time is scaled to 20 s when shorter.
+    peers : dict, optional
+        Name -> a function running 20,000 steps of another simulator, timed in turns with
+        the compiled loop (``ansmc bench`` passes ``mujoco_rk4`` and ``mujoco_euler``,
+        :func:`ansmc.interop.mjcf.mujoco_rollout`).
     """
     geom = Geometry.table_i() if geom is None else geom
     say = say or (lambda message: None)
@@ -148,10 +122,8 @@ def run_benchmarks(geom: Geometry | None = None, numpy_duration: float = 20.0,
     wall["casadi"], _ = _timed(lambda: simulate(geom, scenario))
     say("c: the same with the compiled closed loop ...")
     wall["c"], _ = _timed(lambda: simulate(geom, scenario, backend="c"))
-    peers = {name: mujoco_rollout(geom, integrator, scenario.n_steps)
-             for name, integrator in (("mujoco_rk4", "RK4"), ("mujoco_euler", "Euler"))}
-    peers = {name: run for name, run in peers.items() if run is not None}
-    say("c_loop beside MuJoCo's rollout (plant alone, RK4 and Euler at 1 ms), in turns ...")
+    peers = peers or {}
+    say(f"c_loop beside {', '.join(peers) or 'no peer'}, in turns ...")
     turns: dict[str, list[float]] = {"c_loop": [], **{name: [] for name in peers}}
     for _ in range(5):
         turns["c_loop"].append(_timed(lambda: compiled.run(loop.x0, 0, scenario.n_steps))[0])

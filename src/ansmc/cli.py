@@ -303,7 +303,13 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 
     if args.readme:
         check_sections(args.readme, ("bench-backends",))
-    result = run_benchmarks(numpy_duration=args.numpy_duration, say=_say)
+    from ansmc.interop.mjcf import mujoco_rollout
+
+    table_i = Geometry.table_i()
+    peers = {name: mujoco_rollout(table_i, integrator, Scenario().n_steps)
+             for name, integrator in (("mujoco_rk4", "RK4"), ("mujoco_euler", "Euler"))}
+    result = run_benchmarks(table_i, numpy_duration=args.numpy_duration, say=_say,
+                            peers={name: run for name, run in peers.items() if run is not None})
     if args.readme:
         from ansmc.readme import replace_section
 

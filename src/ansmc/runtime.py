@@ -71,7 +71,6 @@ from typing import Any, Callable
 import casadi as ca
 import numpy as np
 
-import ansmc
 from ansmc.codegen import GeneratedFunction, Group, GroupCode, model_group, render_group
 from ansmc.codegen.guards import FK_TOLERANCE, POSE_INPUT, POSE_MARGINS, STATUSES
 from ansmc.geometry import Geometry
@@ -176,7 +175,7 @@ def find_compiler() -> list[str]:
 def package_digest() -> str:
     """SHA-256 of the ansmc sources: whatever was built from them is stale once they change."""
     digest = hashlib.sha256()
-    root = Path(ansmc.__file__).parent
+    root = Path(__file__).parent                      # the ansmc package
     for source in sorted(root.rglob("*.py")):
         digest.update(f"\0{source.relative_to(root).as_posix()}\0".encode())
         digest.update(source.read_bytes())

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
@@ -32,7 +32,8 @@ from ansmc.kinematics import ik
 if TYPE_CHECKING:
     import mujoco
 
-__all__ = ["JOINT_NAMES", "INTEGRATORS", "MujocoSettings", "mjcf_xml", "build_model", "spec_indices"]
+__all__ = ["JOINT_NAMES", "INTEGRATORS", "MujocoSettings", "mjcf_xml", "build_model", "mujoco_rollout",
+           "spec_indices"]
 
 #: MuJoCo joint names in the order of the full coordinates (conventions §2)
 #: q = (theta_a1..3, theta_p1..3, x, y, phi).
@@ -221,3 +222,32 @@ def spec_indices(model: mujoco.MjModel) -> tuple[np.ndarray, np.ndarray]:
     joints = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name) for name in JOINT_NAMES]
     return (np.array([model.jnt_qposadr[j] for j in joints], dtype=int),
             np.array([model.jnt_dofadr[j] for j in joints], dtype=int))
+
+
+def mujoco_rollout(geom: Geometry, integrator: str, n_steps: int,
+                   h: float = 1e-3) -> Callable[[], np.ndarray] | None:
+    """A function that runs ``n_steps`` of MuJoCo's native rollout of the robot's MJCF, plant alone.
+
+    From the ``home`` keyframe at rest, zero motor torque, ``integrator`` (``"RK4"`` or
+    ``"Euler"``) at step ``h``; the loop-closure constraints at the stiffest time constant
+    MuJoCo accepts at that step (2 h). Returns None without the mujoco package.
+    """
+    try:
+        import mujoco
+        from mujoco import rollout
+    except ImportError:
+        return None
+    model = build_model(geom, MujocoSettings(timestep=h, integrator=integrator, solref=(2.0 * h, 1.0)))
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, 0)
+    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    state = np.empty(mujoco.mj_stateSize(model, spec))
+    mujoco.mj_getState(model, data, state, spec)
+    control = np.zeros((1, n_steps, model.nu))
+    out = np.empty((1, n_steps, state.size))
+
+    def run() -> np.ndarray:
+        rollout.rollout(model, data, state[None], control, state=out)
+        return out
+
+    return run
