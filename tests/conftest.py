@@ -132,16 +132,17 @@ SLOW: frozenset[str] = frozenset({
 })
 
 
-@pytest.hookimpl(tryfirst=True)          # before -k and -m deselect: every collected test is seen
+@pytest.hookimpl(tryfirst=True)          # before -m deselects
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
-    """Mark the tests of :data:`SLOW`; an entry of a collected file naming no test is an error (a stale list)."""
-    seen, files = set(), set()
-    for item in items:
-        key = f"{Path(item.fspath).name}::{item.originalname}"
-        files.add(key.split("::")[0])
-        if key in SLOW:
-            item.add_marker(pytest.mark.slow)
-            seen.add(key)
-    stale = sorted(k for k in SLOW - seen if k.split("::")[0] in files)
+    """Mark the tests of :data:`SLOW`; an entry naming no test function of its file is an error (a stale list)."""
+    stale = []
+    for key in sorted(SLOW):
+        file, name = key.split("::")
+        path = Path(__file__).parent / file
+        if not path.is_file() or f"def {name}(" not in path.read_text(encoding="utf-8"):
+            stale.append(key)
     if stale:
         raise pytest.UsageError(f"tests/conftest.py SLOW names tests that do not exist: {', '.join(stale)}")
+    for item in items:
+        if f"{Path(item.fspath).name}::{item.originalname}" in SLOW:
+            item.add_marker(pytest.mark.slow)
