@@ -376,3 +376,20 @@ def test_an_unwritable_cache_is_bypassed_with_a_warning(monkeypatch: pytest.Monk
     assert path.parent == runtime._TEMPORARY[0] and path.with_suffix(".json").is_file()
     assert compile_library(_SOURCE, "u") == path                   # reused within the process, warned once
     shutil.rmtree(runtime._TEMPORARY[0])
+
+
+def test_without_a_compiler_simulate_runs_on_casadi_with_a_note(monkeypatch: pytest.MonkeyPatch, tmp_path: Path,
+                                                               capsys: pytest.CaptureFixture[str]) -> None:
+    import json
+
+    from ansmc import cli
+
+    monkeypatch.setenv("CC", "/nonexistent/cc")
+    monkeypatch.setenv("ANSMC_CACHE", str(tmp_path / "cache"))
+    assert cli.main(["simulate", "--controller", "smc", "--duration", "1", "--out", str(tmp_path / "out")]) == 0
+    err = capsys.readouterr().err
+    notes = [line for line in err.splitlines() if line.startswith("note:")]
+    assert len(notes) == 1 and "CasADi's VM" in notes[0] and "CC='/nonexistent/cc'" in notes[0]
+    table = json.loads((tmp_path / "out" / "table3.json").read_text())
+    assert set(table["controllers"]) == {"smc"}
+    assert not list(tmp_path.rglob("*.so"))                     # nothing was compiled
