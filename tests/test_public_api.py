@@ -14,6 +14,8 @@ from types import ModuleType
 
 import pytest
 
+import ansmc
+
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "docs" / "_ext"))
 
@@ -215,3 +217,10 @@ def test_the_example_check_sees_internal_names() -> None:
     assert any("ansmc.geometry._KINDS" in b or "module ansmc.geometry is not public" in b for b in bad), bad
     assert any("module ansmc.readme is not public" in b for b in bad), bad
     assert not any("Geometry" in b or "Robot" in b for b in bad), bad
+
+
+def test_the_package_docstring_names_every_public_subpackage() -> None:
+    """``help(ansmc)`` says what is public: the same modules as the API reference."""
+    doc = " ".join(ansmc.__doc__.split())
+    missing = [m for m in PUBLIC if m != "ansmc" and m.split(".", 1)[1] not in doc]
+    assert not missing, f"ansmc's docstring does not name the public modules {missing} (docs/api.md lists them)"
