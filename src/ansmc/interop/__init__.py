@@ -8,7 +8,11 @@
 * :mod:`ansmc.interop.mujoco_plant` — plant in the loop: the compiled controllers
   drive MuJoCo (:func:`~ansmc.interop.mujoco_plant.simulate_mujoco`, a drop-in for
   :func:`ansmc.sim.closed_loop.simulate`), and a drawing of the run. It needs the
-  ``mujoco`` package, so it is not imported here.
+  ``mujoco`` package, so it is not imported here; nor are the two built on it:
+* :mod:`ansmc.interop.mujoco_log` — the logged "real" robot for identification (PD loop,
+  encoder quantisation, torque noise, eq. (31) friction);
+* :mod:`ansmc.interop.model_comparison` — one MuJoCo robot, the controller's model taken
+  from other robot files (true, identified, mass-scaled).
 
 >>> import ansmc
 >>> from ansmc.interop import mjcf_xml

@@ -21,6 +21,7 @@ from ansmc.controllers import default_gains, gains_class, get
 from ansmc.geometry import Geometry
 from ansmc.sim.integrators import TABLEAUS
 from ansmc.sim.plant import PlantOptions
+from ansmc.sim.fourier import FourierTrajectory
 from ansmc.sim.trajectory import Circle
 
 __all__ = ["Scenario", "MODES"]
@@ -43,7 +44,8 @@ class Scenario:
     gains : SMCGains | PIDGains | ITSMGains or None
         None: Table II.
     plant : PlantOptions
-    trajectory : Circle
+    trajectory : Circle or FourierTrajectory
+        The paper's circle (default) or a trajectory file's series (:mod:`ansmc.sim.fourier`).
     duration : float
         s.
     h : float
@@ -66,7 +68,7 @@ class Scenario:
     controller: str = "ansmc_itsm"
     gains: Any = None
     plant: PlantOptions = field(default_factory=PlantOptions)
-    trajectory: Circle = field(default_factory=Circle)
+    trajectory: Circle | FourierTrajectory = field(default_factory=Circle)
     duration: float = 20.0
     h: float = 1e-3
     mode: str = "continuous"
