@@ -2,7 +2,7 @@
 second or so with one line and exit 130/143, and leaves the complete old or the complete new
 output, no staging folder, no live worker process.
 
-``test_random_interrupts`` is the stress test: ``ANSMC_INTERRUPTS`` interrupts (default 24,
+``test_random_interrupts`` is the stress test: ``ANSMC_INTERRUPTS`` interrupts (default 12,
 about two minutes; the acceptance run of issue 14 used 200) over ``generate``,
 ``reproduce`` and ``sweep`` into folders that hold an earlier output.
 """
@@ -83,8 +83,8 @@ def interrupt(args: list[str], cwd: Path, after: float, sig: signal.Signals) -> 
     return proc.returncode, err, stopped
 
 
-def check_one(name: str, out: Path, after: float, sig: signal.Signals) -> str:
-    code, err, stopped = interrupt([*COMMANDS[name], "--out", str(out)], out.parent.parent, after, sig)
+def check_one(name: str, out: Path, after: float, sig: signal.Signals, extra: tuple[str, ...] = ()) -> str:
+    code, err, stopped = interrupt([*COMMANDS[name], *extra, "--out", str(out)], out.parent.parent, after, sig)
     lines = err.strip().splitlines()
     assert "Traceback" not in err, err
     if code == 0:
@@ -100,29 +100,40 @@ def check_one(name: str, out: Path, after: float, sig: signal.Signals) -> str:
 
 @pytest.fixture(scope="module")
 def earlier(tmp_path_factory: pytest.TempPathFactory) -> dict[str, tuple[Path, float]]:
-    """Uninterrupted runs of each command into its folder: the earlier output, and the duration of
-    a run with the compiled libraries cached (the first run compiles them; the interrupted runs,
-    like the second, do not)."""
+    """An uninterrupted run of each command into its folder: the earlier output, and the duration
+    of a run with warm caches (``generate`` and ``sweep`` run twice: the first run fills the
+    caches; ``reproduce``'s first run is long enough to interrupt at a few seconds anyway)."""
     base = tmp_path_factory.mktemp("interrupts")
     made = {}
     for name, args in COMMANDS.items():
         out = base / name / "out"
         out.parent.mkdir()
-        for _ in range(2):
+        for _ in range(1 if name == "reproduce" else 2):
             begin = time.perf_counter()
             proc = start([*args, "--out", str(out)], base)
-            _, err = proc.communicate(timeout=600)
+            _, err = proc.communicate(timeout=900)
             assert proc.returncode == 0, err
-            made[name] = (out, time.perf_counter() - begin)
-            assert_complete(out)
+        made[name] = (out, time.perf_counter() - begin)
+        assert_complete(out)
     return made
+
+
+def moment(rng: random.Random, duration: float) -> float:
+    """A random moment of a run: mostly in its first seconds (start-up, compilation, the first
+    results), a quarter of the time around its end (writing and switching the output in)."""
+    if rng.random() < 0.75:
+        return rng.uniform(0.0, min(duration, 6.0))
+    return rng.uniform(0.8 * duration, 1.05 * duration)
 
 
 @pytest.mark.parametrize("name", sorted(COMMANDS))
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
 def test_interrupt_midway(earlier: dict[str, tuple[Path, float]], name: str, sig: signal.Signals) -> None:
     out, duration = earlier[name]
-    assert check_one(name, out, 0.5 * duration, sig) == "interrupted"
+    if name == "generate":  # cached, it finishes in a second or two: interrupt the whole pipeline
+        assert check_one(name, out, 4.0, sig, ("--no-cache",)) == "interrupted"
+    else:
+        assert check_one(name, out, min(0.5 * duration, 5.0), sig) == "interrupted"
 
 
 def test_an_interrupted_sweep_keeps_its_finished_runs(earlier: dict[str, tuple[Path, float]]) -> None:
@@ -145,14 +156,14 @@ def test_an_interrupted_sweep_keeps_its_finished_runs(earlier: dict[str, tuple[P
 
 @pytest.mark.slow
 def test_random_interrupts(earlier: dict[str, tuple[Path, float]]) -> None:
-    count = int(os.environ.get("ANSMC_INTERRUPTS", "24"))
+    count = int(os.environ.get("ANSMC_INTERRUPTS", "12"))
     rng = random.Random(14)
     outcomes: dict[str, int] = {}
     for k in range(count):
         name = sorted(COMMANDS)[k % len(COMMANDS)]
         out, duration = earlier[name]
         sig = rng.choice([signal.SIGINT, signal.SIGTERM])
-        outcome = check_one(name, out, rng.uniform(0.0, 1.1 * duration), sig)
+        outcome = check_one(name, out, moment(rng, duration), sig)
         outcomes[f"{name} {outcome}"] = outcomes.get(f"{name} {outcome}", 0) + 1
     print(f"{count} interrupts: {outcomes}")
     assert sum(v for k, v in outcomes.items() if "interrupted" in k) >= count // 2

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
 import sys
 import time
 import traceback
@@ -29,7 +28,7 @@ from ansmc.identify.cli import register_cli as register_identify_cli
 from ansmc.interrupts import Interrupted, SweepInterrupted
 from ansmc.interrupts import install as install_interrupts
 from ansmc.mcu import register_cli as register_mcu_cli
-from ansmc.outputs import OutputError, output_folder, write_json
+from ansmc.outputs import OutputError, json_text, output_folder, write_json
 from ansmc.readme import check_sections
 from ansmc.runtime import find_compiler
 from ansmc.sim.closed_loop import BACKENDS as SIM_BACKENDS
@@ -37,8 +36,8 @@ from ansmc.sim.closed_loop import progress_bar, simulate
 from ansmc.sim.integrators import TABLEAUS
 from ansmc.sim.plant import PlantOptions
 from ansmc.sim.scenario import MODES, Scenario
-from ansmc.sim.trajectory import Circle
 from ansmc.sim.fourier import read_trajectory
+from ansmc.sim.trajectory import Circle, trajectory_from_toml
 from ansmc.sweep.params import PRESETS as SWEEP_PRESETS
 
 __all__ = ["main"]
@@ -54,7 +53,13 @@ SIGMAS = (1e-5, 1e-3, 1e-2)
 
 
 def _geometry(path: str | None) -> Geometry:
-    return Geometry.table_i() if path is None else Geometry.from_toml(path)
+    """The geometry of ``--geometry`` (default Table I); the whole file is checked, its
+    ``[trajectory]`` too, though only ``generate`` follows it."""
+    if path is None:
+        return Geometry.table_i()
+    geom = Geometry.from_toml(path)
+    trajectory_from_toml(path)
+    return geom
 
 
 def _say(message: str) -> None:
@@ -88,7 +93,7 @@ def _cmd_verify(args: argparse.Namespace) -> int:
     _say(f"verifying {geom.name} on {args.states} random workspace states ...")
     checks = run_checks(geom, n_states=args.states, seed=args.seed)
     if args.json:
-        print(json.dumps({"geometry": geom.name, "checks": [c.as_dict() for c in checks]}, indent=2))
+        print(json_text({"geometry": geom.name, "checks": [c.as_dict() for c in checks]}), end="")
     else:
         width = max(len(c.name) for c in checks)
         for c in checks:
@@ -230,9 +235,13 @@ def _compare_with_model_plant(geom: Geometry, scenario: Scenario, mujoco: dict, 
 def _cmd_run(args: argparse.Namespace) -> int:
     from ansmc.analysis.table3 import compile_ahead, controller_scenarios, run_controllers, table3, table3_markdown
 
+    from ansmc.analysis.metrics import check_window
+
     geom = _geometry(args.geometry)
     scenario = _scenario(args)
     chosen = (scenario.controller,) if args.command == "simulate" else names()
+    check_window(scenario.duration, scenario.h)
+    scenario.check_memory(runs=len(chosen) * (2 if args.plant == "mujoco" else 1))
     start = time.perf_counter()
     if args.plant == "mujoco":
         if scenario.mode != "sampled":
@@ -314,7 +323,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         from ansmc.readme import replace_section
 
         replace_section(args.readme, "bench-backends", markdown(result))
-    print(json.dumps(result, indent=2) if args.json else markdown(result))
+    print(json_text(result) if args.json else markdown(result), end="\n" if not args.json else "")
     return 0
 
 
@@ -589,7 +598,7 @@ def _exit_code(err: BaseException) -> int:
         return err.exit_code
     if isinstance(err, KeyboardInterrupt):
         return 130
-    if isinstance(err, (GeometryError, ValueError, UnicodeError, OverflowError, RecursionError)):
+    if isinstance(err, (GeometryError, ValueError, UnicodeError, OverflowError, RecursionError, MemoryError)):
         return 2
     if isinstance(err, (CompilerNotFoundError, CompilationError, MissingToolError)):
         return 4

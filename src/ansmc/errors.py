@@ -8,6 +8,7 @@ can raise or catch an error of a module above it without importing it.
 Hierarchy::
 
     ValueError
+    ├── InputError                   a bad input file or value (gains, study; geometry: GeometryError)
     ├── GeometryError                a malformed, degenerate or unassemblable geometry
     │   └── KinematicsError          a pose the robot cannot take / kinematics unsolved
     │       ├── UnreachablePoseError
@@ -16,6 +17,8 @@ Hierarchy::
     └── NonFiniteInputError          a generated function's input is NaN or infinite
     FloatingPointError
     └── NonFiniteOutputError         a generated function computed NaN or an infinity
+    OSError
+    └── OutputError                  an output folder that cannot be written safely (not ansmc's, full)
     RuntimeError
     ├── GenerationError              CasADi's output or a group is not what codegen expects
     ├── CompilerNotFoundError        no usable C compiler
@@ -44,10 +47,12 @@ __all__ = [
     "FKConvergenceError",
     "GenerationError",
     "GeometryError",
+    "InputError",
     "KinematicsError",
     "MissingToolError",
     "NonFiniteInputError",
     "NonFiniteOutputError",
+    "OutputError",
     "SingularPoseError",
     "UnreachablePoseError",
 ]
@@ -55,6 +60,14 @@ __all__ = [
 
 class GeometryError(ValueError):
     """A geometry that is malformed, degenerate or cannot be assembled."""
+
+
+class InputError(ValueError):
+    """A bad input file or value; the message names the file and the key and says what is expected."""
+
+
+class OutputError(OSError):
+    """An output folder that cannot be written safely (not ansmc's, a file, read-only, full disk)."""
 
 
 class KinematicsError(GeometryError):

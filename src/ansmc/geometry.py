@@ -21,15 +21,21 @@ import difflib
 import hashlib
 import json
 import math
-import tomllib
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping
 
 from ansmc.errors import GeometryError
 from ansmc.kinematics import check_pose
+from ansmc.tomlfile import bounded, read_toml
+from ansmc.tomlfile import table as checked_table
 
 __all__ = ["Geometry", "GeometryError", "Link", "Platform"]
+
+#: A robot's name becomes part of every C symbol (``ansmc_<name>_...``) and CasADi function name.
+_NAME_MAX = 40
+_NAME = re.compile(r"[A-Za-z](?:_?[A-Za-z0-9])*")
 
 
 @dataclass(frozen=True)
@@ -158,8 +164,10 @@ class Geometry:
     content_hash: str = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
+        _check_name(self.name, f"geometry {self.name!r}")
         _check_values(self.to_dict(), source=f"geometry {self.name!r}")
         _check_base(self.base, source=f"geometry {self.name!r}")
+        _check_scale(self, source=f"geometry {self.name!r}")
         payload = json.dumps(_physical_content(self), sort_keys=True)
         object.__setattr__(self, "content_hash", hashlib.sha256(payload.encode()).hexdigest())
         try:
@@ -213,16 +221,7 @@ class Geometry:
         ...
         ansmc...GeometryError: bad.toml: [active_link].mass: must be positive, got -1
         """
-        path = Path(path)
-        try:
-            text = path.read_text(encoding="utf-8")
-        except OSError as err:
-            raise GeometryError(f"{path}: cannot read geometry file: {err.strerror}") from None
-        try:
-            data = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as err:
-            raise GeometryError(f"{path}: not valid TOML: {err}") from None
-        return cls.from_dict(data, source=str(path))
+        return cls.from_dict(read_toml(path, "geometry", GeometryError), source=str(path))
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], source: str = "geometry") -> "Geometry":
@@ -238,8 +237,7 @@ class Geometry:
         _check_keys(data, source)
         _check_values(data, source)
         name = data.get("name", Path(source).stem)
-        if not isinstance(name, str) or not name.isidentifier():
-            raise GeometryError(f"{source}: name: must be an identifier (letters, digits, _), got {name!r}")
+        _check_name(name, source)
         base = tuple((float(p[0]), float(p[1])) for p in data["base"]["A"])
         _check_base(base, source)
         pl, al, pa, kin = (data[k] for k in ("platform", "active_link", "passive_link", "kinematics"))
@@ -337,6 +335,8 @@ def _check_keys(data: Mapping[str, Any], source: str) -> None:
     for table in data:
         if table not in ("name", "legs", *_OPTIONAL_TABLES) and table not in _SCHEMA:
             raise GeometryError(f"{source}: unknown table [{table}]{_suggest(table, _SCHEMA)}")
+        if table in _OPTIONAL_TABLES:
+            checked_table(data[table], f"{source}: {table}", GeometryError)
     if "legs" in data:
         if not isinstance(data["legs"], Mapping):
             raise GeometryError(f"{source}: [legs] must be a table, got {type(data['legs']).__name__}")
@@ -387,11 +387,7 @@ def _check_value(value: Any, kind: str, where: str) -> None:
 
 
 def _number(value: Any, where: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise GeometryError(f"{where}: must be a number, got {type(value).__name__} {value!r}")
-    if not math.isfinite(value):
-        raise GeometryError(f"{where}: must be finite, got {value!r}")
-    return float(value)
+    return bounded(value, where, error=GeometryError)
 
 
 def _sequence(value: Any, n: int, where: str) -> list[Any]:
@@ -402,15 +398,65 @@ def _sequence(value: Any, n: int, where: str) -> list[Any]:
     return list(value)
 
 
+def _check_name(name: Any, source: str) -> None:
+    if not (isinstance(name, str) and len(name) <= _NAME_MAX and _NAME.fullmatch(name)):
+        raise GeometryError(f"{source}: name: {name!r} is not a C-safe name: an ASCII letter, then ASCII "
+                            "letters and digits joined by single underscores (no leading, trailing or double _), "
+                            f"at most {_NAME_MAX} characters, e.g. 'my_robot'")
+
+
 def _check_base(base: Any, source: str) -> None:
-    # Coincident base joints make the base a degenerate (non-)triangle.
+    # Relative to the base's own size: a correct robot scaled by 1e-6 is still a triangle.
+    size = max(math.dist(base[i], base[j]) for i in range(3) for j in range(i + 1, 3))
     for i in range(3):
         for j in range(i + 1, 3):
-            if math.dist(base[i], base[j]) < 1e-9:
+            if not math.dist(base[i], base[j]) > 1e-9 * size:
                 raise GeometryError(f"{source}: [base].A: joints A{i + 1} and A{j + 1} coincide")
     (ax, ay), (bx, by), (cx, cy) = base
-    if abs((bx - ax) * (cy - ay) - (by - ay) * (cx - ax)) < 1e-12:
+    if abs((bx - ax) * (cy - ay) - (by - ay) * (cx - ax)) < 1e-9 * size * size:
         raise GeometryError(f"{source}: [base].A: the three base joints are collinear")
+
+
+#: Ranges relative to the robot's own scale (the active link length L and the platform mass m):
+#: lengths within RATIO of L, masses within RATIO of m, each inertia within [1e-9, 1e3] of
+#: its body's mass times its length squared, every centre of mass on its link.
+RATIO = 1e6
+_LENGTH_RANGE = (1e-9, 1e9)  # m, absolute: what double precision represents with margin
+_MASS_RANGE = (1e-12, 1e12)  # kg
+
+
+def _check_scale(geom: "Geometry", source: str) -> None:
+    L, m = geom.active_link.length, geom.platform.mass
+    if not _LENGTH_RANGE[0] <= L <= _LENGTH_RANGE[1]:
+        raise GeometryError(f"{source}: [active_link].length: must be in [{_LENGTH_RANGE[0]:g}, "
+                            f"{_LENGTH_RANGE[1]:g}] m, got {L!r}")
+    if not _MASS_RANGE[0] <= m <= _MASS_RANGE[1]:
+        raise GeometryError(f"{source}: [platform].mass: must be in [{_MASS_RANGE[0]:g}, {_MASS_RANGE[1]:g}] kg, "
+                            f"got {m!r}")
+    size = max(math.dist(a, b) for a in geom.base for b in geom.base)
+    lengths = {"[passive_link].length": geom.passive_link.length, "[platform].circumradius":
+               geom.platform.circumradius, "[base].A (its largest side)": size}
+    for where, value in lengths.items():
+        if not L / RATIO <= value <= L * RATIO:
+            raise GeometryError(f"{source}: {where}: {value!r} m is out of scale with [active_link].length = {L!r} m "
+                                f"(must be within a factor {RATIO:g})")
+    bodies = [(f"[{part}_link]" + (f" (leg {i + 1})" if geom.legs else ""), link.mass, link.inertia, link.length)
+              for part in ("active", "passive") for i, link in enumerate(getattr(geom, f"{part}_links"))]
+    bodies.append(("[platform]", geom.platform.mass, geom.platform.inertia, geom.platform.circumradius))
+    for body, mass, inertia, length in bodies:
+        if not m / RATIO <= mass <= m * RATIO:
+            raise GeometryError(f"{source}: {body}.mass: {mass!r} kg is out of scale with [platform].mass = "
+                                f"{m!r} kg (must be within a factor {RATIO:g})")
+        ref = mass * length * length
+        if not 1e-9 * ref <= inertia <= 1e3 * ref:
+            raise GeometryError(f"{source}: {body}.inertia: {inertia!r} kg m^2 is out of scale with its mass "
+                                f"times its length squared ({ref:.3g} kg m^2; must be within 1e-9 to 1e3 times it)")
+    for part in ("active", "passive"):
+        for i, link in enumerate(getattr(geom, f"{part}_links")):
+            if not link.com <= link.length:
+                raise GeometryError(f"{source}: [{part}_link].com" + (f" (leg {i + 1})" if geom.legs else "")
+                                    + f": {link.com!r} m is beyond the link (length {link.length!r} m); "
+                                    "the centre of mass lies on the link")
 
 
 def _suggest(word: str, choices: Any) -> str:

@@ -76,9 +76,11 @@ def deferred_signals() -> Iterator[None]:
 
 
 def worker_signals() -> None:
-    """Initializer of worker processes: ignore SIGINT, terminate on SIGTERM."""
+    """Initializer of worker processes: ignore SIGINT, terminate on SIGTERM (then unblock both,
+    which :func:`process_pool` blocked around the fork)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, _SIGNALS)
 
 
 @contextmanager
@@ -87,6 +89,17 @@ def process_pool(max_workers: int | None = None) -> Iterator[ProcessPoolExecutor
     included) the tasks not started are cancelled and the workers terminated at once, instead
     of waiting for the running tasks as ``with ProcessPoolExecutor()`` does."""
     pool = ProcessPoolExecutor(max_workers=max_workers, initializer=worker_signals)
+    # The workers are forked at the first submission. A signal handled during the fork would
+    # run in an at-fork hook, where Python ignores the exception (the interrupt would be lost,
+    # in the parent or in a child before its initializer): hold both signals until the fork is done.
+    blocked = threading.current_thread() is threading.main_thread()
+    if blocked:
+        signal.pthread_sigmask(signal.SIG_BLOCK, _SIGNALS)
+    try:
+        pool.submit(int)
+    finally:
+        if blocked:
+            signal.pthread_sigmask(signal.SIG_UNBLOCK, _SIGNALS)
     try:
         yield pool
     except BaseException:

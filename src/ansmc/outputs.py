@@ -44,11 +44,12 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, Iterator, Mapping
 
+from ansmc.errors import OutputError
 from ansmc.interrupts import deferred_signals
 from ansmc.version import __version__
 
-__all__ = ["MARK", "OutputError", "check_destination", "file_digest", "finite_json", "output_folder",
-           "read_mark", "write_json"]
+__all__ = ["MARK", "OutputError", "check_destination", "file_digest", "finite_json", "json_text",
+           "output_folder", "read_mark", "write_json"]
 
 #: Name of the ownership mark written into every output folder.
 MARK = ".ansmc-output.json"
@@ -59,10 +60,6 @@ _FAMILIES = ({"reproduce", "simulate"},)
 _STAGE = ".ansmc-stage-"
 _RENAME_EXCHANGE = 2
 _AT_FDCWD = -100
-
-
-class OutputError(OSError):
-    """An output folder that cannot be written safely (not ours, a file, read-only, full disk)."""
 
 
 def file_digest(path: str | Path) -> str:
@@ -88,10 +85,15 @@ def finite_json(value: Any) -> Any:
     return value
 
 
+def json_text(data: Any) -> str:
+    """``data`` as indented JSON through :func:`finite_json` (never NaN or infinity), newline-ended."""
+    return json.dumps(finite_json(data), indent=2, allow_nan=False) + "\n"
+
+
 def write_json(path: str | Path, data: Any) -> Path:
-    """Write ``data`` as indented JSON through :func:`finite_json` (never NaN or infinity)."""
+    """Write ``data`` as :func:`json_text` to ``path``; returns the path."""
     path = Path(path)
-    path.write_text(json.dumps(finite_json(data), indent=2, allow_nan=False) + "\n", encoding="utf-8")
+    path.write_text(json_text(data), encoding="utf-8")
     return path
 
 

@@ -201,13 +201,12 @@ def generate_robot(path: str | Path, out: str | Path | None = None, real: str = 
     def step(message: str) -> None:
         say(f"[{time.perf_counter() - start:5.1f} s] {message}")
 
-    step(f"reading {path}")
-    geom = Geometry.from_toml(path)
+    geom = Geometry.from_toml(path)  # a bad file stops here with one line, before any progress line
     traj = trajectory_from_toml(path)
     period = 2.0 * np.pi / traj.omega if traj.omega else 1.0
     t = np.linspace(0.0, period, 4001)
     margins = kinematics.check_path(geom, traj.poses(geom, t), t)
-    step("reference inside the workspace: " + ", ".join(f"{k} {v:.3g}" for k, v in margins.items()))
+    step(f"read {path}; reference inside the workspace: " + ", ".join(f"{k} {v:.3g}" for k, v in margins.items()))
     target = Path(out) if out is not None else Path("robots") / geom.name
     cached = cache_dir() / "generate" / _cache_key(geom, traj, real)
     with output_folder(target, "generate", {"geometry": path}, {"real": real}) as work:

@@ -7,7 +7,6 @@ intervals where V̇ > tol shaded, and the terms of eq. (27) that V̇ is made of.
 
 from __future__ import annotations
 
-import json
 from collections.abc import Mapping
 from functools import partial
 from pathlib import Path
@@ -20,6 +19,7 @@ from ansmc.analysis.figures import (DPI, FigureJob, disturbance_onset, figure_ti
                                     render_figures)
 from ansmc.analysis.lyapunov import DEFINITION, LyapunovReport
 from ansmc.controllers import get
+from ansmc.outputs import write_json
 
 __all__ = ["DPI", "lyapunov_figure", "lyapunov_jobs", "write_lyapunov"]
 
@@ -168,5 +168,5 @@ def write_lyapunov(reports: Mapping[str, LyapunovReport], out_dir: str | Path, f
     path = out / "lyapunov.json"
     data = {"mode": modes.pop(), "definition": DEFINITION,
             "controllers": {name: r.summary() for name, r in reports.items()}}
-    path.write_text(json.dumps(data, indent=2) + "\n")
+    write_json(path, data)
     return [path, *(render_figures(lyapunov_jobs(reports, out)) if figures else [])]

@@ -12,7 +12,7 @@ import numpy as np
 
 from ansmc.sim.closed_loop import SimResult
 
-__all__ = ["PAPER_TABLE_III", "rms_errors", "total_variation_rate", "convergence_time", "summary"]
+__all__ = ["PAPER_TABLE_III", "check_window", "rms_errors", "total_variation_rate", "convergence_time", "summary"]
 
 #: The paper's Table III, RMS joint errors over t = 1..20 s, rad.
 PAPER_TABLE_III = {
@@ -26,6 +26,19 @@ WINDOW = (1.0, 20.0)
 #: The error band of the convergence time, rad, and the time it must hold until, s.
 CONVERGENCE_BAND = 1e-3
 CONVERGENCE_UNTIL = 8.0
+
+
+def check_window(duration: float, h: float) -> None:
+    """Refuse a run too short for the metrics: the window of eq. (33) must hold two samples.
+
+    Raises
+    ------
+    ValueError
+        Naming the duration and the shortest one the metrics can handle.
+    """
+    if duration < WINDOW[0] + h * (1.0 - 1e-9):
+        raise ValueError(f"--duration {duration:g} s: the metrics (RMS and chattering over t = {WINDOW[0]:g}.."
+                         f"{WINDOW[1]:g} s, eq. 33) need a run of at least {WINDOW[0] + h:g} s")
 
 
 def _window(t: np.ndarray, start: float, stop: float) -> np.ndarray:

@@ -15,11 +15,12 @@ from __future__ import annotations
 
 import difflib
 import math
-import tomllib
 from collections.abc import Mapping
 from dataclasses import MISSING, asdict, dataclass, field, fields, is_dataclass
 from os import PathLike
 from typing import Any, Callable, TypeAlias
+
+from ansmc.tomlfile import InputError, bounded, read_toml
 
 from .registry import controllers, get, names
 
@@ -30,10 +31,9 @@ _POSITIVE = "positive and finite"
 
 
 def _number(owner: str, name: str, value: Any) -> float:
-    """Convert ``value`` to float, rejecting booleans and non-numbers with a named error."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f"{owner}.{name} must be a number, got {value!r}")
-    return float(value)
+    """Convert ``value`` to float, rejecting booleans, non-numbers and numbers beyond
+    :data:`ansmc.tomlfile.LIMIT` (a 400-digit integer) with a named error."""
+    return bounded(value, f"{owner}.{name}")
 
 
 def _check(owner: str, name: str, value: float, ok: Callable[[float], bool], rule: str) -> float:
@@ -407,15 +407,14 @@ def gains_from_toml(path: str | PathLike[str]) -> Gains:
     >>> gains_from_toml("gains.toml")
     SMCGains(c=(10.0, 10.0, 10.0), kappa=(1.5, 1.5, 1.5), H=(5.0, 5.0, 5.0))
     """
-    with open(path, "rb") as fh:
-        table = tomllib.load(fh)
+    table = read_toml(path, "gains")
     name = table.pop("controller", None)
     if not isinstance(name, str):
-        raise ValueError(f"{path}: missing string key 'controller' (one of {', '.join(names(unlisted=True))})")
+        raise InputError(f"{path}: missing string key 'controller' (one of {', '.join(names(unlisted=True))})")
     try:
         return from_dict(name, table)
     except ValueError as err:
-        raise ValueError(f"{path}: {err}") from None
+        raise InputError(f"{path}: {err}") from None
 
 
 def with_overrides(gains: Gains, overrides: Mapping[str, str]) -> Gains:
@@ -441,6 +440,8 @@ def with_overrides(gains: Gains, overrides: Mapping[str, str]) -> Gains:
             values = tuple(float(v) for v in str(text).split(","))
         except ValueError:
             raise ValueError(f"gain {key}: expected a number or three separated by commas, got {text!r}") from None
+        if any(math.isinf(v) and "inf" not in str(text).lower() for v in values):
+            raise ValueError(f"gain {key}: {str(text)[:20]}... is too large to be a gain")
         *parents, leaf = key.split(".")
         table = mapping
         for part in parents:

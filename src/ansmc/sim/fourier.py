@@ -27,7 +27,6 @@ Lengths in m, angles in rad; ``sin[k-1]``, ``cos[k-1]`` multiply harmonic k.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -36,6 +35,7 @@ import numpy as np
 
 from ansmc.geometry import Geometry, GeometryError
 from ansmc.sim.harmonics import Harmonics
+from ansmc.tomlfile import bounded, read_toml
 
 __all__ = ["FourierTrajectory", "read_trajectory", "write_trajectory", "COORDINATES"]
 
@@ -156,12 +156,7 @@ def read_trajectory(path: str | Path) -> FourierTrajectory:
         key, or a value of the wrong type or length.
     """
     path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except OSError as err:
-        raise GeometryError(f"{path}: cannot read trajectory file: {err.strerror}") from None
-    except tomllib.TOMLDecodeError as err:
-        raise GeometryError(f"{path}: not valid TOML: {err}") from None
+    data = read_toml(path, "trajectory", GeometryError)
     known = {"kind", "period", "offset", "design", *COORDINATES}
     for key in data:
         if key not in known:
@@ -193,7 +188,6 @@ def read_trajectory(path: str | Path) -> FourierTrajectory:
 
 
 def _numbers(value: Any, where: str) -> list[float]:
-    if not isinstance(value, list) or not value or not all(
-            isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in value):
+    if not isinstance(value, list) or not value:
         raise GeometryError(f"{where}: expected a non-empty array of finite numbers, got {value!r}")
-    return [float(v) for v in value]
+    return [bounded(v, f"{where}[{j}]", error=GeometryError) for j, v in enumerate(value)]

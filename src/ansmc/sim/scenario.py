@@ -24,7 +24,23 @@ from ansmc.sim.plant import PlantOptions
 from ansmc.sim.fourier import FourierTrajectory
 from ansmc.sim.trajectory import Circle
 
-__all__ = ["Scenario", "MODES"]
+__all__ = ["BYTES_PER_STEP", "MODES", "Scenario"]
+
+#: Memory of a closed-loop result per step (measured: 464 B for every controller and backend),
+#: with a factor 2 for the chunks and copies made while it is assembled.
+BYTES_PER_STEP = 2 * 464
+
+
+def _available_memory() -> int | None:
+    """``MemAvailable`` in bytes, or None when /proc/meminfo cannot be read."""
+    try:
+        with open("/proc/meminfo", encoding="ascii") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        return None
+    return None
 
 #: ``continuous``: the controller is evaluated in every integrator stage and its
 #: states are integrated with the plant (the paper's Simulink set-up).
@@ -115,7 +131,30 @@ class Scenario:
         computed once per process for each robot, reference, duration and step (the
         controllers of one comparison share them).
         """
+        self.check_memory()
         return dict(_check_reference(geom, self.trajectory, self.duration, self.n_steps))
+
+    def memory_bytes(self) -> int:
+        """Bytes a run of this scenario holds at its peak: the reference sampled 4 times per step
+        for the workspace check (poses and times, 32 B a sample) and the result (states, errors,
+        torques and the logged signals, :data:`BYTES_PER_STEP` a step)."""
+        return 4 * self.n_steps * 32 + (self.n_steps + 1) * BYTES_PER_STEP
+
+    def check_memory(self, runs: int = 1) -> None:
+        """Refuse, before anything is allocated, ``runs`` runs that would not fit in the memory
+        available (``MemAvailable`` of /proc/meminfo; no check where it cannot be read).
+
+        Raises
+        ------
+        MemoryError
+            Naming the duration, the step and the memory needed and available.
+        """
+        need = runs * self.memory_bytes()
+        have = _available_memory()
+        if have is not None and need > have:
+            raise MemoryError(f"--duration {self.duration:g} s at --h {self.h:g} s is {self.n_steps} steps: "
+                              f"{runs} run(s) need about {need / 2**30:.3g} GiB, {have / 2**30:.3g} GiB is "
+                              "available; shorten the run or raise the step")
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready description."""

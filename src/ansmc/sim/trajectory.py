@@ -11,7 +11,6 @@ are exact (no finite differences).
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -22,6 +21,8 @@ from ansmc import kinematics
 from ansmc.errors import GeometryError
 from ansmc.geometry import Geometry
 from ansmc.sim.harmonics import Harmonics
+from ansmc.tomlfile import bounded, read_toml
+from ansmc.tomlfile import table as checked_table
 
 __all__ = ["Circle", "joint_reference", "joint_reference_expr", "reference_legs", "trajectory_from_toml"]
 
@@ -89,16 +90,16 @@ def trajectory_from_toml(path: str | Path) -> Circle:
     GeometryError
         Naming the file and the key, for an unknown key or a value of the wrong type.
     """
-    table = tomllib.loads(Path(path).read_text(encoding="utf-8")).get("trajectory", {})
+    table = checked_table(read_toml(path, "geometry", GeometryError).get("trajectory", {}), f"{path}: trajectory",
+                          GeometryError)
     known = {"center", "radius", "omega", "phi"}
     for key, value in table.items():
         if key not in known:
             raise GeometryError(f"{path}: unknown key [trajectory].{key}; known: {', '.join(sorted(known))}")
-        ok = (isinstance(value, list) and len(value) == 2 and all(isinstance(v, (int, float)) for v in value)
-              if key == "center" else isinstance(value, (int, float)) and not isinstance(value, bool))
-        if not ok or not np.all(np.isfinite(value)):
-            raise GeometryError(f"{path}: [trajectory].{key}: expected "
-                                f"{'[x, y]' if key == 'center' else 'a finite number'}, got {value!r}")
+        if key == "center" and not (isinstance(value, list) and len(value) == 2):
+            raise GeometryError(f"{path}: [trajectory].center: expected [x, y], got {value!r}")
+        for j, v in enumerate(value if key == "center" else [value]):
+            bounded(v, f"{path}: [trajectory].{key}" + (f"[{j}]" if key == "center" else ""), error=GeometryError)
     try:
         return Circle(center=tuple(float(v) for v in table["center"]) if "center" in table else None,
                       **{k: float(table[k]) for k in ("radius", "omega", "phi") if k in table})

@@ -14,7 +14,6 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping
@@ -22,6 +21,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from ansmc.controllers import get, names
+from ansmc.tomlfile import InputError, bounded, integer, read_toml, table
 
 __all__ = ["RunParams", "Study", "PRESETS", "MODEL_ERROR_RANGE", "load_study", "preset"]
 
@@ -91,6 +91,8 @@ class RunParams:
             value = getattr(self, name)
             if not _is_number(value):
                 raise ValueError(f"{name} must be a number, got {value!r}")
+            if name != "tau_max" or not value == math.inf:  # tau_max = inf: no saturation
+                bounded(value, name)
             object.__setattr__(self, name, float(value))
         lo, hi = MODEL_ERROR_RANGE
         for name in ("delta_M", "delta_C"):
@@ -106,8 +108,8 @@ class RunParams:
             raise ValueError(f"tau_max must be positive (inf: no saturation), got {self.tau_max}")
         for name, least in (("encoder_cpr", 0), ("sample_ratio", 1), ("delay", 0), ("run", 0)):
             value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < least:
-                raise ValueError(f"{name} must be an integer >= {least}, got {value!r}")
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not least <= value < 2**31:
+                raise ValueError(f"{name} must be an integer in [{least}, 2^31), got {value!r}")
             object.__setattr__(self, name, int(value))
         if self.encoder_cpr == 1:
             raise ValueError("encoder_cpr must be 0 (exact) or at least 2")
@@ -160,6 +162,13 @@ class Study:
     seed: int = 0
 
     def __post_init__(self) -> None:
+        if not isinstance(self.name, str):
+            raise ValueError(f"study name must be a string, got {self.name!r}")
+        if isinstance(self.controllers, (str, bytes)) or not isinstance(self.controllers, (list, tuple)):
+            raise ValueError(f"study controllers must be a list of names, got {self.controllers!r}")
+        for part in ("grid", "random", "fixed"):
+            table(getattr(self, part), f"study [{part}]", error=ValueError)
+        integer(self.seed, "study seed", 0, 2**63 - 1, error=ValueError)
         object.__setattr__(self, "controllers", tuple(self.controllers))
         for c in self.controllers:
             get(c)
@@ -180,6 +189,9 @@ class Study:
             if not ok:
                 raise ValueError(f"study random: {key} must be ['uniform', lo, hi] or ['choice', [values]], "
                                  f"got {spec!r}")
+            ends = spec[1:] if spec[0] == "uniform" else spec[1]
+            for value in ends:  # both bounds of a draw, every choice, are valid runs
+                RunParams(controller=self.controllers[0], **_expand({**self.fixed, key: value}))
         for key, levels in self.grid.items():       # every level of every axis is a valid run
             for level in levels:
                 RunParams(controller=self.controllers[0], **_expand({**self.fixed, key: level}))
@@ -270,12 +282,12 @@ def preset(name: str) -> Study:
 def load_study(path: str | Path) -> Study:
     """A study from a TOML file: ``name``, ``controllers``, ``seed`` and tables
     ``[grid]``, ``[random]``, ``[fixed]`` as in :class:`Study`."""
-    try:
-        data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
-    except (OSError, tomllib.TOMLDecodeError) as err:
-        raise ValueError(f"{path}: {err}") from None
+    data = read_toml(path, "study")
     unknown = set(data) - {"name", "controllers", "seed", "grid", "random", "fixed"}
     if unknown:
-        raise ValueError(f"{path}: unknown keys {', '.join(sorted(unknown))}")
+        raise InputError(f"{path}: unknown keys {', '.join(sorted(unknown))}")
     data.setdefault("name", Path(path).stem)
-    return Study(**data)
+    try:
+        return Study(**data)
+    except ValueError as err:
+        raise InputError(f"{path}: {err}") from None

@@ -64,7 +64,7 @@ def _write(rows: list[dict[str, Any]], study: Study, wall: float, engine: str, w
     if partial:
         summary["partial"] = partial
     files = [write_table(rows, out), write_summary(summary, out)]
-    if len(study.axes) >= 2:
+    if len(study.axes) >= 2 and not partial:  # an interrupted sweep stops now: no figures
         axes = (study.axes[0], study.axes[1])
         files += heat_maps(rows, study.controllers, axes, (study.grid[axes[0]], study.grid[axes[1]]), out,
                            "heatmap")
@@ -148,7 +148,8 @@ def markdown(summary: dict[str, Any], figures: list[str], figure_dir: str = "",
         f"{CRITERION}.",
         "",
         *([f"**Partial**: interrupted after {summary['partial']['finished']} of "
-           f"{summary['partial']['requested']} runs; the figures cover the finished runs only.", ""]
+           f"{summary['partial']['requested']} runs; the table and figures cover the finished runs only "
+           "(no heat maps were drawn).", ""]
           if summary.get("partial") else []),
         f"{summary['runs']} runs in {summary['wall_time']:.1f} s ({summary['runs_per_second']:.1f} runs/s, "
         f"{summary['engine']} engine, {summary['workers']} workers) on {m}, {summary['date']}.",
