@@ -109,7 +109,7 @@ STUDY_CASES = {
     "random_scalar": ("random = 5\n", ["study [random]"]),
     "seed_float": ("seed = 1.5\n", ["study seed", "integer"]),
     "seed_huge": ("seed = " + "9" * 400 + "\n", ["study seed"]),
-    "infinite_bound": ('[random]\ndelta_M = ["uniform", 0.0, inf]\n', ["delta_M", "finite"]),
+    "infinite_bound": ('[random]\ndelta_M = ["uniform", 0.0, inf]\n', ["delta_M", "inf"]),
     "huge_level": ("[grid]\npayload = [" + "9" * 400 + "]\n", ["payload"]),
     "binary": (b"\x00\x01\x02grid", ["UTF-16 or binary"]),
 }

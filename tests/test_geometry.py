@@ -94,7 +94,8 @@ def test_unreachable_home(tmp_path: Path, table_i: Geometry) -> None:
 
 def test_singular_home(tmp_path: Path, table_i: Geometry) -> None:
     # |A_i C_i| = 0.21668 m at home: passive links of 0.01672 m leave every leg almost straight.
-    text = _edited(table_i, "[passive_link]\nlength = 0.2", "[passive_link]\nlength = 0.01672")
+    text = _edited(table_i, "[passive_link]\nlength = 0.2\nmass = 0.5512\ncom = 0.1",
+                   "[passive_link]\nlength = 0.01672\nmass = 0.5512\ncom = 0.00836")
     with pytest.raises(GeometryError, match=r"\[kinematics\]\.home .*serial singularity: leg \d has "
                        r"\|sin theta_p\| = 0\.07\d* < threshold 0\.1"):
         Geometry.from_toml(_write(tmp_path, text))
@@ -111,7 +112,7 @@ def test_parallel_singular_home(tmp_path: Path, table_i: Geometry) -> None:
 def test_malformed_and_missing_file(tmp_path: Path) -> None:
     with pytest.raises(GeometryError, match=r"not valid TOML"):
         Geometry.from_toml(_write(tmp_path, "name = [unclosed"))
-    with pytest.raises(GeometryError, match=r"cannot read geometry file"):
+    with pytest.raises(GeometryError, match=r"absent.toml: no such geometry file"):
         Geometry.from_toml(tmp_path / "absent.toml")
 
 

@@ -8,6 +8,13 @@ Shapes, documented once: joint angles ``theta_a`` (active, absolute) and
 Functions of ``theta_a`` alone find the platform pose by forward kinematics
 from the home pose; pass ``X=`` to give a known pose (it is checked against
 ``theta_a``).
+
+Every backend checks the same way, here, before and after it computes: a
+non-finite input raises :class:`~ansmc.errors.NonFiniteInputError`, a pose
+that is unreachable or near a singularity (the thresholds of the generated C's
+guards) :class:`~ansmc.errors.UnreachablePoseError` or
+:class:`~ansmc.errors.SingularPoseError`, and a NaN or infinite result (a
+huge input) :class:`~ansmc.errors.NonFiniteOutputError`.
 """
 
 from __future__ import annotations
@@ -18,6 +25,7 @@ import numpy as np
 
 from ansmc import kinematics
 from ansmc.derive.casadi_model import model_functions
+from ansmc.errors import KinematicsError, NonFiniteInputError, NonFiniteOutputError
 from ansmc.geometry import Geometry
 from ansmc.runtime import CModel
 
@@ -152,13 +160,17 @@ class Robot:
         """
         return kinematics.fk(self.geom, theta_a, X_guess)
 
-    def pose(self, theta_a: np.ndarray, X: np.ndarray | None = None) -> np.ndarray:
+    def pose(self, theta_a: np.ndarray, X: np.ndarray | None = None, function: str = "pose") -> np.ndarray:
         """The platform pose for ``theta_a``: FK from home, or ``X`` checked against it.
+
+        ``function`` names the caller in the messages (as the generated C's errors do).
 
         Raises
         ------
         ValueError
             If a given ``X`` does not belong to ``theta_a`` (IK differs by more than 1e-8 rad).
+        NonFiniteInputError, UnreachablePoseError, SingularPoseError, FKConvergenceError
+            A non-finite input, or a pose the generated C would reject.
 
         Examples
         --------
@@ -174,12 +186,17 @@ class Robot:
         """
         theta_a = _vector(theta_a, "theta_a")
         if X is None:
-            return self.fk(theta_a)
-        X = _vector(X, "X")
-        mismatch = np.max(np.abs(kinematics.wrap_angle(self.ik(X)[0] - theta_a)))
-        if mismatch > 1e-8:
-            raise ValueError(f"X = {X.tolist()} is not the pose of theta_a = {theta_a.tolist()}: "
-                             f"IK(X) differs by {mismatch:.3g} rad")
+            X = self.fk(theta_a)
+        else:
+            X = _vector(X, "X")
+            mismatch = np.max(np.abs(kinematics.wrap_angle(self.ik(X)[0] - theta_a)))
+            if mismatch > 1e-8:
+                raise ValueError(f"X = {X.tolist()} is not the pose of theta_a = {theta_a.tolist()}: "
+                                 f"IK(X) differs by {mismatch:.3g} rad")
+        try:  # what the C guards reject, rejected on every backend with the C's message
+            kinematics.check_pose(self.geom, X)
+        except KinematicsError as err:
+            raise type(err)(f"{function}: argument X = {[float(v) for v in X]} {err}") from None
         return X
 
     # -------------------------------------------------------------- dynamics
@@ -196,7 +213,7 @@ class Robot:
                [-0.0045,  0.0553, -0.0045],
                [-0.0045, -0.0045,  0.0553]])
         """
-        return self._model.mass_matrix(self.pose(theta_a, X))
+        return _finite(self._model.mass_matrix(self.pose(theta_a, X, "mass_matrix")), "mass_matrix")
 
     def coriolis_matrix(self, theta_a: np.ndarray, dtheta_a: np.ndarray,
                         X: np.ndarray | None = None) -> np.ndarray:
@@ -216,7 +233,8 @@ class Robot:
                [ 0.0041, -0.0217, -0.0476],
                [-0.0476,  0.0041, -0.0217]])
         """
-        return self._model.coriolis_matrix(self.pose(theta_a, X), _vector(dtheta_a, "dtheta_a"))
+        X = self.pose(theta_a, X, "coriolis_matrix")
+        return _finite(self._model.coriolis_matrix(X, _vector(dtheta_a, "dtheta_a")), "coriolis_matrix")
 
     def forward_dynamics(self, theta_a: np.ndarray, dtheta_a: np.ndarray, tau: np.ndarray,
                          X: np.ndarray | None = None) -> np.ndarray:
@@ -231,10 +249,11 @@ class Robot:
         >>> robot.forward_dynamics(theta_a, np.zeros(3), [0.1, 0.0, 0.0]).round(4)
         array([1.8347, 0.1627, 0.1627])
         """
-        X = self.pose(theta_a, X)
+        X = self.pose(theta_a, X, "forward_dynamics")
         dtheta_a = _vector(dtheta_a, "dtheta_a")
-        rhs = _vector(tau, "tau") - self._model.coriolis_matrix(X, dtheta_a) @ dtheta_a
-        return np.linalg.solve(self._model.mass_matrix(X), rhs)
+        with np.errstate(over="ignore", invalid="ignore"):
+            rhs = _vector(tau, "tau") - self._model.coriolis_matrix(X, dtheta_a) @ dtheta_a
+            return _finite(np.linalg.solve(self._model.mass_matrix(X), rhs), "forward_dynamics")
 
     def inverse_dynamics(self, theta_a: np.ndarray, dtheta_a: np.ndarray, ddtheta_a: np.ndarray,
                          X: np.ndarray | None = None) -> np.ndarray:
@@ -253,10 +272,11 @@ class Robot:
         >>> bool(np.allclose(robot.inverse_dynamics(theta_a, dtheta_a, ddtheta_a), tau, atol=1e-12))
         True
         """
-        X = self.pose(theta_a, X)
+        X = self.pose(theta_a, X, "inverse_dynamics")
         dtheta_a = _vector(dtheta_a, "dtheta_a")
-        return (self._model.mass_matrix(X) @ _vector(ddtheta_a, "ddtheta_a")
-                + self._model.coriolis_matrix(X, dtheta_a) @ dtheta_a)
+        with np.errstate(over="ignore", invalid="ignore"):
+            return _finite(self._model.mass_matrix(X) @ _vector(ddtheta_a, "ddtheta_a")
+                           + self._model.coriolis_matrix(X, dtheta_a) @ dtheta_a, "inverse_dynamics")
 
     def kinetic_energy(self, theta_a: np.ndarray, dtheta_a: np.ndarray,
                        X: np.ndarray | None = None) -> float:
@@ -271,7 +291,9 @@ class Robot:
         0.027652
         """
         dtheta_a = _vector(dtheta_a, "dtheta_a")
-        return 0.5 * float(dtheta_a @ self.mass_matrix(theta_a, X) @ dtheta_a)
+        with np.errstate(over="ignore", invalid="ignore"):
+            return float(_finite(np.asarray(0.5 * (dtheta_a @ self.mass_matrix(theta_a, X) @ dtheta_a)),
+                                 "kinetic_energy"))
 
 
 def _vector(value: np.ndarray, name: str) -> np.ndarray:
@@ -279,5 +301,13 @@ def _vector(value: np.ndarray, name: str) -> np.ndarray:
     if v.shape != (3,):
         raise ValueError(f"{name} must have shape (3,), got {v.shape}")
     if not np.all(np.isfinite(v)):
-        raise ValueError(f"{name} must be finite, got {v.tolist()}")
+        raise NonFiniteInputError(f"{name} must be finite, got {v.tolist()}")
     return v
+
+
+def _finite(value: np.ndarray, name: str) -> np.ndarray:
+    """``value`` when every entry is finite; else the error the generated C raises."""
+    if not np.all(np.isfinite(value)):
+        raise NonFiniteOutputError(f"{name}: the result is not finite (NaN or infinity): an input too large "
+                                   "for double precision")
+    return value

@@ -33,6 +33,8 @@ _POSITIVE = "positive and finite"
 def _number(owner: str, name: str, value: Any) -> float:
     """Convert ``value`` to float, rejecting booleans, non-numbers and numbers beyond
     :data:`ansmc.tomlfile.LIMIT` (a 400-digit integer) with a named error."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ValueError(f"{owner}.{name} must be a number, got {value!r}")
     return bounded(value, f"{owner}.{name}")
 
 

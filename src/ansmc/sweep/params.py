@@ -21,7 +21,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from ansmc.controllers import get, names
-from ansmc.tomlfile import InputError, bounded, integer, read_toml, table
+from ansmc.tomlfile import LIMIT, InputError, integer, read_toml, table
 
 __all__ = ["RunParams", "Study", "PRESETS", "MODEL_ERROR_RANGE", "load_study", "preset"]
 
@@ -91,8 +91,8 @@ class RunParams:
             value = getattr(self, name)
             if not _is_number(value):
                 raise ValueError(f"{name} must be a number, got {value!r}")
-            if name != "tau_max" or not value == math.inf:  # tau_max = inf: no saturation
-                bounded(value, name)
+            if isinstance(value, (int, np.integer)) and not -LIMIT <= value <= LIMIT:  # float() would overflow
+                raise ValueError(f"{name} must be a number of magnitude at most {LIMIT:g}, got {str(value)[:20]}...")
             object.__setattr__(self, name, float(value))
         lo, hi = MODEL_ERROR_RANGE
         for name in ("delta_M", "delta_C"):
@@ -109,7 +109,7 @@ class RunParams:
         for name, least in (("encoder_cpr", 0), ("sample_ratio", 1), ("delay", 0), ("run", 0)):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not least <= value < 2**31:
-                raise ValueError(f"{name} must be an integer in [{least}, 2^31), got {value!r}")
+                raise ValueError(f"{name} must be an integer >= {least} (and < 2^31), got {value!r}")
             object.__setattr__(self, name, int(value))
         if self.encoder_cpr == 1:
             raise ValueError("encoder_cpr must be 0 (exact) or at least 2")
