@@ -25,7 +25,7 @@ from ansmc.errors import (CompilationError, CompilerNotFoundError, GeometryError
 from ansmc.export import register_cli as register_codegen_cli
 from ansmc.geometry import Geometry
 from ansmc.identify.cli import register_cli as register_identify_cli
-from ansmc.interrupts import Interrupted, SweepInterrupted
+from ansmc.interrupts import Interrupted, SweepInterrupted, acknowledge
 from ansmc.interrupts import install as install_interrupts
 from ansmc.mcu import register_cli as register_mcu_cli
 from ansmc.outputs import OutputError, json_text, output_folder, write_json
@@ -334,6 +334,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     if args.controllers:
         study = dataclasses.replace(study, controllers=tuple(args.controllers))
     geom = _geometry(args.geometry)
+    trajectory = read_trajectory(args.trajectory) if args.trajectory else None
     if args.readme:
         check_sections(args.readme, ("robustness",))
     engine = "dask" if (args.dask or args.scheduler) else "local"
@@ -344,7 +345,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         try:
             output = run_sweep(geom, study, args.runs, stage, engine=engine, workers=args.workers,
                                scheduler=args.scheduler, progress=progress_bar(f"sweep {study.name}"),
-                               trajectory=read_trajectory(args.trajectory) if args.trajectory else None)
+                               trajectory=trajectory)
         except SweepInterrupted as err:
             if err.output is None:
                 raise
@@ -649,6 +650,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return args.run(args)
     except (Exception, KeyboardInterrupt) as err:  # the one error boundary of the CLI
+        acknowledge()
         if getattr(args, "debug", False):
             traceback.print_exc()
         kind = "" if isinstance(err, KeyboardInterrupt) else "error: "

@@ -20,7 +20,8 @@ from contextlib import contextmanager
 from types import FrameType
 from typing import Any, Iterator
 
-__all__ = ["Interrupted", "SweepInterrupted", "deferred_signals", "install", "process_pool", "worker_signals"]
+__all__ = ["Interrupted", "SweepInterrupted", "acknowledge", "deferred_signals", "install", "process_pool",
+           "worker_signals"]
 
 _SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
@@ -47,32 +48,60 @@ class SweepInterrupted(Interrupted):
         self.output: Any = None
 
 
+#: The signal being delivered, until :func:`acknowledge`: Python ignores an exception raised in
+#: a ``__del__`` method, a weakref callback or an at-fork hook, and a handler can run in any of
+#: them, so the interrupt is raised again every :data:`_RETRY` s until some code catches it.
+_pending: list[int] = []
+_RETRY = 0.5
+
+
 def _raise(signum: int, frame: FrameType | None) -> None:
-    raise Interrupted(signum)
+    if not _pending:
+        _pending.append(signum)
+    signal.setitimer(signal.ITIMER_REAL, _RETRY)
+    raise Interrupted(_pending[0])
+
+
+def _again(signum: int, frame: FrameType | None) -> None:
+    if _pending:
+        _raise(_pending[0], frame)
 
 
 def install() -> None:
-    """Make SIGINT and SIGTERM raise :class:`Interrupted` (main thread only; elsewhere a no-op)."""
+    """Make SIGINT and SIGTERM raise :class:`Interrupted`, again every half second until
+    :func:`acknowledge` (main thread only; elsewhere a no-op)."""
     if threading.current_thread() is threading.main_thread():
         for sig in _SIGNALS:
             signal.signal(sig, _raise)
+        signal.signal(signal.SIGALRM, _again)
+
+
+def acknowledge() -> None:
+    """Called where an :class:`Interrupted` is caught on purpose: stop raising it again."""
+    _pending.clear()
+    signal.setitimer(signal.ITIMER_REAL, 0.0)
 
 
 @contextmanager
 def deferred_signals() -> Iterator[None]:
-    """Hold SIGINT and SIGTERM during the block, then raise :class:`Interrupted` for the first one."""
+    """Hold SIGINT and SIGTERM (and the retry of one already delivered) during the block, then
+    raise :class:`Interrupted` for the first one."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    pending: list[int] = []
-    previous = {sig: signal.signal(sig, lambda signum, frame: pending.append(signum)) for sig in _SIGNALS}
+    pending: list[int] = list(_pending[:1])
+    previous = {sig: signal.signal(sig, lambda signum, frame: pending.append(signum))
+                for sig in (*_SIGNALS, signal.SIGALRM)}
     try:
         yield
     finally:
         for sig, handler in previous.items():
             signal.signal(sig, handler)
     if pending:
-        raise Interrupted(pending[0])
+        if signal.SIGALRM in pending:
+            pending.remove(signal.SIGALRM)
+        if pending:
+            _raise(pending[0], None)
 
 
 def worker_signals() -> None:
@@ -103,14 +132,15 @@ def process_pool(max_workers: int | None = None) -> Iterator[ProcessPoolExecutor
     try:
         yield pool
     except BaseException:
-        processes = list((pool._processes or {}).values())
-        pool.shutdown(wait=False, cancel_futures=True)
-        for process in processes:
-            process.terminate()
-        for process in processes:
-            process.join(timeout=2.0)
-            if process.is_alive():
-                process.kill()
-                process.join()
+        with deferred_signals():  # no second interrupt between the terminations
+            processes = list((pool._processes or {}).values())
+            pool.shutdown(wait=False, cancel_futures=True)
+            for process in processes:
+                process.terminate()
+            for process in processes:
+                process.join(timeout=2.0)
+                if process.is_alive():
+                    process.kill()
+                    process.join()
         raise
     pool.shutdown()

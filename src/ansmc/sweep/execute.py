@@ -15,7 +15,7 @@ from concurrent.futures import as_completed
 from typing import Any, Callable, Sequence
 
 from ansmc.geometry import Geometry
-from ansmc.interrupts import Interrupted, SweepInterrupted, process_pool
+from ansmc.interrupts import Interrupted, SweepInterrupted, acknowledge, process_pool
 from ansmc.sweep.loop import LoopLibrary, library_for, run_one
 from ansmc.sweep.params import RunParams
 
@@ -82,6 +82,7 @@ def execute(geom: Geometry, runs: Sequence[RunParams], engine: str = "local", wo
                 for future in as_completed([pool.submit(run_batch, libraries, b) for b in batches]):
                     collect(future.result())
     except Interrupted as err:
+        acknowledge()  # caught: the finished runs are written as a partial result, undisturbed
         raise SweepInterrupted(err.signum, sorted(rows, key=lambda row: row["run"])) from None
     return sorted(rows, key=lambda row: row["run"])
 
