@@ -48,6 +48,9 @@ SLOW: frozenset[str] = frozenset({
     "test_certificate.py::test_paper_claim_fails_negative_control",
     "test_certificate.py::test_variant_costs_little",
     "test_certificate.py::test_firmware_check_agrees_with_the_monitor",
+    # test_cli_errors.py
+    "test_cli_errors.py::test_fuzz_1000_malformed_files",
+    "test_cli_errors.py::test_fuzz_as_real_processes",
     # test_codegen.py
     "test_codegen.py::test_strict_compile",
     "test_codegen.py::test_makefile_builds_both_libraries_and_the_example_runs",
