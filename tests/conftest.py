@@ -75,6 +75,10 @@ SLOW: frozenset[str] = frozenset({
     # test_identify.py
     "test_identify.py::test_short_log_identifies_the_inertial_base_parameters",
     "test_identify.py::test_consistent_estimate_is_feasible_where_ols_is_not",
+    "test_identify.py::test_cli_identifies_from_a_log_file_and_writes_the_robot_file",
+    "test_identify.py::test_mujoco_plant_takes_the_controllers_model_from_another_robot_file",
+    "test_trajectory_file.py::test_firmware_follows_a_trajectory_file",
+    "test_trajectory_file.py::test_sweep_follows_a_trajectory_file",
     # test_interop.py
     "test_interop.py::test_mujoco_ordering_and_model_plant",
     "test_interop.py::test_mujoco_loop_closure",
