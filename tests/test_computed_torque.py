@@ -1,0 +1,80 @@
+"""Computed-torque control (`computed_torque`, not in the paper): the law, its gains rule, the
+exact linearisation on an ideal plant, and its C.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from ansmc.controllers import SMCGains, get, make_controller, names
+from ansmc.controllers.library.computed_torque import BANDWIDTH, ComputedTorqueGains
+from ansmc.export import load
+from ansmc.geometry import Geometry
+from ansmc.runtime import CompilerNotFoundError, find_compiler
+from ansmc.sim.closed_loop import simulate
+from ansmc.sim.plant import PlantOptions
+from ansmc.sim.scenario import Scenario
+
+try:
+    find_compiler()
+    HAVE_CC = True
+except CompilerNotFoundError:
+    HAVE_CC = False
+
+
+def _inputs(rng: np.random.Generator) -> list[np.ndarray]:
+    A = rng.normal(size=(3, 3))
+    return [np.zeros(0), *(rng.normal(size=3) for _ in range(5)), A @ A.T + 3 * np.eye(3), rng.normal(size=(3, 3))]
+
+
+def test_registered_as_a_baseline() -> None:
+    kind = get("computed_torque")
+    assert "computed_torque" in names() and "computed_torque" not in names(paper_only=True)
+    assert kind.title == "CTC (not in the paper)" and kind.lyapunov is None
+
+
+def test_gains_rule_double_pole_at_the_smc_bandwidth() -> None:
+    g = ComputedTorqueGains()
+    assert BANDWIDTH == SMCGains().c[0] == 10.0
+    for kp, kd in zip(g.kp, g.kd):
+        np.testing.assert_allclose(np.roots([1.0, kd, kp]), [-BANDWIDTH, -BANDWIDTH], atol=1e-6)
+    with pytest.raises(ValueError, match=r"ComputedTorqueGains.kd\[1\] must be positive"):
+        ComputedTorqueGains(kd=(20.0, -1.0, 20.0))
+
+
+def test_law_is_feedback_linearisation_with_pd() -> None:
+    ctrl = make_controller("computed_torque", ComputedTorqueGains(kp=(90.0, 100.0, 110.0), kd=(18.0, 20.0, 22.0)))
+    kp, kd = np.array([90.0, 100.0, 110.0]), np.array([18.0, 20.0, 22.0])
+    rng = np.random.default_rng(11)
+    for _ in range(50):
+        xc, thd, dthd, ddthd, tha, dtha, M, C = _inputs(rng)
+        tau, dxc, s, f_hat = (o.full().ravel() for o in ctrl.rate(xc, thd, dthd, ddthd, tha, dtha, M, C))
+        e, de = thd - tha, dthd - dtha
+        np.testing.assert_allclose(tau, M @ (ddthd + kd * de + kp * e) + C @ dtha, rtol=1e-13, atol=1e-12)
+        np.testing.assert_allclose(s, de + 0.5 * kd * e, rtol=1e-14)
+        assert dxc.size == 0 and np.all(f_hat == 0)
+
+
+def test_ideal_plant_gives_the_linear_error_dynamics(table_i: Geometry) -> None:
+    """Exact model, no friction, no disturbance: e'' + Kd e' + Kp e = 0 exactly, so each joint's
+    error is (e0 + (de0 + c e0) t) exp(-c t) with the double pole c = 10 rad/s."""
+    ideal = PlantOptions(model_error=0.0, friction=False, disturbance=False)
+    run = simulate(table_i, Scenario(controller="computed_torque", plant=ideal, duration=1.0))
+    e = run.e
+    de = run.signals["dtheta_d"] - run.signals["dtheta_a"]
+    c, t = BANDWIDTH, run.t[:, None]
+    expected = (e[0] + (de[0] + c * e[0]) * t) * np.exp(-c * t)
+    assert np.max(np.abs(e[0])) > 1e-3                 # the run starts off the reference
+    np.testing.assert_allclose(e, expected, rtol=0, atol=1e-9 * np.max(np.abs(e[0])) + 1e-12)
+
+
+@pytest.mark.skipif(not HAVE_CC, reason="no C compiler")
+def test_compiled_c_agrees_with_casadi(table_i: Geometry) -> None:
+    ctrl = make_controller("computed_torque")
+    step = load(table_i, "computed_torque")["computed_torque_step"]
+    rng = np.random.default_rng(4)
+    for _ in range(50):
+        args = [*_inputs(rng), np.array([1e-3])]
+        for mine, ref in zip(step(*args), ctrl.step(*args)):
+            np.testing.assert_allclose(np.ravel(mine), ref.full().ravel(), rtol=1e-13, atol=1e-13)
