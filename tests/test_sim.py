@@ -175,7 +175,9 @@ def test_c_backend_reproduces_table_iii(table_i: Geometry, mode: str) -> None:
     from functools import partial
 
     report = json.loads((ROOT / "docs" / "reproduction" / "report.json").read_text())
-    runs = run_controllers(table_i, Scenario(mode=mode), progress=False, simulate_fn=partial(simulate, backend="c"))
+    committed = tuple(report["settings"][f"{mode}, friction on"])      # the controllers the report has
+    runs = run_controllers(table_i, Scenario(mode=mode), committed, progress=False,
+                           simulate_fn=partial(simulate, backend="c"))
     for name, result in runs.items():
         fresh = summary(result)
         for key in ("E", "tv", "tau_peak"):

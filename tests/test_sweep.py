@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from ansmc.cli import main
+from ansmc.controllers import names
 from ansmc.sim.closed_loop import build_closed_loop, simulate
 from ansmc.sim.scenario import Scenario
 from ansmc.sweep import RunParams, Study, load_study, preset
@@ -45,8 +46,8 @@ def test_studies_are_validated():
         Study(random={"payload": ["normal", 0, 1]})
     with pytest.raises(ValueError, match="delta_M must be in"):
         Study(grid={"model_error": [2.0]})
-    with pytest.raises(ValueError, match="at least 3"):
-        preset("quick").runs(2)
+    with pytest.raises(ValueError, match=f"at least {len(names())}"):
+        preset("quick").runs(len(names()) - 1)
     with pytest.raises(ValueError, match="unknown preset"):
         preset("nope")
     with pytest.raises(ValueError, match="sampled mode only"):
@@ -69,8 +70,9 @@ def test_malformed_study_files_are_refused_by_name(tmp_path, text, message):
 def test_runs_depend_on_their_id_only():
     study = preset("robustness")
     assert study.runs(40)[:25] == study.runs(25)
-    first = study.runs(5)
-    assert [r.controller for r in first[:3]] == list(study.controllers)
+    first = study.runs(len(names()) + 2)
+    assert study.controllers == names()
+    assert [r.controller for r in first[:len(names())]] == list(study.controllers)
     assert first[0] == RunParams(run=0, controller=study.controllers[0])     # the paper's point
 
 
@@ -150,7 +152,7 @@ def test_cli_writes_table_and_summary(tmp_path, capsys):
     assert len(rows) == 8 and {"rms_1", "chattering", "stable", "t_diverged", "wall_time"} <= set(rows[0])
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["runs"] == 8 and "diverged if" in summary["criterion"]
-    assert set(summary["controllers"]) == {"smc", "ansmc_pid", "ansmc_itsm"}
+    assert set(summary["controllers"]) == set(names())          # every listed controller, baselines too
     assert (tmp_path / "heatmap_rms.png").exists() and (tmp_path / "heatmap_chattering.png").exists()
     assert "tolerated" in capsys.readouterr().out
     bad = tmp_path / "bad.toml"

@@ -35,8 +35,24 @@
 #define CTRL_NAME "ansmc_itsm"
 #define CTRL_NXC ANSMC_SCN_ANSMC_ITSM_NXC
 #define CTRL_XC0 ANSMC_SCN_ANSMC_ITSM_XC0
+#elif defined(ANSMC_CTRL_COMPUTED_TORQUE)
+#include "ansmc_computed_torque.h"
+#define CTRL_LAW ANSMC_FN(computed_torque_step)
+#define CTRL_SZ_ARG ANSMC_FN(computed_torque_step_SZ_ARG)
+#define CTRL_SZ_RES ANSMC_FN(computed_torque_step_SZ_RES)
+#define CTRL_NAME "computed_torque"
+#define CTRL_NXC ANSMC_SCN_COMPUTED_TORQUE_NXC
+#define CTRL_XC0 ANSMC_SCN_COMPUTED_TORQUE_XC0
+#elif defined(ANSMC_CTRL_SUPER_TWISTING)
+#include "ansmc_super_twisting.h"
+#define CTRL_LAW ANSMC_FN(super_twisting_step)
+#define CTRL_SZ_ARG ANSMC_FN(super_twisting_step_SZ_ARG)
+#define CTRL_SZ_RES ANSMC_FN(super_twisting_step_SZ_RES)
+#define CTRL_NAME "super_twisting"
+#define CTRL_NXC ANSMC_SCN_SUPER_TWISTING_NXC
+#define CTRL_XC0 ANSMC_SCN_SUPER_TWISTING_XC0
 #else
-#error "define ANSMC_CTRL_<NAME> for one of: smc ansmc_pid ansmc_itsm"
+#error "define ANSMC_CTRL_<NAME> for one of: smc ansmc_pid ansmc_itsm computed_torque super_twisting"
 #endif
 
 #endif /* ANSMC_CONTROLLERS_H */

@@ -29,5 +29,11 @@
 /* ansmc_itsm: controller state length and xc(0) (27 values). */
 #define ANSMC_SCN_ANSMC_ITSM_NXC 27
 #define ANSMC_SCN_ANSMC_ITSM_XC0 {ANSMC_R(0.0), ANSMC_R(0.0), ANSMC_R(0.0), ANSMC_R(0.1), ANSMC_R(0.0), ANSMC_R(0.0), ANSMC_R(0.0), ANSMC_R(0.0), ANSMC_R(0.0), ANSMC_R(0.0), ANSMC_R(0.0), ANSMC_R(0.1), ANSMC_R(0.0), ANSMC_R(0.0), ANSMC_R(0.0), ANSMC_R(0.0), ANSMC_R(0.0), ANSMC_R(0.0), ANSMC_R(0.0), ANSMC_R(0.1), ANSMC_R(0.0), ANSMC_R(0.0), ANSMC_R(0.0), ANSMC_R(0.0), ANSMC_R(0.0), ANSMC_R(0.0), ANSMC_R(0.0)}
+/* computed_torque: controller state length and xc(0) (0 values). */
+#define ANSMC_SCN_COMPUTED_TORQUE_NXC 0
+#define ANSMC_SCN_COMPUTED_TORQUE_XC0 {ANSMC_R(0.0)}
+/* super_twisting: controller state length and xc(0) (3 values). */
+#define ANSMC_SCN_SUPER_TWISTING_NXC 3
+#define ANSMC_SCN_SUPER_TWISTING_XC0 {ANSMC_R(0.0), ANSMC_R(0.0), ANSMC_R(0.0)}
 
 #endif /* ANSMC_SCENARIO_H */

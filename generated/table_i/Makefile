@@ -8,7 +8,7 @@
 
 CFLAGS ?= -O2
 STRICT := -std=c99 -Wall -Wextra -Werror -pedantic -Wdouble-promotion -Wfloat-conversion
-STEMS := ansmc_model ansmc_smc ansmc_ansmc_pid ansmc_ansmc_itsm ansmc_closed_loop ansmc_lyapunov_monitor
+STEMS := ansmc_model ansmc_smc ansmc_ansmc_pid ansmc_ansmc_itsm ansmc_computed_torque ansmc_super_twisting ansmc_closed_loop ansmc_lyapunov_monitor
 
 .PHONY: all double float clean check
 all: double float

@@ -4,7 +4,7 @@
  * Geometry: table_i, content hash sha256:89efb69c02961a882752f55ed2bb795633bc090c90dc26741dd9eb134636d331.
  * Precision: float, true single precision (casadi_real = float, casadi_int = int; float math functions sinf, cosf, expf, sqrtf, powf, atan2f... and f-suffixed literals).
  *
- * Group 'closed_loop': ansmc_table_i_smc_closed_loop_step, ansmc_table_i_ansmc_pid_closed_loop_step, ansmc_table_i_ansmc_itsm_closed_loop_step.
+ * Group 'closed_loop': ansmc_table_i_smc_closed_loop_step, ansmc_table_i_ansmc_pid_closed_loop_step, ansmc_table_i_ansmc_itsm_closed_loop_step, ansmc_table_i_computed_torque_closed_loop_step, ansmc_table_i_super_twisting_closed_loop_step.
  *
  * Calling convention (CasADi's), for every function f below:
  *   int f(const float** arg, float** res, int* iw, float* w, int mem);
@@ -167,6 +167,68 @@ int ansmc_table_i_ansmc_itsm_closed_loop_step_checkout(void);
 void ansmc_table_i_ansmc_itsm_closed_loop_step_release(int mem);
 void ansmc_table_i_ansmc_itsm_closed_loop_step_incref(void);
 void ansmc_table_i_ansmc_itsm_closed_loop_step_decref(void);
+
+/*
+ * ansmc_table_i_computed_torque_closed_loop_step: one ode5 step (h = 1 ms) of the paper's scenario closed by computed-torque control, feedback linearisation with PD on e (not in the paper): true plant (friction, 10 % model error, disturbance from 8 s) and controller evaluated in every stage.
+ *
+ *   arg[0] x          6x1   closed-loop state [X (3); dtheta_a (3); xc] [m, m, rad; rad/s; as xc]
+ *   arg[1] t          1x1   time of the sample [s]
+ *   res[0] x_next     6x1   closed-loop state one step h later [as x]
+ *   res[1] log        24x1  signals at (t, x), 3 each: theta_a, dtheta_a, theta_d, dtheta_d, tau, s, f_hat, f_true [rad, rad/s, rad, rad/s, N m, rad/s, N m, N m]
+ *
+ * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 310 local reals (1240 B).
+ * Operations: 6152 = 5995 arithmetic (1288 add, 153 div, 3432 mul, 138 sq, 876 sub, 108 twice) + 73 math (21 atan, 8 cos, 8 sin, 36 sqrt) + 84 other (21 copysign, 18 if_else_zero, 6 le, 21 lt, 18 sign).
+ * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_NONFINITE_OUTPUT.
+ */
+#define ansmc_table_i_computed_torque_closed_loop_step_SZ_ARG 2
+#define ansmc_table_i_computed_torque_closed_loop_step_SZ_RES 2
+#define ansmc_table_i_computed_torque_closed_loop_step_SZ_IW 0
+#define ansmc_table_i_computed_torque_closed_loop_step_SZ_W 0
+int ansmc_table_i_computed_torque_closed_loop_step(const float** arg, float** res, int* iw, float* w, int mem);
+int ansmc_table_i_computed_torque_closed_loop_step_work(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_computed_torque_closed_loop_step_work_bytes(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_computed_torque_closed_loop_step_n_in(void);
+int ansmc_table_i_computed_torque_closed_loop_step_n_out(void);
+const char* ansmc_table_i_computed_torque_closed_loop_step_name_in(int i);
+const char* ansmc_table_i_computed_torque_closed_loop_step_name_out(int i);
+const int* ansmc_table_i_computed_torque_closed_loop_step_sparsity_in(int i);
+const int* ansmc_table_i_computed_torque_closed_loop_step_sparsity_out(int i);
+float ansmc_table_i_computed_torque_closed_loop_step_default_in(int i);
+int ansmc_table_i_computed_torque_closed_loop_step_checkout(void);
+void ansmc_table_i_computed_torque_closed_loop_step_release(int mem);
+void ansmc_table_i_computed_torque_closed_loop_step_incref(void);
+void ansmc_table_i_computed_torque_closed_loop_step_decref(void);
+
+/*
+ * ansmc_table_i_super_twisting_closed_loop_step: one ode5 step (h = 1 ms) of the paper's scenario closed by super-twisting sliding mode control, continuous second order (not in the paper): true plant (friction, 10 % model error, disturbance from 8 s) and controller evaluated in every stage.
+ *
+ *   arg[0] x          9x1   closed-loop state [X (3); dtheta_a (3); xc] [m, m, rad; rad/s; as xc]
+ *   arg[1] t          1x1   time of the sample [s]
+ *   res[0] x_next     9x1   closed-loop state one step h later [as x]
+ *   res[1] log        24x1  signals at (t, x), 3 each: theta_a, dtheta_a, theta_d, dtheta_d, tau, s, f_hat, f_true [rad, rad/s, rad, rad/s, N m, rad/s, N m, N m]
+ *
+ * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 347 local reals (1388 B).
+ * Operations: 6482 = 6271 arithmetic (1428 add, 153 div, 3564 mul, 138 sq, 880 sub, 108 twice) + 91 math (21 atan, 8 cos, 8 sin, 54 sqrt) + 120 other (21 copysign, 18 fabs, 18 if_else_zero, 6 le, 21 lt, 36 sign).
+ * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_NONFINITE_OUTPUT.
+ */
+#define ansmc_table_i_super_twisting_closed_loop_step_SZ_ARG 2
+#define ansmc_table_i_super_twisting_closed_loop_step_SZ_RES 2
+#define ansmc_table_i_super_twisting_closed_loop_step_SZ_IW 0
+#define ansmc_table_i_super_twisting_closed_loop_step_SZ_W 0
+int ansmc_table_i_super_twisting_closed_loop_step(const float** arg, float** res, int* iw, float* w, int mem);
+int ansmc_table_i_super_twisting_closed_loop_step_work(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_super_twisting_closed_loop_step_work_bytes(int* sz_arg, int* sz_res, int* sz_iw, int* sz_w);
+int ansmc_table_i_super_twisting_closed_loop_step_n_in(void);
+int ansmc_table_i_super_twisting_closed_loop_step_n_out(void);
+const char* ansmc_table_i_super_twisting_closed_loop_step_name_in(int i);
+const char* ansmc_table_i_super_twisting_closed_loop_step_name_out(int i);
+const int* ansmc_table_i_super_twisting_closed_loop_step_sparsity_in(int i);
+const int* ansmc_table_i_super_twisting_closed_loop_step_sparsity_out(int i);
+float ansmc_table_i_super_twisting_closed_loop_step_default_in(int i);
+int ansmc_table_i_super_twisting_closed_loop_step_checkout(void);
+void ansmc_table_i_super_twisting_closed_loop_step_release(int mem);
+void ansmc_table_i_super_twisting_closed_loop_step_incref(void);
+void ansmc_table_i_super_twisting_closed_loop_step_decref(void);
 
 #ifdef __cplusplus
 } /* extern "C" */
