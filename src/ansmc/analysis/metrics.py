@@ -49,15 +49,15 @@ def _window(t: np.ndarray, start: float, stop: float) -> np.ndarray:
 def rms_errors(t: np.ndarray, e: np.ndarray, window: tuple[float, float] = WINDOW) -> list[float]:
     """E_i of eq. (33): RMS of e_i over the samples in ``window``, rad, per joint.
 
-                                                                                  Examples
-                                                                                  --------
-                                                                                  >>> import numpy as np
-                                                                                  >>> from ansmc.analysis import rms_errors
-                                                                                  >>> t = np.linspace(0.0, 20.0, 20001)
-                                                                                  >>> e = np.stack([1e-3 * np.sin(t)] * 3, axis=-1)
-                                                                                  >>> [round(E, 7) for E in rms_errors(t, e)]
-                                                                                  [0.0007086, 0.0007086, 0.0007086]
-                                                                                  """
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ansmc.analysis import rms_errors
+    >>> t = np.linspace(0.0, 20.0, 20001)
+    >>> e = np.stack([1e-3 * np.sin(t)] * 3, axis=-1)
+    >>> [round(E, 7) for E in rms_errors(t, e)]
+    [0.0007086, 0.0007086, 0.0007086]
+    """
     mask = _window(t, *window)
     return np.sqrt(np.mean(e[mask] ** 2, axis=0)).tolist()
 
@@ -73,14 +73,14 @@ def convergence_time(t: np.ndarray, e: np.ndarray, band: float = CONVERGENCE_BAN
                      until: float = CONVERGENCE_UNTIL) -> float | None:
     """First t after which every |e_i| < band up to ``until``, s; None if never.
 
-                                                                                Examples
-                                                                                --------
-                                                                                >>> import numpy as np
-                                                                                >>> from ansmc.analysis import convergence_time
-                                                                                >>> t = np.linspace(0.0, 20.0, 20001)
-                                                                                >>> convergence_time(t, np.exp(-t)[:, None] * np.ones(3))   # |e| < 1e-3 from t = ln 1000
-                                                                                6.908
-                                                                                """
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ansmc.analysis import convergence_time
+    >>> t = np.linspace(0.0, 20.0, 20001)
+    >>> convergence_time(t, np.exp(-t)[:, None] * np.ones(3))   # |e| < 1e-3 from t = ln 1000
+    6.908
+    """
     mask = t <= until + 1e-9
     outside = np.flatnonzero(np.max(np.abs(e[mask]), axis=1) >= band)
     if outside.size == 0:

@@ -65,19 +65,19 @@ def run_controllers(geom: Geometry, scenario: Scenario, controllers: Sequence[st
     """Simulate ``scenario`` with each controller (default every registered one; its default
     gains unless it is the scenario's controller).
 
-                                                  Examples
-                                                  --------
-                                                  The ordering the paper claims, on the first two seconds of its scenario:
+    Examples
+    --------
+    The ordering the paper claims, on the first two seconds of its scenario:
 
-                                                  >>> import ansmc
-                                                  >>> from ansmc.analysis import run_controllers, table3
-                                                  >>> from ansmc.sim import Scenario
-                                                  >>> results = run_controllers(ansmc.Geometry.table_i(), Scenario(duration=2.0),
-                                                  ...                           controllers=["smc", "ansmc_itsm"], progress=False)
-                                                  >>> E = {name: row["E"] for name, row in table3(results)["controllers"].items()}
-                                                  >>> all(smc > itsm for smc, itsm in zip(E["smc"], E["ansmc_itsm"]))
-                                                  True
-                                                  """
+    >>> import ansmc
+    >>> from ansmc.analysis import run_controllers, table3
+    >>> from ansmc.sim import Scenario
+    >>> results = run_controllers(ansmc.Geometry.table_i(), Scenario(duration=2.0),
+    ...                           controllers=["smc", "ansmc_itsm"], progress=False)
+    >>> E = {name: row["E"] for name, row in table3(results)["controllers"].items()}
+    >>> all(smc > itsm for smc, itsm in zip(E["smc"], E["ansmc_itsm"]))
+    True
+    """
     scenarios = controller_scenarios(scenario, controllers)
     for sc in scenarios.values():
         sc.check_workspace(geom)         # every refusal before the first simulation

@@ -37,13 +37,13 @@ __all__ = ["GenerationError", "render_files", "render_group", "symbol_prefix", "
 def symbol_prefix(geom: Geometry) -> str:
     """Prefix of every generated C symbol: ``"ansmc_<geometry name>_"``.
 
-                                                                        Examples
-                                                                        --------
-                                                                        >>> import ansmc
-                                                                        >>> from ansmc.codegen import symbol_prefix
-                                                                        >>> symbol_prefix(ansmc.Geometry.table_i())
-                                                                        'ansmc_table_i_'
-                                                                        """
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.codegen import symbol_prefix
+    >>> symbol_prefix(ansmc.Geometry.table_i())
+    'ansmc_table_i_'
+    """
     return f"ansmc_{geom.name}_"
 
 

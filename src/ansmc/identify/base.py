@@ -92,14 +92,14 @@ def symbolic_base() -> tuple[dict[str, sp.Expr], dict[str, sp.Symbol]]:
 def base_map(geom: Geometry) -> np.ndarray:
     """K, (19, 34): base parameters ``beta = K pi`` of the standard ones for a geometry.
 
-                                                                                        Examples
-                                                                                        --------
-                                                                                        >>> import ansmc
-                                                                                        >>> from ansmc.identify import BASE_NAMES, base_map
-                                                                                        >>> K = base_map(ansmc.Geometry.table_i())
-                                                                                        >>> K.shape == (len(BASE_NAMES), 34)
-                                                                                        True
-                                                                                        """
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.identify import BASE_NAMES, base_map
+    >>> K = base_map(ansmc.Geometry.table_i())
+    >>> K.shape == (len(BASE_NAMES), 34)
+    True
+    """
     symbols, K = _base_jacobian()
     values = geometry_substitution(geom)
     return np.array(K(*(values[s] for s in symbols)), dtype=float)

@@ -110,15 +110,15 @@ def trajectory_from_toml(path: str | Path) -> Circle:
 def joint_reference(geom: Geometry, traj: Circle, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``(theta_d, dtheta_d, ddtheta_d)`` at times t, each (n, 3), rad, rad/s, rad/s^2.
 
-                                                                                       Examples
-                                                                                       --------
-                                                                                       >>> import numpy as np
-                                                                                       >>> import ansmc
-                                                                                       >>> from ansmc.sim import Circle, joint_reference
-                                                                                       >>> theta_d, dtheta_d, ddtheta_d = joint_reference(ansmc.Geometry.table_i(), Circle(), np.array([0.0, 0.5]))
-                                                                                       >>> theta_d.shape, theta_d[0].round(4)
-                                                                                       ((2, 3), array([-0.4557,  1.4673, -2.4254]))
-                                                                                       """
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc.sim import Circle, joint_reference
+    >>> theta_d, dtheta_d, ddtheta_d = joint_reference(ansmc.Geometry.table_i(), Circle(), np.array([0.0, 0.5]))
+    >>> theta_d.shape, theta_d[0].round(4)
+    ((2, 3), array([-0.4557,  1.4673, -2.4254]))
+    """
     X, dX, ddX = (np.stack(v, axis=-1) for v in traj.pose(np, geom, np.asarray(t, dtype=float)))
     theta_d = kinematics.ik(geom, X)[0]
     dtheta_d = kinematics.joint_rates(geom, X, dX)[0]

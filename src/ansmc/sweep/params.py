@@ -281,7 +281,17 @@ def preset(name: str) -> Study:
 
 def load_study(path: str | Path) -> Study:
     """A study from a TOML file: ``name``, ``controllers``, ``seed`` and tables
-    ``[grid]``, ``[random]``, ``[fixed]`` as in :class:`Study`."""
+    ``[grid]``, ``[random]``, ``[fixed]`` as in :class:`Study`.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from ansmc.sweep import load_study
+    >>> _ = Path("study.toml").write_text('name = "mine"\\ncontrollers = ["smc"]\\nseed = 1\\n[grid]\\ndelta_M = [0.0, 0.5]\\n')
+    >>> study = load_study("study.toml")
+    >>> study.name, study.controllers, study.grid
+    ('mine', ('smc',), {'delta_M': [0.0, 0.5]})
+    """
     data = read_toml(path, "study")
     unknown = set(data) - {"name", "controllers", "seed", "grid", "random", "fixed"}
     if unknown:
