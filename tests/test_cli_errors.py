@@ -112,6 +112,7 @@ STUDY_CASES = {
     "infinite_bound": ('[random]\ndelta_M = ["uniform", 0.0, inf]\n', ["delta_M", "inf"]),
     "huge_level": ("[grid]\npayload = [" + "9" * 400 + "]\n", ["payload"]),
     "binary": (b"\x00\x01\x02grid", ["UTF-16 or binary"]),
+    "delay_beyond_the_line": ("[grid]\ndelay = [64]\n", ["delay must be at most 63"]),
 }
 
 

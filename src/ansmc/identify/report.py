@@ -22,7 +22,6 @@ deviation ``std / |beta|`` is at most :data:`WELL_EXCITED`.
 
 from __future__ import annotations
 
-import json
 import time
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -36,6 +35,7 @@ from ansmc.identify.base import BASE_NAMES, base_map, base_regressor
 from ansmc.identify.estimate import (Estimate, consistent, is_feasible, ols, pseudo_inertia, rows_in_motion,
                                      stacked_regressor, wls)
 from ansmc.identify.log import FilterOptions, JointLog, Samples, prepare
+from ansmc.outputs import write_json
 
 __all__ = ["WELL_EXCITED", "Identification", "identify", "robot_geometry", "write_report", "validation_errors",
            "accuracy"]
@@ -280,7 +280,7 @@ def write_report(ident: Identification, folder: Path, truth: np.ndarray | None =
         **({"true_base": truth.tolist()} if truth is not None else {}),
     }
     written = [robot, folder / "identification.json", folder / "identification.md", folder / "validation.png"]
-    written[1].write_text(json.dumps(data, indent=2) + "\n")
+    write_json(written[1], data)
     written[2].write_text(_markdown(ident, truth))
     _figure(ident, written[3])
     return written

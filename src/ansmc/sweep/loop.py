@@ -134,7 +134,6 @@ int {prefix}sweep_run(const double* x0, const double* p, int n, int ratio, int d
   return k;
 }}
 """
-MAX_DELAY = 63
 
 
 def paper_scenario(controller: str, trajectory: Any = None) -> Scenario:
@@ -217,8 +216,6 @@ class SweepLoop:
         """Raw arrays of one run: ``t``, ``e`` and ``tau`` (steps done + 1, 3), ``x_end``, ``steps``, ``reason``."""
         if params.controller != self.info.controller:
             raise ValueError(f"run {params.run} is for {params.controller}, this loop is {self.info.controller}")
-        if params.delay > MAX_DELAY:
-            raise ValueError(f"delay must be at most {MAX_DELAY} samples, got {params.delay}")
         n, h = self.info.n_steps, self.info.h
         x0 = np.array(self.info.x0)
         p = np.array(params.model_params, dtype=np.float64)

@@ -25,6 +25,9 @@ from ansmc.tomlfile import LIMIT, InputError, integer, read_toml, table
 
 __all__ = ["RunParams", "Study", "PRESETS", "MODEL_ERROR_RANGE", "load_study", "preset"]
 
+#: Longest control delay of the compiled sweep loop's delay line, samples.
+MAX_DELAY = 63
+
 #: delta_M and delta_C: -0.5 (the model 50 % too large) to 1.0 (no model).
 MODEL_ERROR_RANGE = (-0.5, 1.0)
 
@@ -111,6 +114,8 @@ class RunParams:
             if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not least <= value < 2**31:
                 raise ValueError(f"{name} must be an integer >= {least} (and < 2^31), got {value!r}")
             object.__setattr__(self, name, int(value))
+        if self.delay > MAX_DELAY:  # the C driver's delay line (checked here: before a sweep starts)
+            raise ValueError(f"delay must be at most {MAX_DELAY} samples, got {self.delay}")
         if self.encoder_cpr == 1:
             raise ValueError("encoder_cpr must be 0 (exact) or at least 2")
 
