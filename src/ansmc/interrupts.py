@@ -121,15 +121,16 @@ def process_pool(max_workers: int | None = None) -> Iterator[ProcessPoolExecutor
     # The workers are forked at the first submission. A signal handled during the fork would
     # run in an at-fork hook, where Python ignores the exception (the interrupt would be lost,
     # in the parent or in a child before its initializer): hold both signals until the fork is done.
+    # A signal held meanwhile is raised at the unblocking, inside the try: the workers then stop too.
     blocked = threading.current_thread() is threading.main_thread()
-    if blocked:
-        signal.pthread_sigmask(signal.SIG_BLOCK, _SIGNALS)
     try:
-        pool.submit(int)
-    finally:
         if blocked:
-            signal.pthread_sigmask(signal.SIG_UNBLOCK, _SIGNALS)
-    try:
+            signal.pthread_sigmask(signal.SIG_BLOCK, _SIGNALS)
+        try:
+            pool.submit(int)
+        finally:
+            if blocked:
+                signal.pthread_sigmask(signal.SIG_UNBLOCK, _SIGNALS)
         yield pool
     except BaseException:
         with deferred_signals():  # no second interrupt between the terminations
