@@ -273,3 +273,12 @@ def test_fuzz_as_real_processes(here: Path) -> None:
         assert proc.returncode == 2 and len(lines) == 1 and re.match(rf"ansmc {args[0]}: error: ", lines[0]), \
             (kind, content, proc.stderr)
         assert not (here / "out").exists()
+
+
+def test_a_compiler_that_fails_is_one_line_exit_4(here: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("CC", "/bin/false")
+    monkeypatch.setenv("ANSMC_CACHE", str(here / "cache"))
+    status, lines = run(["simulate", "--backend", "c", "--duration", "1.5", "--out", "out"])
+    assert (status, len(lines)) == (4, 1), lines
+    assert lines[0].startswith("ansmc simulate: error: /bin/false") and "failed" in lines[0]
+    assert not (here / "out").exists()
