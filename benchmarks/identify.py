@@ -11,8 +11,14 @@ is not. The true base parameters come from the geometry through the standard -> 
 
     python3 benchmarks/identify.py [--readme docs/identification.md]
 
-With ``--readme`` the ``identification`` section of that page is replaced and the
-validation figures are copied to ``docs/identification/``.
+Then computed-torque control (``computed_torque``) on the MuJoCo robot of the paper, its model
+taken from the true geometry, from the identified robot file, and from a nominal geometry whose
+masses and inertias are 20 % off either way, with the eq. (31) friction (which the law does not
+compensate) and without it (the model the only mismatch): the paper's circle, 10 s, no
+disturbance, no scaling of the model (``model_error = 0``).
+
+With ``--readme`` the ``identification`` and ``identification-control`` sections of that page
+are replaced and the validation figures are copied to ``docs/identification/``.
 """
 
 from __future__ import annotations
@@ -33,9 +39,12 @@ from ansmc.geometry import Geometry
 from ansmc.identify.base import base_map
 from ansmc.identify.log import JointLog, read_log, write_log
 from ansmc.identify.report import accuracy, identify
+from ansmc.interop.model_comparison import compare_models, scaled_masses
 from ansmc.interop.mujoco_log import RobotLogOptions, log_robot
 from ansmc.readme import replace_section
 from ansmc.sim.fourier import read_trajectory
+from ansmc.sim.plant import PlantOptions
+from ansmc.sim.scenario import Scenario
 from ansmc.sim.trajectory import Circle
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -47,7 +56,28 @@ def _log(geom: Geometry, trajectory, duration: float, seed: int, path: Path) -> 
     return write_log(JointLog(columns["t"], columns["theta_a"], columns["tau"]), path)
 
 
-def run(folder: Path) -> tuple[list[str], dict[str, Path]]:
+#: The model-based controller of the comparison.
+CONTROLLER = "computed_torque"
+
+
+def control(robot: Geometry) -> list[str]:
+    """The comparison of models under :data:`CONTROLLER` on the paper's MuJoCo robot, as table rows."""
+    geom = Geometry.table_i()
+    models = {"true": geom, "identified": robot, "nominal, masses and inertias +20 %": scaled_masses(geom, 1.2),
+              "nominal, masses and inertias −20 %": scaled_masses(geom, 0.8)}
+    rows = ["| plant friction | controller model | RMS error per joint (rad) | against the true model |",
+            "|---|---|---|---|"]
+    for friction in (True, False):
+        scenario = Scenario(controller=CONTROLLER, mode="sampled", duration=10.0,
+                            plant=PlantOptions(model_error=0.0, friction=friction, disturbance=False))
+        errors = compare_models(geom, models, scenario, progress=lambda line: print(line, file=sys.stderr, flush=True))
+        for label, e in errors.items():
+            rows.append(f"| {'eq. (31)' if friction else 'none'} | {label} | " + ", ".join(f"{v:.3g}" for v in e)
+                        + f" | {float(np.mean(e / errors['true'])):.3f}× |")
+    return rows
+
+
+def run(folder: Path) -> tuple[list[str], dict[str, Path], Geometry]:
     rows = ["| robot | well-excited base parameters | largest error of those (inertial) | largest friction error "
             "| held-out RMS torque error (per joint) | `ansmc identify` wall time |",
             "|---|---|---|---|---|---|"]
@@ -71,7 +101,9 @@ def run(folder: Path) -> tuple[list[str], dict[str, Path]]:
                     f"{100 * acc['friction_max']:.2f} % | "
                     + ", ".join(f"{100 * v:.2f} %" for v in ident.validation["WLS"]) + f" | {wall:.1f} s |")
         figures[name] = out / "validation.png"
-    return rows, figures
+        if name == "table_i":
+            robot = ident.robot
+    return rows, figures, robot
 
 
 def main() -> int:
@@ -79,15 +111,19 @@ def main() -> int:
     parser.add_argument("--readme", metavar="FILE", help="replace the identification section of FILE")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
-        rows, figures = run(Path(tmp))
+        rows, figures, robot = run(Path(tmp))
+        control_rows = control(robot)
         cores = len(os.sched_getaffinity(0))
         body = "\n".join(rows) + (f"\n\nMeasured by `benchmarks/identify.py` on {cores} cores (shared machine); "
                                   "errors of the WLS estimate against the true base parameters. A base parameter is "
                                   "well excited when its WLS relative standard deviation is at most 1.5 %.\n")
-        print(body)
+        control_body = "\n".join(control_rows) + (f"\n\n`{CONTROLLER}` on the MuJoCo robot of `table_i`, the paper's "
+                                                   "circle for 10 s, measured by `benchmarks/identify.py`.\n")
+        print(body + "\n" + control_body)
         if args.readme:
             page = Path(args.readme)
             replace_section(page, "identification", body)
+            replace_section(page, "identification-control", control_body)
             target = page.parent / "identification"
             target.mkdir(exist_ok=True)
             for name, figure in figures.items():

@@ -29,6 +29,7 @@ SECTIONS = {
     "robustness": "docs/robustness.md",            # benchmarks/sweep.py --readme, ansmc sweep --readme
     "mcu": "docs/firmware.md",                     # ansmc mcu --readme docs/firmware.md
     "identification": "docs/identification.md",    # benchmarks/identify.py --readme
+    "identification-control": "docs/identification.md",  # benchmarks/identify.py --readme
 }
 
 #: Text files that may cite the conventions.

@@ -42,3 +42,27 @@ def test_identified_within_tolerance_on_mujoco_logs(name: str) -> None:
     # the robot file (per-leg [legs], centres of mass on the axes) has the identified base parameters
     beta_robot = (base_map(ident.robot) @ standard_parameters(ident.robot))[:13]
     assert np.allclose(beta_robot, ident.estimates["robot"].beta[:13], rtol=1e-6, atol=1e-9)
+
+
+@pytest.mark.slow
+def test_computed_torque_with_the_identified_model_tracks_like_the_true_one() -> None:
+    from ansmc.interop.model_comparison import compare_models, scaled_masses
+    from ansmc.sim.plant import PlantOptions
+    from ansmc.sim.scenario import Scenario
+
+    geom = Geometry.table_i()
+    excitation = read_trajectory(ROOT / "examples" / "trajectories" / "excitation_table_i.toml")
+    robot = identify(geom, _log(geom, excitation, 48.0, 0), _log(geom, Circle(), 10.0, 1)).robot
+    models = {"true": geom, "identified": robot, "+20 %": scaled_masses(geom, 1.2), "-20 %": scaled_masses(geom, 0.8)}
+    errors = {}
+    for friction in (True, False):
+        scenario = Scenario(controller="computed_torque", mode="sampled", duration=10.0,
+                            plant=PlantOptions(model_error=0.0, friction=friction, disturbance=False))
+        errors[friction] = {k: float(np.mean(v)) for k, v in compare_models(geom, models, scenario).items()}
+    with_friction, without = errors[True], errors[False]
+    # eq. (31) friction, uncompensated by the law: the identified model within 10 % of the true one,
+    # a lighter nominal model clearly worse (a heavier one raises the loop gain against the friction)
+    assert abs(with_friction["identified"] / with_friction["true"] - 1.0) <= 0.10, with_friction
+    assert with_friction["-20 %"] >= 1.05 * with_friction["identified"], with_friction
+    # the model the only mismatch: the identified model an order of magnitude closer than either nominal one
+    assert without["identified"] <= 0.1 * min(without["+20 %"], without["-20 %"]), without
