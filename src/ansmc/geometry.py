@@ -102,8 +102,9 @@ _LEG_SCHEMA: dict[str, str] = {f"{part}_{key}": ("nonnegative3" if key == "com" 
 
 
 #: Tables a geometry file may hold for other readers: ``[trajectory]`` is the
-#: reference ``ansmc generate`` checks (see :func:`ansmc.sim.trajectory.trajectory_from_toml`).
-_OPTIONAL_TABLES = ("trajectory",)
+#: reference ``ansmc generate`` checks (see :func:`ansmc.sim.trajectory.trajectory_from_toml`),
+#: ``[gains.<controller>]`` the robot's controller gains (:func:`ansmc.controllers.gains_tables`).
+_OPTIONAL_TABLES = ("trajectory", "gains")
 
 
 @dataclass(frozen=True)

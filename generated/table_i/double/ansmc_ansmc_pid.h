@@ -18,6 +18,18 @@
  * the inputs are rejected nothing is evaluated and every output is NaN; otherwise the
  * outputs are as computed.
  * No heap, no mutable static state: reentrant, and safe to call from an interrupt.
+ *
+ * Gains of ansmc_pid compiled in (the Table II defaults):
+ *   c = (10.0, 10.0, 10.0)
+ *   beta = (0.01, 0.01, 0.01)
+ *   H = (5.0, 5.0, 5.0)
+ *   rbf.width = 5.0
+ *   rbf.centers = (-0.75, -0.5, -0.25, 0.0, 0.25, 0.5, 0.75)
+ *   rbf.Phi = (500.0, 500.0, 500.0)
+ *   rbf.W0 = 0.1
+ *   adapt.gamma = (0.1, 0.1, 0.1)
+ *   adapt.lam = (2.0, 2.0, 2.0)
+ *   adapt.K0 = (0.0, 0.0, 0.0)
  */
 #ifndef ANSMC_TABLE_I_ANSMC_PID_DOUBLE_H
 #define ANSMC_TABLE_I_ANSMC_PID_DOUBLE_H

@@ -18,6 +18,11 @@
  * the inputs are rejected nothing is evaluated and every output is NaN; otherwise the
  * outputs are as computed.
  * No heap, no mutable static state: reentrant, and safe to call from an interrupt.
+ *
+ * Gains of smc compiled in (the Table II defaults):
+ *   c = (10.0, 10.0, 10.0)
+ *   kappa = (0.9, 0.9, 0.9)
+ *   H = (5.0, 5.0, 5.0)
  */
 #ifndef ANSMC_TABLE_I_SMC_DOUBLE_H
 #define ANSMC_TABLE_I_SMC_DOUBLE_H

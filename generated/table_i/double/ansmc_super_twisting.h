@@ -18,6 +18,12 @@
  * the inputs are rejected nothing is evaluated and every output is NaN; otherwise the
  * outputs are as computed.
  * No heap, no mutable static state: reentrant, and safe to call from an interrupt.
+ *
+ * Gains of super_twisting compiled in (its defaults):
+ *   c = (10.0, 10.0, 10.0)
+ *   H = (5.0, 5.0, 5.0)
+ *   k1 = (4.5, 4.5, 4.5)
+ *   k2 = (9.9, 9.9, 9.9)
  */
 #ifndef ANSMC_TABLE_I_SUPER_TWISTING_DOUBLE_H
 #define ANSMC_TABLE_I_SUPER_TWISTING_DOUBLE_H

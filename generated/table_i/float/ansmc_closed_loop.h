@@ -18,6 +18,46 @@
  * the inputs are rejected nothing is evaluated and every output is NaN; otherwise the
  * outputs are as computed.
  * No heap, no mutable static state: reentrant, and safe to call from an interrupt.
+ *
+ * Gains of smc compiled in (the Table II defaults):
+ *   c = (10.0, 10.0, 10.0)
+ *   kappa = (0.9, 0.9, 0.9)
+ *   H = (5.0, 5.0, 5.0)
+ * Gains of ansmc_pid compiled in (the Table II defaults):
+ *   c = (10.0, 10.0, 10.0)
+ *   beta = (0.01, 0.01, 0.01)
+ *   H = (5.0, 5.0, 5.0)
+ *   rbf.width = 5.0
+ *   rbf.centers = (-0.75, -0.5, -0.25, 0.0, 0.25, 0.5, 0.75)
+ *   rbf.Phi = (500.0, 500.0, 500.0)
+ *   rbf.W0 = 0.1
+ *   adapt.gamma = (0.1, 0.1, 0.1)
+ *   adapt.lam = (2.0, 2.0, 2.0)
+ *   adapt.K0 = (0.0, 0.0, 0.0)
+ * Gains of ansmc_itsm compiled in (the Table II defaults):
+ *   c = (10.0, 10.0, 10.0)
+ *   beta = (0.01, 0.01, 0.01)
+ *   H = (5.0, 5.0, 5.0)
+ *   p = 1.6
+ *   q = 0.8
+ *   l = 1.6
+ *   r = 0.8
+ *   eps = 1e-09
+ *   rbf.width = 5.0
+ *   rbf.centers = (-0.75, -0.5, -0.25, 0.0, 0.25, 0.5, 0.75)
+ *   rbf.Phi = (500.0, 500.0, 500.0)
+ *   rbf.W0 = 0.1
+ *   adapt.gamma = (0.1, 0.1, 0.1)
+ *   adapt.lam = (2.0, 2.0, 2.0)
+ *   adapt.K0 = (0.0, 0.0, 0.0)
+ * Gains of computed_torque compiled in (its defaults):
+ *   kp = (100.0, 100.0, 100.0)
+ *   kd = (20.0, 20.0, 20.0)
+ * Gains of super_twisting compiled in (its defaults):
+ *   c = (10.0, 10.0, 10.0)
+ *   H = (5.0, 5.0, 5.0)
+ *   k1 = (4.5, 4.5, 4.5)
+ *   k2 = (9.9, 9.9, 9.9)
  */
 #ifndef ANSMC_TABLE_I_CLOSED_LOOP_FLOAT_H
 #define ANSMC_TABLE_I_CLOSED_LOOP_FLOAT_H

@@ -18,6 +18,10 @@
  * the inputs are rejected nothing is evaluated and every output is NaN; otherwise the
  * outputs are as computed.
  * No heap, no mutable static state: reentrant, and safe to call from an interrupt.
+ *
+ * Gains of computed_torque compiled in (its defaults):
+ *   kp = (100.0, 100.0, 100.0)
+ *   kd = (20.0, 20.0, 20.0)
  */
 #ifndef ANSMC_TABLE_I_COMPUTED_TORQUE_FLOAT_H
 #define ANSMC_TABLE_I_COMPUTED_TORQUE_FLOAT_H

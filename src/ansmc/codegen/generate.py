@@ -152,7 +152,7 @@ def render_group(geom: Geometry, group: str, real: str, built: Group) -> GroupCo
         raise GenerationError(f"group {group!r}: {err}") from None
     n = len(built.functions)
     code = GroupCode(group, real, prefix, tuple(generated[:n]), built.notes, _edit(checked, geom, stem, real),
-                     header="", support=tuple(generated[n:]))
+                     header="", support=tuple(generated[n:]), documentation=built.documentation)
     return replace(code, header=templates.header(geom, code))
 
 

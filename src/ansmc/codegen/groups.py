@@ -34,10 +34,13 @@ class Group:
         SX functions by name; the C names are the name with the geometry prefix.
     notes : tuple of str
         Markdown paragraphs for the README (constants compiled into the code…).
+    documentation : tuple of str
+        Lines for the header's comment: what is compiled in (a controller's gains…).
     """
 
     functions: Mapping[str, ca.Function]
     notes: tuple[str, ...] = field(default=())
+    documentation: tuple[str, ...] = field(default=())
 
 
 def model_group(geom: Geometry) -> Group:

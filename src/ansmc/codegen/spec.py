@@ -105,6 +105,8 @@ class GroupCode:
         Functions generated for the checks of the others, not part of the group
         (``pose_margins`` when the group takes a pose but does not define it;
         C name ``<prefix><group>_pose_margins``); declared in the header too.
+    documentation : tuple of str
+        The group's lines for the header's comment (:attr:`ansmc.codegen.Group.documentation`).
     """
 
     group: str
@@ -115,6 +117,7 @@ class GroupCode:
     source: str
     header: str
     support: tuple[GeneratedFunction, ...] = ()
+    documentation: tuple[str, ...] = ()
 
     @property
     def stem(self) -> str:

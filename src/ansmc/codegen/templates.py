@@ -137,6 +137,8 @@ def header(geom: Geometry, code: GroupCode) -> str:
         "outputs are as computed.",
         "No heap, no mutable static state: reentrant, and safe to call from an interrupt.",
     ]
+    if code.documentation:
+        convention += ["", *code.documentation]
     parts = [
         c_comment(banner(geom, f"{code.stem}.h", t) + convention),
         f"#ifndef {guard}\n#define {guard}\n\n",

@@ -26,6 +26,8 @@ from .gains import (
     from_dict,
     gains_class,
     gains_from_toml,
+    gains_lines,
+    gains_tables,
     positive_per_joint,
     with_overrides,
 )
@@ -54,6 +56,8 @@ __all__ = [
     "from_dict",
     "gains_class",
     "gains_from_toml",
+    "gains_lines",
+    "gains_tables",
     "get",
     "load_file",
     "make_controller",

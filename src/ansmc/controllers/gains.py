@@ -419,6 +419,49 @@ def gains_from_toml(path: str | PathLike[str]) -> Gains:
         raise InputError(f"{path}: {err}") from None
 
 
+def gains_tables(path: str | PathLike[str]) -> dict[str, Gains]:
+    """The ``[gains.<controller>]`` tables of a robot file (a geometry TOML), by controller.
+
+    Each table holds gain fields as :func:`gains_from_toml` (without the ``controller`` key,
+    which is the table's name); absent keys keep the defaults. A file without ``[gains]`` gives
+    an empty mapping::
+
+        [gains.smc]
+        kappa = 1.3
+        [gains.ansmc_itsm.rbf]
+        Phi = 800
+
+    Raises
+    ------
+    ValueError
+        Naming the file and the table: an unknown controller, key or an invalid value.
+    """
+    tables = read_toml(path, "geometry").get("gains", {})
+    if not isinstance(tables, Mapping):
+        raise InputError(f"{path}: [gains] must hold one [gains.<controller>] table per controller")
+    out: dict[str, Gains] = {}
+    for name, table in tables.items():
+        try:
+            out[name] = from_dict(name, table)
+        except ValueError as err:
+            raise InputError(f"{path}: [gains.{name}]: {err}") from None
+    return out
+
+
+def gains_lines(gains: Gains) -> list[str]:
+    """``field = value`` per gain, nested tables dotted (``rbf.Phi = (500.0, 500.0, 500.0)``)."""
+    def walk(obj: Any, prefix: str) -> list[str]:
+        lines = []
+        for f in fields(obj):
+            value = getattr(obj, f.name)
+            if is_dataclass(value):
+                lines += walk(value, f"{prefix}{f.name}.")
+            else:
+                lines.append(f"{prefix}{f.name} = {value!r}")
+        return lines
+    return walk(gains, "")
+
+
 def with_overrides(gains: Gains, overrides: Mapping[str, str]) -> Gains:
     """A copy of ``gains`` with fields set from text, as given on a command line.
 

@@ -15,26 +15,39 @@ Every argument name of a new function needs an entry in
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from functools import partial
+from typing import Any
 
 from ansmc.analysis.certificate import certificate_function
 from ansmc.analysis.lyapunov import monitor_functions
 from ansmc.codegen import Group, model_group
-from ansmc.controllers import make_controller, names
+from ansmc.controllers import Controller, gains_lines, make_controller, names
 from ansmc.geometry import Geometry
 from ansmc.sim.closed_loop import LOG, build_closed_loop
 from ansmc.sim.scenario import Scenario
 
-__all__ = ["build_group", "catalogue"]
+__all__ = ["Gains", "build_group", "catalogue"]
+
+#: Controller name -> its gains (an instance of its gains class); the others keep their defaults.
+Gains = Mapping[str, Any]
 
 
-def _controller(name: str, geom: Geometry) -> Group:
+def _source(ctrl: Controller) -> str:
+    if ctrl.gains != ctrl.kind.gains():
+        return "given: `ansmc codegen --gains FILE` or the robot file's [gains] tables"
+    return "the Table II defaults" if ctrl.kind.in_paper else "its defaults"
+
+
+def _gains_documentation(ctrl: Controller) -> list[str]:
+    return [f"Gains of {ctrl.name} compiled in ({_source(ctrl)}):", *(f"  {line}" for line in gains_lines(ctrl.gains))]
+
+
+def _controller(name: str, gains: Gains, geom: Geometry) -> Group:
     # The control laws do not depend on the geometry: their model enters as M_hat, C_hat.
     del geom
-    ctrl = make_controller(name)
-    source = "the Table II defaults" if ctrl.kind.in_paper else "its defaults"
-    notes = [f"Gains compiled in ({source}): `{ctrl.gains!r}`."]
+    ctrl = make_controller(name, gains.get(name))
+    notes = [f"Gains compiled in ({_source(ctrl)}): `{ctrl.gains!r}`."]
     if ctrl.n_state:
         layout = ", ".join(f"`{key}` = xc[{sl.start}:{sl.stop}]" for key, sl in ctrl.layout.items())
         weights = ctrl.layout.get("W")
@@ -44,17 +57,18 @@ def _controller(name: str, geom: Geometry) -> Group:
                      f"`{{{', '.join(f'{v:g}' for v in ctrl.initial_state())}}}`.")
     else:
         notes.append("No controller state: `xc` is empty (0×1); pass NULL.")
-    return Group({f.name(): f for f in (ctrl.rate, ctrl.step)}, tuple(notes))
+    return Group({f.name(): f for f in (ctrl.rate, ctrl.step)}, tuple(notes), tuple(_gains_documentation(ctrl)))
 
 
-def _closed_loop(geom: Geometry) -> Group:
-    loops = {name: build_closed_loop(geom, Scenario(controller=name)) for name in names()}
+def _closed_loop(gains: Gains, geom: Geometry) -> Group:
+    loops = {name: build_closed_loop(geom, Scenario(controller=name, gains=gains.get(name))) for name in names()}
     notes = ("The paper's scenario (conventions §5) compiled in: reference circle of eq. (30) about the home "
              "pose, friction (eq. 31), controller model 0.9 M, 0.9 C, disturbance (eq. 32) from t = 8 s, "
              "ode5 with h = 1 ms, controller evaluated in every stage (continuous mode). Start from "
              "x(0) = [home; 0; xc(0)] and call with t = k h.",
              "`log` holds, 3 values each: " + ", ".join(f"`{name}`" for name in LOG) + ".")
-    return Group({f"{name}_closed_loop_step": loop.step for name, loop in loops.items()}, notes)
+    documentation = tuple(line for loop in loops.values() for line in _gains_documentation(loop.controller))
+    return Group({f"{name}_closed_loop_step": loop.step for name, loop in loops.items()}, notes, documentation)
 
 
 def _lyapunov_monitor(geom: Geometry) -> Group:
@@ -72,26 +86,34 @@ def _lyapunov_monitor(geom: Geometry) -> Group:
         "Table II's, compiled in.",))
 
 
-def catalogue() -> dict[str, Callable[[Geometry], Group]]:
+def catalogue(gains: Gains | None = None) -> dict[str, Callable[[Geometry], Group]]:
     """Group name -> builder, for the controllers registered now. The generated files are
-    ``ansmc_<group>.c`` and ``.h``."""
+    ``ansmc_<group>.c`` and ``.h``.
+
+    Parameters
+    ----------
+    gains : Mapping[str, object], optional
+        Controller name -> gains compiled into its group and its closed loop (and listed in
+        their headers); the controllers not named keep their defaults.
+    """
+    gains = {} if gains is None else dict(gains)
     return {
         "model": model_group,
-        **{name: partial(_controller, name) for name in names()},
-        "closed_loop": _closed_loop,
+        **{name: partial(_controller, name, gains) for name in names()},
+        "closed_loop": partial(_closed_loop, gains),
         "lyapunov_monitor": _lyapunov_monitor,
     }
 
 
-def build_group(geom: Geometry, group: str) -> Group:
-    """The functions of catalogue group ``group`` for robot ``geom``.
+def build_group(geom: Geometry, group: str, gains: Gains | None = None) -> Group:
+    """The functions of catalogue group ``group`` for robot ``geom`` (with ``gains``, see :func:`catalogue`).
 
     Raises
     ------
     ValueError
         ``group`` is not in the :func:`catalogue`.
     """
-    groups = catalogue()
+    groups = catalogue(gains)
     if group not in groups:
         raise ValueError(f"unknown group {group!r}; available: {', '.join(groups)}")
     return groups[group](geom)

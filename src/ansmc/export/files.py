@@ -13,19 +13,20 @@ from pathlib import Path
 
 from ansmc.codegen import Group, GroupCode, render_files, render_group, write_files
 from ansmc.geometry import Geometry
-from ansmc.runtime import CFunction, load_group
+from ansmc.runtime import CFunction, load_code
 
-from .catalogue import build_group, catalogue
+from .catalogue import Gains, build_group, catalogue
 
 __all__ = ["generate", "group_code", "load", "render"]
 
 
-def _built(geom: Geometry, groups: Iterable[str] | None) -> dict[str, Group]:
+def _built(geom: Geometry, groups: Iterable[str] | None, gains: Gains | None) -> dict[str, Group]:
     names = list(catalogue()) if groups is None else list(dict.fromkeys(groups))
-    return {name: build_group(geom, name) for name in names}
+    return {name: build_group(geom, name, gains) for name in names}
 
 
-def render(geom: Geometry, real: str = "double", groups: Iterable[str] | None = None) -> dict[str, str]:
+def render(geom: Geometry, real: str = "double", groups: Iterable[str] | None = None,
+           gains: Gains | None = None) -> dict[str, str]:
     """All files of one precision and the shared files, in memory.
 
     Parameters
@@ -34,6 +35,8 @@ def render(geom: Geometry, real: str = "double", groups: Iterable[str] | None = 
     real : {"double", "float"}
     groups : iterable of str, optional
         Group names; default the whole :func:`~ansmc.export.catalogue`.
+    gains : Mapping[str, object], optional
+        Controller name -> the gains to compile in (the others keep their defaults).
 
     Returns
     -------
@@ -49,11 +52,11 @@ def render(geom: Geometry, real: str = "double", groups: Iterable[str] | None = 
     >>> sorted(files)
     ['.gitignore', 'CMakeLists.txt', 'Makefile', 'README.md', 'double/ansmc_model.c', 'double/ansmc_model.h', 'example.c']
     """
-    return render_files(geom, real, _built(geom, groups))
+    return render_files(geom, real, _built(geom, groups, gains))
 
 
 def generate(geom: Geometry, out_root: str | Path = "generated", real: str = "double",
-             groups: Iterable[str] | None = None) -> Path:
+             groups: Iterable[str] | None = None, gains: Gains | None = None) -> Path:
     """Write ``<out_root>/<name>/<real>/`` and the shared files of ``<out_root>/<name>/``.
 
     The folder then holds exactly what this call generates (:func:`ansmc.codegen.write_files`).
@@ -66,23 +69,30 @@ def generate(geom: Geometry, out_root: str | Path = "generated", real: str = "do
     real : {"double", "float"}
     groups : iterable of str, optional
         Default the whole :func:`~ansmc.export.catalogue`.
+    gains : Mapping[str, object], optional
+        As for :func:`render`.
 
     Returns
     -------
     Path
         The precision folder ``<out_root>/<name>/<real>``.
     """
-    return write_files(geom, out_root, real, _built(geom, groups))
+    return write_files(geom, out_root, real, _built(geom, groups, gains))
+
+
+def group_code(geom: Geometry, group: str, real: str = "double", gains: Gains | None = None) -> GroupCode:
+    """The rendered C of catalogue group ``group`` (once per process and gains: ~0.1 s for the model)."""
+    return _group_code(geom, group, real, tuple(sorted((gains or {}).items())))
 
 
 @lru_cache(maxsize=None)
-def group_code(geom: Geometry, group: str, real: str = "double") -> GroupCode:
-    """The rendered C of catalogue group ``group`` (once per process: ~0.1 s for the model)."""
-    return render_group(geom, group, real, build_group(geom, group))
+def _group_code(geom: Geometry, group: str, real: str, gains: tuple[tuple[str, object], ...]) -> GroupCode:
+    return render_group(geom, group, real, build_group(geom, group, dict(gains)))
 
 
-def load(geom: Geometry, group: str, real: str = "double") -> dict[str, CFunction]:
-    """Compile (or reuse from the cache) and load catalogue group ``group``.
+def load(geom: Geometry, group: str, real: str = "double", gains: Gains | None = None) -> dict[str, CFunction]:
+    """Compile (or reuse from the cache) and load catalogue group ``group`` (with ``gains``, see
+    :func:`render`).
 
     Returns
     -------
@@ -100,4 +110,4 @@ def load(geom: Geometry, group: str, real: str = "double") -> dict[str, CFunctio
     >>> model["mass_matrix"](np.array(geom.home)).shape
     (3, 3)
     """
-    return load_group(geom, group, real, build_group(geom, group))
+    return load_code(group_code(geom, group, real, gains))
