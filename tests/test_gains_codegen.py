@@ -110,3 +110,19 @@ def test_a_robot_file_carries_gains_tables(tmp_path: Path) -> None:
     path.write_text(robot + "\n[gains.smc]\nkapa = 1.3\n")
     with pytest.raises(ValueError, match=r"robot.toml.*unknown key 'kapa'"):
         gains_tables(path)
+
+
+def test_the_firmware_gets_the_robot_files_gains(tmp_path: Path) -> None:
+    """``ansmc mcu --geometry FILE`` with ``[gains]``: the firmware's xc(0) from those gains, the same
+    generated C as ``ansmc codegen`` with them, and the host simulation it compares with."""
+    from ansmc import mcu
+
+    robot = (ROOT / "examples" / "geometries" / "table_i.toml").read_text()
+    path = tmp_path / "robot.toml"
+    path.write_text(robot + "\n[gains.ansmc_itsm.adapt]\nK0 = 0.5\n")
+    gains = gains_tables(path)
+    default = mcu.render_firmware_sources(Geometry.table_i())["ansmc_scenario.h"]
+    custom = mcu.render_firmware_sources(Geometry.table_i(), gains=gains)["ansmc_scenario.h"]
+    changed = [(a, b) for a, b in zip(default.splitlines(), custom.splitlines()) if a != b]
+    assert len(changed) == 1 and changed[0][0].startswith("#define ANSMC_SCN_ANSMC_ITSM_XC0")
+    assert changed[0][1].endswith("ANSMC_R(0.5), ANSMC_R(0.5), ANSMC_R(0.5)}")

@@ -8,7 +8,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from ansmc.controllers import names
+from ansmc.controllers import gains_tables, names
 from ansmc.geometry import Geometry
 from ansmc.mcu.files import firmware_dir
 from ansmc.mcu.report import report_markdown
@@ -45,12 +45,14 @@ def _run_cli(args: argparse.Namespace) -> int:
     try:
         geom, generated = _robot(args)
         trajectory = read_trajectory(args.trajectory) if args.trajectory else None
+        gains = gains_tables(args.geometry) if args.geometry else None     # the robot file's [gains] tables
         if args.write_sources:
-            for path in write_firmware_sources(args.work or firmware_dir(), geom, trajectory):
+            for path in write_firmware_sources(args.work or firmware_dir(), geom, trajectory, gains):
                 print(f"wrote {path}")
             return 0
         result = run(args.target, args.controller, args.precision, steps=args.steps, fk_steps=args.fk_steps,
-                     jobs=args.jobs, work=args.work, geometry=geom, generated=generated, trajectory=trajectory)
+                     jobs=args.jobs, work=args.work, geometry=geom, generated=generated, trajectory=trajectory,
+                     gains=gains)
     except MissingToolError as err:
         print(f"ansmc mcu: {err}", file=sys.stderr)
         return 2

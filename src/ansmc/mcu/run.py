@@ -7,7 +7,7 @@ import hashlib
 import math
 import os
 import time
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -230,9 +230,10 @@ def _rel_err(a: np.ndarray, ref: np.ndarray) -> float:
 
 
 def _simulated_torques(geom: Geometry, controllers: Sequence[str], steps: int,
-                       trajectory: Any = None) -> dict[str, np.ndarray]:
+                       trajectory: Any = None, gains: Mapping[str, Any] | None = None) -> dict[str, np.ndarray]:
     extra = {} if trajectory is None else {"trajectory": trajectory}
-    return {c: simulate(geom, Scenario(controller=c, mode="sampled", duration=steps * 1e-3, **extra)).signals["tau"][:steps]
+    return {c: simulate(geom, Scenario(controller=c, mode="sampled", duration=steps * 1e-3, gains=(gains or {}).get(c),
+                                       **extra)).signals["tau"][:steps]
             for c in controllers}
 
 
@@ -269,7 +270,8 @@ def _measure(build: Path, target: Target, ctrl: str, real: str, simulated: np.nd
 def run(targets: Sequence[str | Target] | None = None, controllers: Sequence[str] | None = None,
         precisions: Sequence[str] | None = None, steps: int = 2000, fk_steps: int = 1, jobs: int | None = None,
         write_sources: bool = True, work: str | Path | None = None, geometry: Geometry | None = None,
-        generated: str | Path | None = None, trajectory: Any = None) -> McuResult:
+        generated: str | Path | None = None, trajectory: Any = None,
+        gains: Mapping[str, Any] | None = None) -> McuResult:
     """Build, run and compare controllers and precisions on targets and on the host.
 
     Parameters
@@ -298,6 +300,9 @@ def run(targets: Sequence[str | Target] | None = None, controllers: Sequence[str
         ``generated/<name>``).
     trajectory : Circle or FourierTrajectory, optional
         The reference (a trajectory file of ``ansmc identify --design``); default the paper's circle.
+    gains : Mapping[str, object], optional
+        Controller name -> gains compiled into the generated C and the firmware's xc(0) (the
+        robot file's ``[gains.<controller>]`` tables); the host simulation uses the same.
 
     Returns
     -------
@@ -324,22 +329,23 @@ def run(targets: Sequence[str | Target] | None = None, controllers: Sequence[str
     require_tools(chosen)
     start = time.perf_counter()
     geom = Geometry.table_i() if geometry is None else geometry
-    paper = geometry is None and generated is None and trajectory is None
-    robot = f"{geom.name}-{geom.content_hash[:12]}" + ("" if trajectory is None else
-                                                       f"-{hashlib.sha256(repr(trajectory).encode()).hexdigest()[:8]}")
+    paper = geometry is None and generated is None and trajectory is None and not gains
+    robot = f"{geom.name}-{geom.content_hash[:12]}" + "".join(
+        f"-{hashlib.sha256(repr(x).encode()).hexdigest()[:8]}" for x in (trajectory, sorted((gains or {}).items()))
+        if x)
     folder = work_folder(work, in_place=paper, robot=robot)
     gen_c: Path | None = None if generated is None else Path(generated)
     if gen_c is None and (not paper or folder != firmware_dir()):
         for real in reals:
-            generate(geom, folder / "generated", real)
+            generate(geom, folder / "generated", real, gains=gains)
         gen_c = folder / "generated" / geom.name
     if write_sources or folder != firmware_dir():
-        write_firmware_sources(folder, geom, trajectory)
+        write_firmware_sources(folder, geom, trajectory, gains)
     n_jobs = jobs or os.cpu_count() or 1
     variables = [f"CTRLS={' '.join(ctrls)}", f"REALS={' '.join(reals)}"]
     for target in chosen:
         make(folder, target, ["all", "run", *variables], steps, fk_steps, n_jobs, gen_c)
-    simulated = _simulated_torques(geom, ctrls, steps, trajectory)
+    simulated = _simulated_torques(geom, ctrls, steps, trajectory, gains)
     builds = [_measure(folder / "build", target, c, r, simulated[c]) for target in chosen for c in ctrls for r in reals]
     tools = ["cc", *dict.fromkeys(x for t in chosen for x in (t.compiler, t.qemu))]
     return McuResult(steps, fk_steps, geom.name, builds, {tool: tool_version(tool) for tool in tools},

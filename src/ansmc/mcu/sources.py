@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import contextlib
 import math
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -89,7 +89,7 @@ def _c_list(values: Sequence[float]) -> str:
     return "{" + ", ".join(f"ANSMC_R({float(v)!r})" for v in values) + "}"
 
 
-def _scenario_header(geom: Geometry, scenario: Any) -> str:
+def _scenario_header(geom: Geometry, scenario: Any, gains: Mapping[str, Any]) -> str:
     h = scenario.h
     period = 2.0 * math.pi / scenario.trajectory.omega if scenario.trajectory.omega else 0.0
     period_ticks = round(period / h) if period else 0
@@ -111,7 +111,7 @@ def _scenario_header(geom: Geometry, scenario: Any) -> str:
         f"#define ANSMC_SCN_HOME {_c_list(geom.home)}\n#define ANSMC_SCN_THETA_HOME {_c_list(theta_home)}",
     ]
     for name in names():
-        ctrl = make_controller(name)
+        ctrl = make_controller(name, gains.get(name))
         key = name.upper()
         xc0 = ctrl.initial_state()
         lines.append(f"/* {name}: controller state length and xc(0) ({ctrl.n_state} values). */\n"
@@ -170,7 +170,8 @@ def _controllers_make() -> str:
             f"GEN_STEMS := ansmc_model {' '.join(f'ansmc_{name}' for name in names())}\n")
 
 
-def render_firmware_sources(geom: Geometry | None = None, trajectory: Any = None) -> dict[str, str]:
+def render_firmware_sources(geom: Geometry | None = None, trajectory: Any = None,
+                            gains: Mapping[str, Any] | None = None) -> dict[str, str]:
     """The files of ``firmware/gen/``, in memory.
 
     Parameters
@@ -180,6 +181,9 @@ def render_firmware_sources(geom: Geometry | None = None, trajectory: Any = None
     trajectory : Circle or FourierTrajectory, optional
         The reference the firmware follows (a trajectory file, :mod:`ansmc.sim.fourier`);
         default the paper's circle.
+    gains : Mapping[str, object], optional
+        Controller name -> gains (their xc(0) goes into ``ansmc_scenario.h``; the generated C
+        of ``ansmc codegen --gains`` holds the rest); the others keep their defaults.
 
     Returns
     -------
@@ -198,7 +202,7 @@ def render_firmware_sources(geom: Geometry | None = None, trajectory: Any = None
             files[f"{real}/{code.stem}.c"], files[f"{real}/{code.stem}.h"] = code.source, code.header
         code = render_group(geom, "plant", "double", _plant_group(geom, scenario))
         files[f"plant/{code.stem}.c"], files[f"plant/{code.stem}.h"] = code.source, code.header
-    files["ansmc_scenario.h"] = _scenario_header(geom, scenario)
+    files["ansmc_scenario.h"] = _scenario_header(geom, scenario, gains or {})
     files["ansmc_robot.h"] = _robot_header(geom)
     files["ansmc_controllers.h"] = _controllers_header(geom)
     files["controllers.mk"] = _controllers_make()
@@ -206,7 +210,7 @@ def render_firmware_sources(geom: Geometry | None = None, trajectory: Any = None
 
 
 def write_firmware_sources(folder: str | Path | None = None, geom: Geometry | None = None,
-                           trajectory: Any = None) -> list[Path]:
+                           trajectory: Any = None, gains: Mapping[str, Any] | None = None) -> list[Path]:
     """Write :func:`render_firmware_sources` into ``<folder>/gen/``; unchanged files are not touched.
 
     Returns
@@ -216,7 +220,7 @@ def write_firmware_sources(folder: str | Path | None = None, geom: Geometry | No
     """
     root = (firmware_dir() if folder is None else Path(folder)) / "gen"
     written = []
-    for rel, text in render_firmware_sources(geom, trajectory).items():
+    for rel, text in render_firmware_sources(geom, trajectory, gains).items():
         path = root / rel
         path.parent.mkdir(parents=True, exist_ok=True)
         data = text.encode("utf-8")
