@@ -89,6 +89,8 @@ def check_one(name: str, out: Path, after: float, sig: signal.Signals, extra: tu
     assert "Traceback" not in err, err
     if code == 0:
         outcome = "finished"
+    elif code == -sig:  # arrived during the interpreter's shutdown, after the work (Python restores
+        outcome = "killed at exit"  # the default action then): the shell's 143, the output complete
     else:
         assert code == 128 + sig, (code, err)
         assert lines[-1].startswith(f"ansmc {name}: interrupted"), err
