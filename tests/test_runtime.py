@@ -386,7 +386,7 @@ def test_without_a_compiler_simulate_runs_on_casadi_with_a_note(monkeypatch: pyt
 
     monkeypatch.setenv("CC", "/nonexistent/cc")
     monkeypatch.setenv("ANSMC_CACHE", str(tmp_path / "cache"))
-    assert cli.main(["simulate", "--controller", "smc", "--duration", "1", "--out", str(tmp_path / "out")]) == 0
+    assert cli.main(["simulate", "--controller", "smc", "--duration", "2", "--out", str(tmp_path / "out")]) == 0
     err = capsys.readouterr().err
     notes = [line for line in err.splitlines() if line.startswith("note:")]
     assert len(notes) == 1 and "CasADi's VM" in notes[0] and "CC='/nonexistent/cc'" in notes[0]
