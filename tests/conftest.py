@@ -41,6 +41,17 @@ def states(geom: Geometry) -> tuple[np.ndarray, np.ndarray]:
 
 #: Test ids (file::name, without parameters: every parametrisation) marked ``slow``.
 SLOW: frozenset[str] = frozenset({
+    # the slowest of the fast subset (measured 2026-12-16, loaded machine: 10-60 s each)
+    "test_certificate.py::test_certificate_markdown",
+    "test_certificate.py::test_custom_claim_is_checked",
+    "test_backends_agree.py::test_every_backend_raises_the_same",
+    "test_backends_agree.py::test_valid_inputs_agree",
+    "test_runtime.py::test_metadata_matches_casadi_and_library",
+    "test_interop.py::test_closed_loop_response_matches_ode5",
+    "test_regressor.py::test_regressor_times_parameters_is_the_model",
+    "test_properties.py::test_mass_matrix_is_symmetric_positive_definite",
+    "test_properties.py::test_free_motion_conserves_energy",
+    "test_properties.py::test_dM_minus_2C_is_skew_symmetric",
     # test_bench.py
     "test_bench.py::test_bench_json_structure",
     # test_certificate.py
