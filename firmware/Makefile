@@ -125,7 +125,8 @@ endef
 
 # $(call controller_rules,PLATFORM,REAL,CTRL): the control loop and its harness.
 define controller_rules
-$(BUILD)/$(1)/$(2)/$(3)/ansmc_ctrl.o: src/ansmc_ctrl.c include/ansmc_ctrl.h gen/ansmc_scenario.h gen/ansmc_robot.h gen/ansmc_controllers.h $(OPTIONS_H)
+$(BUILD)/$(1)/$(2)/$(3)/ansmc_ctrl.o: src/ansmc_ctrl.c include/ansmc_ctrl.h gen/ansmc_scenario.h gen/ansmc_robot.h gen/ansmc_controllers.h \
+        $(GEN)/$(2)/ansmc_ctrl_$(3).h $(OPTIONS_H)
 	@mkdir -p $$(@D)
 	$$(CC_$(1)) $(WARN) $(WARN_$(2)) $$(CFLAGS_$(1)) $(call INC,$(2)) -DANSMC_CTRL_$(shell echo $(3) | tr a-z A-Z) \
 	    -include $(OPTIONS_H) -c $$< -o $$@
@@ -183,7 +184,7 @@ FIRMWARE += $(BUILD)/$(T)/$(2)_$(1)_fw.elf
 FW_STATUS += $(BUILD)/$(T)/$(2)_$(1)_fw.status
 $(BUILD)/$(T)/$(2)_$(1)_fw.elf: $(T_FW_PORT:%=$(BUILD)/$(T)/%.o) $(BUILD)/$(T)/$(1)/firmware_main.o \
         $(BUILD)/$(T)/$(1)/$(2)/ansmc_ctrl.o $(BUILD)/$(T)/$(1)/ansmc_model.o $(BUILD)/$(T)/$(1)/ansmc_reference.o \
-        $(BUILD)/$(T)/$(1)/ansmc_$(2).o $(LIBM_$(T))
+        $(BUILD)/$(T)/$(1)/ansmc_$(2).o $(BUILD)/$(T)/$(1)/ansmc_ctrl_$(2).o $(LIBM_$(T))
 	$(CC_$(T)) $(LDFLAGS_$(T)) $(T_FW_LIBS) -Wl,-Map=$$(@:.elf=.map) $$(filter %.o,$$^) $(LIBM_$(T)) -o $$@
 endef
 $(foreach r,$(REALS),$(eval $(call firmware_main_rule,$(r))))

@@ -184,7 +184,10 @@ def test_no_heap_no_mutable_state_only_math_h() -> None:
         if rel.startswith("float/"):
             assert double_constructs(text) == [], rel
         includes = re.findall(r"#include\s*([<\"][^>\"]+[>\"])", text)
-        assert set(includes) <= {"<math.h>", f'"{Path(rel).stem}.h"'}, (rel, includes)
+        allowed = {"<math.h>", f'"{Path(rel).stem}.h"'}
+        if Path(rel).stem.startswith("ansmc_ctrl_"):  # the component: its model and law, NULL, uint32_t
+            allowed |= {"<stddef.h>", "<stdint.h>", '"ansmc_model.h"', f'"ansmc_{Path(rel).stem[11:]}.h"'}
+        assert set(includes) <= allowed, (rel, includes)
         for line in text.splitlines():
             if line.startswith("static ") and "(" not in line:  # file-scope data, not a function
                 assert line.startswith("static const "), (rel, line)

@@ -94,8 +94,11 @@ def run(calls_per_function: int, seed: int = 0) -> dict:
     for real in ("double", "float"):
         dtype = np.float32 if real == "float" else np.float64
         for group in GROUPS:
-            built = build_group(geom, group).functions
+            group_ = build_group(geom, group)
+            built = group_.functions
             for name, f in load(geom, group, real).items():
+                if name in group_.unchecked:
+                    continue  # the component's kernel: fuzzed through the component (test_component)
                 allowed = {s.code for s in statuses_of(built[name])}
                 columns = _inputs(f, calls_per_function, rng, plausible, singular)
                 with np.errstate(over="ignore"):  # NONFINITE_INPUT expected where the cast is not finite

@@ -120,6 +120,8 @@ def test_nonfinite_inputs_of_the_model(model: dict[str, CFunction], bad: float) 
 @pytest.mark.parametrize("controller", CONTROLLERS)
 def test_nonfinite_inputs_of_the_controller_steps(real: str, controller: str) -> None:
     for f in load(GEOM, controller, real).values():
+        if f.name == f"{controller}_control":
+            continue  # the component's unchecked kernel: its checks are the component's (test_component)
         for i, name in enumerate(f.name_in):
             args = valid_args(f)
             if args[i].size == 0:
@@ -291,7 +293,10 @@ def test_every_function_documents_its_statuses() -> None:
         code = group_code(GEOM, group, "float")
         for fn in code.functions:
             block = code.header[code.header.index(f" * {fn.symbol}: "):code.header.index(f"int {fn.symbol}(")]
-            assert "Returns: " + ", ".join(s.macro for s in statuses_of(fn.function)) + "." in block
+            if fn.checked:
+                assert "Returns: " + ", ".join(s.macro for s in statuses_of(fn.function)) + "." in block
+            else:  # the component's kernel
+                assert fn.name == f"{group}_control" and "Returns: ANSMC_STATUS_OK always: no checks" in block
     fk = next(fn for fn in group_code(GEOM, "model", "double").functions if fn.name == "fk")
     assert [s.name for s in statuses_of(fk.function)] == ["OK", "NONFINITE_INPUT", "FK_NOT_CONVERGED",
                                                          "NONFINITE_OUTPUT"]
@@ -320,7 +325,7 @@ int main(void) {
 
 @pytest.mark.parametrize("real_", ["double", "float"])
 def test_firmware_step_returns_the_status_of_a_rejected_input(tmp_path, real_: str) -> None:
-    """ansmc_ctrl_step latches ANSMC_CTRL_FAULT_MODEL with the generated function's status, and zero torque."""
+    """ansmc_ctrl_step latches the component's ANSMC_CTRL_FAULT_MEASUREMENT at a NaN rate, and zero torque."""
     from ansmc.mcu import firmware_dir
 
     fw = firmware_dir()
@@ -329,7 +334,7 @@ def test_firmware_step_returns_the_status_of_a_rejected_input(tmp_path, real_: s
     main = tmp_path / "main.c"
     main.write_text(_FIRMWARE_MAIN.replace("THETA_HOME", f"{{{home}}}"))
     sources = [main, fw / "src" / "ansmc_ctrl.c", gen / "ansmc_model.c", gen / "ansmc_ansmc_itsm.c",
-               fw / "gen" / real_ / "ansmc_reference.c"]
+               gen / "ansmc_ctrl_ansmc_itsm.c", fw / "gen" / real_ / "ansmc_reference.c"]
     build = subprocess.run([*CC, "-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O1",
                             f"-I{fw / 'include'}", f"-I{fw / 'src'}", f"-I{gen}", f"-I{fw / 'gen' / real_}",
                             f"-I{fw / 'gen'}", *map(str, sources), "-lm", "-o", str(tmp_path / "fw")],
@@ -337,5 +342,6 @@ def test_firmware_step_returns_the_status_of_a_rejected_input(tmp_path, real_: s
     assert build.returncode == 0, build.stderr
     out = subprocess.run([str(tmp_path / "fw")], capture_output=True, text=True, check=True).stdout.split()
     fault, first, status = map(int, out[:3])
-    assert (fault, first, status) == (3, 5, NONFINITE_INPUT)   # ANSMC_CTRL_FAULT_MODEL at the bad sample
+    # ANSMC_CTRL_FAULT_MEASUREMENT at the bad sample, found by the component before any generated call
+    assert (fault, first, status) == (3, 5, 0)
     assert [float(v) for v in out[3:]] == [0.0, 0.0, 0.0]

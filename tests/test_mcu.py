@@ -100,7 +100,7 @@ def test_parse_size_and_map() -> None:
                 " .text.sinf     0x80001000       0x40 /usr/lib/picolibc/riscv64-unknown-elf/lib/rv32imafc/ilp32f/"
                 "libm.a(libm_math_sf_sin.c.o)\n")
     assert mcu.parse_map(map_text) == {"control loop (ansmc_ctrl.c)": 0x288, "libm (newlib 3.3.0, from source)": 0xb0,
-                                       "generated C (FK step, M, C, reference, law)": 0x10,
+                                       "generated C (FK step, reference, kernel: model, law, margins)": 0x10,
                                        "libm (picolibc)": 0x40}
 
 

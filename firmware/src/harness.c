@@ -1,6 +1,7 @@
 /*
  * harness.c: bare-metal test of the control loop: the paper's scenario closed through the
- * firmware's ansmc_ctrl_step() and the true plant, sampled (torque held over h), for
+ * firmware's reference and controller component (ansmc_ctrl_reference, ansmc_ctrl_control) and
+ * the true plant, sampled (torque held over h), for
  * ANSMC_HARNESS_STEPS samples; the same source runs on the M4 (QEMU, semihosting) and on
  * the host.
  *
@@ -11,7 +12,8 @@
  *   I <status> <correction>          ansmc_ctrl_init(): status, last Newton correction (real)
  *   S <k> <tau0> <tau1> <tau2> <e0> <e1> <e2> <fk> <ticks>
  *       tau: the torques (ansmc_real); e = theta_d - theta_a (double); fk: the pose estimate's
- *       error max |X_fk - X| against the plant (double); ticks: of ansmc_ctrl_step()
+ *       error max |X_fk - X| against the plant (double); ticks: of the component's step
+ *       (ansmc_ctrl_control(): checks, FK, model, law, saturation; the reference is a block)
  *   R rms <e0> <e1> <e2>                                    RMS of e over the run, double
  *   R fk <max |X_fk - X|> <max FK residual>                 double, m and rad
  *   R stack <bytes>                                         deepest step (painted), 0 on host
@@ -160,6 +162,8 @@ static void bench_blocks(const ansmc_real theta_a[3], const ansmc_real dtheta_a[
     bench_fn("mass_matrix", ANSMC_FN(mass_matrix), arg, res);
     res[0] = C;
     bench_fn("coriolis_matrix", ANSMC_FN(coriolis_matrix), arg, res);
+    res[0] = M; res[1] = C;
+    bench_fn("mass_and_coriolis", ANSMC_FN(mass_and_coriolis), arg, res);
     xc[3] = xc[11] = xc[19] = (ansmc_real)0.1;
     arg[0] = xc; arg[1] = td; arg[2] = dtd; arg[3] = ddtd; arg[4] = theta_a; arg[5] = dtheta_a;
     arg[6] = M; arg[7] = C; arg[8] = &h;
@@ -175,7 +179,7 @@ int main(void)
     static double xp[6];
     double theta[3], dtheta[3], tau_d[3], sum_e2[3] = {0.0, 0.0, 0.0};
     double fk_err = 0.0, fk_res = 0.0;
-    ansmc_real theta_a[3], dtheta_a[3], tau[3];
+    ansmc_real theta_a[3], dtheta_a[3], tau[3], theta_d[3], dtheta_d[3], ddtheta_d[3];
     const ansmc_ctrl_telemetry_t* tm = ansmc_ctrl_telemetry();
     uint32_t t0, t1, stack = 0u;
     unsigned long k;
@@ -211,9 +215,10 @@ int main(void)
             theta_a[i] = (ansmc_real)theta[i];
             dtheta_a[i] = (ansmc_real)dtheta[i];
         }
+        ansmc_ctrl_reference(theta_d, dtheta_d, ddtheta_d);
         painted = k % PAINT_EVERY == 0u && port_stack_paint(PAINT_BYTES);
         t0 = port_counter_read();
-        ansmc_ctrl_step(theta_a, dtheta_a, tau);
+        ansmc_ctrl_control(theta_a, dtheta_a, theta_d, dtheta_d, ddtheta_d, tau);
         t1 = port_counter_read();
         if (painted && port_stack_used() > stack) {
             stack = port_stack_used();

@@ -73,7 +73,12 @@ static const casadi_int casadi_s0[3] = {1, 1, 1};
 static const casadi_int casadi_s1[3] = {3, 1, 1};
 
 /* ansmc: checks of the exported functions' inputs and outputs (statuses: see the header). */
-/* IEEE arithmetic assumed: -ffast-math or -ffinite-math-only would compile isfinite() to 1. */
+/* IEEE arithmetic required: under -ffast-math or -ffinite-math-only the compiler may assume no
+   NaN or infinity exists and fold isfinite() to 1, so every check below would pass (NaN in,
+   status OK, NaN out). */
+#if defined(__FAST_MATH__) || (defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__)
+#error "ansmc: built with -ffast-math or -ffinite-math-only: the NaN/infinity checks of the generated functions would fold to constants (NaN in, status OK); build without them (-fno-fast-math -fno-finite-math-only)"
+#endif
 static int ansmc_guard_finite(const casadi_real* x, int n) {
   int i;
   if (x == 0) return 1;

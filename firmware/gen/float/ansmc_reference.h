@@ -10,7 +10,9 @@
  *   int f(const float** arg, float** res, int* iw, float* w, int mem);
  * arg[i] points to input i and res[i] to output i, each a dense array; matrices are
  * column-major (M[i + 3*j] is M_ij). A NULL arg[i] reads as zeros; a NULL res[i] is not
- * written. arg and res have room for f_SZ_ARG and f_SZ_RES pointers; iw and w are caller-owned
+ * written. No output may overlap an input or another output (the code writes outputs while it
+ * still reads inputs: xc and xc_next must be distinct buffers, for instance). arg and res have
+ * room for f_SZ_ARG and f_SZ_RES pointers; iw and w are caller-owned
  * work arrays of f_SZ_IW ints and f_SZ_W reals. mem: pass 0.
  * Returns a status, ANSMC_STATUS_OK (0) on success (codes below). Each f checks, in order:
  * its inputs finite; an input X (platform pose; not fk_step's iterate) reachable and clear
@@ -32,6 +34,12 @@ extern "C" {
 #endif
 #define ANSMC_TABLE_I_FLOAT 1
 #define ANSMC_TABLE_I_REAL float
+
+/* The ansmc version that generated this file and the content hash of the robot's geometry. */
+#ifndef ANSMC_TABLE_I_VERSION
+#define ANSMC_TABLE_I_VERSION "0.1.0"
+#define ANSMC_TABLE_I_GEOMETRY_SHA256 "89efb69c02961a882752f55ed2bb795633bc090c90dc26741dd9eb134636d331"
+#endif
 
 /*
  * Status of every generated function (its return value). Shared by all groups and
@@ -55,6 +63,19 @@ extern "C" {
 #define ANSMC_SERIAL_THRESHOLD 0.1f
 #define ANSMC_PARALLEL_THRESHOLD 0.05f
 #define ANSMC_FK_TOLERANCE 0.0001f
+
+/* The pose check of ansmc.kinematics.check_pose on the margins of a pose (pose_margins):
+   ANSMC_STATUS_OK, ANSMC_STATUS_UNREACHABLE or ANSMC_STATUS_SINGULAR (NaN: UNREACHABLE). */
+static inline int ansmc_pose_status(const float cos_p[3], float parallel) {
+  int i;
+  for (i = 0; i < 3; ++i) {
+    if (!(cos_p[i] >= -1 && cos_p[i] <= 1)) return ANSMC_STATUS_UNREACHABLE;
+  }
+  for (i = 0; i < 3; ++i) {
+    if (1 - cos_p[i] * cos_p[i] < ANSMC_SERIAL_THRESHOLD * ANSMC_SERIAL_THRESHOLD) return ANSMC_STATUS_SINGULAR;
+  }
+  return parallel >= ANSMC_PARALLEL_THRESHOLD ? ANSMC_STATUS_OK : ANSMC_STATUS_SINGULAR;
+}
 
 /* A constant string naming a status ("ANSMC_STATUS_SINGULAR: ..."). */
 static inline const char* ansmc_status_string(int status) {
@@ -83,7 +104,7 @@ int ansmc_table_i_reference_casadi_real_size(void);
  *   res[1] dtheta_d   3x1   desired joint rates [rad/s]
  *   res[2] ddtheta_d  3x1   desired joint accelerations [rad/s^2]
  *
- * Work: SZ_ARG 1, SZ_RES 3, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 28 local reals (112 B).
+ * Work: SZ_ARG 1, SZ_RES 3, SZ_IW 0, SZ_W 0 (iw, w may be NULL).
  * Operations: 200 = 186 arithmetic (35 add, 9 div, 100 mul, 9 sq, 27 sub, 6 twice) + 8 math (3 atan, 1 cos, 1 sin, 3 sqrt) + 6 other (3 copysign, 3 lt).
  * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_NONFINITE_OUTPUT.
  */

@@ -79,7 +79,12 @@ static const casadi_int casadi_s1[3] = {3, 1, 1};
 static const casadi_int casadi_s2[3] = {1, 1, 1};
 
 /* ansmc: checks of the exported functions' inputs and outputs (statuses: see the header). */
-/* IEEE arithmetic assumed: -ffast-math or -ffinite-math-only would compile isfinite() to 1. */
+/* IEEE arithmetic required: under -ffast-math or -ffinite-math-only the compiler may assume no
+   NaN or infinity exists and fold isfinite() to 1, so every check below would pass (NaN in,
+   status OK, NaN out). */
+#if defined(__FAST_MATH__) || (defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__)
+#error "ansmc: built with -ffast-math or -ffinite-math-only: the NaN/infinity checks of the generated functions would fold to constants (NaN in, status OK); build without them (-fno-fast-math -fno-finite-math-only)"
+#endif
 static int ansmc_guard_finite(const casadi_real* x, int n) {
   int i;
   if (x == 0) return 1;
@@ -875,7 +880,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a033=(a033-a165);
   a031=(a031*a033);
   a031=(a042*a031);
-  a031=(a060?a031:0);
+  a031=(a060!=0?a031:0);
   a043=(a043+a031);
   a010=(a010-a043);
   a043=(a156*a010);
@@ -923,7 +928,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a033=(a033*a038);
   a027=(a027+a033);
   a027=(a016*a027);
-  a027=(a060?a027:0);
+  a027=(a060!=0?a027:0);
   a056=(a056+a027);
   a142=(a142-a056);
   a149=(a149*a142);
@@ -956,7 +961,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a150=(a150+a041);
   a041=-4.0000000000000002e-01;
   a138=(a041*a138);
-  a060=(a060?a138:0);
+  a060=(a060!=0?a138:0);
   a150=(a150+a060);
   a068=(a068-a150);
   a150=(a149*a068);
@@ -1553,7 +1558,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a121=(a121-a106);
   a097=(a097*a121);
   a097=(a042*a097);
-  a097=(a078?a097:0);
+  a097=(a078!=0?a097:0);
   a107=(a107+a097);
   a089=(a089-a107);
   a107=(a173*a089);
@@ -1619,7 +1624,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a121=(a121*a036);
   a156=(a156+a121);
   a156=(a016*a156);
-  a156=(a078?a156:0);
+  a156=(a078!=0?a156:0);
   a166=(a166+a156);
   a122=(a122-a166);
   a166=(a099*a122);
@@ -1650,7 +1655,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a157=(a144*a157);
   a172=(a172+a157);
   a167=(a041*a167);
-  a078=(a078?a167:0);
+  a078=(a078!=0?a167:0);
   a172=(a172+a078);
   a109=(a109-a172);
   a172=(a166*a109);
@@ -2271,7 +2276,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a067=(a067-a051);
   a174=(a174*a067);
   a174=(a042*a174);
-  a174=(a023?a174:0);
+  a174=(a023!=0?a174:0);
   a027=(a027+a174);
   a076=(a076-a027);
   a027=(a180*a076);
@@ -2337,7 +2342,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a067=(a067*a061);
   a101=(a101+a067);
   a101=(a016*a101);
-  a101=(a023?a101:0);
+  a101=(a023!=0?a101:0);
   a008=(a008+a101);
   a014=(a014-a008);
   a008=(a168*a014);
@@ -2368,7 +2373,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a072=(a144*a072);
   a179=(a179+a072);
   a165=(a041*a165);
-  a023=(a023?a165:0);
+  a023=(a023!=0?a165:0);
   a179=(a179+a023);
   a169=(a169-a179);
   a179=(a008*a169);
@@ -3002,7 +3007,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a120=(a120-a050);
   a182=(a182*a120);
   a182=(a042*a182);
-  a182=(a085?a182:0);
+  a182=(a085!=0?a182:0);
   a156=(a156+a182);
   a097=(a097-a156);
   a156=(a188*a097);
@@ -3068,7 +3073,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a120=(a120*a117);
   a140=(a140+a120);
   a140=(a016*a140);
-  a140=(a085?a140:0);
+  a140=(a085!=0?a140:0);
   a181=(a181+a140);
   a051=(a051-a181);
   a181=(a084*a051);
@@ -3099,7 +3104,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a173=(a144*a173);
   a187=(a187+a173);
   a093=(a041*a093);
-  a085=(a085?a093:0);
+  a085=(a085!=0?a093:0);
   a187=(a187+a085);
   a176=(a176-a187);
   a187=(a181*a176);
@@ -3746,7 +3751,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a007=(a007-a087);
   a132=(a132*a007);
   a132=(a042*a132);
-  a132=(a057?a132:0);
+  a132=(a057!=0?a132:0);
   a101=(a101+a132);
   a174=(a174-a101);
   a101=(a183*a174);
@@ -3812,7 +3817,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a007=(a007*a098);
   a081=(a081+a007);
   a081=(a016*a081);
-  a081=(a057?a081:0);
+  a081=(a057!=0?a081:0);
   a021=(a021+a081);
   a050=(a050-a021);
   a021=(a040*a050);
@@ -3843,7 +3848,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a180=(a144*a180);
   a134=(a134+a180);
   a059=(a041*a059);
-  a057=(a057?a059:0);
+  a057=(a057!=0?a059:0);
   a134=(a134+a057);
   a184=(a184-a134);
   a134=(a021*a184);
@@ -4345,7 +4350,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a038=(a038-a047);
   a118=(a118*a038);
   a042=(a042*a118);
-  a042=(a058?a042:0);
+  a042=(a058!=0?a042:0);
   a003=(a003+a042);
   a161=(a161-a003);
   a003=(a099*a161);
@@ -4411,7 +4416,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a038=(a038*a036);
   a147=(a147+a038);
   a016=(a016*a147);
-  a016=(a058?a016:0);
+  a016=(a058!=0?a016:0);
   a051=(a051+a016);
   a146=(a146-a051);
   a051=(a184*a146);
@@ -4442,7 +4447,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a144=(a144*a188);
   a119=(a119+a144);
   a041=(a041*a054);
-  a058=(a058?a041:0);
+  a058=(a058!=0?a041:0);
   a119=(a119+a058);
   a056=(a056-a119);
   a119=(a051*a056);

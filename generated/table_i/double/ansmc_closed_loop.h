@@ -10,7 +10,9 @@
  *   int f(const double** arg, double** res, int* iw, double* w, int mem);
  * arg[i] points to input i and res[i] to output i, each a dense array; matrices are
  * column-major (M[i + 3*j] is M_ij). A NULL arg[i] reads as zeros; a NULL res[i] is not
- * written. arg and res have room for f_SZ_ARG and f_SZ_RES pointers; iw and w are caller-owned
+ * written. No output may overlap an input or another output (the code writes outputs while it
+ * still reads inputs: xc and xc_next must be distinct buffers, for instance). arg and res have
+ * room for f_SZ_ARG and f_SZ_RES pointers; iw and w are caller-owned
  * work arrays of f_SZ_IW ints and f_SZ_W reals. mem: pass 0.
  * Returns a status, ANSMC_STATUS_OK (0) on success (codes below). Each f checks, in order:
  * its inputs finite; an input X (platform pose; not fk_step's iterate) reachable and clear
@@ -73,6 +75,12 @@ extern "C" {
 #define ANSMC_TABLE_I_DOUBLE 1
 #define ANSMC_TABLE_I_REAL double
 
+/* The ansmc version that generated this file and the content hash of the robot's geometry. */
+#ifndef ANSMC_TABLE_I_VERSION
+#define ANSMC_TABLE_I_VERSION "0.1.0"
+#define ANSMC_TABLE_I_GEOMETRY_SHA256 "89efb69c02961a882752f55ed2bb795633bc090c90dc26741dd9eb134636d331"
+#endif
+
 /*
  * Status of every generated function (its return value). Shared by all groups and
  * robots of one precision: defined once, whichever header comes first.
@@ -95,6 +103,19 @@ extern "C" {
 #define ANSMC_SERIAL_THRESHOLD 0.1
 #define ANSMC_PARALLEL_THRESHOLD 0.05
 #define ANSMC_FK_TOLERANCE 1e-09
+
+/* The pose check of ansmc.kinematics.check_pose on the margins of a pose (pose_margins):
+   ANSMC_STATUS_OK, ANSMC_STATUS_UNREACHABLE or ANSMC_STATUS_SINGULAR (NaN: UNREACHABLE). */
+static inline int ansmc_pose_status(const double cos_p[3], double parallel) {
+  int i;
+  for (i = 0; i < 3; ++i) {
+    if (!(cos_p[i] >= -1 && cos_p[i] <= 1)) return ANSMC_STATUS_UNREACHABLE;
+  }
+  for (i = 0; i < 3; ++i) {
+    if (1 - cos_p[i] * cos_p[i] < ANSMC_SERIAL_THRESHOLD * ANSMC_SERIAL_THRESHOLD) return ANSMC_STATUS_SINGULAR;
+  }
+  return parallel >= ANSMC_PARALLEL_THRESHOLD ? ANSMC_STATUS_OK : ANSMC_STATUS_SINGULAR;
+}
 
 /* A constant string naming a status ("ANSMC_STATUS_SINGULAR: ..."). */
 static inline const char* ansmc_status_string(int status) {
@@ -123,7 +144,7 @@ int ansmc_table_i_closed_loop_casadi_real_size(void);
  *   res[0] x_next     6x1   closed-loop state one step h later [as x]
  *   res[1] log        24x1  signals at (t, x), 3 each: theta_a, dtheta_a, theta_d, dtheta_d, tau, s, f_hat, f_true [rad, rad/s, rad, rad/s, N m, rad/s, N m, N m]
  *
- * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 326 local reals (2608 B).
+ * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL).
  * Operations: 6287 = 6112 arithmetic (1350 add, 153 div, 3483 mul, 138 sq, 880 sub, 108 twice) + 73 math (21 atan, 8 cos, 8 sin, 36 sqrt) + 102 other (21 copysign, 18 if_else_zero, 6 le, 21 lt, 36 sign).
  * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
@@ -154,7 +175,7 @@ void ansmc_table_i_smc_closed_loop_step_decref(void);
  *   res[0] x_next     33x1  closed-loop state one step h later [as x]
  *   res[1] log        24x1  signals at (t, x), 3 each: theta_a, dtheta_a, theta_d, dtheta_d, tau, s, f_hat, f_true [rad, rad/s, rad, rad/s, N m, rad/s, N m, N m]
  *
- * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 493 local reals (3944 B).
+ * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL).
  * Operations: 8180 = 7885 arithmetic (2112 add, 159 div, 4440 mul, 6 neg, 174 sq, 880 sub, 114 twice) + 85 math (21 atan, 8 cos, 12 exp, 8 sin, 36 sqrt) + 210 other (21 copysign, 18 fabs, 6 fmax, 6 fmin, 78 if_else_zero, 6 le, 39 lt, 36 sign).
  * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
@@ -185,8 +206,8 @@ void ansmc_table_i_ansmc_pid_closed_loop_step_decref(void);
  *   res[0] x_next     33x1  closed-loop state one step h later [as x]
  *   res[1] log        24x1  signals at (t, x), 3 each: theta_a, dtheta_a, theta_d, dtheta_d, tau, s, f_hat, f_true [rad, rad/s, rad, rad/s, N m, rad/s, N m, N m]
  *
- * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 506 local reals (4048 B).
- * Operations: 8522 = 8011 arithmetic (2148 add, 177 div, 4512 mul, 6 neg, 174 sq, 880 sub, 114 twice) + 121 math (21 atan, 8 cos, 30 exp, 18 log, 8 sin, 36 sqrt) + 390 other (21 copysign, 36 fabs, 6 fmax, 6 fmin, 150 if_else_zero, 6 le, 75 lt, 36 not, 54 sign).
+ * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL).
+ * Operations: 8630 = 8029 arithmetic (2166 add, 177 div, 4512 mul, 6 neg, 174 sq, 880 sub, 114 twice) + 121 math (21 atan, 8 cos, 30 exp, 18 log, 8 sin, 36 sqrt) + 480 other (21 copysign, 36 fabs, 24 fmax, 6 fmin, 186 if_else_zero, 6 le, 93 lt, 54 not, 54 sign).
  * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
 #define ansmc_table_i_ansmc_itsm_closed_loop_step_SZ_ARG 2
@@ -216,7 +237,7 @@ void ansmc_table_i_ansmc_itsm_closed_loop_step_decref(void);
  *   res[0] x_next     6x1   closed-loop state one step h later [as x]
  *   res[1] log        24x1  signals at (t, x), 3 each: theta_a, dtheta_a, theta_d, dtheta_d, tau, s, f_hat, f_true [rad, rad/s, rad, rad/s, N m, rad/s, N m, N m]
  *
- * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 310 local reals (2480 B).
+ * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL).
  * Operations: 6152 = 5995 arithmetic (1288 add, 153 div, 3432 mul, 138 sq, 876 sub, 108 twice) + 73 math (21 atan, 8 cos, 8 sin, 36 sqrt) + 84 other (21 copysign, 18 if_else_zero, 6 le, 21 lt, 18 sign).
  * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
@@ -247,7 +268,7 @@ void ansmc_table_i_computed_torque_closed_loop_step_decref(void);
  *   res[0] x_next     9x1   closed-loop state one step h later [as x]
  *   res[1] log        24x1  signals at (t, x), 3 each: theta_a, dtheta_a, theta_d, dtheta_d, tau, s, f_hat, f_true [rad, rad/s, rad, rad/s, N m, rad/s, N m, N m]
  *
- * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 347 local reals (2776 B).
+ * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL).
  * Operations: 6482 = 6271 arithmetic (1428 add, 153 div, 3564 mul, 138 sq, 880 sub, 108 twice) + 91 math (21 atan, 8 cos, 8 sin, 54 sqrt) + 120 other (21 copysign, 18 fabs, 18 if_else_zero, 6 le, 21 lt, 36 sign).
  * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_NONFINITE_OUTPUT.
  */

@@ -83,7 +83,12 @@ static const casadi_int casadi_s4[3] = {21, 1, 1};
 static const casadi_int casadi_s5[3] = {2, 1, 1};
 
 /* ansmc: checks of the exported functions' inputs and outputs (statuses: see the header). */
-/* IEEE arithmetic assumed: -ffast-math or -ffinite-math-only would compile isfinite() to 1. */
+/* IEEE arithmetic required: under -ffast-math or -ffinite-math-only the compiler may assume no
+   NaN or infinity exists and fold isfinite() to 1, so every check below would pass (NaN in,
+   status OK, NaN out). */
+#if defined(__FAST_MATH__) || (defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__)
+#error "ansmc: built with -ffast-math or -ffinite-math-only: the NaN/infinity checks of the generated functions would fold to constants (NaN in, status OK); build without them (-fno-fast-math -fno-finite-math-only)"
+#endif
 static int ansmc_guard_finite(const casadi_real* x, int n) {
   int i;
   if (x == 0) return 1;
@@ -816,9 +821,9 @@ static int casadi_f2(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a60=(a60<a65);
   a65=arg[9]? arg[9][0] : 0;
   a65=(a65<a02);
-  a60=(a60&&a65);
+  a60=(a60!=0&&a65!=0);
   a65=1.;
-  a60=(a60?a65:0);
+  a60=(a60!=0?a65:0);
   if (res[3]!=0) res[3][0]=a60;
   return 0;
 }

@@ -10,7 +10,9 @@
  *   int f(const double** arg, double** res, int* iw, double* w, int mem);
  * arg[i] points to input i and res[i] to output i, each a dense array; matrices are
  * column-major (M[i + 3*j] is M_ij). A NULL arg[i] reads as zeros; a NULL res[i] is not
- * written. arg and res have room for f_SZ_ARG and f_SZ_RES pointers; iw and w are caller-owned
+ * written. No output may overlap an input or another output (the code writes outputs while it
+ * still reads inputs: xc and xc_next must be distinct buffers, for instance). arg and res have
+ * room for f_SZ_ARG and f_SZ_RES pointers; iw and w are caller-owned
  * work arrays of f_SZ_IW ints and f_SZ_W reals. mem: pass 0.
  * Returns a status, ANSMC_STATUS_OK (0) on success (codes below). Each f checks, in order:
  * its inputs finite; an input X (platform pose; not fk_step's iterate) reachable and clear
@@ -32,6 +34,12 @@ extern "C" {
 #endif
 #define ANSMC_TABLE_I_DOUBLE 1
 #define ANSMC_TABLE_I_REAL double
+
+/* The ansmc version that generated this file and the content hash of the robot's geometry. */
+#ifndef ANSMC_TABLE_I_VERSION
+#define ANSMC_TABLE_I_VERSION "0.1.0"
+#define ANSMC_TABLE_I_GEOMETRY_SHA256 "89efb69c02961a882752f55ed2bb795633bc090c90dc26741dd9eb134636d331"
+#endif
 
 /*
  * Status of every generated function (its return value). Shared by all groups and
@@ -55,6 +63,19 @@ extern "C" {
 #define ANSMC_SERIAL_THRESHOLD 0.1
 #define ANSMC_PARALLEL_THRESHOLD 0.05
 #define ANSMC_FK_TOLERANCE 1e-09
+
+/* The pose check of ansmc.kinematics.check_pose on the margins of a pose (pose_margins):
+   ANSMC_STATUS_OK, ANSMC_STATUS_UNREACHABLE or ANSMC_STATUS_SINGULAR (NaN: UNREACHABLE). */
+static inline int ansmc_pose_status(const double cos_p[3], double parallel) {
+  int i;
+  for (i = 0; i < 3; ++i) {
+    if (!(cos_p[i] >= -1 && cos_p[i] <= 1)) return ANSMC_STATUS_UNREACHABLE;
+  }
+  for (i = 0; i < 3; ++i) {
+    if (1 - cos_p[i] * cos_p[i] < ANSMC_SERIAL_THRESHOLD * ANSMC_SERIAL_THRESHOLD) return ANSMC_STATUS_SINGULAR;
+  }
+  return parallel >= ANSMC_PARALLEL_THRESHOLD ? ANSMC_STATUS_OK : ANSMC_STATUS_SINGULAR;
+}
 
 /* A constant string naming a status ("ANSMC_STATUS_SINGULAR: ..."). */
 static inline const char* ansmc_status_string(int status) {
@@ -82,7 +103,7 @@ int ansmc_table_i_model_casadi_real_size(void);
  *   res[0] theta_a    3x1   active joint angles (absolute) [rad]
  *   res[1] theta_p    3x1   passive joint angles (relative to the active link) [rad]
  *
- * Work: SZ_ARG 1, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 22 local reals (176 B).
+ * Work: SZ_ARG 1, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL).
  * Operations: 131 = 108 arithmetic (24 add, 9 div, 45 mul, 9 sq, 18 sub, 3 twice) + 11 math (6 atan, 1 cos, 1 sin, 3 sqrt) + 12 other (6 copysign, 6 lt).
  * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_UNREACHABLE, ANSMC_STATUS_SINGULAR, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
@@ -112,8 +133,8 @@ void ansmc_table_i_ik_decref(void);
  *   arg[1] dtheta_a   3x1   active joint rates [rad/s]
  *   res[0] dX         3x1   platform velocity (dx, dy, dphi) [m/s, m/s, rad/s]
  *
- * Work: SZ_ARG 2, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 28 local reals (224 B).
- * Operations: 190 = 185 arithmetic (21 add, 12 div, 99 mul, 9 sq, 41 sub, 3 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
+ * Work: SZ_ARG 2, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL).
+ * Operations: 187 = 182 arithmetic (21 add, 12 div, 96 mul, 9 sq, 41 sub, 3 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
  * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_UNREACHABLE, ANSMC_STATUS_SINGULAR, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
 #define ansmc_table_i_velocity_map_SZ_ARG 2
@@ -141,8 +162,8 @@ void ansmc_table_i_velocity_map_decref(void);
  *   arg[0] X          3x1   platform pose (x, y, phi) [m, m, rad]
  *   res[0] M          3x3   mass matrix, symmetric positive definite [kg m^2, column-major]
  *
- * Work: SZ_ARG 1, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 45 local reals (360 B).
- * Operations: 355 = 350 arithmetic (65 add, 15 div, 201 mul, 9 sq, 54 sub, 6 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
+ * Work: SZ_ARG 1, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL).
+ * Operations: 349 = 344 arithmetic (65 add, 15 div, 195 mul, 9 sq, 54 sub, 6 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
  * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_UNREACHABLE, ANSMC_STATUS_SINGULAR, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
 #define ansmc_table_i_mass_matrix_SZ_ARG 1
@@ -171,8 +192,8 @@ void ansmc_table_i_mass_matrix_decref(void);
  *   arg[1] dtheta_a   3x1   active joint rates [rad/s]
  *   res[0] C          3x3   Coriolis matrix; dM/dt - 2C is skew-symmetric [kg m^2/s, column-major]
  *
- * Work: SZ_ARG 2, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 93 local reals (744 B).
- * Operations: 759 = 754 arithmetic (135 add, 15 div, 465 mul, 9 sq, 124 sub, 6 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
+ * Work: SZ_ARG 2, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL).
+ * Operations: 729 = 724 arithmetic (135 add, 15 div, 435 mul, 9 sq, 124 sub, 6 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
  * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_UNREACHABLE, ANSMC_STATUS_SINGULAR, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
 #define ansmc_table_i_coriolis_matrix_SZ_ARG 2
@@ -202,8 +223,8 @@ void ansmc_table_i_coriolis_matrix_decref(void);
  *   res[0] M          3x3   mass matrix, symmetric positive definite [kg m^2, column-major]
  *   res[1] C          3x3   Coriolis matrix; dM/dt - 2C is skew-symmetric [kg m^2/s, column-major]
  *
- * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 93 local reals (744 B).
- * Operations: 867 = 862 arithmetic (175 add, 15 div, 531 mul, 9 sq, 126 sub, 6 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
+ * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL).
+ * Operations: 831 = 826 arithmetic (175 add, 15 div, 495 mul, 9 sq, 126 sub, 6 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
  * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_UNREACHABLE, ANSMC_STATUS_SINGULAR, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
 #define ansmc_table_i_mass_and_coriolis_SZ_ARG 2
@@ -233,8 +254,8 @@ void ansmc_table_i_mass_and_coriolis_decref(void);
  *   arg[2] tau        3x1   active joint torques [N m]
  *   res[0] ddtheta_a  3x1   active joint accelerations [rad/s^2]
  *
- * Work: SZ_ARG 3, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 88 local reals (704 B).
- * Operations: 667 = 662 arithmetic (128 add, 16 div, 399 mul, 12 sq, 100 sub, 7 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
+ * Work: SZ_ARG 3, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL).
+ * Operations: 635 = 630 arithmetic (121 add, 16 div, 375 mul, 12 sq, 99 sub, 7 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
  * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_UNREACHABLE, ANSMC_STATUS_SINGULAR, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
 #define ansmc_table_i_forward_dynamics_SZ_ARG 3
@@ -264,8 +285,8 @@ void ansmc_table_i_forward_dynamics_decref(void);
  *   arg[2] ddtheta_a  3x1   active joint accelerations [rad/s^2]
  *   res[0] tau        3x1   active joint torques [N m]
  *
- * Work: SZ_ARG 3, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 88 local reals (704 B).
- * Operations: 639 = 634 arithmetic (129 add, 15 div, 384 mul, 9 sq, 91 sub, 6 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
+ * Work: SZ_ARG 3, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL).
+ * Operations: 607 = 602 arithmetic (122 add, 15 div, 360 mul, 9 sq, 90 sub, 6 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
  * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_UNREACHABLE, ANSMC_STATUS_SINGULAR, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
 #define ansmc_table_i_inverse_dynamics_SZ_ARG 3
@@ -294,8 +315,8 @@ void ansmc_table_i_inverse_dynamics_decref(void);
  *   arg[1] dtheta_a   3x1   active joint rates [rad/s]
  *   res[0] T          1x1   kinetic energy 1/2 dtheta_a' M dtheta_a [J]
  *
- * Work: SZ_ARG 2, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 52 local reals (416 B).
- * Operations: 378 = 373 arithmetic (73 add, 15 div, 216 mul, 9 sq, 54 sub, 6 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
+ * Work: SZ_ARG 2, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL).
+ * Operations: 372 = 367 arithmetic (73 add, 15 div, 210 mul, 9 sq, 54 sub, 6 twice) + 5 math (1 cos, 1 sin, 3 sqrt) + 0 other.
  * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_UNREACHABLE, ANSMC_STATUS_SINGULAR, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
 #define ansmc_table_i_kinetic_energy_SZ_ARG 2
@@ -324,8 +345,8 @@ void ansmc_table_i_kinetic_energy_decref(void);
  *   arg[1] X          3x1   platform pose (x, y, phi) [m, m, rad]
  *   res[0] X_next     3x1   pose after one Newton step [m, m, rad]
  *
- * Work: SZ_ARG 2, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 32 local reals (256 B).
- * Operations: 235 = 215 arithmetic (30 add, 15 div, 114 mul, 9 sq, 44 sub, 3 twice) + 14 math (3 atan, 4 cos, 4 sin, 3 sqrt) + 6 other (3 copysign, 3 lt).
+ * Work: SZ_ARG 2, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL).
+ * Operations: 232 = 212 arithmetic (30 add, 15 div, 111 mul, 9 sq, 44 sub, 3 twice) + 14 math (3 atan, 4 cos, 4 sin, 3 sqrt) + 6 other (3 copysign, 3 lt).
  * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
 #define ansmc_table_i_fk_step_SZ_ARG 2
@@ -355,8 +376,8 @@ void ansmc_table_i_fk_step_decref(void);
  *   res[0] X          3x1   platform pose (x, y, phi) [m, m, rad]
  *   res[1] residual   1x1   max |wrap(theta_a - IK(X))| at the returned X: reject X if not small [rad]
  *
- * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 51 local reals (408 B).
- * Operations: 1516 = 1407 arithmetic (204 add, 96 div, 738 mul, 63 sq, 285 sub, 21 twice) + 62 math (21 atan, 10 cos, 10 sin, 21 sqrt) + 47 other (21 copysign, 3 fabs, 2 fmax, 21 lt).
+ * Work: SZ_ARG 2, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL).
+ * Operations: 1498 = 1389 arithmetic (204 add, 96 div, 720 mul, 63 sq, 285 sub, 21 twice) + 62 math (21 atan, 10 cos, 10 sin, 21 sqrt) + 47 other (21 copysign, 3 fabs, 2 fmax, 21 lt).
  * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_FK_NOT_CONVERGED, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
 #define ansmc_table_i_fk_SZ_ARG 2
@@ -385,8 +406,8 @@ void ansmc_table_i_fk_decref(void);
  *   res[0] cos_p      3x1   cos theta_p of each leg: reachable iff all lie in [-1, 1]; |sin theta_p| = sqrt(1 - cos_p^2) is the serial singularity measure [1]
  *   res[1] parallel   1x1   inverse condition number of the dimensionless platform Jacobian B diag(1, 1, 1/l3): 0 at a parallel singularity, 1 at best [1]
  *
- * Work: SZ_ARG 1, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 27 local reals (216 B).
- * Operations: 252 = 237 arithmetic (48 add, 11 div, 99 mul, 27 sq, 44 sub, 8 twice) + 11 math (1 atan, 2 cos, 1 sin, 7 sqrt) + 4 other (3 fmax, 1 fmin).
+ * Work: SZ_ARG 1, SZ_RES 2, SZ_IW 0, SZ_W 0 (iw, w may be NULL).
+ * Operations: 250 = 234 arithmetic (48 add, 11 div, 99 mul, 27 sq, 41 sub, 8 twice) + 11 math (1 atan, 2 cos, 1 sin, 7 sqrt) + 5 other (4 fmax, 1 fmin).
  * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
 #define ansmc_table_i_pose_margins_SZ_ARG 1

@@ -40,11 +40,16 @@ extern "C" {
 /* Add prefix to internal symbols */
 #define casadi_f0 CASADI_PREFIX(f0)
 #define casadi_f1 CASADI_PREFIX(f1)
+#define casadi_f2 CASADI_PREFIX(f2)
+#define casadi_fmax CASADI_PREFIX(fmax)
+#define casadi_fmin CASADI_PREFIX(fmin)
 #define casadi_s0 CASADI_PREFIX(s0)
 #define casadi_s1 CASADI_PREFIX(s1)
 #define casadi_s2 CASADI_PREFIX(s2)
 #define casadi_s3 CASADI_PREFIX(s3)
+#define casadi_s4 CASADI_PREFIX(s4)
 #define casadi_sign CASADI_PREFIX(sign)
+#define casadi_sq CASADI_PREFIX(sq)
 
 /* Symbol visibility in DLLs */
 #ifndef CASADI_SYMBOL_EXPORT
@@ -63,6 +68,26 @@ extern "C" {
 
 static casadi_real casadi_sign(casadi_real x) { return x<0 ? -1 : x>0 ? 1 : x;}
 
+static casadi_real casadi_sq(casadi_real x) { return x*x;}
+
+static casadi_real casadi_fmax(casadi_real x, casadi_real y) {
+/* Pre-c99 compatibility */
+#if __STDC_VERSION__ < 199901L
+  return x>y ? x : y;
+#else
+  return fmax(x, y);
+#endif
+}
+
+static casadi_real casadi_fmin(casadi_real x, casadi_real y) {
+/* Pre-c99 compatibility */
+#if __STDC_VERSION__ < 199901L
+  return x<y ? x : y;
+#else
+  return fmin(x, y);
+#endif
+}
+
 /* Configuration this file was compiled with */
 CASADI_SYMBOL_EXPORT void ansmc_table_i_smc_casadi_version(int* major, int* minor, int* patch) {
   *major = 3;
@@ -76,9 +101,15 @@ static const casadi_int casadi_s0[3] = {0, 1, 1};
 static const casadi_int casadi_s1[3] = {3, 1, 1};
 static const casadi_int casadi_s2[3] = {3, 3, 1};
 static const casadi_int casadi_s3[3] = {1, 1, 1};
+static const casadi_int casadi_s4[3] = {9, 1, 1};
 
 /* ansmc: checks of the exported functions' inputs and outputs (statuses: see the header). */
-/* IEEE arithmetic assumed: -ffast-math or -ffinite-math-only would compile isfinite() to 1. */
+/* IEEE arithmetic required: under -ffast-math or -ffinite-math-only the compiler may assume no
+   NaN or infinity exists and fold isfinite() to 1, so every check below would pass (NaN in,
+   status OK, NaN out). */
+#if defined(__FAST_MATH__) || (defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__)
+#error "ansmc: built with -ffast-math or -ffinite-math-only: the NaN/infinity checks of the generated functions would fold to constants (NaN in, status OK); build without them (-fno-fast-math -fno-finite-math-only)"
+#endif
 static int ansmc_guard_finite(const casadi_real* x, int n) {
   int i;
   if (x == 0) return 1;
@@ -555,6 +586,994 @@ CASADI_SYMBOL_EXPORT int ansmc_table_i_smc_step_work(casadi_int *sz_arg, casadi_
 CASADI_SYMBOL_EXPORT int ansmc_table_i_smc_step_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   if (sz_arg) *sz_arg = 9*sizeof(const casadi_real*);
   if (sz_res) *sz_res = 4*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* ansmc_table_i_smc_control:(X_fk[3],theta_a[3],dtheta_a[3],theta_d[3],dtheta_d[3],ddtheta_d[3],xc[0],h,gains[9],model_scale)->(tau[3],xc_next[0],s[3],f_hat[3],cos_p[3],parallel) */
+static int casadi_f2(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a000, a001, a002, a003, a004, a005, a006, a007, a008, a009, a010, a011;
+  casadi_real a012, a013, a014, a015, a016, a017, a018, a019, a020, a021, a022, a023;
+  casadi_real a024, a025, a026, a027, a028, a029, a030, a031, a032, a033, a034, a035;
+  casadi_real a036, a037, a038, a039, a040, a041, a042, a043, a044, a045, a046, a047;
+  casadi_real a048, a049, a050, a051, a052, a053, a054, a055, a056, a057, a058, a059;
+  casadi_real a060, a061, a062, a063, a064, a065, a066, a067, a068, a069, a070, a071;
+  casadi_real a072, a073, a074, a075, a076, a077, a078, a079, a080, a081, a082, a083;
+  casadi_real a084, a085, a086, a087, a088, a089, a090, a091, a092, a093, a094, a095;
+  casadi_real a096, a097, a098, a099, a100, a101, a102, a103, a104;
+  (void)iw;
+  (void)w;
+  (void)mem;
+  a000=arg[9]? arg[9][0] : 0;
+  a001=1.1984999999999999e+00;
+  a002=5.;
+  a003=arg[0]? arg[0][1] : 0;
+  a004=6.2353829072479557e-02;
+  a005=arg[0]? arg[0][2] : 0;
+  a006=sin(a005);
+  a007=(a004*a006);
+  a008=-3.6000000000000032e-02;
+  a005=cos(a005);
+  a009=(a008*a005);
+  a007=(a007+a009);
+  a009=(a003+a007);
+  a010=2.0000000000000001e-01;
+  a011=2.5000000000000000e+00;
+  a012=arg[0]? arg[0][0] : 0;
+  a004=(a004*a005);
+  a008=(a008*a006);
+  a004=(a004-a008);
+  a008=(a012+a004);
+  a013=5.0000000000000000e-01;
+  a008=(a008-a013);
+  a013=casadi_sq(a008);
+  a014=casadi_sq(a009);
+  a013=(a013+a014);
+  a014=4.0000000000000008e-02;
+  a015=(a013-a014);
+  a015=(a015-a014);
+  a016=(a011*a015);
+  a017=(a010+a016);
+  a018=2.;
+  a013=(2.*a013);
+  a013=(a018/a013);
+  a017=(a017*a013);
+  a019=(a017*a009);
+  a020=1.;
+  a021=1.2499999999999998e+01;
+  a022=(a021*a015);
+  a023=casadi_sq(a022);
+  a023=(a020-a023);
+  a023=sqrt(a023);
+  a024=(a010*a023);
+  a013=(a024*a013);
+  a025=(a013*a008);
+  a019=(a019-a025);
+  a025=(a010*a019);
+  a025=(a009-a025);
+  a025=(a002*a025);
+  a026=4.4087284769304710e-18;
+  a027=(a026*a005);
+  a028=7.1999999999999995e-02;
+  a029=(a028*a006);
+  a027=(a027-a029);
+  a026=(a026*a006);
+  a028=(a028*a005);
+  a026=(a026+a028);
+  a028=(a003+a026);
+  a029=4.3301270189221930e-01;
+  a028=(a028-a029);
+  a029=(a012+a027);
+  a030=2.5000000000000000e-01;
+  a029=(a029-a030);
+  a030=casadi_sq(a029);
+  a031=casadi_sq(a028);
+  a030=(a030+a031);
+  a031=(a030-a014);
+  a031=(a031-a014);
+  a032=(a011*a031);
+  a033=(a010+a032);
+  a030=(2.*a030);
+  a030=(a018/a030);
+  a033=(a033*a030);
+  a034=(a033*a028);
+  a035=(a021*a031);
+  a036=casadi_sq(a035);
+  a036=(a020-a036);
+  a036=sqrt(a036);
+  a037=(a010*a036);
+  a030=(a037*a030);
+  a038=(a030*a029);
+  a034=(a034-a038);
+  a038=(a010*a034);
+  a038=(a028-a038);
+  a038=(a002*a038);
+  a039=(a027*a038);
+  a033=(a033*a029);
+  a030=(a030*a028);
+  a033=(a033+a030);
+  a030=(a010*a033);
+  a029=(a029-a030);
+  a029=(a002*a029);
+  a030=(a026*a029);
+  a039=(a039-a030);
+  a030=(a025*a039);
+  a028=(a004*a025);
+  a017=(a017*a008);
+  a013=(a013*a009);
+  a017=(a017+a013);
+  a013=(a010*a017);
+  a008=(a008-a013);
+  a008=(a002*a008);
+  a013=(a007*a008);
+  a028=(a028-a013);
+  a013=(a028*a038);
+  a030=(a030-a013);
+  a013=-6.2353829072479577e-02;
+  a009=(a013*a005);
+  a040=-3.6000000000000004e-02;
+  a041=(a040*a006);
+  a009=(a009-a041);
+  a012=(a012+a009);
+  a041=casadi_sq(a012);
+  a013=(a013*a006);
+  a040=(a040*a005);
+  a013=(a013+a040);
+  a003=(a003+a013);
+  a040=casadi_sq(a003);
+  a041=(a041+a040);
+  a040=(a041-a014);
+  a040=(a040-a014);
+  a011=(a011*a040);
+  a014=(a010+a011);
+  a041=(2.*a041);
+  a041=(a018/a041);
+  a014=(a014*a041);
+  a005=(a014*a012);
+  a021=(a021*a040);
+  a006=casadi_sq(a021);
+  a006=(a020-a006);
+  a006=sqrt(a006);
+  a042=(a010*a006);
+  a041=(a042*a041);
+  a043=(a041*a003);
+  a005=(a005+a043);
+  a043=(a010*a005);
+  a043=(a012-a043);
+  a043=(a002*a043);
+  a044=(a043*a030);
+  a014=(a014*a003);
+  a041=(a041*a012);
+  a014=(a014-a041);
+  a010=(a010*a014);
+  a003=(a003-a010);
+  a002=(a002*a003);
+  a003=(a008*a039);
+  a010=(a028*a029);
+  a003=(a003-a010);
+  a010=(a002*a003);
+  a044=(a044-a010);
+  a010=(a009*a002);
+  a041=(a013*a043);
+  a010=(a010-a041);
+  a041=(a008*a038);
+  a012=(a025*a029);
+  a041=(a041-a012);
+  a012=(a010*a041);
+  a044=(a044+a012);
+  a030=(a030/a044);
+  a012=(a030*a042);
+  a045=(a001*a012);
+  a046=(a045*a012);
+  a003=(a003/a044);
+  a047=(a003*a042);
+  a048=(a001*a047);
+  a049=(a048*a047);
+  a046=(a046+a049);
+  a049=6.0742000000000001e-03;
+  a050=(a041/a044);
+  a042=(a050*a042);
+  a051=(a049*a042);
+  a052=(a051*a042);
+  a046=(a046+a052);
+  a052=2.9073100000000004e-02;
+  a053=-5.;
+  a054=(2.*a006);
+  a054=(a018/a054);
+  a055=(a053*a054);
+  a056=(a005*a012);
+  a057=(a014*a047);
+  a056=(a056-a057);
+  a057=(a009*a014);
+  a058=(a013*a005);
+  a057=(a057-a058);
+  a058=(a057*a042);
+  a056=(a056+a058);
+  a056=(a055*a056);
+  a058=1.3779999999999998e-01;
+  a040=(a058*a040);
+  a059=(a056*a040);
+  a059=(a052+a059);
+  a060=7.9943000000000011e-03;
+  a061=(a060*a056);
+  a061=(a040+a061);
+  a062=(a061*a056);
+  a059=(a059+a062);
+  a046=(a046+a059);
+  a059=(2.*a023);
+  a059=(a018/a059);
+  a062=(a053*a059);
+  a063=(a017*a012);
+  a064=(a019*a047);
+  a063=(a063-a064);
+  a064=(a004*a019);
+  a065=(a007*a017);
+  a064=(a064-a065);
+  a065=(a064*a042);
+  a063=(a063+a065);
+  a063=(a062*a063);
+  a065=(a060*a063);
+  a066=(a065*a063);
+  a046=(a046+a066);
+  a066=(2.*a036);
+  a018=(a018/a066);
+  a066=(a053*a018);
+  a067=(a033*a012);
+  a068=(a034*a047);
+  a067=(a067-a068);
+  a068=(a027*a034);
+  a069=(a026*a033);
+  a068=(a068-a069);
+  a069=(a068*a042);
+  a067=(a067+a069);
+  a067=(a066*a067);
+  a069=(a060*a067);
+  a070=(a069*a067);
+  a046=(a046+a070);
+  a046=(a000*a046);
+  a070=arg[5]? arg[5][0] : 0;
+  a071=arg[8]? arg[8][0] : 0;
+  a072=arg[4]? arg[4][0] : 0;
+  a073=arg[2]? arg[2][0] : 0;
+  a074=(a072-a073);
+  a075=(a071*a074);
+  a070=(a070+a075);
+  a046=(a046*a070);
+  a075=(a043*a039);
+  a076=(a010*a029);
+  a075=(a075-a076);
+  a075=(a075/a044);
+  a076=(a075*a024);
+  a077=(a014*a076);
+  a078=(a002*a039);
+  a079=(a010*a038);
+  a078=(a078-a079);
+  a078=(a078/a044);
+  a079=(a078*a024);
+  a080=(a005*a079);
+  a077=(a077-a080);
+  a080=(a043*a038);
+  a081=(a002*a029);
+  a080=(a080-a081);
+  a080=(a080/a044);
+  a024=(a080*a024);
+  a081=(a057*a024);
+  a077=(a077-a081);
+  a077=(a055*a077);
+  a081=(a061*a077);
+  a082=(a045*a079);
+  a083=(a048*a076);
+  a082=(a082+a083);
+  a083=(a051*a024);
+  a082=(a082+a083);
+  a081=(a081-a082);
+  a015=(a058*a015);
+  a082=(a063*a015);
+  a083=(a019*a076);
+  a084=(a017*a079);
+  a083=(a083-a084);
+  a084=(a064*a024);
+  a083=(a083-a084);
+  a083=(a062*a083);
+  a084=(a065*a083);
+  a082=(a082+a084);
+  a081=(a081+a082);
+  a082=(a034*a076);
+  a084=(a033*a079);
+  a082=(a082-a084);
+  a084=(a068*a024);
+  a082=(a082-a084);
+  a082=(a066*a082);
+  a084=(a069*a082);
+  a081=(a081+a084);
+  a081=(a000*a081);
+  a084=arg[5]? arg[5][1] : 0;
+  a085=arg[8]? arg[8][1] : 0;
+  a086=arg[4]? arg[4][1] : 0;
+  a087=arg[2]? arg[2][1] : 0;
+  a088=(a086-a087);
+  a089=(a085*a088);
+  a084=(a084+a089);
+  a089=(a081*a084);
+  a046=(a046+a089);
+  a089=(a002*a028);
+  a090=(a010*a025);
+  a089=(a089-a090);
+  a089=(a089/a044);
+  a090=(a089*a037);
+  a045=(a045*a090);
+  a091=(a043*a028);
+  a092=(a010*a008);
+  a091=(a091-a092);
+  a091=(a091/a044);
+  a092=(a091*a037);
+  a048=(a048*a092);
+  a045=(a045+a048);
+  a048=(a043*a025);
+  a093=(a002*a008);
+  a048=(a048-a093);
+  a048=(a048/a044);
+  a037=(a048*a037);
+  a051=(a051*a037);
+  a045=(a045+a051);
+  a051=(a005*a090);
+  a044=(a014*a092);
+  a051=(a051-a044);
+  a044=(a057*a037);
+  a051=(a051+a044);
+  a055=(a055*a051);
+  a061=(a061*a055);
+  a045=(a045+a061);
+  a061=(a017*a090);
+  a051=(a019*a092);
+  a061=(a061-a051);
+  a051=(a064*a037);
+  a061=(a061+a051);
+  a062=(a062*a061);
+  a065=(a065*a062);
+  a045=(a045+a065);
+  a058=(a058*a031);
+  a031=(a067*a058);
+  a065=(a033*a090);
+  a061=(a034*a092);
+  a065=(a065-a061);
+  a061=(a068*a037);
+  a065=(a065+a061);
+  a066=(a066*a065);
+  a069=(a069*a066);
+  a031=(a031+a069);
+  a045=(a045+a031);
+  a045=(a000*a045);
+  a031=arg[5]? arg[5][2] : 0;
+  a069=arg[8]? arg[8][2] : 0;
+  a065=arg[4]? arg[4][2] : 0;
+  a061=arg[2]? arg[2][2] : 0;
+  a051=(a065-a061);
+  a044=(a069*a051);
+  a031=(a031+a044);
+  a044=(a045*a031);
+  a046=(a046+a044);
+  a044=(a056*a073);
+  a093=(a077*a087);
+  a044=(a044+a093);
+  a093=(a055*a061);
+  a044=(a044+a093);
+  a093=(a044-a073);
+  a011=(a011*a093);
+  a094=arg[3]? arg[3][0] : 0;
+  a095=arg[1]? arg[1][0] : 0;
+  a094=(a094-a095);
+  a071=(a071*a094);
+  a072=(a072+a071);
+  a011=(a011*a072);
+  a094=(a044*a043);
+  a095=arg[3]? arg[3][1] : 0;
+  a096=arg[1]? arg[1][1] : 0;
+  a095=(a095-a096);
+  a085=(a085*a095);
+  a086=(a086+a085);
+  a095=(a076*a086);
+  a096=(a047*a072);
+  a095=(a095-a096);
+  a096=arg[3]? arg[3][2] : 0;
+  a097=arg[1]? arg[1][2] : 0;
+  a096=(a096-a097);
+  a069=(a069*a096);
+  a065=(a065+a069);
+  a096=(a092*a065);
+  a095=(a095-a096);
+  a094=(a094*a095);
+  a096=(a044*a002);
+  a097=(a012*a072);
+  a098=(a079*a086);
+  a097=(a097-a098);
+  a098=(a090*a065);
+  a097=(a097+a098);
+  a096=(a096*a097);
+  a094=(a094-a096);
+  a096=(a042*a073);
+  a098=(a024*a087);
+  a096=(a096-a098);
+  a098=(a037*a061);
+  a096=(a096+a098);
+  a098=(a044-a096);
+  a099=(a009*a043);
+  a100=(a013*a002);
+  a099=(a099+a100);
+  a098=(a098*a099);
+  a099=(a042*a072);
+  a100=(a024*a086);
+  a099=(a099-a100);
+  a100=(a037*a065);
+  a099=(a099+a100);
+  a098=(a098*a099);
+  a094=(a094+a098);
+  a011=(a011-a094);
+  a030=(a030*a011);
+  a094=(a063*a073);
+  a098=(a083*a087);
+  a094=(a094+a098);
+  a098=(a062*a061);
+  a094=(a094+a098);
+  a098=(a094-a087);
+  a016=(a016*a098);
+  a016=(a016*a086);
+  a100=(a094*a008);
+  a100=(a100*a095);
+  a101=(a094*a025);
+  a101=(a101*a097);
+  a100=(a100-a101);
+  a101=(a094-a096);
+  a102=(a004*a008);
+  a103=(a007*a025);
+  a102=(a102+a103);
+  a101=(a101*a102);
+  a101=(a101*a099);
+  a100=(a100+a101);
+  a016=(a016-a100);
+  a078=(a078*a016);
+  a030=(a030-a078);
+  a078=(a067*a073);
+  a100=(a082*a087);
+  a078=(a078+a100);
+  a100=(a066*a061);
+  a078=(a078+a100);
+  a100=(a078-a061);
+  a032=(a032*a100);
+  a032=(a032*a065);
+  a101=(a078*a029);
+  a101=(a101*a095);
+  a102=(a078*a038);
+  a102=(a102*a097);
+  a101=(a101-a102);
+  a102=(a078-a096);
+  a103=(a027*a029);
+  a104=(a026*a038);
+  a103=(a103+a104);
+  a102=(a102*a103);
+  a102=(a102*a099);
+  a101=(a101+a102);
+  a032=(a032-a101);
+  a089=(a089*a032);
+  a030=(a030+a089);
+  a089=(a001*a030);
+  a012=(a012*a089);
+  a075=(a075*a016);
+  a003=(a003*a011);
+  a075=(a075-a003);
+  a091=(a091*a032);
+  a075=(a075-a091);
+  a091=(a001*a075);
+  a047=(a047*a091);
+  a012=(a012-a047);
+  a050=(a050*a011);
+  a080=(a080*a016);
+  a050=(a050-a080);
+  a048=(a048*a032);
+  a050=(a050+a048);
+  a048=(a049*a050);
+  a042=(a042*a048);
+  a012=(a012+a042);
+  a042=(a073*a005);
+  a042=(a042*a095);
+  a032=(a073*a014);
+  a032=(a032*a097);
+  a042=(a042-a032);
+  a032=(a073-a096);
+  a009=(a009*a005);
+  a013=(a013*a014);
+  a009=(a009+a013);
+  a032=(a032*a009);
+  a032=(a032*a099);
+  a042=(a042+a032);
+  a005=(a005*a030);
+  a014=(a014*a075);
+  a005=(a005+a014);
+  a057=(a057*a050);
+  a005=(a005+a057);
+  a042=(a042+a005);
+  a042=(a042*a054);
+  a005=-2.0000000000000001e-01;
+  a057=(a005*a006);
+  a014=(a056*a072);
+  a032=(a077*a086);
+  a014=(a014+a032);
+  a032=(a055*a065);
+  a014=(a014+a032);
+  a057=(a057*a014);
+  a093=(a021*a093);
+  a093=(a093*a054);
+  a093=(a093*a054);
+  a057=(a057*a093);
+  a042=(a042-a057);
+  a057=(a053*a042);
+  a040=(a040*a057);
+  a057=1.1024000000000001e-02;
+  a006=(a057*a006);
+  a044=(a006*a044);
+  a044=(a044*a014);
+  a040=(a040-a044);
+  a012=(a012+a040);
+  a040=-3.9971500000000007e-02;
+  a042=(a040*a042);
+  a006=(a006*a073);
+  a006=(a006*a072);
+  a042=(a042+a006);
+  a056=(a056*a042);
+  a012=(a012+a056);
+  a056=(a087*a017);
+  a056=(a056*a095);
+  a006=(a087*a019);
+  a006=(a006*a097);
+  a056=(a056-a006);
+  a006=(a087-a096);
+  a004=(a004*a017);
+  a007=(a007*a019);
+  a004=(a004+a007);
+  a006=(a006*a004);
+  a006=(a006*a099);
+  a056=(a056+a006);
+  a017=(a017*a030);
+  a019=(a019*a075);
+  a017=(a017+a019);
+  a064=(a064*a050);
+  a017=(a017+a064);
+  a056=(a056+a017);
+  a056=(a056*a059);
+  a017=(a005*a023);
+  a064=(a063*a072);
+  a019=(a083*a086);
+  a064=(a064+a019);
+  a019=(a062*a065);
+  a064=(a064+a019);
+  a017=(a017*a064);
+  a098=(a022*a098);
+  a098=(a098*a059);
+  a098=(a098*a059);
+  a017=(a017*a098);
+  a056=(a056-a017);
+  a017=(a040*a056);
+  a023=(a057*a023);
+  a087=(a023*a087);
+  a087=(a087*a086);
+  a017=(a017+a087);
+  a063=(a063*a017);
+  a012=(a012+a063);
+  a063=(a061*a033);
+  a063=(a063*a095);
+  a095=(a061*a034);
+  a095=(a095*a097);
+  a063=(a063-a095);
+  a096=(a061-a096);
+  a027=(a027*a033);
+  a026=(a026*a034);
+  a027=(a027+a026);
+  a096=(a096*a027);
+  a096=(a096*a099);
+  a063=(a063+a096);
+  a033=(a033*a030);
+  a034=(a034*a075);
+  a033=(a033+a034);
+  a068=(a068*a050);
+  a033=(a033+a068);
+  a063=(a063+a033);
+  a063=(a063*a018);
+  a005=(a005*a036);
+  a072=(a067*a072);
+  a086=(a082*a086);
+  a072=(a072+a086);
+  a086=(a066*a065);
+  a072=(a072+a086);
+  a005=(a005*a072);
+  a100=(a035*a100);
+  a100=(a100*a018);
+  a100=(a100*a018);
+  a005=(a005*a100);
+  a063=(a063-a005);
+  a040=(a040*a063);
+  a057=(a057*a036);
+  a061=(a057*a061);
+  a061=(a061*a065);
+  a040=(a040+a061);
+  a067=(a067*a040);
+  a012=(a012+a067);
+  a012=(a000*a012);
+  a046=(a046+a012);
+  a012=arg[8]? arg[8][3] : 0;
+  a074=(a074+a071);
+  a071=casadi_sign(a074);
+  a012=(a012*a071);
+  a046=(a046+a012);
+  a012=arg[8]? arg[8][6] : 0;
+  a012=(a012*a074);
+  a046=(a046+a012);
+  if (res[0]!=0) res[0][0]=a046;
+  a081=(a081*a070);
+  a046=(a001*a079);
+  a012=(a046*a079);
+  a071=(a001*a076);
+  a067=(a071*a076);
+  a012=(a012+a067);
+  a067=(a049*a024);
+  a061=(a067*a024);
+  a012=(a012+a061);
+  a061=(a060*a077);
+  a065=(a061*a077);
+  a012=(a012+a065);
+  a065=(a083*a015);
+  a065=(a052+a065);
+  a036=(a060*a083);
+  a036=(a015+a036);
+  a005=(a036*a083);
+  a065=(a065+a005);
+  a012=(a012+a065);
+  a065=(a060*a082);
+  a005=(a065*a082);
+  a012=(a012+a005);
+  a012=(a000*a012);
+  a012=(a012*a084);
+  a081=(a081+a012);
+  a061=(a061*a055);
+  a046=(a046*a090);
+  a071=(a071*a092);
+  a046=(a046+a071);
+  a067=(a067*a037);
+  a046=(a046+a067);
+  a061=(a061-a046);
+  a036=(a036*a062);
+  a061=(a061+a036);
+  a036=(a082*a058);
+  a065=(a065*a066);
+  a036=(a036+a065);
+  a061=(a061+a036);
+  a061=(a000*a061);
+  a036=(a061*a031);
+  a081=(a081+a036);
+  a076=(a076*a091);
+  a079=(a079*a089);
+  a076=(a076-a079);
+  a024=(a024*a048);
+  a076=(a076-a024);
+  a077=(a077*a042);
+  a076=(a076+a077);
+  a056=(a053*a056);
+  a015=(a015*a056);
+  a023=(a023*a094);
+  a023=(a023*a064);
+  a015=(a015-a023);
+  a076=(a076+a015);
+  a083=(a083*a017);
+  a076=(a076+a083);
+  a082=(a082*a040);
+  a076=(a076+a082);
+  a076=(a000*a076);
+  a081=(a081+a076);
+  a076=arg[8]? arg[8][4] : 0;
+  a088=(a088+a085);
+  a085=casadi_sign(a088);
+  a076=(a076*a085);
+  a081=(a081+a076);
+  a076=arg[8]? arg[8][7] : 0;
+  a076=(a076*a088);
+  a081=(a081+a076);
+  if (res[0]!=0) res[0][1]=a081;
+  a045=(a045*a070);
+  a061=(a061*a084);
+  a045=(a045+a061);
+  a061=(a001*a090);
+  a061=(a061*a090);
+  a001=(a001*a092);
+  a001=(a001*a092);
+  a061=(a061+a001);
+  a049=(a049*a037);
+  a049=(a049*a037);
+  a061=(a061+a049);
+  a049=(a060*a055);
+  a049=(a049*a055);
+  a061=(a061+a049);
+  a049=(a060*a062);
+  a049=(a049*a062);
+  a061=(a061+a049);
+  a049=(a066*a058);
+  a052=(a052+a049);
+  a060=(a060*a066);
+  a060=(a058+a060);
+  a060=(a060*a066);
+  a052=(a052+a060);
+  a061=(a061+a052);
+  a061=(a000*a061);
+  a061=(a061*a031);
+  a045=(a045+a061);
+  a090=(a090*a089);
+  a092=(a092*a091);
+  a090=(a090-a092);
+  a037=(a037*a048);
+  a090=(a090+a037);
+  a055=(a055*a042);
+  a090=(a090+a055);
+  a062=(a062*a017);
+  a090=(a090+a062);
+  a053=(a053*a063);
+  a058=(a058*a053);
+  a057=(a057*a078);
+  a057=(a057*a072);
+  a058=(a058-a057);
+  a090=(a090+a058);
+  a066=(a066*a040);
+  a090=(a090+a066);
+  a000=(a000*a090);
+  a045=(a045+a000);
+  a000=arg[8]? arg[8][5] : 0;
+  a051=(a051+a069);
+  a069=casadi_sign(a051);
+  a000=(a000*a069);
+  a045=(a045+a000);
+  a000=arg[8]? arg[8][8] : 0;
+  a000=(a000*a051);
+  a045=(a045+a000);
+  if (res[0]!=0) res[0][2]=a045;
+  if (res[2]!=0) res[2][0]=a074;
+  if (res[2]!=0) res[2][1]=a088;
+  if (res[2]!=0) res[2][2]=a051;
+  a051=0.;
+  if (res[3]!=0) res[3][0]=a051;
+  if (res[3]!=0) res[3][1]=a051;
+  if (res[3]!=0) res[3][2]=a051;
+  if (res[4]!=0) res[4][0]=a021;
+  if (res[4]!=0) res[4][1]=a022;
+  if (res[4]!=0) res[4][2]=a035;
+  a035=1.3888888888888889e+01;
+  a039=(a035*a039);
+  a022=(a025*a039);
+  a028=(a035*a028);
+  a021=(a028*a038);
+  a022=(a022-a021);
+  a022=(a043*a022);
+  a021=(a008*a039);
+  a088=(a028*a029);
+  a021=(a021-a088);
+  a021=(a002*a021);
+  a022=(a022-a021);
+  a035=(a035*a010);
+  a041=(a035*a041);
+  a022=(a022+a041);
+  a022=casadi_sq(a022);
+  a041=casadi_sq(a043);
+  a010=casadi_sq(a002);
+  a041=(a041+a010);
+  a010=casadi_sq(a035);
+  a041=(a041+a010);
+  a010=casadi_sq(a008);
+  a021=casadi_sq(a025);
+  a010=(a010+a021);
+  a021=casadi_sq(a028);
+  a010=(a010+a021);
+  a021=(a041+a010);
+  a088=casadi_sq(a029);
+  a074=casadi_sq(a038);
+  a088=(a088+a074);
+  a074=casadi_sq(a039);
+  a088=(a088+a074);
+  a021=(a021+a088);
+  a074=3.;
+  a045=(a021/a074);
+  a041=(a041-a045);
+  a000=casadi_sq(a041);
+  a010=(a010-a045);
+  a069=casadi_sq(a010);
+  a000=(a000+a069);
+  a088=(a088-a045);
+  a069=casadi_sq(a088);
+  a000=(a000+a069);
+  a069=(a043*a008);
+  a090=(a002*a025);
+  a069=(a069+a090);
+  a090=(a035*a028);
+  a069=(a069+a090);
+  a090=casadi_sq(a069);
+  a066=(a043*a029);
+  a040=(a002*a038);
+  a066=(a066+a040);
+  a040=(a035*a039);
+  a066=(a066+a040);
+  a040=casadi_sq(a066);
+  a090=(a090+a040);
+  a040=(a008*a029);
+  a058=(a025*a038);
+  a040=(a040+a058);
+  a058=(a028*a039);
+  a040=(a040+a058);
+  a058=casadi_sq(a040);
+  a090=(a090+a058);
+  a090=(2.*a090);
+  a000=(a000+a090);
+  a090=6.;
+  a000=(a000/a090);
+  a000=sqrt(a000);
+  a090=(2.*a000);
+  a058=(a010*a088);
+  a057=(a029*a008);
+  a072=(a038*a025);
+  a057=(a057+a072);
+  a072=(a039*a028);
+  a057=(a057+a072);
+  a072=(a040*a057);
+  a058=(a058-a072);
+  a041=(a041*a058);
+  a008=(a008*a043);
+  a025=(a025*a002);
+  a008=(a008+a025);
+  a028=(a028*a035);
+  a008=(a008+a028);
+  a088=(a008*a088);
+  a029=(a029*a043);
+  a038=(a038*a002);
+  a029=(a029+a038);
+  a039=(a039*a035);
+  a029=(a029+a039);
+  a040=(a040*a029);
+  a088=(a088-a040);
+  a069=(a069*a088);
+  a041=(a041-a069);
+  a008=(a008*a057);
+  a010=(a010*a029);
+  a008=(a008-a010);
+  a066=(a066*a008);
+  a041=(a041+a066);
+  a066=1.0000000000000001e-15;
+  a000=casadi_fmax(a000,a066);
+  a066=casadi_sq(a000);
+  a000=(a000*a066);
+  a000=(2.*a000);
+  a041=(a041/a000);
+  a000=-1.;
+  a041=casadi_fmax(a041,a000);
+  a041=casadi_fmin(a041,a020);
+  a000=(a020-a041);
+  a020=(a020+a041);
+  a041=1.0000000000000001e-30;
+  a020=casadi_fmax(a020,a041);
+  a000=(a000/a020);
+  a000=sqrt(a000);
+  a000=atan(a000);
+  a000=(2.*a000);
+  a000=(a000/a074);
+  a000=cos(a000);
+  a090=(a090*a000);
+  a045=(a045+a090);
+  a022=(a022/a045);
+  a090=(2.*a022);
+  a021=(a021-a045);
+  a000=casadi_sq(a021);
+  a074=4.;
+  a074=(a074*a022);
+  a000=(a000-a074);
+  a000=casadi_fmax(a000,a051);
+  a000=sqrt(a000);
+  a021=(a021+a000);
+  a090=(a090/a021);
+  a090=(a090/a045);
+  a090=sqrt(a090);
+  if (res[5]!=0) res[5][0]=a090;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int ansmc_table_i_smc_control(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f2(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int ansmc_table_i_smc_control_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void ansmc_table_i_smc_control_release(int mem) {
+  (void)mem;
+}
+
+CASADI_SYMBOL_EXPORT void ansmc_table_i_smc_control_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void ansmc_table_i_smc_control_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int ansmc_table_i_smc_control_n_in(void) { return 10;}
+
+CASADI_SYMBOL_EXPORT casadi_int ansmc_table_i_smc_control_n_out(void) { return 6;}
+
+CASADI_SYMBOL_EXPORT casadi_real ansmc_table_i_smc_control_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* ansmc_table_i_smc_control_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "X_fk";
+    case 1: return "theta_a";
+    case 2: return "dtheta_a";
+    case 3: return "theta_d";
+    case 4: return "dtheta_d";
+    case 5: return "ddtheta_d";
+    case 6: return "xc";
+    case 7: return "h";
+    case 8: return "gains";
+    case 9: return "model_scale";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* ansmc_table_i_smc_control_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "tau";
+    case 1: return "xc_next";
+    case 2: return "s";
+    case 3: return "f_hat";
+    case 4: return "cos_p";
+    case 5: return "parallel";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* ansmc_table_i_smc_control_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    case 1: return casadi_s1;
+    case 2: return casadi_s1;
+    case 3: return casadi_s1;
+    case 4: return casadi_s1;
+    case 5: return casadi_s1;
+    case 6: return casadi_s0;
+    case 7: return casadi_s3;
+    case 8: return casadi_s4;
+    case 9: return casadi_s3;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* ansmc_table_i_smc_control_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    case 1: return casadi_s0;
+    case 2: return casadi_s1;
+    case 3: return casadi_s1;
+    case 4: return casadi_s1;
+    case 5: return casadi_s3;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int ansmc_table_i_smc_control_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 10;
+  if (sz_res) *sz_res = 6;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int ansmc_table_i_smc_control_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 10*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 6*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
   if (sz_w) *sz_w = 0*sizeof(casadi_real);
   return 0;

@@ -10,7 +10,9 @@
  *   int f(const float** arg, float** res, int* iw, float* w, int mem);
  * arg[i] points to input i and res[i] to output i, each a dense array; matrices are
  * column-major (M[i + 3*j] is M_ij). A NULL arg[i] reads as zeros; a NULL res[i] is not
- * written. arg and res have room for f_SZ_ARG and f_SZ_RES pointers; iw and w are caller-owned
+ * written. No output may overlap an input or another output (the code writes outputs while it
+ * still reads inputs: xc and xc_next must be distinct buffers, for instance). arg and res have
+ * room for f_SZ_ARG and f_SZ_RES pointers; iw and w are caller-owned
  * work arrays of f_SZ_IW ints and f_SZ_W reals. mem: pass 0.
  * Returns a status, ANSMC_STATUS_OK (0) on success (codes below). Each f checks, in order:
  * its inputs finite; an input X (platform pose; not fk_step's iterate) reachable and clear
@@ -32,6 +34,12 @@ extern "C" {
 #endif
 #define ANSMC_TABLE_I_FLOAT 1
 #define ANSMC_TABLE_I_REAL float
+
+/* The ansmc version that generated this file and the content hash of the robot's geometry. */
+#ifndef ANSMC_TABLE_I_VERSION
+#define ANSMC_TABLE_I_VERSION "0.1.0"
+#define ANSMC_TABLE_I_GEOMETRY_SHA256 "89efb69c02961a882752f55ed2bb795633bc090c90dc26741dd9eb134636d331"
+#endif
 
 /*
  * Status of every generated function (its return value). Shared by all groups and
@@ -55,6 +63,19 @@ extern "C" {
 #define ANSMC_SERIAL_THRESHOLD 0.1f
 #define ANSMC_PARALLEL_THRESHOLD 0.05f
 #define ANSMC_FK_TOLERANCE 0.0001f
+
+/* The pose check of ansmc.kinematics.check_pose on the margins of a pose (pose_margins):
+   ANSMC_STATUS_OK, ANSMC_STATUS_UNREACHABLE or ANSMC_STATUS_SINGULAR (NaN: UNREACHABLE). */
+static inline int ansmc_pose_status(const float cos_p[3], float parallel) {
+  int i;
+  for (i = 0; i < 3; ++i) {
+    if (!(cos_p[i] >= -1 && cos_p[i] <= 1)) return ANSMC_STATUS_UNREACHABLE;
+  }
+  for (i = 0; i < 3; ++i) {
+    if (1 - cos_p[i] * cos_p[i] < ANSMC_SERIAL_THRESHOLD * ANSMC_SERIAL_THRESHOLD) return ANSMC_STATUS_SINGULAR;
+  }
+  return parallel >= ANSMC_PARALLEL_THRESHOLD ? ANSMC_STATUS_OK : ANSMC_STATUS_SINGULAR;
+}
 
 /* A constant string naming a status ("ANSMC_STATUS_SINGULAR: ..."). */
 static inline const char* ansmc_status_string(int status) {
@@ -82,7 +103,7 @@ int ansmc_table_i_lyapunov_monitor_casadi_real_size(void);
  *   arg[1] M_hat      3x3   the controller's mass matrix [kg m^2, column-major]
  *   res[0] V_s        1x1   sliding energy 1/2 s' M_hat s [J]
  *
- * Work: SZ_ARG 2, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 6 local reals (24 B).
+ * Work: SZ_ARG 2, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL).
  * Operations: 27 = 27 arithmetic (8 add, 19 mul) + 0 math + 0 other.
  * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
@@ -114,7 +135,7 @@ void ansmc_table_i_sliding_energy_decref(void);
  *   arg[3] dM_hat     3x3   time derivative of the controller's mass matrix; C_hat + C_hat' is exact [kg m^2/s, column-major]
  *   res[0] dV_s       1x1   its rate s' M_hat ds + 1/2 s' dM_hat s [W]
  *
- * Work: SZ_ARG 4, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 7 local reals (28 B).
+ * Work: SZ_ARG 4, SZ_RES 1, SZ_IW 0, SZ_W 0 (iw, w may be NULL).
  * Operations: 54 = 54 arithmetic (17 add, 37 mul) + 0 math + 0 other.
  * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_NONFINITE_OUTPUT.
  */
@@ -155,7 +176,7 @@ void ansmc_table_i_sliding_energy_rate_decref(void);
  *   res[2] margin     1x1   Q - rho of the claim dV <= -Q + rho: positive outside the set where dV may be positive [W]
  *   res[3] fault      1x1   1 when margin > 0 and dV > tol (the certificate is violated), else 0 [1]
  *
- * Work: SZ_ARG 10, SZ_RES 4, SZ_IW 0, SZ_W 0 (iw, w may be NULL); stack: at most 67 local reals (268 B).
+ * Work: SZ_ARG 10, SZ_RES 4, SZ_IW 0, SZ_W 0 (iw, w may be NULL).
  * Operations: 280 = 276 arithmetic (98 add, 103 mul, 48 sq, 27 sub) + 0 math + 4 other (1 and, 1 if_else_zero, 2 lt).
  * Returns: ANSMC_STATUS_OK, ANSMC_STATUS_NONFINITE_INPUT, ANSMC_STATUS_NONFINITE_OUTPUT.
  */

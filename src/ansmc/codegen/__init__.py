@@ -8,7 +8,9 @@ holds ``ansmc codegen``. Every C symbol is prefixed ``ansmc_<name>_``
 (:func:`symbol_prefix`); ``float`` is true single precision. Every exported function
 is a checked entry point that returns a status (:mod:`ansmc.codegen.guards`:
 non-finite inputs, unreachable or singular poses, FK non-convergence, non-finite
-outputs). :mod:`ansmc.runtime` compiles the rendered text.
+outputs), except the controller component's kernel (:func:`control_function`), which the
+component generated beside it (:mod:`ansmc.codegen.component`) checks. :mod:`ansmc.runtime`
+compiles the rendered text.
 
 >>> import ansmc
 >>> from ansmc.codegen import model_group, render_group, symbol_prefix
@@ -20,6 +22,7 @@ outputs). :mod:`ansmc.runtime` compiles the rendered text.
 ['ansmc_table_i_ik', 'ansmc_table_i_velocity_map', 'ansmc_table_i_mass_matrix', 'ansmc_table_i_coriolis_matrix']
 """
 
+from .component import control_function
 from .generate import GenerationError, render_files, render_group, symbol_prefix, write_files
 from .groups import Group, model_group
 from .spec import PRECISIONS, GeneratedFunction, GroupCode, WorkSizes
@@ -31,6 +34,7 @@ __all__ = [
     "Group",
     "GroupCode",
     "WorkSizes",
+    "control_function",
     "model_group",
     "render_files",
     "render_group",

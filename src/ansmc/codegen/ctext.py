@@ -11,7 +11,7 @@ from __future__ import annotations
 import re
 from typing import Callable
 
-__all__ = ["map_code", "mask_non_code", "silence_unused_parameters", "strip_trailing_space"]
+__all__ = ["explicit_conditions", "map_code", "mask_non_code", "silence_unused_parameters", "strip_trailing_space"]
 
 # Comments and string/character literals: never edited, never searched.
 _NON_CODE = re.compile(r"/\*.*?\*/|//[^\n]*|\"(?:\\.|[^\"\\\n])*\"|'(?:\\.|[^'\\\n])*'", re.S)
@@ -111,3 +111,35 @@ def silence_unused_parameters(text: str) -> str:
 def strip_trailing_space(text: str) -> str:
     """Remove spaces at line ends (CasADi's banner has some), keep one final newline."""
     return "\n".join(line.rstrip() for line in text.rstrip("\n").split("\n")) + "\n"
+
+
+# CasADi's if_else and logical not on reals: ``a16=(a16?a17:0);`` and ``a09=(!a06);``.
+_REAL_SELECT = re.compile(r"\((a\d+)\?")
+_REAL_NOT = re.compile(r"\(!(a\d+)\)")
+_REAL_LOGIC = re.compile(r"\((a\d+)(&&|\|\|)(a\d+)\)")
+
+
+def explicit_conditions(text: str) -> str:
+    """Compare a real used as a condition with zero: ``(a16?`` -> ``(a16!=0?``, ``(!a6)`` -> ``(a6==0)``,
+    ``(a1&&a2)`` -> ``(a1!=0&&a2!=0)`` (and ``||``).
+
+    CasADi writes its selections and logical negations with a ``casadi_real`` as the
+    condition; clang's ``-Wfloat-conversion`` (in ``-Wconversion``) rejects the implicit
+    real-to-bool conversion. The comparison is what C does implicitly, so the values do
+    not change.
+
+    Parameters
+    ----------
+    text : str
+        C source in CasADi's style.
+
+    Returns
+    -------
+    str
+        The source with explicit comparisons.
+    """
+    def edit(code: str) -> str:
+        code = _REAL_LOGIC.sub(r"(\1!=0\2\3!=0)", code)
+        return _REAL_NOT.sub(r"(\1==0)", _REAL_SELECT.sub(r"(\1!=0?", code))
+
+    return map_code(text, edit)

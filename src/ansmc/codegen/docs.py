@@ -34,6 +34,10 @@ ARGUMENTS: dict[str, tuple[str, str]] = {
     "M_hat": ("the controller's mass matrix", "kg m^2"),
     "C_hat": ("the controller's Coriolis matrix", "kg m^2/s"),
     "h": ("sample time", "s"),
+    "X_fk": ("platform pose estimate from forward kinematics (x, y, phi)", "m, m, rad"),
+    "model_scale": ("scale of the controller's model: it uses model_scale * M, model_scale * C", "1"),
+    "gains": ("the controller's tunable gains, three per field, fields in the order of its README notes",
+              "each field's"),
     "dxc": ("rate of the controller state", "units of xc per s"),
     "xc_next": ("controller state at the next sample, xc + h dxc", "as xc"),
     "s": ("sliding variable", "rad/s"),
@@ -81,6 +85,9 @@ _CONTROLLER_FUNCTIONS = {
                          "(friction, 10 % model error, disturbance from 8 s) and controller evaluated in every stage",
     "_rate": "{law}, continuous time: torque and controller state rate",
     "_step": "{law}, sampled: torque and the controller state at the next sample (forward Euler)",
+    "_control": "the controller component's kernel, {law}: sampled law at the FK pose with this robot's "
+                "model scaled by model_scale, gains as data, and the pose margins (no checks: the "
+                "component does them)",
 }
 
 #: Function name -> one-line description.

@@ -4,7 +4,8 @@ Pipeline per group: rename each function with the geometry prefix, let CasADi
 write the C (``casadi_int = int``, static auxiliaries, no header), then edit
 its text: our banner, the group header included (so the compiler checks the
 declarations), every exported function turned into a checked entry point that
-returns a status (:mod:`ansmc.codegen.guards`), unused parameters silenced, and for ``float`` the conversion to
+returns a status (:mod:`ansmc.codegen.guards`), unused parameters silenced, reals used as
+conditions compared with zero (clang's ``-Wconversion``), and for ``float`` the conversion to
 true single precision (:mod:`ansmc.codegen.cfloat`). Nothing depends on time,
 paths or hash seeds, so the output is reproducible byte for byte.
 """
@@ -24,38 +25,29 @@ from ansmc.errors import GenerationError
 from ansmc.geometry import Geometry
 
 from . import templates
+from .component import component_stem, render_component
 from .cfloat import to_single_precision
 from .guards import POSE_MARGINS, add_guards, checks_pose, pose_margins
-from .ctext import silence_unused_parameters, strip_trailing_space
+from .ctext import explicit_conditions, silence_unused_parameters, strip_trailing_space
 from .groups import Group
 from .opcount import count_operations
-from .spec import INT_TYPE, PRECISIONS, GeneratedFunction, GroupCode, WorkSizes, file_stem
+from .spec import INT_TYPE, PRECISIONS, GeneratedFunction, GroupCode, WorkSizes, file_stem, symbol_prefix
 
 __all__ = ["GenerationError", "render_files", "render_group", "symbol_prefix", "write_files"]
 
 
-def symbol_prefix(geom: Geometry) -> str:
-    """Prefix of every generated C symbol: ``"ansmc_<geometry name>_"``.
-
-    Examples
-    --------
-    >>> import ansmc
-    >>> from ansmc.codegen import symbol_prefix
-    >>> symbol_prefix(ansmc.Geometry.table_i())
-    'ansmc_table_i_'
-    """
-    return f"ansmc_{geom.name}_"
-
-
-def _renamed(f: ca.Function, symbol: str) -> ca.Function:
-    """``f`` under its C name, outputs densified so every argument is a plain array."""
+def _prepared(f: ca.Function, name: str | None = None) -> ca.Function:
+    """``f`` as it is generated (under ``name``, default its own): outputs densified so every
+    argument is a plain array, common subexpressions merged."""
     if not f.is_a("SXFunction"):
         raise GenerationError(f"function {f.name()!r} must be an SX function (try f.expand())")
     if not all(f.sparsity_in(i).is_dense() for i in range(f.n_in())):
         raise GenerationError(f"function {f.name()!r} has a sparse input: use dense symbols")
     inputs = f.sx_in()
     outputs = [ca.densify(out) for out in f.call(inputs)]
-    return ca.Function(symbol, inputs, outputs, f.name_in(), f.name_out())
+    # cse: identical subexpressions evaluated once (the ITSM law's |e|^m and |e|^n with
+    # m = n share their exp); the values are the same, so are the results.
+    return ca.Function(name or f.name(), inputs, outputs, f.name_in(), f.name_out(), {"cse": True})
 
 
 def _work_sizes(text: str, symbol: str, f: ca.Function) -> WorkSizes:
@@ -79,7 +71,7 @@ def _edit(text: str, geom: Geometry, code_stem: str, real: str) -> str:
         raise GenerationError(f"CasADi {ca.__version__}: the C file does not start in the expected style")
     text = text.replace(anchor, f'{anchor}\n#include "{code_stem}.h"\n')
     text = templates.c_comment(templates.banner(geom, f"{code_stem}.c", real)) + "\n" + text
-    text = silence_unused_parameters(text)
+    text = explicit_conditions(silence_unused_parameters(text))
     if real == "float":
         try:
             text = to_single_precision(text)
@@ -93,7 +85,8 @@ def _support(geom: Geometry, built: Group) -> dict[str, ca.Function]:
 
     The checked entry points of functions of a pose call it (:mod:`ansmc.codegen.guards`).
     """
-    if POSE_MARGINS in built.functions or not any(checks_pose(f) for f in built.functions.values()):
+    if POSE_MARGINS in built.functions or not any(checks_pose(f) for name, f in built.functions.items()
+                                                  if name not in built.unchecked):
         return {}
     return {POSE_MARGINS: pose_margins(geom, model_terms(geom))}
 
@@ -135,19 +128,21 @@ def render_group(geom: Geometry, group: str, real: str, built: Group) -> GroupCo
         "static_aux": True, "prefix": f"{prefix}{group}",
     })
     # Support functions are named after the group: groups linked together define distinct symbols.
-    everything = {**{(name, prefix + name): f for name, f in built.functions.items()},
-                  **{(name, f"{prefix}{group}_{name}"): f for name, f in support.items()}}
-    renamed = {key: _renamed(f, key[1]) for key, f in everything.items()}
+    everything = {**{(name, prefix + name): _prepared(f) for name, f in built.functions.items()},
+                  **{(name, f"{prefix}{group}_{name}"): _prepared(f) for name, f in support.items()}}
+    renamed = {key: _prepared(f, key[1]) for key, f in everything.items()}
     for f in renamed.values():
         gen.add(f)
     with tempfile.TemporaryDirectory() as tmp:
         # generate() writes CasADi's complete file (license note, extern "C"); dump() does not.
         raw = Path(gen.generate(tmp + "/")).read_text(encoding="utf-8")
     generated = [GeneratedFunction(name, symbol, everything[name, symbol], _work_sizes(raw, symbol, f),
-                                   count_operations(f)) for (name, symbol), f in renamed.items()]
+                                   count_operations(f), name not in built.unchecked)
+                 for (name, symbol), f in renamed.items()]
     try:
         checked = add_guards(raw, {fn.symbol: fn.function for fn in generated},
-                             {fn.symbol: fn.work.sz_res for fn in generated})
+                             {fn.symbol: fn.work.sz_res for fn in generated},
+                             frozenset(fn.symbol for fn in generated if not fn.checked))
     except ValueError as err:
         raise GenerationError(f"group {group!r}: {err}") from None
     n = len(built.functions)
@@ -183,10 +178,16 @@ def render_files(geom: Geometry, real: str, groups: Mapping[str, Group]) -> dict
     with_example = "model" in names
     files = {f"{real}/{code.stem}{ext}": text
              for code in codes for ext, text in ((".c", code.source), (".h", code.header))}
+    # The controller component of each generated law, when the model is generated too.
+    # The controller component of each group that asks for one, when the model is generated too.
+    components = [name for name, built in groups.items() if built.component is not None and with_example]
+    for name in components:
+        files.update(render_component(geom, name, real, groups[name].component))
+    extra = [component_stem(name) for name in components]
     files.update({
-        "README.md": templates.readme(geom, codes, with_example),
-        "Makefile": templates.makefile(geom, codes, with_example),
-        "CMakeLists.txt": templates.cmake(geom, codes),
+        "README.md": templates.readme(geom, codes, with_example, components),
+        "Makefile": templates.makefile(geom, codes, with_example, extra),
+        "CMakeLists.txt": templates.cmake(geom, codes, extra),
         ".gitignore": "build/\n",
     })
     if with_example:

@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 
 import casadi as ca
 
+from ansmc.controllers.gains import Gains
 from ansmc.derive.casadi_model import fk_functions, model_functions, model_terms
 from ansmc.geometry import Geometry
 
@@ -36,11 +37,20 @@ class Group:
         Markdown paragraphs for the README (constants compiled into the code…).
     documentation : tuple of str
         Lines for the header's comment: what is compiled in (a controller's gains…).
+    unchecked : frozenset of str
+        Names of functions exported without the input and output checks (a kernel whose
+        caller, the controller component, does them).
+    component : Gains, optional
+        For a controller group (named after the controller): the gains its controller
+        component (``ansmc_ctrl_<group>.[ch]``, :mod:`ansmc.codegen.component`) takes as
+        defaults; the component is generated when the model group is too.
     """
 
     functions: Mapping[str, ca.Function]
     notes: tuple[str, ...] = field(default=())
     documentation: tuple[str, ...] = field(default=())
+    unchecked: frozenset[str] = field(default=frozenset())
+    component: Gains | None = None
 
 
 def model_group(geom: Geometry) -> Group:

@@ -123,8 +123,9 @@ def pose_margins(geom: Geometry, terms: ModelTerms) -> ca.Function:
     p = ca.sqrt(((G[0, 0] - q) ** 2 + (G[1, 1] - q) ** 2 + (G[2, 2] - q) ** 2 + 2.0 * off) / 6.0)
     p_safe = ca.fmax(p, 1e-15)  # G = q I: any angle gives l_max = q
     r = ca.fmin(ca.fmax(ca.det(G - q * ca.SX.eye(3)) / (2.0 * p_safe ** 3), -1.0), 1.0)
-    # acos(r) = 2 atan(sqrt((1 - r) / (1 + r))), also at r = -1 (atan(inf)): the firmware's libm has no acos.
-    l_max = q + 2.0 * p * ca.cos(2.0 * ca.atan(ca.sqrt((1.0 - r) / (1.0 + r))) / 3.0)
+    # acos(r) = 2 atan(sqrt((1 - r) / (1 + r))): the firmware's libm has no acos. At r = -1 the
+    # divisor is 1e-30, not 0 (no divide-by-zero flag): atan of the huge root is pi/2 as atan(inf).
+    l_max = q + 2.0 * p * ca.cos(2.0 * ca.atan(ca.sqrt((1.0 - r) / ca.fmax(1.0 + r, 1e-30))) / 3.0)
     product = ca.det(Bn) ** 2 / l_max
     total = 3.0 * q - l_max
     l_min = 2.0 * product / (total + ca.sqrt(ca.fmax(total * total - 4.0 * product, 0.0)))
@@ -166,6 +167,19 @@ def status_block(real: str) -> str:
         f"#define ANSMC_PARALLEL_THRESHOLD {_c_real(PARALLEL_THRESHOLD, real)}",
         f"#define ANSMC_FK_TOLERANCE {_c_real(FK_TOLERANCE[real], real)}",
         "",
+        "/* The pose check of ansmc.kinematics.check_pose on the margins of a pose (pose_margins):",
+        "   ANSMC_STATUS_OK, ANSMC_STATUS_UNREACHABLE or ANSMC_STATUS_SINGULAR (NaN: UNREACHABLE). */",
+        f"static inline int ansmc_pose_status(const {real} cos_p[3], {real} parallel) {{",
+        "  int i;",
+        "  for (i = 0; i < 3; ++i) {",
+        "    if (!(cos_p[i] >= -1 && cos_p[i] <= 1)) return ANSMC_STATUS_UNREACHABLE;",
+        "  }",
+        "  for (i = 0; i < 3; ++i) {",
+        "    if (1 - cos_p[i] * cos_p[i] < ANSMC_SERIAL_THRESHOLD * ANSMC_SERIAL_THRESHOLD) return ANSMC_STATUS_SINGULAR;",
+        "  }",
+        "  return parallel >= ANSMC_PARALLEL_THRESHOLD ? ANSMC_STATUS_OK : ANSMC_STATUS_SINGULAR;",
+        "}",
+        "",
         "/* A constant string naming a status (\"ANSMC_STATUS_SINGULAR: ...\"). */",
         "static inline const char* ansmc_status_string(int status) {",
         "  switch (status) {",
@@ -182,7 +196,12 @@ def status_block(real: str) -> str:
 # The helpers every checked entry point calls (static: private to the file).
 _HELPERS = """\
 /* ansmc: checks of the exported functions' inputs and outputs (statuses: see the header). */
-/* IEEE arithmetic assumed: -ffast-math or -ffinite-math-only would compile isfinite() to 1. */
+/* IEEE arithmetic required: under -ffast-math or -ffinite-math-only the compiler may assume no
+   NaN or infinity exists and fold isfinite() to 1, so every check below would pass (NaN in,
+   status OK, NaN out). */
+#if defined(__FAST_MATH__) || (defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__)
+#error "ansmc: built with -ffast-math or -ffinite-math-only: the NaN/infinity checks of the generated functions would fold to constants (NaN in, status OK); build without them (-fno-fast-math -fno-finite-math-only)"
+#endif
 static int ansmc_guard_finite(const casadi_real* x, int n) {
   int i;
   if (x == 0) return 1;
@@ -226,18 +245,11 @@ static int ansmc_guard_pose(const casadi_real* X) {{
   const casadi_real* arg[{sz_arg}];
   casadi_real* res[{sz_res}];
   casadi_real cos_p[3], parallel;
-  int i;
   arg[0] = X;
   res[0] = cos_p;
   res[1] = &parallel;
   {raw}(arg, res, 0, 0, 0);
-  for (i = 0; i < 3; ++i) {{
-    if (!(cos_p[i] >= -1.0 && cos_p[i] <= 1.0)) return ANSMC_STATUS_UNREACHABLE;
-  }}
-  for (i = 0; i < 3; ++i) {{
-    if (1.0 - cos_p[i] * cos_p[i] < ANSMC_SERIAL_THRESHOLD * ANSMC_SERIAL_THRESHOLD) return ANSMC_STATUS_SINGULAR;
-  }}
-  return parallel >= ANSMC_PARALLEL_THRESHOLD ? ANSMC_STATUS_OK : ANSMC_STATUS_SINGULAR;
+  return ansmc_pose_status(cos_p, parallel);
 }}
 """
 
@@ -280,7 +292,8 @@ def _checked_body(f: ca.Function, raw: str, sz_res: int) -> str:
     return body + f"  return ansmc_guard_outputs(res, nnz_out, {n_out});\n"
 
 
-def add_guards(text: str, functions: dict[str, ca.Function], sz_res: dict[str, int]) -> str:
+def add_guards(text: str, functions: dict[str, ca.Function], sz_res: dict[str, int],
+               unchecked: frozenset[str] = frozenset()) -> str:
     """Turn CasADi's exported wrappers in ``text`` into checked entry points.
 
     Parameters
@@ -291,6 +304,9 @@ def add_guards(text: str, functions: dict[str, ca.Function], sz_res: dict[str, i
         C symbol -> the CasADi function generated under it.
     sz_res : dict
         C symbol -> its SZ_RES.
+    unchecked : frozenset of str
+        C symbols left as CasADi wrote them (a kernel whose caller does the checks, such as
+        the controller component's ``<controller>_control``): they return 0.
 
     Returns
     -------
@@ -312,7 +328,7 @@ def add_guards(text: str, functions: dict[str, ca.Function], sz_res: dict[str, i
         raws[symbol] = m.group(1)
     helpers = _HELPERS
     margins = [s for s, f in functions.items() if f.name() == POSE_MARGINS]
-    if any(checks_pose(f) for f in functions.values()):
+    if any(checks_pose(f) for s, f in functions.items() if s not in unchecked):
         if not margins:
             raise ValueError(f"a function has a pose input {POSE_INPUT!r} but the group has no "
                              f"{POSE_MARGINS!r} (add ansmc.codegen.guards.pose_margins)")
@@ -324,6 +340,8 @@ def add_guards(text: str, functions: dict[str, ca.Function], sz_res: dict[str, i
         raise ValueError("no function body in CasADi's style")
     text = text[:first.start()] + helpers + "\n" + text[first.start():]
     for symbol, f in functions.items():
+        if symbol in unchecked:
+            continue
         text = _wrapper_pattern(symbol).sub(
             lambda m, f=f, s=symbol: (f"CASADI_SYMBOL_EXPORT int {s}{_SIGNATURE} {{\n"
                                       + _checked_body(f, m.group(1), sz_res[s]) + "}\n"), text, count=1)

@@ -6,9 +6,11 @@ from dataclasses import dataclass
 
 import casadi as ca
 
+from ansmc.geometry import Geometry
+
 from .opcount import OpCount
 
-__all__ = ["PRECISIONS", "REAL_SIZE", "GeneratedFunction", "GroupCode", "WorkSizes", "file_stem"]
+__all__ = ["PRECISIONS", "REAL_SIZE", "GeneratedFunction", "GroupCode", "WorkSizes", "file_stem", "symbol_prefix"]
 
 #: The precisions of ``casadi_real``; ``float`` is true single precision.
 PRECISIONS: tuple[str, str] = ("double", "float")
@@ -18,6 +20,19 @@ REAL_SIZE: dict[str, int] = {"double": 8, "float": 4}
 INT_TYPE = "int"
 INT_SIZE_MCU = 4
 POINTER_SIZE_MCU = 4
+
+
+def symbol_prefix(geom: Geometry) -> str:
+    """Prefix of every generated C symbol: ``"ansmc_<geometry name>_"``.
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.codegen import symbol_prefix
+    >>> symbol_prefix(ansmc.Geometry.table_i())
+    'ansmc_table_i_'
+    """
+    return f"ansmc_{geom.name}_"
 
 
 def file_stem(group: str) -> str:
@@ -56,10 +71,6 @@ class WorkSizes:
         """Bytes of the caller-owned arrays ``arg``, ``res``, ``iw``, ``w`` (32-bit MCU default)."""
         return (self.sz_arg + self.sz_res) * pointer_size + self.sz_iw * int_size + self.sz_w * REAL_SIZE[real]
 
-    def stack_bytes(self, real: str) -> int:
-        """Upper bound of the locals' stack, bytes."""
-        return self.n_locals * REAL_SIZE[real]
-
 
 @dataclass(frozen=True)
 class GeneratedFunction:
@@ -75,6 +86,8 @@ class GeneratedFunction:
         The CasADi function the C was generated from (names, shapes).
     work : WorkSizes
     ops : OpCount
+    checked : bool
+        False for a kernel exported without the checks (its caller does them): it returns 0.
     """
 
     name: str
@@ -82,6 +95,7 @@ class GeneratedFunction:
     function: ca.Function
     work: WorkSizes
     ops: OpCount
+    checked: bool = True
 
 
 @dataclass(frozen=True)

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import re
+from collections.abc import Sequence
+
 import casadi as ca
 
 from ansmc.version import __version__
@@ -9,7 +12,7 @@ from ansmc.geometry import Geometry
 from ansmc.kinematics import PARALLEL_THRESHOLD, SERIAL_THRESHOLD
 
 from . import docs, guards
-from .spec import INT_TYPE, POINTER_SIZE_MCU, PRECISIONS, REAL_SIZE, GeneratedFunction, GroupCode
+from .spec import INT_TYPE, POINTER_SIZE_MCU, PRECISIONS, GeneratedFunction, GroupCode
 
 __all__ = ["banner", "c_comment", "header", "readme", "makefile", "cmake", "example", "hash_comment"]
 
@@ -19,8 +22,9 @@ _PRECISION = {
              "functions sinf, cosf, expf, sqrtf, powf, atan2f... and f-suffixed literals).",
 }
 
-# Strict flags every generated file compiles clean under (the tests run them).
-STRICT_FLAGS = "-std=c99 -Wall -Wextra -Werror -pedantic -Wdouble-promotion -Wfloat-conversion"
+# Warning flags every generated file compiles clean under with GCC and clang (the tests add
+# -Werror; the build files do not force it on a consumer).
+STRICT_FLAGS = "-std=c99 -Wall -Wextra -Wpedantic -Wconversion -Wdouble-promotion -Wshadow"
 
 OPERATION_COUNT = (
     "Operations are counted on CasADi's SX algorithm, from which the C is transcribed one "
@@ -72,13 +76,16 @@ def _arguments(fn: GeneratedFunction) -> list[str]:
 
 def _work(fn: GeneratedFunction, real: str) -> str:
     w = fn.work
+    del real
     return (f"Work: SZ_ARG {w.sz_arg}, SZ_RES {w.sz_res}, SZ_IW {w.sz_iw}, SZ_W {w.sz_w}"
-            f"{' (iw, w may be NULL)' if w.sz_iw == w.sz_w == 0 else ''}; "
-            f"stack: at most {w.n_locals} local reals ({w.stack_bytes(real)} B).")
+            f"{' (iw, w may be NULL)' if w.sz_iw == w.sz_w == 0 else ''}.")
 
 
 def _statuses(fn: GeneratedFunction, quote: str = "") -> str:
     """The statuses one function can return."""
+    if not fn.checked:
+        return (f"{quote}ANSMC_STATUS_OK{quote} always: no checks (the controller component checks its "
+                "inputs and outputs; call it through the component)")
     return ", ".join(f"{quote}{s.macro}{quote}" for s in guards.statuses_of(fn.function))
 
 
@@ -128,7 +135,9 @@ def header(geom: Geometry, code: GroupCode) -> str:
         f"  int f(const {t}** arg, {t}** res, {INT_TYPE}* iw, {t}* w, int mem);",
         "arg[i] points to input i and res[i] to output i, each a dense array; matrices are",
         "column-major (M[i + 3*j] is M_ij). A NULL arg[i] reads as zeros; a NULL res[i] is not",
-        "written. arg and res have room for f_SZ_ARG and f_SZ_RES pointers; iw and w are caller-owned",
+        "written. No output may overlap an input or another output (the code writes outputs while it",
+        "still reads inputs: xc and xc_next must be distinct buffers, for instance). arg and res have",
+        "room for f_SZ_ARG and f_SZ_RES pointers; iw and w are caller-owned",
         "work arrays of f_SZ_IW ints and f_SZ_W reals. mem: pass 0.",
         "Returns a status, ANSMC_STATUS_OK (0) on success (codes below). Each f checks, in order:",
         "its inputs finite; an input X (platform pose; not fk_step's iterate) reachable and clear",
@@ -149,6 +158,11 @@ def header(geom: Geometry, code: GroupCode) -> str:
         "#endif\n",
         f"#define {code.prefix.upper()}{t.upper()} 1\n",
         f"#define {real_macro(code.prefix)} {t}\n\n",
+        "/* The ansmc version that generated this file and the content hash of the robot's geometry. */\n",
+        f"#ifndef {code.prefix.upper()}VERSION\n",
+        f"#define {code.prefix.upper()}VERSION \"{__version__}\"\n",
+        f"#define {code.prefix.upper()}GEOMETRY_SHA256 \"{geom.content_hash}\"\n",
+        "#endif\n\n",
         guards.status_block(t), "\n",
         "/* The CasADi version, and sizeof(casadi_int), sizeof(casadi_real) of this file. */\n",
         f"void {ip}casadi_version(int* major, int* minor, int* patch);\n",
@@ -170,15 +184,14 @@ def _signature(fn: GeneratedFunction) -> str:
 def _table(code: GroupCode) -> list[str]:
     lines = [
         "| C function | arguments → results | SZ_ARG, SZ_RES, SZ_IW, SZ_W | caller arrays, B (32-bit) "
-        "| stack ≤ B (double / float) | operations (arith + math + other) |",
-        "|---|---|---|---|---|---|",
+        "| operations (arith + math + other) |",
+        "|---|---|---|---|---|",
     ]
     for fn in code.functions:
         w, ops = fn.work, fn.ops
         caller = " / ".join(str(w.caller_bytes(r)) for r in PRECISIONS)
-        stack = " / ".join(str(w.stack_bytes(r)) for r in PRECISIONS)
         lines.append(f"| `{fn.symbol}` | {_signature(fn)} | {w.sz_arg}, {w.sz_res}, {w.sz_iw}, {w.sz_w} "
-                     f"| {caller} | {stack} | {ops.total} ({ops.arithmetic} + {ops.math_calls} + {ops.other}) |")
+                     f"| {caller} | {ops.total} ({ops.arithmetic} + {ops.math_calls} + {ops.other}) |")
     return lines
 
 
@@ -192,7 +205,66 @@ def _argument_list(codes: list[GroupCode]) -> list[str]:
     return [f"- `{name}`: {docs.argument(name)[0]} [{docs.argument(name)[1]}]" for name in names]
 
 
-def readme(geom: Geometry, codes: list[GroupCode], with_example: bool) -> str:
+def _component_section(prefix: str, components: Sequence[str]) -> list[str]:
+    if not components:
+        return []
+    name = components[-1]
+    base = f"{prefix}{name}_ctrl"
+    return [
+        "## Controller component",
+        "",
+        "What firmware links and calls from its timer interrupt: `ansmc_ctrl_<controller>.h`, `.c` "
+        f"({', '.join(f'`{c}`' for c in components)}), plain C99, no heap, the context owned by the "
+        "caller. Pick the controller by the header you include and the precision by the library you "
+        f"link (`{prefix.rstrip('_')}::float` or `::double`). For `{name}`:",
+        "",
+        "```c",
+        f'#include "ansmc_ctrl_{name}.h"',
+        "",
+        f"static {base}_t ctrl;                 /* caller-owned context */",
+        "",
+        "void setup(void) {",
+        f"  {base}_params_t p;",
+        f"  {base}_defaults(&p);               /* gains, xc0, h, limits: see the header */",
+        "  p.tau_max[0] = p.tau_max[1] = p.tau_max[2] = 2.0;  /* N m: your motors' */",
+        f"  if ({base}_init(&ctrl, &p) != ANSMC_CTRL_OK) {{ /* a parameter is out of range */ }}",
+        "}",
+        "",
+        "void timer_isr(void) {                  /* at 1 / p.h */",
+        f"  {prefix}ctrl_measurement_t m;       /* theta_a (rad), dtheta_a (rad/s) */",
+        f"  {prefix}ctrl_reference_t r;         /* theta_d, dtheta_d, ddtheta_d from your trajectory */",
+        f"  {real_macro(prefix)} tau[3];          /* N m; float or double as the library */",
+        "  read_encoders(&m); next_reference(&r);",
+        f"  if ({base}_step(&ctrl, &m, &r, tau) != ANSMC_CTRL_OK) {{ /* tau is p.tau_safe; see telemetry */ }}",
+        "  drive_motors(tau);",
+        "}",
+        "```",
+        "",
+        "- **Step**: measurement and reference checked (finite, |theta| <= theta_limit, rates and "
+        "accelerations within their limits), the pose by a warm-started Newton FK step (`fk_step`; "
+        "the first step after `init`/`reset` iterates from `X0`, at most 20 steps), "
+        "`model_scale * (M, C)` by `mass_and_coriolis` (which rejects unreachable and near-singular "
+        "poses), the angle error wrapped to [-pi, pi) by a bounded formula, the law with the gains "
+        "as data (`<controller>_tunable_step`), its outputs checked, then the state committed and "
+        "the torque saturated to +-`tau_max`.",
+        "- **Faults**: anything rejected leaves the controller state and the pose estimate bit for "
+        "bit as they were, returns `tau_safe` (zero by default) and latches an `ANSMC_CTRL_FAULT_*` "
+        "reason (`ansmc_ctrl_fault_string`; telemetry `.status` holds the generated function's "
+        "`ANSMC_STATUS_*`) until `reset()`. Every step takes bounded time for every input bit pattern.",
+        "- **Parameters are data**: the gains (`.gains`), the initial state `xc0`, `model_scale`, `h`, "
+        "torque limits, input ranges and the FK cold-start pose `X0`; `defaults()` gives those this "
+        "folder was generated with. The law's structure (ITSM exponents and eps, RBF width and centres) "
+        "is compiled in: regenerate to change it.",
+        "- **Floating point**: IEEE semantics required (`-ffast-math` / `-ffinite-math-only` are an "
+        "`#error`). On finite inputs within the limits no divide-by-zero, invalid or overflow flag is "
+        "raised (the tests check with `fetestexcept`); inexact and underflow can be.",
+        "- **Reference**: the caller's. The paper's circle (eq. 30) is a separate generated unit in the "
+        "firmware (`firmware/gen/<real>/ansmc_reference.c`).",
+        "",
+    ]
+
+
+def readme(geom: Geometry, codes: list[GroupCode], with_example: bool, components: Sequence[str] = ()) -> str:
     """README.md of ``generated/<name>/``: build, call, precision, and every function's API.
 
     ``codes`` are the groups of one precision; the sizes are the same in both.
@@ -231,7 +303,10 @@ def readme(geom: Geometry, codes: list[GroupCode], with_example: bool) -> str:
         *[f"| `double/{code.stem}.c`, `.h`; `float/{code.stem}.c`, `.h` | group `{code.group}`: "
           f"{', '.join(fn.name for fn in code.functions)} |" for code in codes],
         "| `Makefile` | static libraries `build/" + lib + "double.a`, `build/" + lib + "float.a` |",
-        "| `CMakeLists.txt` | targets `" + prefix + "double`, `" + prefix + "float` for `add_subdirectory` |",
+        *[f"| `double/ansmc_ctrl_{c}.c`, `.h`; `float/...` | the {c} controller component (below) |"
+          for c in components],
+        "| `CMakeLists.txt` | targets `" + prefix.rstrip("_") + "::float`, `::double`; `install()` and a "
+        "package config for `find_package(" + prefix.rstrip("_") + ")` |",
         *(["| `example.c` | calls IK, FK, M and the dynamics; `make check` builds and runs it |"]
           if with_example else []),
         "",
@@ -244,9 +319,14 @@ def readme(geom: Geometry, codes: list[GroupCode], with_example: bool) -> str:
         *(["make check           # build and run example.c in both precisions"] if with_example else []),
         "```",
         "",
-        "From CMake: `add_subdirectory(<this folder>)`, then",
-        f"`target_link_libraries(app PRIVATE {prefix}float)` (or `{prefix}double`). Link one precision",
-        "only: both define the same symbols. Link with the math library (`-lm`).",
+        "`WERROR=-Werror` makes the warnings errors (not the default: a consumer's compiler may warn "
+        "where these did not).",
+        "",
+        f"From CMake: `add_subdirectory(<this folder>)`, or install it (`cmake -S . -B build && cmake "
+        f"--build build && cmake --install build --prefix DIR`) and `find_package({prefix.rstrip('_')} "
+        f"REQUIRED)`; then `target_link_libraries(app PRIVATE {prefix.rstrip('_')}::float)` (or `::double`). "
+        "Link one precision only: both define the same symbols. The math library (`-lm`) comes with "
+        f"the target. Each header defines `{prefix.upper()}VERSION` and `{prefix.upper()}GEOMETRY_SHA256`.",
         "",
         "## Calling a function",
         "",
@@ -289,6 +369,7 @@ def readme(geom: Geometry, codes: list[GroupCode], with_example: bool) -> str:
         "",
         *example_call,
         "",
+        *_component_section(prefix, components),
         "## Precision",
         "",
         "- `double/`: `casadi_real` is `double`, the code CasADi writes (with `casadi_int` = `int`).",
@@ -304,9 +385,8 @@ def readme(geom: Geometry, codes: list[GroupCode], with_example: bool) -> str:
         "## Functions",
         "",
         "Sizes: the caller's arrays in bytes on a 32-bit MCU "
-        f"({POINTER_SIZE_MCU}-byte pointers and ints; double / float), and an upper bound of the "
-        f"stack of the local variables ({REAL_SIZE['double']} / {REAL_SIZE['float']} bytes per real, "
-        "before the compiler's register allocation).",
+        f"({POINTER_SIZE_MCU}-byte pointers and ints; double / float). Stack depths depend on the "
+        "compiler and target: `ansmc mcu` measures them (`-fstack-usage` over the call graph).",
         "",
         OPERATION_COUNT,
         "",
@@ -322,8 +402,8 @@ def readme(geom: Geometry, codes: list[GroupCode], with_example: bool) -> str:
     return "\n".join(lines)
 
 
-def makefile(geom: Geometry, codes: list[GroupCode], with_example: bool) -> str:
-    """GNU Makefile: a static library per precision, built with the strict flags."""
+def makefile(geom: Geometry, codes: list[GroupCode], with_example: bool, extra: Sequence[str] = ()) -> str:
+    """GNU Makefile: a static library per precision (the groups and the ``extra`` stems)."""
     prefix = codes[0].prefix
     lines = [
         hash_comment(banner(geom, "Makefile") + [
@@ -336,7 +416,9 @@ def makefile(geom: Geometry, codes: list[GroupCode], with_example: bool) -> str:
         "",
         "CFLAGS ?= -O2",
         f"STRICT := {STRICT_FLAGS}",
-        f"STEMS := {' '.join(code.stem for code in codes)}",
+        "# WERROR=-Werror turns the warnings into errors (the project's tests do; off by default).",
+        "WERROR ?=",
+        f"STEMS := {' '.join([*(code.stem for code in codes), *extra])}",
         "",
         ".PHONY: all double float clean" + (" check" if with_example else ""),
         "all: double float",
@@ -349,7 +431,7 @@ def makefile(geom: Geometry, codes: list[GroupCode], with_example: bool) -> str:
         "",
         "build/%.o: %.c %.h",
         "\t@mkdir -p $(@D)",
-        "\t$(CC) $(STRICT) $(CFLAGS) -c $< -o $@",
+        "\t$(CC) $(STRICT) $(WERROR) $(CFLAGS) -c $< -o $@",
         "",
     ]
     if with_example:
@@ -358,7 +440,7 @@ def makefile(geom: Geometry, codes: list[GroupCode], with_example: bool) -> str:
             *[f"\t./build/example_{real}" for real in PRECISIONS],
             "",
             *[f"build/example_{real}: example.c build/lib{prefix}{real}.a\n"
-              f"\t$(CC) $(STRICT) $(CFLAGS) -I{real} $< build/lib{prefix}{real}.a -lm -o $@"
+              f"\t$(CC) $(STRICT) $(WERROR) $(CFLAGS) -I{real} $< build/lib{prefix}{real}.a -lm -o $@"
               for real in PRECISIONS],
             "",
         ]
@@ -366,33 +448,75 @@ def makefile(geom: Geometry, codes: list[GroupCode], with_example: bool) -> str:
     return "\n".join(lines)
 
 
-def cmake(geom: Geometry, codes: list[GroupCode]) -> str:
-    """CMakeLists.txt for ``add_subdirectory``: one static library target per precision."""
-    prefix = codes[0].prefix
+def _cmake_version() -> str:
+    """``__version__`` as CMake's numeric ``major.minor.patch`` (suffixes dropped)."""
+    parts = re.findall(r"\d+", __version__.split("+")[0])[:3]
+    return ".".join([*parts, *["0"] * (3 - len(parts))])
+
+
+def cmake(geom: Geometry, codes: list[GroupCode], extra: Sequence[str] = ()) -> str:
+    """CMakeLists.txt: a library per precision, ``install()`` and a package config.
+
+    ``add_subdirectory(<folder>)`` or, once installed, ``find_package(ansmc_<name>)``;
+    either way the targets are ``ansmc_<name>::float`` and ``ansmc_<name>::double``.
+    """
+    pkg = codes[0].prefix.rstrip("_")
+    stems = [*(code.stem for code in codes), *extra]
+    flags = STRICT_FLAGS.replace("-std=c99 ", "")
     lines = [
         hash_comment(banner(geom, "CMakeLists.txt") + [
             "",
-            "Use from a CMake project that enables C:",
+            "A library per precision: targets " + f"{pkg}::float and {pkg}::double. Either",
             "  add_subdirectory(<this folder>)",
-            f"  target_link_libraries(app PRIVATE {prefix}float)   # or {prefix}double",
+            "or build and install it (cmake -S . -B build && cmake --build build && cmake --install build",
+            "--prefix DIR), then in the application's CMakeLists.txt",
+            f"  find_package({pkg} REQUIRED)   # with CMAKE_PREFIX_PATH=DIR",
+            f"then target_link_libraries(app PRIVATE {pkg}::float)   # or {pkg}::double, not both.",
+            "The warning flags apply to these sources only; -DANSMC_WERROR=ON makes them errors.",
         ]).rstrip("\n"),
         "",
+        "cmake_minimum_required(VERSION 3.13)",
+        f"project({pkg} VERSION {_cmake_version()} LANGUAGES C)",
+        f'option(ANSMC_WERROR "Treat the warnings of the {pkg} sources as errors" OFF)',
+        "include(GNUInstallDirs)",
+        "include(CMakePackageConfigHelpers)",
+        "",
+        "foreach(real double float)",
+        f"  set(target {pkg}_${{real}})",
+        "  add_library(${target} STATIC",
+        *[f"    ${{real}}/{stem}.c" for stem in stems],
+        "  )",
+        f"  add_library({pkg}::${{real}} ALIAS ${{target}})",
+        "  set_target_properties(${target} PROPERTIES EXPORT_NAME ${real} C_STANDARD 99",
+        "                        C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)",
+        "  target_include_directories(${target} PUBLIC",
+        "    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${real}>",
+        f"    $<INSTALL_INTERFACE:${{CMAKE_INSTALL_INCLUDEDIR}}/{pkg}/${{real}}>)",
+        '  if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")',
+        f"    target_compile_options(${{target}} PRIVATE {flags})",
+        "    if(ANSMC_WERROR)",
+        "      target_compile_options(${target} PRIVATE -Werror)",
+        "    endif()",
+        "  endif()",
+        "  if(NOT MSVC)",
+        "    target_link_libraries(${target} PUBLIC m)",
+        "  endif()",
+        f"  install(TARGETS ${{target}} EXPORT {pkg}Targets",
+        "          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})",
+        "  install(FILES",
+        *[f"    ${{real}}/{stem}.h" for stem in stems],
+        f"    DESTINATION ${{CMAKE_INSTALL_INCLUDEDIR}}/{pkg}/${{real}})",
+        "endforeach()",
+        "",
+        f"install(EXPORT {pkg}Targets NAMESPACE {pkg}:: DESTINATION ${{CMAKE_INSTALL_LIBDIR}}/cmake/{pkg})",
+        f'file(WRITE "${{CMAKE_CURRENT_BINARY_DIR}}/{pkg}Config.cmake"',
+        f'     "include(\\"\\${{CMAKE_CURRENT_LIST_DIR}}/{pkg}Targets.cmake\\")\\n")',
+        f'write_basic_package_version_file("${{CMAKE_CURRENT_BINARY_DIR}}/{pkg}ConfigVersion.cmake"',
+        "                                 COMPATIBILITY SameMinorVersion)",
+        f'install(FILES "${{CMAKE_CURRENT_BINARY_DIR}}/{pkg}Config.cmake" "${{CMAKE_CURRENT_BINARY_DIR}}/{pkg}ConfigVersion.cmake"',
+        f"        DESTINATION ${{CMAKE_INSTALL_LIBDIR}}/cmake/{pkg})",
+        "",
     ]
-    for real in PRECISIONS:
-        target = f"{prefix}{real}"
-        sources = " ".join(f"{real}/{code.stem}.c" for code in codes)
-        lines += [
-            f"add_library({target} STATIC {sources})",
-            f"target_include_directories({target} PUBLIC ${{CMAKE_CURRENT_SOURCE_DIR}}/{real})",
-            f"set_target_properties({target} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)",
-            'if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")',
-            f"  target_compile_options({target} PRIVATE {STRICT_FLAGS.replace('-std=c99 ', '')})",
-            "endif()",
-            "if(NOT MSVC)",
-            f"  target_link_libraries({target} PUBLIC m)",
-            "endif()",
-            "",
-        ]
     return "\n".join(lines)
 
 

@@ -23,4 +23,4 @@ def gain_rate(s: ca.SX, params: AdaptParams) -> ca.SX:
         K̂̇ (N m/s); exactly 0 inside the dead zone.
     """
     abs_s = ca.fabs(s)
-    return ca.if_else(abs_s > ca.DM(params.lam), ca.DM(params.gamma) * abs_s, 0.0)
+    return ca.if_else(abs_s > ca.vertcat(*params.lam), ca.vertcat(*params.gamma) * abs_s, 0.0)

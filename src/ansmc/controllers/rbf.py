@@ -123,7 +123,7 @@ def weight_rate(sig: ca.SX, s: ca.SX, params: RBFParams) -> ca.SX:
     casadi.SX, shape (L, 3)
         Ŵ̇ (N m/s).
     """
-    return ca.mtimes(sig, (ca.DM(params.Phi) * s).T)
+    return ca.mtimes(sig, (ca.vertcat(*params.Phi) * s).T)
 
 
 def sigma_numpy(x: ArrayLike, params: RBFParams) -> NDArray[np.float64]:

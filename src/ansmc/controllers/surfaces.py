@@ -46,7 +46,7 @@ def linear(e: ca.SX, de: ca.SX, gains: SMCGains) -> Surface:
     gains : SMCGains
         Provides c (1/s).
     """
-    c = ca.DM(gains.c)
+    c = ca.vertcat(*gains.c)
     return Surface(rho=c * e, rho_dot=c * de, z_dot=ca.SX(0, 1))
 
 
@@ -62,7 +62,7 @@ def pid(e: ca.SX, de: ca.SX, z: ca.SX, gains: PIDGains) -> Surface:
     gains : PIDGains
         Provides c (1/s) and β (1/s²).
     """
-    c, beta = ca.DM(gains.c), ca.DM(gains.beta)
+    c, beta = ca.vertcat(*gains.c), ca.vertcat(*gains.beta)
     return Surface(rho=c * e + beta * z, rho_dot=c * de + beta * e, z_dot=e)
 
 
@@ -82,20 +82,23 @@ def itsm(e: ca.SX, de: ca.SX, z: ca.SX, gains: ITSMGains) -> Surface:
     gains : ITSMGains
         Provides c, β, p, q, l, r and ε.
     """
-    c, beta = ca.DM(gains.c), ca.DM(gains.beta)
+    c, beta = ca.vertcat(*gains.c), ca.vertcat(*gains.beta)
     abs_e, sgn_e = ca.fabs(e), ca.sign(e)
     large = abs_e > 1.0
     m = ca.if_else(large, gains.p, gains.q)
     n = ca.if_else(large, gains.l, gains.r)
     # |e|^k as exp(k log|e|): one log shared by both powers, and log + exp cost
-    # less than pow in the generated code; log 0 = -inf gives exactly 0.
-    log_e = ca.log(abs_e)
+    # less than pow in the generated code. At e = 0 the log is taken of 1, not 0
+    # (log 0 raises the divide-by-zero flag): the power is then 1, and sgn(0) = 0
+    # makes both terms exactly 0, as |0|^k sgn(0) is.
+    log_e = ca.log(ca.if_else(abs_e > 0.0, abs_e, 1.0))
     pow_m = ca.exp(m * log_e)
     term_m = pow_m * sgn_e
     term_n = ca.exp(n * log_e) * sgn_e
     # max(|e|, eps)^(m-1) without a second pow: |e|^m / |e| above eps; below it
-    # m = q (eps < 1), so the value is the constant eps^(q-1). The division in
-    # the branch not taken (0/0 at e = 0) is discarded by the select.
+    # m = q (eps < 1), so the value is the constant eps^(q-1). The divisor is
+    # max(|e|, eps), which is |e| where the quotient is used: the branch not
+    # taken divides by eps, not by 0 (no divide-by-zero or invalid flag at e = 0).
     floor = gains.eps ** (gains.q - 1.0)
-    slope = m * c * ca.if_else(abs_e > gains.eps, pow_m / abs_e, floor * ca.DM.ones(abs_e.shape))
+    slope = m * c * ca.if_else(abs_e > gains.eps, pow_m / ca.fmax(abs_e, gains.eps), floor * ca.DM.ones(abs_e.shape))
     return Surface(rho=c * term_m + beta * z, rho_dot=slope * de + beta * term_n, z_dot=term_n)

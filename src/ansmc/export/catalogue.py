@@ -21,8 +21,9 @@ from typing import Any
 
 from ansmc.analysis.certificate import certificate_function
 from ansmc.analysis.lyapunov import monitor_functions
-from ansmc.codegen import Group, model_group
+from ansmc.codegen import Group, control_function, model_group
 from ansmc.controllers import Controller, gains_lines, make_controller, names
+from ansmc.controllers.tunable import tunable_fields
 from ansmc.geometry import Geometry
 from ansmc.sim.closed_loop import LOG, build_closed_loop
 from ansmc.sim.scenario import Scenario
@@ -44,8 +45,8 @@ def _gains_documentation(ctrl: Controller) -> list[str]:
 
 
 def _controller(name: str, gains: Gains, geom: Geometry) -> Group:
-    # The control laws do not depend on the geometry: their model enters as M_hat, C_hat.
-    del geom
+    # The laws' rate and step do not depend on the geometry (their model enters as M_hat,
+    # C_hat); the controller component's kernel <name>_control holds the robot's model.
     ctrl = make_controller(name, gains.get(name))
     notes = [f"Gains compiled in ({_source(ctrl)}): `{ctrl.gains!r}`."]
     if ctrl.n_state:
@@ -57,7 +58,13 @@ def _controller(name: str, gains: Gains, geom: Geometry) -> Group:
                      f"`{{{', '.join(f'{v:g}' for v in ctrl.initial_state())}}}`.")
     else:
         notes.append("No controller state: `xc` is empty (0×1); pass NULL.")
-    return Group({f.name(): f for f in (ctrl.rate, ctrl.step)}, tuple(notes), tuple(_gains_documentation(ctrl)))
+    notes.append(f"`{name}_control`: the controller component's kernel (`ansmc_ctrl_{name}.c` calls it): "
+                 "the step at the FK pose X_fk with the model 'model_scale * (M, C)' of this robot and the "
+                 f"gains as data (`gains`: {', '.join(tunable_fields(ctrl.gains)) or 'none'}, three values each, "
+                 "in this order), and the pose margins. Exported without checks: use the component.")
+    control = control_function(geom, name, ctrl.gains)
+    return Group({f.name(): f for f in (ctrl.rate, ctrl.step, control)}, tuple(notes),
+                 tuple(_gains_documentation(ctrl)), unchecked=frozenset({control.name()}), component=ctrl.gains)
 
 
 def _closed_loop(gains: Gains, geom: Geometry) -> Group:

@@ -32,7 +32,7 @@ class Run:
     fk_error : ndarray, (n,)
         max |X_fk - X| of the controller's pose estimate, m.
     ticks : ndarray, (n,)
-        Counter ticks of each ``ansmc_ctrl_step()`` (0 on the host).
+        Counter ticks of each step of the component (``ansmc_ctrl_control()``; 0 on the host).
     rms : ndarray, (3,)
         RMS of e over the run as the harness computed it, rad.
     fk_max_error, fk_max_residual : float
@@ -149,7 +149,9 @@ def parse_size(text: str) -> dict[str, int]:
 #: Flash by origin: the link map's input file -> a category of the report.
 _ORIGINS = (
     ("control loop (ansmc_ctrl.c)", re.compile(r"/ansmc_ctrl\.o$")),
-    ("generated C (FK step, M, C, reference, law)", re.compile(r"/ansmc_(model|reference|smc|ansmc_pid|ansmc_itsm)\.o$")),
+    ("controller component (generated ansmc_ctrl_<controller>.c)", re.compile(r"/ansmc_ctrl_\w+\.o$")),
+    ("generated C (FK step, reference, kernel: model, law, margins)",
+     re.compile(r"/ansmc_(model|reference|smc|ansmc_pid|ansmc_itsm)\.o$")),
     ("libm (newlib 3.3.0, from source)", re.compile(r"newlib/libm\.a\(")),
     ("libm (picolibc)", re.compile(r"picolibc/.*libm\.a\(")),
     ("libgcc (soft-float double, division)", re.compile(r"libgcc\.a\(")),

@@ -10,7 +10,8 @@ from ansmc.mcu.targets import FLOAT_TOLERANCE, LOOP_HZ, OTHER_LIBM_TOLERANCE
 __all__ = ["report_markdown"]
 
 _BLOCKS = (("fk_step", "one Newton FK step"), ("reference", "reference θd, θ̇d, θ̈d (eq. 30)"),
-           ("mass_matrix", "M(X)"), ("coriolis_matrix", "C(X, θ̇a)"), ("smc_step", "law: smc"),
+           ("mass_matrix", "M(X)"), ("coriolis_matrix", "C(X, θ̇a)"),
+           ("mass_and_coriolis", "M(X) and C(X, θ̇a), one checked call"), ("smc_step", "law: smc"),
            ("ansmc_pid_step", "law: ansmc_pid"), ("ansmc_itsm_step", "law: ansmc_itsm"),
            ("fk_6_newton", "generated `fk` (6 Newton steps; cold start alternative)"),
            ("math_sin", "sin / sinf"), ("math_cos", "cos / cosf"), ("math_atan", "atan / atanf"),
@@ -51,10 +52,12 @@ def report_markdown(result: McuResult) -> str:
         "# The control loop on emulated microcontrollers (`ansmc mcu`)",
         "",
         f"Robot `{r.robot}`, the paper's scenario, first {r.steps * 1e-3:g} s ({r.steps} samples at "
-        f"{LOOP_HZ:g} Hz, sampled: torque held over h), closed through the firmware's `ansmc_ctrl_step()` "
-        f"({r.fk_steps} warm-started Newton FK step per sample, reference, 0.9 M and 0.9 C, the law) and "
+        f"{LOOP_HZ:g} Hz, sampled: torque held over h), closed through the firmware's reference and the "
+        f"generated controller component (input checks, {r.fk_steps} warm-started Newton FK step per sample, "
+        "the kernel: 0.9 M and 0.9 C, the law, the pose margins; output checks, saturation) and "
         "the true plant (ode5, friction, disturbance; double) in C, on each target under QEMU "
-        "(`-icount shift=0`) and on the host, from the same C. Instructions per step: SysTick on a "
+        "(`-icount shift=0`) and on the host, from the same C. Instructions per step: the component's "
+        "step (the reference is the caller's: a building block below), counted by SysTick on a "
         "Cortex-M (converted by the machine's SysTick clock: 40 instructions a tick at 25 MHz, 50 at 20, "
         "31.25 at 32, 62.5 at 16), `minstret` on RISC-V (exact). The share of the 1 kHz loop is "
         "instructions × CPI / clock at the typical part's clock and an assumed CPI (QEMU has no cycle "

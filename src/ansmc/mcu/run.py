@@ -48,7 +48,9 @@ class Build:
     libm : str
         The target's libm (:attr:`Target.libm`).
     instructions_per_step : float
-        Mean over the run of one ``ansmc_ctrl_step()`` (FK, reference, M, C, law): SysTick
+        Mean over the run of one step of the controller component (input checks, FK, the
+        kernel: model, law, pose margins; output checks, saturation; the reference is not
+        counted): SysTick
         under QEMU -icount shift=0 on a Cortex-M (resolution 31 to 63 instructions by
         machine), ``minstret`` on RISC-V (exact).
     instructions_per_step_max : int
@@ -246,6 +248,7 @@ def _measure(build: Path, target: Target, ctrl: str, real: str, simulated: np.nd
     size = image_size(target, elf)
     ci_files = [build / t / real / ctrl / "ansmc_ctrl.ci", build / t / real / "ansmc_model.ci",
                 build / t / real / "ansmc_reference.ci", build / t / real / f"ansmc_{ctrl}.ci",
+                build / t / real / f"ansmc_ctrl_{ctrl}.ci",
                 *sorted((build / t / "newlib").glob("*.ci")), *sorted((build / t).glob("dadd_fix.ci"))]
     stack, path, uncounted = parse_stack([p.read_text() for p in ci_files], aliases=_WRAPPED if target.is_arm else None)
     instr = log.instructions()

@@ -140,23 +140,20 @@ def _robot_header(geom: Geometry) -> str:
 
 
 def _controllers_header(geom: Geometry) -> str:
-    """The control law ``ansmc_ctrl.c`` links, chosen by ``-DANSMC_CTRL_<NAME>``: one branch per
-    registered controller (:mod:`ansmc.controllers.registry`)."""
+    """The controller component ``ansmc_ctrl.c`` calls, chosen by ``-DANSMC_CTRL_<NAME>``: one branch
+    per registered controller (:mod:`ansmc.controllers.registry`): its header, ``CTRL(_step)`` for
+    ``ansmc_<robot>_<name>_ctrl_step`` and so on, ``CTRL_NAME``."""
     lines = [c_comment(banner(geom, "ansmc_controllers.h") + [
-                 "", "The control law of the loop, one per registered controller: the build defines",
+                 "", "The controller component of the loop, one per registered controller: the build defines",
                  "ANSMC_CTRL_<NAME> (firmware/Makefile, from gen/controllers.mk). Include it after",
                  "ansmc_robot.h (ANSMC_FN) and ansmc_scenario.h. Written by `ansmc mcu`."]),
              "#ifndef ANSMC_CONTROLLERS_H\n#define ANSMC_CONTROLLERS_H\n"]
     for k, name in enumerate(names()):
         key = name.upper()
         lines.append(f"#{'if' if k == 0 else 'elif'} defined(ANSMC_CTRL_{key})\n"
-                     f'#include "ansmc_{name}.h"\n'
-                     f"#define CTRL_LAW ANSMC_FN({name}_step)\n"
-                     f"#define CTRL_SZ_ARG ANSMC_FN({name}_step_SZ_ARG)\n"
-                     f"#define CTRL_SZ_RES ANSMC_FN({name}_step_SZ_RES)\n"
-                     f'#define CTRL_NAME "{name}"\n'
-                     f"#define CTRL_NXC ANSMC_SCN_{key}_NXC\n"
-                     f"#define CTRL_XC0 ANSMC_SCN_{key}_XC0")
+                     f'#include "ansmc_ctrl_{name}.h"\n'
+                     f"#define CTRL(name) ANSMC_FN({name}_ctrl##name)\n"
+                     f'#define CTRL_NAME "{name}"')
     lines.append(f'#else\n#error "define ANSMC_CTRL_<NAME> for one of: {" ".join(names())}"\n#endif\n'
                  "\n#endif /* ANSMC_CONTROLLERS_H */\n")
     return "\n".join(lines)
@@ -167,7 +164,7 @@ def _controllers_make() -> str:
     return ("# GENERATED FILE, DO NOT EDIT. Regenerate with `ansmc mcu --write-sources`.\n"
             "# The registered controllers (ansmc.controllers.names()) and the generated C the loop links.\n"
             f"CTRLS ?= {' '.join(names())}\n"
-            f"GEN_STEMS := ansmc_model {' '.join(f'ansmc_{name}' for name in names())}\n")
+            f"GEN_STEMS := ansmc_model {' '.join(f'ansmc_{name} ansmc_ctrl_{name}' for name in names())}\n")
 
 
 def render_firmware_sources(geom: Geometry | None = None, trajectory: Any = None,

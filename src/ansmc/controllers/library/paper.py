@@ -78,14 +78,14 @@ def sliding_law(surface: Surface, updates: Updates, gains: Any, layout: Mapping[
     else:
         f_hat = ca.SX.zeros(_N, 1)
         dxc = ca.SX(0, 1)
-        switching = ca.DM(gains.kappa) * ca.sign(s)
+        switching = ca.vertcat(*gains.kappa) * ca.sign(s)
 
     tau = (
         M_hat_times(ddtheta_d + surf.rho_dot)
         + C_hat_times(dtheta_d + surf.rho)
         + f_hat
         + switching
-        + ca.DM(gains.H) * s
+        + ca.vertcat(*gains.H) * s
     )
     return tau, dxc, s, f_hat
 
