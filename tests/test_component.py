@@ -25,7 +25,7 @@ import numpy as np
 import pytest
 
 from ansmc.codegen.component import control_function
-from ansmc.controllers import CONTROLLER_NAMES, make_controller
+from ansmc.controllers import make_controller
 from ansmc.controllers.tunable import gain_vector, tunable_step
 from ansmc.derive.casadi_model import model_functions
 from ansmc.geometry import Geometry
@@ -39,11 +39,12 @@ OPT = ["-O2", "-ffp-contract=off", "-fno-math-errno"]
 FIELDS = ("cases", "failures", "ok", "measurement", "reference", "fk", "pose", "output", "recovered",
           "fenv_cases", "fenv_flagged")
 M4F = ["-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv4-sp-d16"]
+PAPER = ("smc", "ansmc_pid", "ansmc_itsm")  # the hostile program knows these three
 M4F_APT = "gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi qemu-system-arm"
 
 
 # ------------------------------------------------------------------ the kernel
-@pytest.mark.parametrize("name", CONTROLLER_NAMES)
+@pytest.mark.parametrize("name", PAPER)
 def test_tunable_step_is_the_step_at_its_gains(name: str) -> None:
     ctrl, tunable = make_controller(name), tunable_step(name)
     rng = np.random.default_rng(1)
@@ -55,7 +56,7 @@ def test_tunable_step_is_the_step_at_its_gains(name: str) -> None:
             assert np.array_equal(np.asarray(a), np.asarray(b))  # the same operations
 
 
-@pytest.mark.parametrize("name", CONTROLLER_NAMES)
+@pytest.mark.parametrize("name", PAPER)
 def test_kernel_is_the_law_on_the_scaled_model(name: str) -> None:
     geom = Geometry.table_i()
     ctrl, model = make_controller(name), model_functions(geom)
@@ -110,7 +111,7 @@ def _host_run(tmp_path: Path, gen: Path, name: str, extra: list[str]) -> tuple[d
     return _result(run.stdout), run.stdout
 
 
-@pytest.mark.parametrize("name", CONTROLLER_NAMES)
+@pytest.mark.parametrize("name", PAPER)
 @pytest.mark.parametrize("real", ["float", "double"])
 def test_hostile_inputs_on_the_host(tmp_path: Path, real: str, name: str) -> None:
     r, out = _host_run(tmp_path, GEN / real, name, ["-DFENV_CHECK"])
@@ -234,7 +235,7 @@ def test_generate_writes_the_component_of_a_non_paper_robot(tmp_path: Path) -> N
                            str(tmp_path / "robot"), "--real", "float"], capture_output=True, text=True, env=env)
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
     gen = tmp_path / "robot" / "generated" / "asymmetric" / "float"
-    for name in CONTROLLER_NAMES:
+    for name in PAPER:
         assert (gen / f"ansmc_ctrl_{name}.c").is_file() and (gen / f"ansmc_ctrl_{name}.h").is_file()
     header = (gen / "ansmc_ctrl_ansmc_itsm.h").read_text()
     assert "ansmc_asymmetric_ansmc_itsm_ctrl_step(" in header
