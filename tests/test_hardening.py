@@ -335,7 +335,7 @@ def test_firmware_step_returns_the_status_of_a_rejected_input(tmp_path, real_: s
     main.write_text(_FIRMWARE_MAIN.replace("THETA_HOME", f"{{{home}}}"))
     sources = [main, fw / "src" / "ansmc_ctrl.c", gen / "ansmc_model.c", gen / "ansmc_ansmc_itsm.c",
                gen / "ansmc_ctrl_ansmc_itsm.c", fw / "gen" / real_ / "ansmc_reference.c"]
-    build = subprocess.run([*CC, "-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O1",
+    build = subprocess.run([*CC, "-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O1", "-DANSMC_CTRL_ANSMC_ITSM",
                             f"-I{fw / 'include'}", f"-I{fw / 'src'}", f"-I{gen}", f"-I{fw / 'gen' / real_}",
                             f"-I{fw / 'gen'}", *map(str, sources), "-lm", "-o", str(tmp_path / "fw")],
                            capture_output=True, text=True)
