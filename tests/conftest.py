@@ -67,6 +67,10 @@ SLOW: frozenset[str] = frozenset({
     "test_codegen.py::test_makefile_builds_both_libraries_and_the_example_runs",
     "test_codegen.py::test_cmake_snippet_builds_with_add_subdirectory",
     "test_codegen.py::test_regeneration_is_byte_identical_across_processes",
+    # test_component.py
+    "test_component.py::test_hostile_inputs_on_the_emulated_m4f",
+    "test_component.py::test_consumer_cmake_project_builds_against_the_installed_package",
+    "test_component.py::test_generate_writes_the_component_of_a_non_paper_robot",
     # test_figures.py
     "test_figures.py::test_save_figures",
     "test_figures.py::test_save_figures_smc_only",
