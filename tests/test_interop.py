@@ -164,6 +164,9 @@ LOOP_CLOSURE_BOUND = 1e-8
 #: MuJoCo plant against the model plant, both sampled: RMS errors within this ratio.
 #: Measured within 0.07 %; the brief asks for a factor of 3, RK4 earns 1 %.
 PLANT_RATIO = 1.01
+#: The baselines not in the paper: super_twisting measured 1.3 % (its torque chatters at the
+#: sample rate in the sampled mode, so the plants' integrators differ more), computed_torque 0.01 %.
+BASELINE_PLANT_RATIO = 1.03
 
 
 @pytest.fixture(scope="module")
@@ -178,14 +181,15 @@ def runs(table_i: Geometry) -> dict[str, dict]:
 
 def test_mujoco_ordering_and_model_plant(runs: dict[str, dict], record_property) -> None:
     """On MuJoCo, smc > ansmc_pid > ansmc_itsm on every joint, and every RMS error is
-    within PLANT_RATIO of the model plant's."""
+    within PLANT_RATIO of the model plant's (BASELINE_PLANT_RATIO for the baselines)."""
     E = {plant: {name: np.array(summary(r)["E"]) for name, r in results.items()} for plant, results in runs.items()}
     for name in names():
         ratio = E["mujoco"][name] / E["model"][name]
         record_property(f"{name}_E_mujoco", E["mujoco"][name].tolist())
         record_property(f"{name}_E_ratio_mujoco_over_model", ratio.tolist())
         print(f"\n{name}: E MuJoCo {E['mujoco'][name]}, model {E['model'][name]}, ratio {ratio}")
-        assert np.all(np.abs(ratio - 1.0) < PLANT_RATIO - 1.0), (name, ratio)
+        bound = PLANT_RATIO if name in names(paper_only=True) else BASELINE_PLANT_RATIO
+        assert np.all(np.abs(ratio - 1.0) < bound - 1.0), (name, ratio)
     assert np.all(E["mujoco"]["smc"] > E["mujoco"]["ansmc_pid"])
     assert np.all(E["mujoco"]["ansmc_pid"] > E["mujoco"]["ansmc_itsm"])
 
