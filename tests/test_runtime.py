@@ -8,6 +8,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import casadi as ca
 import numpy as np
 import pytest
 
@@ -96,6 +97,12 @@ def samples(table_i: Geometry) -> dict[str, np.ndarray]:
         "s": rng.normal(0.0, 0.1, (N, 3)),
         "ds": rng.normal(0.0, 1.0, (N, 3)),
         "dM_hat": rng.normal(0.0, 0.05, (N, 9)),
+        # certificate check: state rate, the fitted weights and residual bound, leakages, tolerance
+        "dxc": rng.normal(0.0, 1.0, (N, 27)),
+        "W_star": rng.normal(0.0, 1.0, (N, 21)),
+        "zeta_N": rng.uniform(0.0, 2.0, (N, 3)),
+        "sigma": rng.uniform(0.0, 1e-2, (N, 2)),
+        "tol": np.full((N, 1), 1e-12),
     }
 
 
@@ -134,6 +141,23 @@ def _sliding_rate_scale(columns: list[np.ndarray]) -> np.ndarray:
             + np.abs(0.5 * np.einsum("ni,nij,nj->n", s, dM_hat, s)))
 
 
+def _sensitivity_scale(reference, columns: list[np.ndarray], out: int) -> np.ndarray:
+    """Per sample, sum_i |d f_out / d x_i * x_i|: the size of the terms a result is the sum of.
+
+    Rounding (of the inputs and of each intermediate) perturbs every term relatively, so an output
+    that cancels (a Lyapunov rate, a margin Q - rho) is accurate relative to this, not to itself.
+    """
+    x = [reference.mx_in(i) for i in range(reference.n_in())]
+    jac = ca.Function("term_sensitivity", x, [ca.jacobian(reference(*x)[out], xi) for xi in x])
+    scale = np.zeros(N)
+    for k in range(N):
+        args = [col[k].reshape(reference.size_in(i), order="F") for i, col in enumerate(columns)]
+        parts = jac(*args)
+        scale[k] = sum(float((np.abs(np.asarray(J)) * np.abs(np.ravel(a, order="F"))).sum())
+                       for J, a in zip(parts, args))
+    return scale
+
+
 def _compare(group: str, name: str, real: str, samples: dict[str, np.ndarray], record_property) -> None:
     """Assert the C of ``real`` precision agrees with CasADi; record the worst case."""
     geom = Geometry.table_i()
@@ -162,6 +186,18 @@ def _compare(group: str, name: str, real: str, samples: dict[str, np.ndarray], r
                 # dV_s = s' M_hat ds + 1/2 s' dM_hat s is a sum of terms of either sign: its
                 # rounding is relative to the terms' size, not to a result that may cancel.
                 err = np.abs(np.ravel(m) - np.ravel(r)) / _sliding_rate_scale(columns)
+            if name == "certificate_check":
+                # V_dot and the margin Q - rho are sums of terms of either sign (as above); the
+                # fault flag is compared where neither decision lies within rounding of its threshold.
+                j = list(f.name_out).index(out_name)
+                if out_name in ("dV", "margin"):
+                    err = np.abs(np.ravel(m) - np.ravel(r)) / _sensitivity_scale(reference, columns, j)
+                elif out_name == "fault":
+                    i_dv, i_margin = list(f.name_out).index("dV"), list(f.name_out).index("margin")
+                    dv, margin = np.ravel(ref[i_dv]), np.ravel(ref[i_margin])
+                    clear = ((np.abs(margin) > tol * _sensitivity_scale(reference, columns, i_margin))
+                             & (np.abs(dv - 1e-12) > tol * _sensitivity_scale(reference, columns, i_dv)))
+                    err = np.where(clear, err, 0.0)
             k = int(np.argmax(err))
             assert err[k] <= tol, (f"{real} {name}.{out_name}: relative error {err[k]:.3g} at sample {k} "
                                    f"({label}): inputs {[col[k].tolist() for col in columns]}")
