@@ -13,7 +13,19 @@ how ansmc reads what it leaves open.
 >>> theta_a, theta_p = robot.ik(robot.geom.home)
 """
 
-from ansmc.geometry import Geometry, GeometryError
-from ansmc.robot import Robot
+import importlib
+from typing import Any
+
 from ansmc.version import __version__
+
 __all__ = ["Geometry", "GeometryError", "Robot", "__version__"]
+
+# Loaded on first use: ``python -m ansmc`` then reaches its signal handlers (ansmc.__main__)
+# before CasADi and NumPy load, so a Ctrl-C at start-up is one line too, not a traceback.
+_HOME = {"Geometry": "ansmc.geometry", "GeometryError": "ansmc.errors", "Robot": "ansmc.robot"}
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _HOME:
+        raise AttributeError(f"module 'ansmc' has no attribute {name!r}")
+    return getattr(importlib.import_module(_HOME[name]), name)
