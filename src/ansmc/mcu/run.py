@@ -28,11 +28,11 @@ from ansmc.sim.scenario import Scenario
 
 __all__ = ["LIMITS", "Build", "McuResult", "run"]
 
-#: Acceptance limits: (target, controller, precision) -> figure -> limit. The float
-#: ansmc_itsm loop must fit an M4F; the double one must run on an M7 in a share of the loop
-#: comparable to float on the M4F.
+#: Acceptance limits: (target, controller, precision) -> figure -> limit (issue 16): the float
+#: ansmc_itsm component step, all input checks included, within 5,000 instructions and 24 KiB
+#: of flash on an M4F; the double one within 7,000 instructions on an M7 (its double FPU).
 LIMITS: dict[tuple[str, str, str], dict[str, int]] = {
-    ("m4f", "ansmc_itsm", "float"): {"instructions_per_step": 10_000, "flash_bytes": 32 * 1024,
+    ("m4f", "ansmc_itsm", "float"): {"instructions_per_step": 5_000, "flash_bytes": 24 * 1024,
                                      "ram_bytes": 4 * 1024},
     ("m7", "ansmc_itsm", "double"): {"instructions_per_step": 7_000},
 }
