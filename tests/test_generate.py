@@ -108,7 +108,7 @@ def test_refusal_of_a_reference_near_a_singularity(tmp_path: Path, capsys: pytes
 
 
 def test_refusal_of_a_malformed_trajectory_table(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
-    _refused(tmp_path, TABLE_I + "\n[trajectory]\nradius = \"big\"\n", "[trajectory].radius: expected a finite number",
+    _refused(tmp_path, TABLE_I + "\n[trajectory]\nradius = \"big\"\n", "[trajectory].radius: must be a number, got str",
              capsys)
 
 
