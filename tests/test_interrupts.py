@@ -93,7 +93,7 @@ def check_one(name: str, out: Path, after: float, sig: signal.Signals, extra: tu
         outcome = "killed at exit"  # the default action then): the shell's 143, the output complete
     else:
         assert code == 128 + sig, (code, err)
-        assert lines[-1].startswith(f"ansmc {name}: interrupted"), err
+        assert lines[-1].startswith((f"ansmc {name}: interrupted", "ansmc: interrupted")), err  # or at start-up
         assert stopped < 3.0, f"{name} took {stopped:.1f} s to stop"
         outcome = "interrupted"
     assert_complete(out)
