@@ -1,8 +1,8 @@
 """Gains reach C: ``ansmc codegen --gains FILE`` and a robot's ``[gains.<controller>]`` tables.
 
 The generated folder built with a non-default gains file differs from the default one only in
-the gains (the C of that controller and of its closed loop, their headers' lists of gains and
-the README), and the compiled controller agrees with the CasADi functions built from the same
+the gains (the C of that controller and of its closed loop, the defaults of its firmware
+component, their headers' lists of gains and the README), and the compiled controller agrees with the CasADi functions built from the same
 file.
 """
 
@@ -49,7 +49,12 @@ def test_only_the_gains_differ(trees: tuple[dict[str, str], dict[str, str]]) -> 
     assert set(default) == set(custom)
     changed = sorted(rel for rel in default if default[rel] != custom[rel])
     assert changed == [".ansmc-output.json", "README.md", "double/ansmc_closed_loop.c", "double/ansmc_closed_loop.h",
-                       "double/ansmc_smc.c", "double/ansmc_smc.h"], changed
+                       "double/ansmc_ctrl_smc.c", "double/ansmc_smc.c", "double/ansmc_smc.h"], changed
+    # the firmware component: its default parameters are the gains, and nothing else changed
+    a, b = default["double/ansmc_ctrl_smc.c"], custom["double/ansmc_ctrl_smc.c"]
+    assert NUMBER.sub("#", a) == NUMBER.sub("#", b)
+    pairs = {(x, y) for x, y in zip(NUMBER.findall(a), NUMBER.findall(b)) if x != y}
+    assert {(float(x), float(y)) for x, y in pairs} == {(0.9, 1.3), (5.0, 6.5)}
     # the controller's C: the same code, the constants of the gains changed and nothing else
     a, b = default["double/ansmc_smc.c"], custom["double/ansmc_smc.c"]
     assert NUMBER.sub("#", a) == NUMBER.sub("#", b)
