@@ -181,17 +181,17 @@ def test_sampled_right_derivative_is_the_continuous_rhs(table_i: Geometry) -> No
         assert np.allclose(xc_rate, rhs[6:], rtol=1e-9, atol=1e-9)
 
 
-def test_exact_zero_error_is_flagged_and_uses_eq27(table_i: Geometry) -> None:
-    """At e_i = 0 exactly AD of |e_i|^0.8 is NaN: the sample is flagged and V̇ is the eq. (27) sum."""
+def test_exact_zero_error_gives_a_finite_rate(table_i: Geometry) -> None:
+    """At e_i = 0 exactly the law guards |e_i|^0.8 before the logarithm (no log(0), no 0/0), so AD
+    of the closed loop is finite there: no sample is flagged and V̇ is the sum of its terms."""
     scenario = Scenario(controller="ansmc_itsm", duration=1.0)
     result = simulate(table_i, scenario)
     x, k = result.x.copy(), 500
     x[k, :3] = scenario.trajectory.poses(table_i, result.t[k:k + 1])[0]   # on the reference: e = 0
     report = lyapunov_monitor(table_i, dataclasses.replace(result, x=x))
-    assert np.flatnonzero(report.singular).tolist() == [k]
+    assert not report.singular.any()
     assert np.isfinite(report.V_dot).all()
-    assert report.V_dot[k] == sum(report.rate_terms[name][k] for name in RATE_TERMS[:-1])
-    assert report.rate_terms["regularisation"][k] == 0.0
+    assert report.V_dot[k] == pytest.approx(sum(report.rate_terms[name][k] for name in RATE_TERMS), rel=1e-9)
 
 
 # --------------------------------------------------------------------------- (e) runtime monitor

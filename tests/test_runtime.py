@@ -103,6 +103,10 @@ def samples(table_i: Geometry) -> dict[str, np.ndarray]:
         "zeta_N": rng.uniform(0.0, 2.0, (N, 3)),
         "sigma": rng.uniform(0.0, 1e-2, (N, 2)),
         "tol": np.full((N, 1), 1e-12),
+        # the components' kernels (<ctrl>_control): the pose FK found, run-time gains, model scaling
+        "X_fk": X,
+        "gains": rng.uniform(0.1, 10.0, (N, 18)),
+        "model_scale": rng.uniform(0.5, 1.0, (N, 1)),
     }
 
 
