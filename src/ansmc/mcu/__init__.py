@@ -31,7 +31,7 @@ from ansmc.mcu.cli import main, register_cli
 from ansmc.mcu.files import firmware_dir, work_folder
 from ansmc.mcu.logs import Run, parse_log, parse_map, parse_size, parse_stack
 from ansmc.mcu.report import report_markdown
-from ansmc.mcu.run import LIMITS, Build, McuResult, run
+from ansmc.mcu.run import LIMITS, PAPER_LIMITS, Build, McuResult, run
 from ansmc.mcu.sources import render_firmware_sources, write_firmware_sources
 from ansmc.mcu.targets import (DEFAULT_TARGET, FLOAT_TOLERANCE, LOOP_HZ, OTHER_LIBM_TOLERANCE,
                                PRECISIONS, TARGETS,
@@ -39,7 +39,7 @@ from ansmc.mcu.targets import (DEFAULT_TARGET, FLOAT_TOLERANCE, LOOP_HZ, OTHER_L
                                resolve_targets)
 
 __all__ = [
-    "PRECISIONS", "TARGETS", "DEFAULT_TARGET", "LOOP_HZ", "LIMITS", "FLOAT_TOLERANCE", "OTHER_LIBM_TOLERANCE",
+    "PRECISIONS", "TARGETS", "DEFAULT_TARGET", "LOOP_HZ", "LIMITS", "PAPER_LIMITS", "FLOAT_TOLERANCE", "OTHER_LIBM_TOLERANCE",
     "MissingToolError", "Target", "Build", "Run", "McuResult", "firmware_dir", "work_folder",
     "render_firmware_sources", "write_firmware_sources", "missing_tools", "missing_packages", "require_tools",
     "resolve_targets", "parse_log", "parse_size", "parse_map", "parse_stack", "run", "report_markdown",
