@@ -12,20 +12,12 @@
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from ansmc.lazy import lazy_exports
 
 # Loaded on first use: the CLI reads the presets at start-up, and the engine, the
 # table and the figures (matplotlib, pyarrow) cost most of a second to import.
-_HOME = {"CRITERION": "loop", "PRESETS": "params", "RunParams": "params", "Study": "params",
-         "load_study": "params", "preset": "params", "SweepOutput": "report", "markdown": "report",
-         "run_sweep": "report", "DesignPoint": "certificate", "Panel": "certificate", "MAP_PANELS": "certificate",
-         "run_map": "certificate", "map_markdown": "certificate"}
-
-__all__ = sorted(_HOME)
-
-
-def __getattr__(name: str) -> Any:
-    if name not in _HOME:
-        raise AttributeError(f"module 'ansmc.sweep' has no attribute {name!r}")
-    return getattr(importlib.import_module(f"ansmc.sweep.{_HOME[name]}"), name)
+__all__, __getattr__, __dir__ = lazy_exports(__name__, {
+    "CRITERION": "loop", "PRESETS": "params", "RunParams": "params", "Study": "params",
+    "load_study": "params", "preset": "params", "SweepOutput": "report", "markdown": "report",
+    "run_sweep": "report", "DesignPoint": "certificate", "Panel": "certificate", "MAP_PANELS": "certificate",
+    "run_map": "certificate", "map_markdown": "certificate"})
