@@ -16,7 +16,8 @@ from ansmc.sim.scenario import Scenario
 from ansmc.sweep import RunParams, Study, load_study, preset
 from ansmc.sweep.execute import execute
 from ansmc.sweep.loop import E_ABORT, E_FINAL, SweepLoop, library_for, run_one
-from ansmc.sweep.table import read_table, tolerance
+from ansmc.sweep.report import markdown
+from ansmc.sweep.table import read_table, summarize, tolerance
 
 
 def _same(a: list[dict], b: list[dict]) -> bool:
@@ -155,6 +156,13 @@ def test_cli_writes_table_and_summary(tmp_path, capsys):
     assert set(summary["controllers"]) == set(names())          # every listed controller, baselines too
     assert (tmp_path / "heatmap_rms.png").exists() and (tmp_path / "heatmap_chattering.png").exists()
     assert "tolerated" in capsys.readouterr().out
+    # An interrupted sweep keeps whatever runs finished: any subset gets a summary and its Markdown,
+    # with "–" where a controller's nominal run is missing (a SIGTERM once ended in StopIteration here)
+    study = preset("quick")
+    for subset in (rows[-1:], rows[len(names()):], rows[::3], rows[1:2]):
+        partial = summarize(subset, study, 1.0, "local", 2)
+        text = markdown(partial, [])
+        assert partial["runs"] == len(subset) and "| – |" in text
     bad = tmp_path / "bad.toml"
     bad.write_text("[grid]\ndelta_M = [3.0]\n")
     assert main(["sweep", "--study", str(bad), "--out", str(tmp_path)]) == 2

@@ -49,11 +49,8 @@ def run_sweep(geom: Geometry, study: Study, n_runs: int, out: Path, engine: str 
                        trajectory=trajectory)
     except SweepInterrupted as err:
         if err.rows:
-            try:
-                err.output = _write(err.rows, study, time.perf_counter() - start, engine, workers, scheduler,
-                                    Path(out), {"finished": len(err.rows), "requested": len(runs)})
-            except (KeyError, IndexError, ValueError):  # too few runs for a summary (no nominal run yet)
-                err.output = None
+            err.output = _write(err.rows, study, time.perf_counter() - start, engine, workers, scheduler,
+                                Path(out), {"finished": len(err.rows), "requested": len(runs)})
         raise
     return _write(rows, study, time.perf_counter() - start, engine, workers, scheduler, Path(out), None)
 
@@ -76,10 +73,14 @@ def _write(rows: list[dict[str, Any]], study: Study, wall: float, engine: str, w
 def _range(tol: dict[str, Any] | None, unit: str = "") -> str:
     if not tol:
         return "– (not a grid axis)"
-    if tol["max"] is None:
+    if not tol["levels"]:
+        return "– (no finished run)"
+    if tol["max"] is None and tol["min"] is None:
         return "none (fails at the reference level)"
     whole = " (the whole grid)" if [tol["min"], tol["max"]] == [tol["levels"][0], tol["levels"][-1]] else ""
-    return f"{tol['min']:g} … {tol['max']:g}{unit}{whole}"
+    # one side is None in a partial sweep that has no finished run on that side of the reference
+    low, high = ("–" if v is None else f"{v:g}" for v in (tol["min"], tol["max"]))
+    return f"{low} … {high}{unit}{whole}"
 
 
 def markdown(summary: dict[str, Any], figures: list[str], figure_dir: str = "",
@@ -118,13 +119,11 @@ def markdown(summary: dict[str, Any], figures: list[str], figure_dir: str = "",
         "|---|---|---|---|---|---|",
     ]
     for c, entry in summary["controllers"].items():
-        nominal = entry["nominal"]["rms"]
-        median = entry["median_rms_stable"]
+        nominal = "–" if entry["nominal"] is None else f"{entry['nominal']['rms']:.3g}"
+        median = "–" if entry["median_rms_stable"] is None else f"{entry['median_rms_stable']:.3g}"
         lines.append(f"| `{c}` | {_range(entry.get('model_error'))} | "
                      f"{_range(entry.get('disturbance_scale'), '×')} | {entry['stable']} / {entry['runs']} | "
-                     f"{nominal:.3g} | {median:.3g} |" if median is not None else
-                     f"| `{c}` | {_range(entry.get('model_error'))} | {_range(entry.get('disturbance_scale'), '×')} "
-                     f"| {entry['stable']} / {entry['runs']} | {nominal:.3g} | – |")
+                     f"{nominal} | {median} |")
     m = summary["machine"]
     words = []
     for c, entry in summary["controllers"].items():

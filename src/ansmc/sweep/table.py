@@ -129,10 +129,12 @@ def summarize(rows: Sequence[dict[str, Any]], study: Study, wall_time: float, en
         mine = [r for r in rows if r["controller"] == c]
         mine_grid = [r for r in grid if r["controller"] == c]
         stable = [r for r in mine if r["stable"]]
-        nominal = next(r for r in rows if r["controller"] == c and r["run"] < len(study.controllers))
+        # None in a partial sweep interrupted before this controller's nominal run finished
+        nominal = next((r for r in mine if r["run"] < len(study.controllers)), None)
         entry: dict[str, Any] = {
             "runs": len(mine), "stable": len(stable), "diverged": len(mine) - len(stable),
-            "nominal": {k: nominal[k] for k in ("rms_1", "rms_2", "rms_3", "rms", "chattering", "stable")},
+            "nominal": None if nominal is None else
+            {k: nominal[k] for k in ("rms_1", "rms_2", "rms_3", "rms", "chattering", "stable")},
             "median_rms_stable": float(np.median([r["rms"] for r in stable])) if stable else None,
             "reasons": {why: sum(1 for r in mine if r["reason"] == why)
                         for why in sorted({r["reason"] for r in mine if not r["stable"]})},
