@@ -128,6 +128,29 @@ def moment(rng: random.Random, duration: float) -> float:
     return rng.uniform(0.8 * duration, 1.05 * duration)
 
 
+def test_an_interrupt_inside_a_destructor_is_raised_again_silently() -> None:
+    """Python cannot raise from a ``__del__`` (pyparsing's, while matplotlib loads, once printed
+    "Exception ignored in" and a traceback after the one line): the handler's retry raises the
+    interrupt at the next bytecode that can take it, and nothing is printed for the first."""
+    code = """if True:
+        import os, signal, time
+        from ansmc.interrupts import Interrupted, acknowledge, install
+        install()
+        class Destructor:
+            def __del__(self):
+                os.kill(os.getpid(), signal.SIGTERM)
+                time.sleep(0.01)  # the handler runs here, inside __del__
+        try:
+            Destructor()
+            time.sleep(3.0)
+        except Interrupted as err:
+            acknowledge()
+            print("caught", err)
+    """
+    done = subprocess.run([sys.executable, "-c", code], env=ENV, capture_output=True, text=True, timeout=60)
+    assert (done.returncode, done.stdout, done.stderr) == (0, "caught SIGTERM\n", "")
+
+
 @pytest.mark.parametrize("name", sorted(COMMANDS))
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
 def test_interrupt_midway(earlier: dict[str, tuple[Path, float]], name: str, sig: signal.Signals) -> None:
@@ -157,11 +180,8 @@ def test_an_interrupted_sweep_keeps_its_finished_runs(earlier: dict[str, tuple[P
 
 
 @pytest.mark.slow
-@pytest.mark.skipif("ANSMC_INTERRUPTS" not in os.environ,
-                    reason="stress test, opt-in: ANSMC_INTERRUPTS=N (issue 14: a SIGTERM while matplotlib "
-                           "loads can still print pyparsing's 'Exception ignored in __del__' after the message)")
 def test_random_interrupts(earlier: dict[str, tuple[Path, float]]) -> None:
-    count = int(os.environ["ANSMC_INTERRUPTS"])
+    count = int(os.environ.get("ANSMC_INTERRUPTS", "12"))
     rng = random.Random(14)
     outcomes: dict[str, int] = {}
     for k in range(count):

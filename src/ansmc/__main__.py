@@ -1,16 +1,25 @@
-"""``python -m ansmc`` runs the command-line interface.
+"""``python -m ansmc`` and the ``ansmc`` console script run the command-line interface.
 
 The interrupt handlers are installed before the CLI and its libraries load (a second or so),
-so a Ctrl-C or SIGTERM at start-up is one line and status 130/143 too.
+so a Ctrl-C or SIGTERM at start-up is one line and status 130/143 too. This module imports
+nothing else at its top for that reason (the console script imports it, then calls :func:`run`).
 """
+
+import sys
 
 from ansmc.interrupts import Interrupted, install
 
-install()
-try:
-    from ansmc.cli import main
-except Interrupted as err:
-    print(f"ansmc: interrupted ({err}) while starting", file=__import__("sys").stderr)
-    raise SystemExit(err.exit_code) from None
 
-raise SystemExit(main())
+def run() -> int:
+    """Install the interrupt handlers, load the CLI, run it; returns the exit status."""
+    install()
+    try:
+        from ansmc.cli import main  # after install(): the CLI's imports take most of the start-up
+    except Interrupted as err:
+        print(f"ansmc: interrupted ({err}) while starting", file=sys.stderr)
+        return err.exit_code
+    return main()
+
+
+if __name__ == "__main__":
+    raise SystemExit(run())

@@ -39,6 +39,7 @@ from ansmc.sim.scenario import MODES, Scenario
 from ansmc.sim.fourier import read_trajectory
 from ansmc.sim.trajectory import Circle, trajectory_from_toml
 from ansmc.sweep.params import PRESETS as SWEEP_PRESETS
+from ansmc.version import __version__
 
 __all__ = ["main"]
 
@@ -488,6 +489,7 @@ def _parser() -> argparse.ArgumentParser:
         prog="ansmc", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter,
         epilog="exit status:\n" + "\n".join(f"  {code:>3}  {what}" for code, what in EXIT_CODES.items()))
     parser.add_argument("--debug", action="store_true", help="print the traceback of an error")
+    parser.add_argument("--version", action="version", version=f"ansmc {__version__}")
     _plugin_option(parser)
     sub = parser.add_subparsers(dest="command", required=True)
 

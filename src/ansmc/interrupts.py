@@ -14,6 +14,7 @@ exception, so no worker outlives the command.
 from __future__ import annotations
 
 import signal
+import sys
 import threading
 from concurrent.futures import ProcessPoolExecutor
 from contextlib import contextmanager
@@ -67,13 +68,23 @@ def _again(signum: int, frame: FrameType | None) -> None:
         _raise(_pending[0], frame)
 
 
+def _unraisable(unraisable: Any, default: Any = sys.unraisablehook) -> None:
+    """``sys.unraisablehook``: an :class:`Interrupted` that Python could not raise (the handler ran
+    in a ``__del__`` or a callback) is dropped silently, the retry raises it again where it can
+    be caught; anything else goes to the hook that was there before."""
+    if not isinstance(unraisable.exc_value, Interrupted):
+        default(unraisable)
+
+
 def install() -> None:
     """Make SIGINT and SIGTERM raise :class:`Interrupted`, again every half second until
-    :func:`acknowledge` (main thread only; elsewhere a no-op)."""
+    :func:`acknowledge` (main thread only; elsewhere a no-op). An interrupt that lands in a
+    ``__del__`` method is not reported as "Exception ignored in ..." with a traceback."""
     if threading.current_thread() is threading.main_thread():
         for sig in _SIGNALS:
             signal.signal(sig, _raise)
         signal.signal(signal.SIGALRM, _again)
+        sys.unraisablehook = _unraisable
 
 
 def acknowledge() -> None:
