@@ -298,12 +298,34 @@ class Geometry:
 
     @property
     def active_links(self) -> tuple[Link, Link, Link]:
-        """The active link of each leg: the shared table with the ``[legs]`` overrides."""
+        """The active link of each leg: the shared table with the ``[legs]`` overrides.
+
+        Examples
+        --------
+        A heavier first leg, given per leg in ``[legs]`` (kg):
+
+        >>> import dataclasses
+        >>> import ansmc
+        >>> geom = ansmc.Geometry.table_i()
+        >>> heavy = dataclasses.replace(geom, legs=(("active_mass", (0.5, 0.2, 0.2)),))
+        >>> [link.mass for link in heavy.active_links]
+        [0.5, 0.2, 0.2]
+        >>> [link.mass for link in geom.active_links] == [geom.active_link.mass] * 3
+        True
+        """
         return self._leg_links("active", self.active_link)
 
     @property
     def passive_links(self) -> tuple[Link, Link, Link]:
-        """The passive link of each leg: the shared table with the ``[legs]`` overrides."""
+        """The passive link of each leg: the shared table with the ``[legs]`` overrides.
+
+        Examples
+        --------
+        >>> import ansmc
+        >>> geom = ansmc.Geometry.table_i()
+        >>> len(geom.passive_links), geom.passive_links[0] == geom.passive_link
+        (3, True)
+        """
         return self._leg_links("passive", self.passive_link)
 
     def _leg_links(self, part: str, shared: Link) -> tuple[Link, Link, Link]:

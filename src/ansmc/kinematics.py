@@ -54,6 +54,17 @@ class Leg(NamedTuple):
     Fields: vertex offset ``r = R(phi) c_i`` (rx, ry) in m; ``cos_p``,
     ``sin_p`` of the passive angle; unit vectors ``ua`` (active link) and
     ``up`` (passive link) as (x, y) pairs.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc import kinematics
+    >>> geom = ansmc.Geometry.table_i()
+    >>> x, y, phi = geom.home
+    >>> leg = kinematics.leg_ik(np, geom, 0, x, y, np.cos(phi), np.sin(phi))
+    >>> round(float(leg.cos_p), 4), round(float(np.hypot(leg.ua_x, leg.ua_y)), 12)
+    (-0.4131, 1.0)
     """
 
     rx: Any
@@ -71,6 +82,26 @@ def leg_ik(xp: Any, geom: Geometry, i: int, x: Any, y: Any, cos_phi: Any, sin_ph
 
     ``cos_p`` outside [-1, 1] means the leg cannot reach (NaN follows in
     ``sin_p``); callers that need an error check it.
+
+    Examples
+    --------
+    The same formulas build a NumPy value or a CasADi expression:
+
+    >>> import casadi as ca
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc import kinematics
+    >>> geom = ansmc.Geometry.table_i()
+    >>> leg = kinematics.leg_ik(np, geom, 0, 0.25, 0.144338, 1.0, 0.0)
+    >>> round(float(leg.cos_p), 4)
+    -0.4131
+    >>> x = ca.SX.sym("x")
+    >>> type(kinematics.leg_ik(ca, geom, 0, x, 0.144338, 1.0, 0.0).cos_p).__name__
+    'SX'
+    >>> with np.errstate(invalid="ignore"):     # sin_p = sqrt(1 - cos_p^2) is NaN
+    ...     far = kinematics.leg_ik(np, geom, 0, 0.9, 0.1, 1.0, 0.0)
+    >>> float(far.cos_p) > 1.0, bool(np.isnan(far.sin_p))   # out of reach
+    (True, True)
     """
     l1, l2 = geom.active_link.length, geom.passive_link.length
     ax, ay = geom.base[i]
@@ -95,7 +126,22 @@ def leg_ik(xp: Any, geom: Geometry, i: int, x: Any, y: Any, cos_phi: Any, sin_ph
 
 
 def leg_angles(xp: Any, leg: Leg) -> tuple[Any, Any]:
-    """``(theta_a_i, theta_p_i)`` of a solved leg, rad, in (-pi, pi]."""
+    """``(theta_a_i, theta_p_i)`` of a solved leg, rad, in (-pi, pi].
+
+    Examples
+    --------
+    The angles of leg 1 at home, as :func:`ik` gives them:
+
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc import kinematics
+    >>> geom = ansmc.Geometry.table_i()
+    >>> leg = kinematics.leg_ik(np, geom, 0, *geom.home[:2], 1.0, 0.0)
+    >>> [round(float(a), 4) for a in kinematics.leg_angles(np, leg)]
+    [-0.4748, 1.9967]
+    >>> [round(float(a[0]), 4) for a in kinematics.ik(geom, geom.home)]
+    [-0.4748, 1.9967]
+    """
     atan2 = np.arctan2 if xp is np else leanmath.atan2
     return atan2(leg.ua_y, leg.ua_x), atan2(leg.sin_p, leg.cos_p)
 
@@ -108,6 +154,21 @@ def leg_rates(geom: Geometry, leg: Leg, dx: Any, dy: Any, dphi: Any) -> tuple[An
     """Rates of the active angle and of the passive link's absolute angle psi.
 
     Returns ``(dtheta_a_i, dpsi_i)`` in rad/s; ``dtheta_p_i = dpsi_i - dtheta_a_i``.
+
+    Examples
+    --------
+    Leg 1's share of :func:`joint_rates`:
+
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc import kinematics
+    >>> geom = ansmc.Geometry.table_i()
+    >>> leg = kinematics.leg_ik(np, geom, 0, *geom.home[:2], 1.0, 0.0)
+    >>> dtheta_a, dpsi = kinematics.leg_rates(geom, leg, 0.01, 0.0, 0.0)
+    >>> round(float(dtheta_a), 4), round(float(dpsi), 4)
+    (0.0027, -0.0488)
+    >>> round(float(kinematics.joint_rates(geom, geom.home, [0.01, 0.0, 0.0])[0][0]), 4)
+    0.0027
     """
     l1, l2 = geom.active_link.length, geom.passive_link.length
     vx, vy = _vertex_velocity(leg, dx, dy, dphi)
@@ -123,6 +184,19 @@ def leg_accelerations(geom: Geometry, leg: Leg, dX: tuple[Any, Any, Any],
 
     Differentiates ``l1 sin(theta_p) dtheta_a = u_p . dC`` and
     ``-l2 sin(theta_p) dpsi = u_a . dC`` once more in time.
+
+    Examples
+    --------
+    Leg 1's share of :func:`joint_accelerations` (platform at rest, accelerating along x):
+
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc import kinematics
+    >>> geom = ansmc.Geometry.table_i()
+    >>> leg = kinematics.leg_ik(np, geom, 0, *geom.home[:2], 1.0, 0.0)
+    >>> ddtheta_a, ddpsi = kinematics.leg_accelerations(geom, leg, (0.0, 0.0, 0.0), (1.0, 0.0, 0.0))
+    >>> round(float(ddtheta_a), 4), round(float(ddpsi), 4)
+    (0.2681, -4.8833)
     """
     l1, l2 = geom.active_link.length, geom.passive_link.length
     dx, dy, dphi = dX
@@ -229,6 +303,18 @@ def jacobian_matrices(geom: Geometry, X: np.ndarray) -> tuple[np.ndarray, np.nda
     -------
     A : ndarray, shape (..., 3, 3), m
     B : ndarray, shape (..., 3, 3), columns (x, y) dimensionless, column phi in m
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc import kinematics
+    >>> geom = ansmc.Geometry.table_i()
+    >>> A, B = kinematics.jacobian_matrices(geom, geom.home)
+    >>> A.shape, B.shape, bool(np.allclose(A, np.diag(np.diag(A))))
+    ((3, 3), (3, 3), True)
+    >>> np.diag(A).round(4)       # l1 sin(theta_p) per leg, m
+    array([0.1821, 0.1821, 0.1821])
     """
     X = _as_pose(X)
     legs = _legs(geom, X)
@@ -288,6 +374,21 @@ def joint_accelerations(geom: Geometry, X: np.ndarray, dX: np.ndarray,
     """Joint accelerations ``(ddtheta_a, ddtheta_p)``, rad/s^2, (..., 3) each.
 
     The acceleration map ``ddtheta_a = J ddX + dJ dX`` in closed form.
+
+    Examples
+    --------
+    Checked against a central difference of :func:`joint_rates` along a straight path:
+
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc import kinematics
+    >>> geom = ansmc.Geometry.table_i()
+    >>> X, dX = np.array(geom.home), np.array([0.01, -0.02, 0.1])
+    >>> ddtheta_a, _ = kinematics.joint_accelerations(geom, X, dX, [0.0, 0.0, 0.0])
+    >>> h = 1e-5
+    >>> fd = (kinematics.joint_rates(geom, X + h * dX, dX)[0] - kinematics.joint_rates(geom, X - h * dX, dX)[0]) / (2 * h)
+    >>> ddtheta_a.shape, bool(np.allclose(ddtheta_a, fd, atol=1e-8))
+    ((3,), True)
     """
     X, dX, ddX = _as_pose(X), _as_pose(dX, "dX"), _as_pose(ddX, "ddX")
     legs = _legs(geom, X)
@@ -367,6 +468,16 @@ def singularity_problem(serial: np.ndarray, parallel: float) -> str | None:
     ``serial`` is |sin theta_p| per leg (3,), ``parallel`` the parallel measure
     (see :func:`serial_measure`, :func:`parallel_measure`). The message names the
     leg or the singularity type, the measure and the threshold.
+
+    Examples
+    --------
+    >>> from ansmc import kinematics
+    >>> kinematics.singularity_problem([0.9, 0.8, 0.7], 0.4) is None
+    True
+    >>> kinematics.singularity_problem([0.9, 0.05, 0.7], 0.4)
+    'near a serial singularity: leg 2 has |sin theta_p| = 0.05 < threshold 0.1 (the leg is almost straight or folded)'
+    >>> kinematics.singularity_problem([0.9, 0.8, 0.7], 0.01)
+    'near a parallel singularity: inverse condition number of the dimensionless platform Jacobian = 0.01 < threshold 0.05'
     """
     i = int(np.argmin(serial))
     if serial[i] < SERIAL_THRESHOLD:
@@ -512,6 +623,16 @@ def sample_workspace(geom: Geometry, n: int, rng: np.random.Generator,
 
     Poses are drawn uniformly in the box ``home +- half_width`` (m, m, rad)
     and kept only when reachable and clear of both singularity types.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc import kinematics
+    >>> geom = ansmc.Geometry.table_i()
+    >>> poses = kinematics.sample_workspace(geom, 5, np.random.default_rng(0))
+    >>> poses.shape, bool(np.all(np.abs(poses - geom.home) <= [0.05, 0.05, 0.4]))
+    ((5, 3), True)
     """
     home, width = np.asarray(geom.home), np.asarray(half_width)
     poses: list[np.ndarray] = []
@@ -546,6 +667,20 @@ def fk_batch(geom: Geometry, theta_a: np.ndarray, X_guess: np.ndarray | None = N
     ------
     FKConvergenceError
         If a sample does not converge from its warm start either.
+
+    Examples
+    --------
+    IK then batch FK along a short path returns the poses:
+
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc import kinematics
+    >>> geom = ansmc.Geometry.table_i()
+    >>> X = geom.home + np.linspace(0.0, 0.02, 5)[:, None] * [1.0, 1.0, 2.0]
+    >>> theta_a, _ = kinematics.ik(geom, X)
+    >>> X_fk = kinematics.fk_batch(geom, theta_a)
+    >>> X_fk.shape, float(np.abs(X_fk - X).max()) < 1e-10
+    ((5, 3), True)
     """
     theta_a = np.asarray(theta_a, dtype=float)
     X = np.tile(_as_pose(geom.home if X_guess is None else X_guess, "X_guess"), (theta_a.shape[0], 1))
