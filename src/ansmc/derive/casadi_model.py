@@ -47,6 +47,18 @@ class ModelTerms:
     ``J_X`` (3, 3) with ``dX = J_X dtheta_a``; ``M`` (3, 3), kg m^2; ``C`` (3, 3),
     kg m^2/s; ``coriolis_times(w)``: ``C w`` (3,) for any (3,) w, cheaper than
     ``C @ w``; ``legs``: closed-form IK of each leg.
+
+    Examples
+    --------
+    >>> import casadi as ca
+    >>> import ansmc
+    >>> from ansmc.derive import model_terms
+    >>> terms = model_terms(ansmc.Geometry.table_i())
+    >>> terms.X.shape, terms.M.shape, terms.C.shape, len(terms.legs)
+    ((3, 1), (3, 3), (3, 3), 3)
+    >>> M = ca.Function("M", [terms.X], [terms.M])
+    >>> M(ansmc.Geometry.table_i().home).full().round(4)[0]
+    array([ 0.0553, -0.0045, -0.0045])
     """
 
     X: ca.SX
@@ -117,6 +129,21 @@ def model_terms(geom: Geometry) -> ModelTerms:
     Time derivatives of the Jacobians are written out (``dJ_X = B^-1 (dA - dB J_X)``
     and the like) rather than left to AD: that keeps divisions and operations
     few in the generated code. The tests check them against AD.
+
+    Examples
+    --------
+    ``C w`` from :attr:`ModelTerms.coriolis_times` equals ``C @ w``:
+
+    >>> import casadi as ca
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc.derive import model_terms
+    >>> geom = ansmc.Geometry.table_i()
+    >>> m = model_terms(geom)
+    >>> w = ca.SX.sym("w", 3)
+    >>> f = ca.Function("f", [m.X, m.dtheta_a, w], [m.coriolis_times(w) - m.C @ w])
+    >>> float(np.abs(f(geom.home, [0.1, 0.2, 0.3], [1.0, -1.0, 0.5]).full()).max()) < 1e-15
+    True
     """
     act, pas, plat = geom.active_link, geom.passive_link, geom.platform
     X = ca.SX.sym("X", 3)
@@ -245,6 +272,23 @@ def fk_functions(geom: Geometry, iterations: int = 6, terms: ModelTerms | None =
     ``X + J_X(X) wrap(theta_a - IK(X))``; ``fk(theta_a, X_guess) -> (X, residual)``
     runs ``iterations`` steps from a warm start and returns the final
     max |theta_a - IK(X)| in rad, so a caller can reject a non-converged pose.
+
+    Examples
+    --------
+    Six Newton steps from home recover a pose from its joint angles:
+
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc import kinematics
+    >>> from ansmc.derive import fk_functions
+    >>> geom = ansmc.Geometry.table_i()
+    >>> f = fk_functions(geom)
+    >>> sorted(f)
+    ['fk', 'fk_step']
+    >>> X = np.array([0.26, 0.15, 0.05])
+    >>> X_fk, residual = f["fk"](kinematics.ik(geom, X)[0], geom.home)
+    >>> bool(np.allclose(X_fk.full().ravel(), X, atol=1e-12)), float(residual) < 1e-12
+    (True, True)
     """
     m = model_terms(geom) if terms is None else terms
     theta_a = ca.SX.sym("theta_a", 3)

@@ -43,9 +43,30 @@ class SymPyModel:
     >>> from ansmc.derive import SymPyModel, model_functions
     >>> geom = ansmc.Geometry.table_i()
     >>> X = np.array(geom.home)
-    >>> M_sympy = SymPyModel(geom).mass_matrix(X)
+    >>> model = SymPyModel(geom)
+    >>> M_sympy = model.mass_matrix(X)
     >>> bool(np.allclose(M_sympy, model_functions(geom)["mass_matrix"](X).full(), rtol=1e-12, atol=0))
     True
+
+    The other methods, on the same model (one SymPy compilation, about 0.8 s, serves them all):
+    full coordinates on the loop closure, the constrained velocity basis, the dynamics, and the
+    KKT solve with multipliers that must agree with the reduced one:
+
+    >>> q = model.full_coordinates(X)
+    >>> q.shape, float(np.abs(model.constraint_residual(q)).max()) < 1e-12
+    ((9,), True)
+    >>> S = model.S(q)
+    >>> dtheta_a = np.array([0.1, -0.2, 0.3])
+    >>> S.shape, model.dS(q, S @ dtheta_a, S).shape, bool(np.allclose(S[:3], np.eye(3)))
+    ((9, 3), (9, 3), True)
+    >>> C = model.coriolis_matrix(X, dtheta_a)
+    >>> bool(np.allclose(C, model_functions(geom)["coriolis_matrix"](X, dtheta_a).full()))
+    True
+    >>> tau = np.array([0.01, 0.0, -0.01])                               # N m
+    >>> ddtheta_a = model.forward_dynamics(X, dtheta_a, tau)
+    >>> ddq, lam = model.kkt_accelerations(X, dtheta_a, tau)
+    >>> ddq.shape, lam.shape, bool(np.allclose(ddq[:3], ddtheta_a))
+    ((9,), (6,), True)
     """
 
     def __init__(self, geom: Geometry, model: SymbolicModel | None = None) -> None:

@@ -75,7 +75,16 @@ def _body_parameters(mass: float, com_x: float, com_y: float, inertia_com: float
 
 def friction_parameters(viscous: tuple[float, ...] = (2.0, 2.0, 2.0),
                         coulomb: tuple[float, ...] = (0.01, 0.01, 0.01)) -> np.ndarray:
-    """``[FV_1..3, FC_1..3]``, (6,): N m s/rad and N m (default: eq. 31)."""
+    """``[FV_1..3, FC_1..3]``, (6,): N m s/rad and N m (default: eq. 31).
+
+    Examples
+    --------
+    >>> from ansmc.derive import friction_parameters
+    >>> friction_parameters()
+    array([2.  , 2.  , 2.  , 0.01, 0.01, 0.01])
+    >>> friction_parameters(viscous=(1.0, 1.5, 2.0), coulomb=(0.0, 0.0, 0.0))
+    array([1. , 1.5, 2. , 0. , 0. , 0. ])
+    """
     return np.array([*viscous, *coulomb], dtype=float)
 
 
@@ -85,6 +94,17 @@ def standard_parameters(geom: Geometry, viscous: tuple[float, ...] = (2.0, 2.0, 
 
     The centres of mass lie on the link axes (``MY = 0``) and at P for the
     platform; friction defaults to eq. (31).
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.derive import PARAMETER_NAMES, standard_parameters
+    >>> geom = ansmc.Geometry.table_i()
+    >>> pi = standard_parameters(geom)
+    >>> pi.shape, {name: round(float(p), 6) for name, p in zip(PARAMETER_NAMES[:4], pi[:4])}   # kg m^2, kg m, kg
+    ((34,), {'ZZ_a1': 0.007025, 'MX_a1': 0.05028, 'MY_a1': 0.0, 'M_a1': 0.5028})
+    >>> float(pi[3]) == geom.active_link.mass, PARAMETER_NAMES[-6:]
+    (True, ('FV_1', 'FV_2', 'FV_3', 'FC_1', 'FC_2', 'FC_3'))
     """
     plat = geom.platform
     out: list[float] = []
@@ -185,6 +205,22 @@ def regressor_function(geom: Geometry) -> ca.Function:
     :func:`ansmc.kinematics.leg_accelerations`; the platform's ``z = X`` with
     ``dX = J_X dtheta_a``, ``ddX = J_X ddtheta_a + dJ_X dtheta_a``. Each body's
     column of generalized forces ``f`` enters as ``G^T f``.
+
+    Examples
+    --------
+    ``Y pi`` is the inverse dynamics plus the friction of eq. (31):
+
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc.derive import model_functions, regressor_function, standard_parameters
+    >>> geom = ansmc.Geometry.table_i()
+    >>> Y_of = regressor_function(geom)
+    >>> X, v, a = np.array(geom.home), np.array([0.2, -0.1, 0.3]), np.array([1.0, 0.5, -2.0])
+    >>> Y = Y_of(X, v, a).full()
+    >>> tau = model_functions(geom)["inverse_dynamics"](X, v, a).full().ravel()
+    >>> friction = 2.0 * v + 0.01 * np.sign(v)                        # N m
+    >>> Y.shape, bool(np.allclose(Y @ standard_parameters(geom), tau + friction))
+    ((3, 34), True)
     """
     m = model_terms(geom)
     X, v = m.X, m.dtheta_a

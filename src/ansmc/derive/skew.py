@@ -42,6 +42,13 @@ class SkewCertificate:
         Identity 2 expands to the zero matrix for a generic ``S(t)``.
     reduced_symmetric_part_is_zero : bool
         ``(dM/dt - 2C) + (dM/dt - 2C)^T`` expands to zero for a generic ``S(t)``.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from ansmc.derive import SkewCertificate
+    >>> SkewCertificate(sp.zeros(9, 9), True, True, True).holds
+    True
     """
 
     K_q: sp.Matrix
@@ -51,7 +58,15 @@ class SkewCertificate:
 
     @property
     def holds(self) -> bool:
-        """Whether all three identities hold: the proof is complete."""
+        """Whether all three identities hold: the proof is complete.
+
+        Examples
+        --------
+        >>> import sympy as sp
+        >>> from ansmc.derive import SkewCertificate
+        >>> SkewCertificate(sp.zeros(9, 9), True, False, True).holds     # identity 2 not shown
+        False
+        """
         return (self.full_symmetric_part_is_zero and self.reduction_identity_holds
                 and self.reduced_symmetric_part_is_zero)
 
@@ -61,7 +76,17 @@ def _is_zero(matrix: sp.Matrix) -> bool:
 
 
 def prove_skew_symmetry(model: SymbolicModel | None = None) -> SkewCertificate:
-    """Run both symbolic identities on ``model`` (default: the derived one, proved once per process)."""
+    """Run both symbolic identities on ``model`` (default: the derived one, proved once per process).
+
+    About 1 s after :func:`~ansmc.derive.derive` (cached per process).
+
+    Examples
+    --------
+    >>> from ansmc.derive import prove_skew_symmetry
+    >>> certificate = prove_skew_symmetry()
+    >>> certificate.holds, certificate.K_q.shape
+    (True, (9, 9))
+    """
     return _prove_derived() if model is None else _prove(model)
 
 

@@ -40,7 +40,20 @@ t = sp.Symbol("t", real=True)
 
 @dataclass(frozen=True)
 class Body:
-    """A planar rigid body: its centre of mass position and absolute angle as functions of q(t)."""
+    """A planar rigid body: its centre of mass position and absolute angle as functions of q(t).
+
+    Examples
+    --------
+    A point mass on a rod of length l at angle q(t), plus its rotary inertia:
+
+    >>> import sympy as sp
+    >>> from ansmc.derive import Body
+    >>> from ansmc.derive.symbolic import t
+    >>> q, m, I, l = sp.Function("q")(t), *sp.symbols("m I l", positive=True)
+    >>> body = Body("rod", m, I, sp.Matrix([l * sp.cos(q), l * sp.sin(q)]), q)
+    >>> body.name, sp.simplify(body.kinetic_energy() - (m * l**2 + I) * q.diff(t)**2 / 2)
+    ('rod', 0)
+    """
 
     name: str
     mass: sp.Symbol
@@ -49,7 +62,18 @@ class Body:
     angle: sp.Expr        # absolute angle, rad
 
     def kinetic_energy(self) -> sp.Expr:
-        """``1/2 m |d com/dt|^2 + 1/2 I (d angle/dt)^2``, J."""
+        """``1/2 m |d com/dt|^2 + 1/2 I (d angle/dt)^2``, J.
+
+        Examples
+        --------
+        A body translating at unit speed along x and spinning at 2 rad/s:
+
+        >>> import sympy as sp
+        >>> from ansmc.derive import Body
+        >>> from ansmc.derive.symbolic import t
+        >>> Body("puck", sp.Integer(2), sp.Integer(3), sp.Matrix([t, 0]), 2 * t).kinetic_energy()
+        7
+        """
         v = self.com.diff(t)
         return sp.Rational(1, 2) * self.mass * (v.T * v)[0] + sp.Rational(1, 2) * self.inertia * self.angle.diff(t) ** 2
 
@@ -76,6 +100,17 @@ class SymbolicModel:
         Christoffel Coriolis matrix in full coordinates.
     Phi_q, dPhi_q : sympy.Matrix, (6, 9)
         Constraint Jacobian and its time derivative.
+
+    Examples
+    --------
+    The model :func:`derive` returns (derived once per process, about 2.5 s):
+
+    >>> from ansmc.derive import derive
+    >>> model = derive()
+    >>> model.q.shape, model.M_q.shape, model.Phi.shape, len(model.bodies)
+    ((9, 1), (9, 9), (6, 1), 7)
+    >>> model.M_q.T == model.M_q
+    True
     """
 
     q: sp.Matrix
@@ -116,7 +151,22 @@ def christoffel(M: sp.Matrix, q: sp.Matrix, dq: sp.Matrix) -> sp.Matrix:
 
 @lru_cache(maxsize=1)
 def derive() -> SymbolicModel:
-    """Derive the model (symbolic in every geometry parameter; cached)."""
+    """Derive the model (symbolic in every geometry parameter; cached).
+
+    About 2.5 s on first use; the result is cached for the process.
+
+    Examples
+    --------
+    The platform's kinetic energy is one term of ``T``; ``M_q`` is its Hessian in the rates:
+
+    >>> import sympy as sp
+    >>> from ansmc.derive import derive
+    >>> model = derive()
+    >>> [body.name for body in model.bodies][-1], sorted(model.params)[:4]
+    ('platform', ['I_P', 'I_a1', 'I_a2', 'I_a3'])
+    >>> model.M_q[6, 6], model.M_q[8, 8], model.M_q[6, 8]     # x, phi rows of the platform
+    (m_P, I_P, 0)
+    """
     # 1. Coordinates
     theta_a = [sp.Function(f"theta_a{i + 1}", real=True)(t) for i in range(3)]
     theta_p = [sp.Function(f"theta_p{i + 1}", real=True)(t) for i in range(3)]
@@ -165,7 +215,16 @@ def derive() -> SymbolicModel:
 
 
 def parameter_values(geom: Geometry) -> dict[str, float]:
-    """Values of the symbolic parameters of :func:`derive` for a geometry (SI)."""
+    """Values of the symbolic parameters of :func:`derive` for a geometry (SI).
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.derive import parameter_values
+    >>> values = parameter_values(ansmc.Geometry.table_i())
+    >>> len(values), values["l_1"], values["m_P"]       # m, kg
+    (34, 0.2, 1.1985)
+    """
     values = {"l_1": geom.active_link.length, "l_2": geom.passive_link.length}
     for k, links in (("a", geom.active_links), ("p", geom.passive_links)):
         values |= {f"r_{k}{i + 1}": link.com for i, link in enumerate(links)}
