@@ -85,6 +85,24 @@ def positive_per_joint(obj: Any, *names: str) -> None:
     Each becomes a tuple of 3 positive finite floats (a scalar is broadcast to the three
     joints); otherwise :class:`ValueError` names the class, the field and the value. For the
     ``__post_init__`` of a controller's gains (:class:`ansmc.controllers.ControllerType`).
+
+    Examples
+    --------
+    The gains of a plugin controller, one scalar broadcast to the three joints:
+
+    >>> from dataclasses import dataclass
+    >>> from ansmc.controllers import positive_per_joint
+    >>> @dataclass(frozen=True)
+    ... class PDGains:
+    ...     kp: tuple = (1.0, 1.0, 1.0)
+    ...     def __post_init__(self):
+    ...         positive_per_joint(self, "kp")
+    >>> PDGains(kp=2)
+    PDGains(kp=(2.0, 2.0, 2.0))
+    >>> PDGains(kp=(1.0, -1.0, 1.0))
+    Traceback (most recent call last):
+    ...
+    ValueError: PDGains.kp[1] must be positive and finite, got -1.0
     """
     for name in names:
         _set_vector(obj, name, _positive, _POSITIVE)
@@ -111,6 +129,17 @@ class RBFParams:
         (N m/rad, since σ is dimensionless and s is in rad/s). Default 500.
     W0 : float
         Initial weights Ŵ(0) = W0 · eye(L, 3) (N m). Default 0.1.
+
+    Examples
+    --------
+    >>> from ansmc.controllers import RBFParams
+    >>> p = RBFParams()
+    >>> p.width, p.n_nodes, p.Phi, p.W0
+    (5.0, 7, (500.0, 500.0, 500.0), 0.1)
+    >>> RBFParams(width=0.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: RBFParams.width must be positive and finite, got 0.0
     """
 
     width: float = 5.0
@@ -126,7 +155,14 @@ class RBFParams:
 
     @property
     def n_nodes(self) -> int:
-        """Number L of hidden nodes."""
+        """Number L of hidden nodes.
+
+        Examples
+        --------
+        >>> from ansmc.controllers import RBFParams
+        >>> RBFParams().n_nodes, RBFParams(centers=(-1.0, 0.0, 1.0)).n_nodes
+        (7, 3)
+        """
         return len(self.centers)
 
 
@@ -142,6 +178,16 @@ class AdaptParams:
         Dead-zone half width λ_i: K̂_i adapts only while |s_i| > λ_i (rad/s). Default 2.
     K0 : tuple of 3 floats
         Initial gain K̂(0), non-negative (N m). Default 0.
+
+    Examples
+    --------
+    >>> from ansmc.controllers import AdaptParams
+    >>> AdaptParams()
+    AdaptParams(gamma=(0.1, 0.1, 0.1), lam=(2.0, 2.0, 2.0), K0=(0.0, 0.0, 0.0))
+    >>> AdaptParams(K0=-1.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: AdaptParams.K0[0] must be non-negative and finite, got -1.0
     """
 
     gamma: Triple = (0.1, 0.1, 0.1)
@@ -166,6 +212,16 @@ class SMCGains:
         Switching gain κ of κ·sgn(s) (N m). Default 0.9.
     H : tuple of 3 floats
         Linear reaching gain H of H·s (N m s/rad). Default 5.
+
+    Examples
+    --------
+    Table II's values; a scalar is broadcast to the three joints:
+
+    >>> from ansmc.controllers import SMCGains
+    >>> SMCGains()
+    SMCGains(c=(10.0, 10.0, 10.0), kappa=(0.9, 0.9, 0.9), H=(5.0, 5.0, 5.0))
+    >>> SMCGains(kappa=1.2).kappa
+    (1.2, 1.2, 1.2)
     """
 
     c: Triple = (10.0, 10.0, 10.0)
@@ -193,6 +249,17 @@ class PIDGains:
         Neural network parameters.
     adapt : AdaptParams
         Adaptive switching gain parameters.
+
+    Examples
+    --------
+    >>> from ansmc.controllers import PIDGains, RBFParams
+    >>> g = PIDGains(rbf=RBFParams(Phi=800.0))
+    >>> g.c, g.beta, g.rbf.Phi, g.adapt.lam
+    ((10.0, 10.0, 10.0), (0.01, 0.01, 0.01), (800.0, 800.0, 800.0), (2.0, 2.0, 2.0))
+    >>> PIDGains(rbf={"Phi": 800.0})
+    Traceback (most recent call last):
+    ...
+    ValueError: PIDGains.rbf must be a RBFParams, got {'Phi': 800.0}
     """
 
     c: Triple = (10.0, 10.0, 10.0)
@@ -234,6 +301,17 @@ class ITSMGains:
         Neural network parameters.
     adapt : AdaptParams
         Adaptive switching gain parameters.
+
+    Examples
+    --------
+    >>> from ansmc.controllers import ITSMGains
+    >>> g = ITSMGains()
+    >>> (g.p, g.q, g.l, g.r), g.eps, g.rbf.n_nodes
+    ((1.6, 0.8, 1.6, 0.8), 1e-09, 7)
+    >>> ITSMGains(q=1.2)
+    Traceback (most recent call last):
+    ...
+    ValueError: ITSMGains.q must be in (0, 1), got 1.2
     """
 
     c: Triple = (10.0, 10.0, 10.0)
@@ -288,6 +366,16 @@ def gains_class(name: str) -> type:
     ------
     ValueError
         If ``name`` is not a registered controller (with a close-match suggestion).
+
+    Examples
+    --------
+    >>> from ansmc.controllers import gains_class
+    >>> gains_class("ansmc_itsm").__name__, gains_class("smc").__name__
+    ('ITSMGains', 'SMCGains')
+    >>> gains_class("smcc")
+    Traceback (most recent call last):
+    ...
+    ValueError: unknown controller 'smcc'; registered: smc, ...; did you mean 'smc'? (a plugin is loaded with --controller-file FILE.py)
     """
     return get(name).gains
 
@@ -340,6 +428,16 @@ def controller_of(gains: Gains) -> str:
     ------
     ValueError
         No registered controller has this gains class.
+
+    Examples
+    --------
+    >>> from ansmc.controllers import ITSMGains, RBFParams, controller_of
+    >>> controller_of(ITSMGains())
+    'ansmc_itsm'
+    >>> controller_of(RBFParams())
+    Traceback (most recent call last):
+    ...
+    ValueError: RBFParams is the gains class of no registered controller
     """
     for controller in controllers(unlisted=True):
         if type(gains) is controller.gains:
@@ -368,6 +466,16 @@ def from_dict(name: str, mapping: Mapping[str, Any]) -> Gains:
     ValueError
         Unknown controller or key (the message names it and suggests a close match), or an
         invalid value (the message names the field).
+
+    Examples
+    --------
+    >>> from ansmc.controllers import from_dict
+    >>> from_dict("ansmc_pid", {"H": 6.0, "adapt": {"gamma": 0.2}}).adapt.gamma
+    (0.2, 0.2, 0.2)
+    >>> from_dict("smc", {"kapa": 1.0})
+    Traceback (most recent call last):
+    ...
+    ValueError: unknown key 'kapa' in [smc] gains; known keys: c, kappa, H; did you mean 'kappa'?
     """
     return _build(gains_class(name), mapping, f"[{name}] gains")
 
@@ -435,6 +543,21 @@ def gains_tables(path: str | PathLike[str]) -> dict[str, Gains]:
     ------
     ValueError
         Naming the file and the table: an unknown controller, key or an invalid value.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> import ansmc
+    >>> from ansmc.controllers import gains_tables
+    >>> toml = ansmc.Geometry.table_i().to_toml() + "\\n[gains.smc]\\nkappa = 1.3\\n"
+    >>> _ = Path("robot.toml").write_text(toml)
+    >>> gains_tables("robot.toml")
+    {'smc': SMCGains(c=(10.0, 10.0, 10.0), kappa=(1.3, 1.3, 1.3), H=(5.0, 5.0, 5.0))}
+    >>> _ = Path("bad.toml").write_text(toml + "[gains.smc_typo]\\nkappa = 1.3\\n")
+    >>> gains_tables("bad.toml")
+    Traceback (most recent call last):
+    ...
+    ansmc.errors.InputError: bad.toml: [gains.smc_typo]: unknown controller 'smc_typo'; registered: smc, ... (a plugin is loaded with --controller-file FILE.py)
     """
     tables = read_toml(path, "geometry").get("gains", {})
     if not isinstance(tables, Mapping):
@@ -449,7 +572,19 @@ def gains_tables(path: str | PathLike[str]) -> dict[str, Gains]:
 
 
 def gains_lines(gains: Gains) -> list[str]:
-    """``field = value`` per gain, nested tables dotted (``rbf.Phi = (500.0, 500.0, 500.0)``)."""
+    """``field = value`` per gain, nested tables dotted (``rbf.Phi = (500.0, 500.0, 500.0)``).
+
+    Examples
+    --------
+    >>> from ansmc.controllers import default_gains, gains_lines
+    >>> for line in gains_lines(default_gains("ansmc_pid"))[:5]:
+    ...     print(line)
+    c = (10.0, 10.0, 10.0)
+    beta = (0.01, 0.01, 0.01)
+    H = (5.0, 5.0, 5.0)
+    rbf.width = 5.0
+    rbf.centers = (-0.75, -0.5, -0.25, 0.0, 0.25, 0.5, 0.75)
+    """
     def walk(obj: Any, prefix: str) -> list[str]:
         lines = []
         for f in fields(obj):
@@ -477,6 +612,17 @@ def with_overrides(gains: Gains, overrides: Mapping[str, str]) -> Gains:
     ------
     ValueError
         An unknown field or a value that is not a number (naming it), or an invalid gain.
+
+    Examples
+    --------
+    >>> from ansmc.controllers import default_gains, with_overrides
+    >>> g = with_overrides(default_gains("ansmc_itsm"), {"c": "8,9,10", "rbf.Phi": "800"})
+    >>> g.c, g.rbf.Phi
+    ((8.0, 9.0, 10.0), (800.0, 800.0, 800.0))
+    >>> with_overrides(default_gains("smc"), {"kappa": "fast"})
+    Traceback (most recent call last):
+    ...
+    ValueError: gain kappa: expected a number or three separated by commas, got 'fast'
     """
     name = controller_of(gains)
     mapping = asdict(gains)

@@ -69,6 +69,22 @@ class Controller:
         loop that forms ``C_hat b`` more cheaply than ``C_hat`` itself builds on this.
     kind : ControllerType
         The registered type the controller was built from (label, colour, Lyapunov terms...).
+
+    Examples
+    --------
+    One sample of `smc` at rest with a 1 mrad error on joint 1, Table I robot's model at home:
+
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc.controllers import make_controller
+    >>> robot = ansmc.Robot()
+    >>> theta_a, _ = robot.ik(robot.geom.home)
+    >>> M, C = robot.mass_matrix(theta_a), robot.coriolis_matrix(theta_a, np.zeros(3))
+    >>> smc = make_controller("smc")
+    >>> e = np.array([1e-3, 0.0, 0.0])
+    >>> tau, dxc, s, f_hat = smc.rate([], theta_a + e, np.zeros(3), np.zeros(3), theta_a, np.zeros(3), M, C)
+    >>> smc.n_state, s.full().ravel().round(4), tau.full().ravel().round(4)     # s = c e; tau = kappa sgn(s) + H s
+    (0, array([0.01, 0.  , 0.  ]), array([0.95, 0.  , 0.  ]))
     """
 
     name: str
@@ -87,6 +103,15 @@ class Controller:
         Returns
         -------
         numpy.ndarray, shape (n_state,)
+
+        Examples
+        --------
+        >>> from ansmc.controllers import make_controller
+        >>> xc0 = make_controller("ansmc_itsm").initial_state()
+        >>> xc0.shape, xc0[:3], xc0[3:6]          # integrals 0; first column of W(0) = 0.1 eye(7, 3)
+        ((27,), array([0., 0., 0.]), array([0.1, 0. , 0. ]))
+        >>> make_controller("smc").initial_state().shape
+        (0,)
         """
         xc = np.asarray(self.kind.initial_state(self.gains, self.layout), dtype=float).reshape(-1)
         if xc.shape != (self.n_state,):
@@ -107,6 +132,18 @@ class Controller:
             One array per part of the layout; ``"W"`` (the weights, by convention the
             column-major vec of an L×3 matrix) reshaped to (L, 3). Paper's: ``"integral"``
             (3,), ``"W"`` (L, 3) and ``"K"`` (3,); empty for `smc`.
+
+        Examples
+        --------
+        >>> from ansmc.controllers import make_controller
+        >>> itsm = make_controller("ansmc_itsm")
+        >>> parts = itsm.unpack(itsm.initial_state())
+        >>> {key: value.shape for key, value in parts.items()}
+        {'integral': (3,), 'W': (7, 3), 'K': (3,)}
+        >>> parts["W"][:3]                       # W(0) = W0 eye(L, 3), N m
+        array([[0.1, 0. , 0. ],
+               [0. , 0.1, 0. ],
+               [0. , 0. , 0.1]])
         """
         xc = np.asarray(xc, dtype=float).reshape(self.n_state)
         parts = {key: xc[sl] for key, sl in self.layout.items()}

@@ -56,13 +56,28 @@ _NAME = re.compile(r"[a-z][a-z0-9_]*")
 
 
 def no_state(gains: Any) -> dict[str, slice]:
-    """The layout of a controller without a state: no slices (xc is empty)."""
+    """The layout of a controller without a state: no slices (xc is empty).
+
+    Examples
+    --------
+    >>> from ansmc.controllers import default_gains, no_state, zero_state
+    >>> layout = no_state(default_gains("smc"))
+    >>> layout, zero_state(default_gains("smc"), layout).shape
+    ({}, (0,))
+    """
     del gains
     return {}
 
 
 def zero_state(gains: Any, layout: Mapping[str, slice]) -> NDArray[np.float64]:
-    """xc(0) = 0 for every slice of ``layout``."""
+    """xc(0) = 0 for every slice of ``layout``.
+
+    Examples
+    --------
+    >>> from ansmc.controllers import zero_state
+    >>> zero_state(None, {"integral": slice(0, 3), "K": slice(3, 6)})
+    array([0., 0., 0., 0., 0., 0.])
+    """
     del gains
     return np.zeros(max((sl.stop for sl in layout.values()), default=0))
 
@@ -85,6 +100,18 @@ class LyapunovTerms:
     adaptive : bool
         The state holds Ŵ (``"W"``, vec of the L×3 weights) and K̂ (``"K"``) adapted by
         eqs. (19)-(20) with ``gains.rbf`` and ``gains.adapt``: V gets their terms.
+
+    Examples
+    --------
+    The terms `smc` declares: its switching gain is κ, its damping H, it adapts nothing:
+
+    >>> from ansmc.controllers import default_gains, get
+    >>> terms = get("smc").lyapunov
+    >>> gains = default_gains("smc")
+    >>> terms.switching_gain(gains, {}, None), terms.damping(gains), terms.adaptive
+    (DM([0.9, 0.9, 0.9]), (5.0, 5.0, 5.0), False)
+    >>> get("ansmc_itsm").lyapunov.adaptive
+    True
     """
 
     switching_gain: Callable[[Any, Mapping[str, slice], ca.SX], ca.SX]
@@ -122,6 +149,33 @@ class ControllerType:
         True: one of the controllers the commands run side by side (``reproduce``, ``codegen``,
         ``mcu``, ``sweep``, ``report``). False: registered for use by name only
         (``simulate --controller``, Python), e.g. a variant studied on a page of its own.
+
+    Examples
+    --------
+    A PD law with feed-forward of the reference, declared in a few lines (a plugin file
+    defines a tuple ``CONTROLLERS`` of these; :func:`ansmc.controllers.register` adds one):
+
+    >>> from dataclasses import dataclass
+    >>> from ansmc.controllers import ControllerType, make_controller, positive_per_joint
+    >>> @dataclass(frozen=True)
+    ... class PDGains:
+    ...     kp: tuple = (40.0, 40.0, 40.0)
+    ...     kd: tuple = (8.0, 8.0, 8.0)
+    ...     def __post_init__(self):
+    ...         positive_per_joint(self, "kp", "kd")
+    >>> def pd_law(gains, layout, xc, theta_d, dtheta_d, ddtheta_d, theta_a, dtheta_a, M_times, C_times):
+    ...     import casadi as ca
+    ...     e, de = theta_d - theta_a, dtheta_d - dtheta_a
+    ...     kp, kd = ca.DM(gains.kp), ca.DM(gains.kd)
+    ...     tau = M_times(ddtheta_d) + C_times(dtheta_d) + kp * e + kd * de
+    ...     return tau, ca.SX.zeros(0, 1), de + e, ca.SX.zeros(3, 1)
+    >>> pd = ControllerType(name="pd", label="PD", reference=None, color="#7f7f7f", gains=PDGains, law=pd_law)
+    >>> pd.title, pd.description, pd.in_paper
+    ('PD (not in the paper)', 'PD', False)
+    >>> ControllerType(name="PD-1", label="PD", reference=None, color="k", gains=PDGains, law=pd_law)
+    Traceback (most recent call last):
+    ...
+    ValueError: controller name 'PD-1': use lower case letters, digits and _ (it names C files and symbols), starting with a letter
     """
 
     name: str
@@ -152,10 +206,24 @@ class ControllerType:
 
     @property
     def in_paper(self) -> bool:
-        """Whether the paper defines this controller (it has a ``reference``)."""
+        """Whether the paper defines this controller (it has a ``reference``).
+
+        Examples
+        --------
+        >>> from ansmc.controllers import get
+        >>> get("ansmc_itsm").in_paper, get("computed_torque").in_paper
+        (True, False)
+        """
         return self.reference is not None
 
     @property
     def title(self) -> str:
-        """The label with its source: ``"SMC (eq. 7)"`` or ``"CTC (not in the paper)"``."""
+        """The label with its source: ``"SMC (eq. 7)"`` or ``"CTC (not in the paper)"``.
+
+        Examples
+        --------
+        >>> from ansmc.controllers import get
+        >>> get("smc").title
+        'SMC (eq. 7)'
+        """
         return f"{self.label} ({self.reference if self.in_paper else 'not in the paper'})"

@@ -122,6 +122,17 @@ def weight_rate(sig: ca.SX, s: ca.SX, params: RBFParams) -> ca.SX:
     -------
     casadi.SX, shape (L, 3)
         Ŵ̇ (N m/s).
+
+    Examples
+    --------
+    >>> import casadi as ca
+    >>> import numpy as np
+    >>> from ansmc.controllers import RBFParams, weight_rate
+    >>> sig = ca.DM([1.0, 0.5] + [0.0] * 5)                  # (L, 1) activations
+    >>> dW = weight_rate(sig, ca.DM([0.01, 0.0, -0.02]), RBFParams())
+    >>> np.array(dW).shape, np.array(dW)[:2]                  # sigma s^T Phi, N m/s
+    ((7, 3), array([[  5. ,   0. , -10. ],
+           [  2.5,   0. ,  -5. ]]))
     """
     return ca.mtimes(sig, (ca.vertcat(*params.Phi) * s).T)
 
@@ -140,6 +151,17 @@ def sigma_numpy(x: ArrayLike, params: RBFParams) -> NDArray[np.float64]:
     -------
     numpy.ndarray, shape (..., L)
         Activations.
+
+    Examples
+    --------
+    At x = 0 the node centred at 0 is fully active; the outer nodes at ±0.75 least:
+
+    >>> import numpy as np
+    >>> from ansmc.controllers import RBFParams, sigma_numpy
+    >>> sigma_numpy(np.zeros(6), RBFParams()).round(4)
+    array([0.8737, 0.9418, 0.9851, 1.    , 0.9851, 0.9418, 0.8737])
+    >>> sigma_numpy(np.zeros((100, 6)), RBFParams()).shape
+    (100, 7)
     """
     x = np.asarray(x, dtype=float)
     centers = np.asarray(params.centers)

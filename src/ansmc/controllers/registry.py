@@ -51,6 +51,23 @@ def register(controller: ControllerType, replace: bool = False) -> ControllerTyp
     ------
     ValueError
         Not a :class:`ControllerType`, or its name is taken (and ``replace`` is False).
+
+    Examples
+    --------
+    A copy of `smc` under another name, registered and removed again:
+
+    >>> import dataclasses
+    >>> from ansmc.controllers import get, names, register, unregister
+    >>> fast = register(dataclasses.replace(get("smc"), name="smc_fast", label="fast SMC"))
+    >>> "smc_fast" in names(), fast.title
+    (True, 'fast SMC (eq. 7)')
+    >>> register(dataclasses.replace(get("smc"), label="another SMC"))
+    Traceback (most recent call last):
+    ...
+    ValueError: a controller named 'smc' is registered already (SMC); choose another name
+    >>> unregister("smc_fast")
+    >>> "smc_fast" in names()
+    False
     """
     _ensure_loaded()
     return _add(controller, replace)
@@ -68,7 +85,21 @@ def _add(controller: ControllerType, replace: bool = False) -> ControllerType:
 
 
 def unregister(name: str) -> None:
-    """Remove controller ``name`` (for instance one a test registered)."""
+    """Remove controller ``name`` (for instance one a test registered).
+
+    Examples
+    --------
+    >>> import dataclasses
+    >>> from ansmc.controllers import get, names, register, unregister
+    >>> _ = register(dataclasses.replace(get("smc"), name="smc_copy"))
+    >>> unregister("smc_copy")
+    >>> "smc_copy" in names(unlisted=True)
+    False
+    >>> unregister("smc_copy")
+    Traceback (most recent call last):
+    ...
+    ValueError: unknown controller 'smc_copy'; registered: smc, ... (a plugin is loaded with --controller-file FILE.py)
+    """
     _ensure_loaded()
     _REGISTRY.pop(get(name).name)
 
@@ -80,6 +111,17 @@ def get(name: str) -> ControllerType:
     ------
     ValueError
         No such controller (the message lists the registered ones and a close match).
+
+    Examples
+    --------
+    >>> from ansmc.controllers import get
+    >>> itsm = get("ansmc_itsm")
+    >>> itsm.label, itsm.reference, itsm.gains.__name__
+    ('ANSMC-ITSM, proposed', 'eqs. 9, 18-20', 'ITSMGains')
+    >>> get("ansmc-itsm")
+    Traceback (most recent call last):
+    ...
+    ValueError: unknown controller 'ansmc-itsm'; registered: smc, ...; did you mean 'ansmc_itsm'? (a plugin is loaded with --controller-file FILE.py)
     """
     _ensure_loaded()
     if name not in _REGISTRY:
@@ -99,6 +141,14 @@ def names(paper_only: bool = False, unlisted: bool = False) -> tuple[str, ...]:
     """The listed controllers (``ControllerType.listed``): the paper's first, then the others.
 
     ``paper_only``: the paper's only; ``unlisted``: also those registered for use by name only.
+
+    Examples
+    --------
+    >>> from ansmc.controllers import names
+    >>> names(paper_only=True)
+    ('smc', 'ansmc_pid', 'ansmc_itsm')
+    >>> names()[:3] == names(paper_only=True), set(names()) <= set(names(unlisted=True))
+    (True, True)
     """
     _ensure_loaded()
     return tuple(n for n in _ordered() if (not paper_only or _REGISTRY[n].in_paper)
@@ -106,7 +156,14 @@ def names(paper_only: bool = False, unlisted: bool = False) -> tuple[str, ...]:
 
 
 def controllers(paper_only: bool = False, unlisted: bool = False) -> tuple[ControllerType, ...]:
-    """The registered controller types, in the order of :func:`names`."""
+    """The registered controller types, in the order of :func:`names`.
+
+    Examples
+    --------
+    >>> from ansmc.controllers import controllers
+    >>> [(c.name, c.label, c.reference) for c in controllers(paper_only=True)]
+    [('smc', 'SMC', 'eq. 7'), ('ansmc_pid', 'ANSMC-PID, method [20]', 'eq. 29'), ('ansmc_itsm', 'ANSMC-ITSM, proposed', 'eqs. 9, 18-20')]
+    """
     return tuple(_REGISTRY[n] for n in names(paper_only, unlisted))
 
 
@@ -129,6 +186,39 @@ def load_file(path: str | os.PathLike[str]) -> tuple[ControllerType, ...]:
     ValueError
         The file does not exist, fails to import (the message names the file and the error),
         does not define ``CONTROLLERS``, or a name is taken.
+
+    Examples
+    --------
+    A plugin file defining one controller (the PD law of :class:`ControllerType`'s example):
+
+    >>> import os
+    >>> from pathlib import Path
+    >>> from unittest import mock
+    >>> from ansmc.controllers import load_file, make_controller, unregister
+    >>> _ = Path("pd_plugin.py").write_text('''
+    ... import casadi as ca
+    ... from dataclasses import dataclass
+    ... from ansmc.controllers import ControllerType
+    ... @dataclass(frozen=True)
+    ... class PDGains:
+    ...     kp: float = 40.0
+    ...     kd: float = 8.0
+    ... def law(g, layout, xc, thd, dthd, ddthd, tha, dtha, M_times, C_times):
+    ...     e, de = thd - tha, dthd - dtha
+    ...     return M_times(ddthd) + C_times(dthd) + g.kp * e + g.kd * de, ca.SX.zeros(0, 1), de + e, ca.SX.zeros(3, 1)
+    ... CONTROLLERS = (ControllerType(name="pd_plugin", label="PD", reference=None, color="k",
+    ...                               gains=PDGains, law=law),)
+    ... ''')
+    >>> with mock.patch.dict(os.environ):           # load_file records the file in $ANSMC_CONTROLLER_FILES
+    ...     [c.name for c in load_file("pd_plugin.py")]
+    ['pd_plugin']
+    >>> make_controller("pd_plugin").rate.name()
+    'pd_plugin_rate'
+    >>> unregister("pd_plugin")
+    >>> load_file("missing.py")
+    Traceback (most recent call last):
+    ...
+    ValueError: controller file .../missing.py: no such file
     """
     _ensure_loaded()
     resolved = str(Path(path).resolve())

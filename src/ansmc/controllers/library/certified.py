@@ -50,6 +50,17 @@ class SigmaGains(ITSMGains):
         with a smaller σ the set Ω of the claim is smaller, see docs/certified_variant.md).
     sigma_W : float
         Leakage rate of Ŵ in dŴ/dt = σsᵀΦ − σ_W Ŵ, 1/s, positive. Default 1e-4.
+
+    Examples
+    --------
+    >>> from ansmc.controllers import SigmaGains, controller_of
+    >>> g = SigmaGains()
+    >>> g.sigma_K, g.sigma_W, g.c, controller_of(g)
+    (0.0001, 0.0001, (10.0, 10.0, 10.0), 'ansmc_sigma')
+    >>> SigmaGains(sigma_K=0.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: SigmaGains.sigma_K must be positive and finite, got 0.0
     """
 
     sigma_K: float = 1e-4
