@@ -21,13 +21,26 @@ rebuilt when damaged, and an unwritable cache only costs the caching.
 
 Examples
 --------
+The whole run (it compiles C: a minute or two the first time, then cached; ``ansmc generate
+robot.toml --out out`` on the command line), as ``tests/test_generate.py`` runs it::
+
+    result = generate_robot("robot.toml", "out")
+    result.passed        # True
+    sorted(p.name for p in result.out.iterdir() if not p.name.startswith("."))
+    # ['derivation', 'generated', 'report.json', 'report.md']
+
+A reference the robot cannot follow is refused in step 1, before anything is written:
+
 >>> from pathlib import Path
 >>> import ansmc
 >>> from ansmc.pipeline import generate_robot
->>> _ = Path("robot.toml").write_text(ansmc.Geometry.table_i().to_toml().replace('"table_i"', '"my_robot"'))
->>> result = generate_robot("robot.toml", "out", say=lambda line: None)
->>> result.passed, sorted(p.name for p in Path("out").iterdir() if not p.name.startswith("."))
-(True, ['derivation', 'generated', 'report.json', 'report.md'])
+>>> _ = Path("far.toml").write_text(ansmc.Geometry.table_i().to_toml() + "[trajectory]\\nradius = 0.2\\n")
+>>> generate_robot("far.toml", "out")
+Traceback (most recent call last):
+...
+ansmc.errors.UnreachablePoseError: leg 1 cannot reach the path at t = 0 s, pose [0.45, 0.144338, 0.0]
+>>> Path("out").exists()
+False
 """
 
 from __future__ import annotations
@@ -66,7 +79,17 @@ __all__ = ["GenerateResult", "generate_robot"]
 
 @dataclass(frozen=True)
 class GenerateResult:
-    """What ``ansmc generate`` produced: the output folder, the checks, whether it was cached."""
+    """What ``ansmc generate`` produced: the output folder, the checks, whether it was cached.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from ansmc.pipeline import GenerateResult
+    >>> from ansmc.verify import Check
+    >>> result = GenerateResult(Path("robots/my_robot"), (Check("spd", 0.0, 1e-14, ""),), cached=True)
+    >>> result.passed, result.out.name
+    (True, 'my_robot')
+    """
 
     out: Path
     checks: tuple[Check, ...]
@@ -74,7 +97,17 @@ class GenerateResult:
 
     @property
     def passed(self) -> bool:
-        """Whether every check passed."""
+        """Whether every check passed.
+
+        Examples
+        --------
+        >>> from pathlib import Path
+        >>> from ansmc.pipeline import GenerateResult
+        >>> from ansmc.verify import Check
+        >>> checks = (Check("spd", 0.0, 1e-14, ""), Check("smoke", 2.0, 1.0, "tracking error too large"))
+        >>> GenerateResult(Path("out"), checks, cached=False).passed
+        False
+        """
         return all(c.passed for c in self.checks)
 
 
@@ -193,6 +226,22 @@ def generate_robot(path: str | Path, out: str | Path | None = None, real: str = 
     ------
     ansmc.GeometryError
         For a malformed, degenerate or unreachable geometry or reference (nothing is written).
+
+    Examples
+    --------
+    A full run compiles C (see the module's example); bad input stops before anything is written:
+
+    >>> from pathlib import Path
+    >>> from ansmc.pipeline import generate_robot
+    >>> _ = Path("robot.toml").write_text('name = "my_robot"\\n')
+    >>> generate_robot("robot.toml", "out")
+    Traceback (most recent call last):
+    ...
+    ansmc.errors.GeometryError: robot.toml: missing table [base]
+    >>> generate_robot("robot.toml", "out", real="half")
+    Traceback (most recent call last):
+    ...
+    ValueError: unknown precision 'half'; available: double, float
     """
     if real not in ("double", "float"):
         raise ValueError(f"unknown precision {real!r}; available: double, float")

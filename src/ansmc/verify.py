@@ -42,7 +42,15 @@ __all__ = ["Check", "run_checks", "skew_check", "energy_check", "skew_residual_f
 
 @dataclass(frozen=True)
 class Check:
-    """One verification figure: ``passed`` when ``value <= threshold``."""
+    """One verification figure: ``passed`` when ``value <= threshold``.
+
+    Examples
+    --------
+    >>> from ansmc.verify import Check
+    >>> check = Check("fk_ik", 3e-13, 1e-10, "max |FK(IK(X)) - X|")
+    >>> check.passed, Check("fk_ik", 1e-9, 1e-10, "").passed
+    (True, False)
+    """
 
     name: str
     value: float
@@ -51,16 +59,43 @@ class Check:
 
     @property
     def passed(self) -> bool:
-        """Whether the figure is within its threshold."""
+        """Whether the figure is within its threshold.
+
+        Examples
+        --------
+        >>> from ansmc.verify import Check
+        >>> Check("spd", 0.0, 1e-14, "").passed, Check("spd", float("inf"), 1e-14, "").passed
+        (True, False)
+        """
         return bool(self.value <= self.threshold)
 
     def as_dict(self) -> dict:
-        """JSON-ready fields, with ``passed``."""
+        """JSON-ready fields, with ``passed``.
+
+        Examples
+        --------
+        >>> from ansmc.verify import Check
+        >>> Check("energy", 4e-15, 1e-9, "relative drift").as_dict()
+        {'name': 'energy', 'value': 4e-15, 'threshold': 1e-09, 'detail': 'relative drift', 'passed': True}
+        """
         return asdict(self) | {"passed": self.passed}
 
 
 def skew_residual_function(geom: Geometry) -> ca.Function:
-    """``K(X, dtheta_a) = dM/dt - 2C``, (3, 3), with ``dM/dt`` by forward-mode AD."""
+    """``K(X, dtheta_a) = dM/dt - 2C``, (3, 3), with ``dM/dt`` by forward-mode AD.
+
+    Examples
+    --------
+    The property the controllers' stability proofs use: K is skew-symmetric.
+
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc.verify import skew_residual_function
+    >>> geom = ansmc.Geometry.table_i()
+    >>> K = skew_residual_function(geom)(geom.home, [0.3, -0.2, 0.25]).full()
+    >>> K.shape, float(np.abs(K + K.T).max()) < 1e-15, float(np.abs(K).max()) > 1e-3
+    ((3, 3), True, True)
+    """
     m = model_terms(geom)
     dM = time_derivative(m.M, m.X, m.J_X @ m.dtheta_a)
     return ca.Function("skew_residual", [m.X, m.dtheta_a], [dM - 2 * m.C], ["X", "dtheta_a"], ["K"])
@@ -71,6 +106,18 @@ def free_motion_energy(geom: Geometry, X0: np.ndarray, dtheta_a0: np.ndarray, du
     """Kinetic energy along a free motion (tau = 0) integrated by ode5, (n_steps + 1,), J.
 
     The state is ``(X, dtheta_a)``: the pose stays on the loop closure by construction.
+
+    Examples
+    --------
+    0.1 s of free motion: the kinetic energy is conserved to rounding.
+
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc.verify import free_motion_energy
+    >>> geom = ansmc.Geometry.table_i()
+    >>> T = free_motion_energy(geom, np.array(geom.home), np.array([0.3, -0.2, 0.25]), duration=0.1)
+    >>> T.shape, round(float(T[0]), 6), float(np.abs(T - T[0]).max() / T[0]) < 1e-12      # J
+    ((101,), 0.005481, True)
     """
     fns = model_functions(geom)
     x = ca.SX.sym("x", 6)
