@@ -1,10 +1,21 @@
-"""The examples (``>>>``) in the docstrings of the public API run and print what they show."""
+"""The examples (``>>>``) in the docstrings of the public API run and print what they show.
+
+Every public name (each entry of a public module's ``__all__`` that is a function or a class,
+and every public method and property of those classes) has an ``Examples`` section with at
+least one doctest. The examples run here, fast (each well under 0.2 s) and in a temporary
+directory; the few listed in :data:`NOT_RUN` are skipped by default because they need a C
+compiler, QEMU or a SymPy derivation of the whole robot. ``ANSMC_DOCTESTS=all`` runs those too.
+"""
 
 from __future__ import annotations
 
+import dataclasses
 import doctest
 import importlib
+import inspect
+import os
 import sys
+import typing
 from pathlib import Path
 
 import numpy as np
@@ -16,6 +27,55 @@ sys.path.insert(0, str(ROOT / "docs" / "_ext"))
 from ansmc_api import public_modules  # noqa: E402  (docs/_ext: the list the API reference documents)
 
 FLAGS = doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE
+RUN_ALL = os.environ.get("ANSMC_DOCTESTS") == "all"
+
+#: Examples the default run skips, with the reason (``ANSMC_DOCTESTS=all`` runs them). A name
+#: covers its methods. Keep this short: an example that can be made fast belongs in the run.
+NOT_RUN = {
+    # SymPy derivation of the whole robot (conventions §2); tests/test_dynamics.py, test_skew.py
+    # and test_regressor.py check the results.
+    "ansmc.derive.derive": "derives the full model symbolically, about 2.5 s",
+    "ansmc.derive.SymbolicModel": "shows derive()'s result, about 2.5 s",
+    "ansmc.derive.SymPyModel": "derive() and a lambdify of M_q, C_q, Phi_q, about 3.5 s",
+    "ansmc.derive.prove_skew_symmetry": "derive() and the symbolic proof, about 3.5 s",
+    "ansmc.derive.symbolic_regressor": "the SymPy regressor, about 4 s",
+    "ansmc.derive.SymPyRegressor": "symbolic_regressor() and a SymPyModel, about 5 s",
+    "ansmc.verify.run_checks": "every check of `ansmc verify`, both SymPy routes, about 8 s",
+    "ansmc.verify.energy_check": "a fixed 1 s ode5 run at 1 ms, 0.6 s (free_motion_energy shows it shorter)",
+}
+
+
+def _is_alias(obj: object) -> bool:
+    """A typing alias (``Product = Callable[...]``): data, not a function to show."""
+    return typing.get_origin(obj) is not None
+
+
+def public_objects() -> dict[str, object]:
+    """Every public function and class by qualified name (first spelling of each object), and
+    every public method and property of those classes."""
+    found: dict[str, object] = {}
+    seen: set[int] = set()
+    for module in public_modules():
+        mod = importlib.import_module(module)
+        for name in mod.__all__:
+            obj = getattr(mod, name)
+            if not callable(obj) or _is_alias(obj) or id(obj) in seen:
+                continue
+            seen.add(id(obj))
+            found[f"{module}.{name}"] = obj
+            if not inspect.isclass(obj):
+                continue
+            fields = {f.name for f in dataclasses.fields(obj)} if dataclasses.is_dataclass(obj) else set()
+            for attr, member in vars(obj).items():
+                if attr.startswith("_") or attr in fields:
+                    continue
+                if isinstance(member, (staticmethod, classmethod)):
+                    member = member.__func__
+                if isinstance(member, property):
+                    member = member.fget
+                if inspect.isfunction(member):
+                    found[f"{module}.{name}.{attr}"] = member
+    return found
 
 
 def _tests(module: str) -> list[doctest.DocTest]:
@@ -25,9 +85,13 @@ def _tests(module: str) -> list[doctest.DocTest]:
     tests = [doctest.DocTestParser().get_doctest(mod.__doc__ or "", {}, module, mod.__file__, 0)]
     for name in mod.__all__:
         obj = getattr(mod, name)
-        if callable(obj) or isinstance(obj, type):
+        if callable(obj) and not _is_alias(obj):
             tests += finder.find(obj, f"{module}.{name}", module=False, globs={})
     return [t for t in tests if t.examples]
+
+
+def _not_run(name: str) -> bool:
+    return any(name == skip or name.startswith(skip + ".") for skip in NOT_RUN)
 
 
 def _run(test: doctest.DocTest) -> doctest.TestResults:
@@ -41,17 +105,17 @@ def test_docstring_examples_run(module: str, tmp_path: Path, monkeypatch: pytest
     monkeypatch.chdir(tmp_path)  # examples that write files write them here
     failures = []
     for test in _tests(module):
+        if _not_run(test.name) and not RUN_ALL:
+            continue
         result = _run(test)
         if result.failed:
             failures.append(test.name)
     assert not failures, f"docstring examples failed (output above): {', '.join(failures)}"
 
 
-def test_the_api_has_examples() -> None:
-    """Every public module shows at least one example, and the entry points each have their own."""
+def test_the_entry_points_have_examples() -> None:
+    """The functions and classes a user starts from each show an example."""
     names = {t.name for m in public_modules() for t in _tests(m)}
-    for module in public_modules():
-        assert any(n == module or n.startswith(module + ".") for n in names), f"{module} has no docstring example"
     for entry in ENTRY_POINTS:
         assert any(n == entry or n.startswith(entry + ".") for n in names), f"{entry} has no docstring example"
 
@@ -65,3 +129,17 @@ ENTRY_POINTS = [
     "ansmc.sim.simulate", "ansmc.analysis.rms_errors", "ansmc.verify.skew_check", "ansmc.export.render",
     "ansmc.export.load", "ansmc.runtime.CModel", "ansmc.interop.linearize_plant", "ansmc.interop.mjcf_xml",
 ]
+
+
+def test_every_public_module_has_an_example() -> None:
+    names = {t.name for m in public_modules() for t in _tests(m)}
+    for module in public_modules():
+        assert any(n == module or n.startswith(module + ".") for n in names), f"{module} has no docstring example"
+
+
+def test_the_skipped_examples_exist() -> None:
+    """Every entry of NOT_RUN is a public name with an example (no stale entries)."""
+    objects = public_objects()
+    for name in NOT_RUN:
+        assert name in objects, f"NOT_RUN lists {name}, not a public name"
+        assert doctest.DocTestParser().get_examples(inspect.getdoc(objects[name]) or ""), name

@@ -18,6 +18,19 @@ vectors of the active and passive links, ``r_i = R(phi) c_i``)::
 so ``A dtheta_a = B dX`` with ``A = diag(l1 sin theta_p)`` (serial
 singularity where it vanishes) and rows ``B_i = [u_p_i, r_i x u_p_i]``
 (parallel singularity where B is singular).
+
+Examples
+--------
+IK and FK invert each other; every leg is far from straight or folded at home:
+
+>>> import ansmc
+>>> from ansmc import kinematics
+>>> geom = ansmc.Geometry.table_i()
+>>> theta_a, theta_p = kinematics.ik(geom, [0.26, 0.15, 0.05])
+>>> theta_a.round(4), kinematics.fk(geom, theta_a).round(9)
+(array([-0.456,  1.54 , -2.555]), array([0.26, 0.15, 0.05]))
+>>> kinematics.serial_measure(geom, geom.home).round(4)       # |sin theta_p| per leg
+array([0.9107, 0.9107, 0.9107])
 """
 
 from __future__ import annotations

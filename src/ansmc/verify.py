@@ -162,7 +162,16 @@ def skew_check(geom: Geometry, n_states: int = 1000, seed: int = 0,
 
 
 def energy_check(geom: Geometry) -> Check:
-    """Relative kinetic-energy drift of 1 s of free motion from home."""
+    """Relative kinetic-energy drift of 1 s of free motion from home.
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.verify import energy_check
+    >>> check = energy_check(ansmc.Geometry.table_i())
+    >>> check.name, check.passed, check.threshold
+    ('energy', True, 1e-09)
+    """
     v0 = (0.3, -0.2, 0.25)
     energy = free_motion_energy(geom, np.asarray(geom.home), np.array(v0))
     drift = float(np.max(np.abs(energy - energy[0])) / energy[0])
@@ -175,7 +184,17 @@ def _rel(a: np.ndarray, b: np.ndarray) -> float:
 
 
 def run_checks(geom: Geometry, n_states: int = 1000, seed: int = 0) -> list[Check]:
-    """Run every check on ``n_states`` random workspace states (fewer for the slow ones)."""
+    """Run every check on ``n_states`` random workspace states (fewer for the slow ones).
+
+    What ``ansmc verify`` prints; it uses both SymPy derivations (several seconds).
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.verify import run_checks
+    >>> [(check.name, check.passed) for check in run_checks(ansmc.Geometry.table_i(), n_states=20)]
+    [('skew_symbolic', True), ('skew_numeric', True), ('spd', True), ('sympy_vs_casadi', True), ('kkt_vs_reduced', True), ('energy', True), ('fk_ik', True)]
+    """
     X, V, rng = random_states(geom, n_states, seed)
     checks: list[Check] = []
 

@@ -136,6 +136,15 @@ def symbolic_regressor() -> tuple[sp.Matrix, tuple[sp.Symbol, ...], tuple[sp.Sym
         theta_a1..3, theta_p1..3, x, y, phi) and the geometry symbols of
         :func:`ansmc.derive.symbolic.parameter_values` (``l_1``, ``a_1x``, ...).
     q, dq, ddq : tuple of sympy.Symbol, 9 each
+
+    Examples
+    --------
+    About 4 s (cached per process); the platform's column of ``M_P`` in the x row is ``ddx``:
+
+    >>> from ansmc.derive import PARAMETER_NAMES, symbolic_regressor
+    >>> Y_q, q, dq, ddq = symbolic_regressor()
+    >>> Y_q.shape, len(q), Y_q[6, PARAMETER_NAMES.index("M_P")]
+    ((9, 28), 9, ddq6)
     """
     q, dq, ddq = (sp.symbols(f"{n}0:9", real=True) for n in ("q", "dq", "ddq"))
     l1 = sp.Symbol("l_1", positive=True)
@@ -164,6 +173,20 @@ class SymPyRegressor:
 
     ``regressor(X, dtheta_a, ddtheta_a)`` -> (3, 34) with
     ``Y pi = M ddtheta_a + C dtheta_a + F_a``.
+
+    Examples
+    --------
+    The SymPy regressor agrees with the CasADi one (:func:`regressor_function`), an
+    independent route:
+
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc.derive import SymPyRegressor, regressor_function
+    >>> geom = ansmc.Geometry.table_i()
+    >>> X, v, a = np.array(geom.home), np.array([0.2, -0.1, 0.3]), np.array([1.0, 0.5, -2.0])
+    >>> Y = SymPyRegressor(geom).regressor(X, v, a)
+    >>> Y.shape, bool(np.allclose(Y, regressor_function(geom)(X, v, a).full(), atol=1e-12))
+    ((3, 34), True)
     """
 
     def __init__(self, geom: Geometry, model: SymPyModel | None = None) -> None:
@@ -173,7 +196,22 @@ class SymPyRegressor:
                                                            modules="numpy", cse=True)
 
     def regressor(self, X: np.ndarray, dtheta_a: np.ndarray, ddtheta_a: np.ndarray) -> np.ndarray:
-        """``Y``, (3, 34), at pose X (3,), rates (3,) rad/s and accelerations (3,) rad/s^2."""
+        """``Y``, (3, 34), at pose X (3,), rates (3,) rad/s and accelerations (3,) rad/s^2.
+
+        Examples
+        --------
+        The friction columns are ``diag(dtheta_a)`` and ``diag(sign(dtheta_a))``:
+
+        >>> import numpy as np
+        >>> import ansmc
+        >>> from ansmc.derive import SymPyRegressor
+        >>> geom = ansmc.Geometry.table_i()
+        >>> Y = SymPyRegressor(geom).regressor(np.array(geom.home), np.array([0.2, -0.1, 0.3]), np.zeros(3))
+        >>> Y[:, -6:]
+        array([[ 0.2,  0. ,  0. ,  1. ,  0. ,  0. ],
+               [ 0. , -0.1,  0. ,  0. , -1. ,  0. ],
+               [ 0. ,  0. ,  0.3,  0. ,  0. ,  1. ]])
+        """
         m = self.model
         q = m.full_coordinates(X)
         S = m.S(q)
