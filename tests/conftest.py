@@ -84,6 +84,7 @@ SLOW: frozenset[str] = frozenset({
     "test_generate.py::test_every_example_regenerates_and_agrees_with_pinocchio",
     "test_generate.py::test_unchanged_robot_is_cached_and_a_changed_one_is_rederived",
     "test_generate.py::test_float_build_of_a_mixed_branch_robot",
+    "test_generate.py::test_a_late_failure_is_a_fail_row_not_a_traceback",
     # test_hardening.py
     "test_hardening.py::test_closed_loop_rejects_a_nonfinite_start",
     "test_hardening.py::test_closed_loop_reports_the_step_that_diverged",
@@ -103,6 +104,7 @@ SLOW: frozenset[str] = frozenset({
     # test_interrupts.py
     "test_interrupts.py::test_interrupt_midway",
     "test_interrupts.py::test_an_interrupted_sweep_keeps_its_finished_runs",
+    "test_interrupts.py::test_an_interrupted_dask_sweep_closes_its_cluster",
     "test_interrupts.py::test_random_interrupts",
     # test_lyapunov.py
     "test_lyapunov.py::test_vdot_nonpositive_when_the_assumptions_hold",

@@ -8,8 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ansmc import Geometry, GeometryError, cli
+from ansmc import Geometry, GeometryError, cli, pipeline
 from ansmc.derive.casadi_model import model_functions
+from ansmc.errors import NonFiniteOutputError
 from ansmc.kinematics import sample_workspace
 from ansmc.pipeline import generate_robot
 from conftest import EXAMPLES
@@ -116,3 +117,24 @@ def test_float_build_of_a_mixed_branch_robot(tmp_path: Path) -> None:
     result = generate_robot(EXAMPLES / "mixed_branch.toml", tmp_path / "out", real="float", use_cache=False)
     assert result.passed
     assert (tmp_path / "out" / "generated" / "mixed_branch" / "float" / "ansmc_model.c").is_file()
+
+
+def test_a_late_failure_is_a_fail_row_not_a_traceback(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                                     capsys: pytest.CaptureFixture) -> None:
+    """A robot that passes every input check and the verification but whose closed loop diverges
+    (what masses of 1e300 or a home pose at the edge of the workspace once did: NonFiniteOutputError
+    and no report) gets its report with a FAIL row naming the error, exit status 1, and no cache entry."""
+    def diverging(geom: Geometry, traj: object) -> None:
+        raise NonFiniteOutputError("the closed-loop state is not finite at t = 0.42 s")
+
+    monkeypatch.setattr(pipeline, "_smoke", diverging)
+    out = tmp_path / "out"
+    assert cli.main(["generate", "--geometry", str(EXAMPLES / "table_i.toml"), "--no-cache", "--out", str(out)]) == 1
+    printed = capsys.readouterr()
+    assert "FAIL  smoke_closed_loop" in printed.out and "Traceback" not in printed.err
+    report = json.loads((out / "report.json").read_text())
+    row = {c["name"]: c for c in report["checks"]}["smoke_closed_loop"]
+    assert not report["passed"] and not row["passed"] and row["value"] is None
+    assert "NonFiniteOutputError: the closed-loop state is not finite at t = 0.42 s" in row["detail"]
+    assert "| `smoke_closed_loop` | inf | 0.001 | **no** |" in (out / "report.md").read_text()
+    assert all(c["passed"] for c in report["checks"] if c["name"] != "smoke_closed_loop")

@@ -180,6 +180,21 @@ def test_an_interrupted_sweep_keeps_its_finished_runs(earlier: dict[str, tuple[P
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("after", [2.0, 12.0])  # while the cluster starts; while the runs are under way
+def test_an_interrupted_dask_sweep_closes_its_cluster(earlier: dict[str, tuple[Path, float]], after: float) -> None:
+    """A terminal's Ctrl-C reaches the Dask workers too: they ignore it (no traceback of theirs, no
+    log lines), the parent stops, closes the cluster and keeps what finished."""
+    pytest.importorskip("distributed")
+    out, _ = earlier["sweep"]
+    args = [*COMMANDS["sweep"][:-4], "--runs", "2000", "--dask", "--workers", "2", "--out", str(out)]
+    code, err, stopped = interrupt(args, out.parent.parent, after, signal.SIGINT)  # no worker outlives it
+    assert code == 130 and "Traceback" not in err and "distributed" not in err, err
+    assert err.strip().splitlines()[-1].startswith("ansmc sweep: interrupted"), err
+    assert stopped < 5.0, f"the Dask sweep took {stopped:.1f} s to stop"
+    assert_complete(out)
+
+
+@pytest.mark.slow
 def test_random_interrupts(earlier: dict[str, tuple[Path, float]]) -> None:
     count = int(os.environ.get("ANSMC_INTERRUPTS", "12"))
     rng = random.Random(14)

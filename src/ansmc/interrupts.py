@@ -21,8 +21,8 @@ from contextlib import contextmanager
 from types import FrameType
 from typing import Any, Iterator
 
-__all__ = ["Interrupted", "SweepInterrupted", "acknowledge", "deferred_signals", "install", "process_pool",
-           "worker_signals"]
+__all__ = ["Interrupted", "SweepInterrupted", "acknowledge", "blocked", "deferred_signals",
+           "ignored_by_children", "install", "process_pool", "worker_signals"]
 
 _SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
@@ -115,6 +115,41 @@ def deferred_signals() -> Iterator[None]:
             _raise(pending[0], None)
 
 
+@contextmanager
+def blocked(signals: tuple[int, ...] = _SIGNALS) -> Iterator[None]:
+    """Block ``signals`` in the main thread during the block (elsewhere a no-op); one that
+    arrives meanwhile is delivered at the end. Processes started inside inherit the mask, forked
+    or spawned: Python leaves a blocked signal blocked, so they never see a terminal's Ctrl-C."""
+    main = threading.current_thread() is threading.main_thread()
+    if main:
+        signal.pthread_sigmask(signal.SIG_BLOCK, signals)
+    try:
+        yield
+    finally:
+        if main:
+            signal.pthread_sigmask(signal.SIG_UNBLOCK, signals)
+
+
+@contextmanager
+def ignored_by_children() -> Iterator[None]:
+    """Processes started during the block ignore SIGINT (the terminal's Ctrl-C goes to the whole
+    process group: the parent decides and stops them); SIGINT and SIGTERM are held back meanwhile
+    and delivered to this process at the end (main thread only; elsewhere a no-op).
+
+    The ignored disposition survives ``exec``, so this holds for spawned processes too (a held
+    signal stays pending on Linux although ignored: a blocked signal is never discarded).
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    with blocked():
+        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+        try:
+            yield
+        finally:
+            signal.signal(signal.SIGINT, previous)
+
+
 def worker_signals() -> None:
     """Initializer of worker processes: ignore SIGINT, terminate on SIGTERM (then unblock both,
     which :func:`process_pool` blocked around the fork)."""
@@ -133,15 +168,9 @@ def process_pool(max_workers: int | None = None) -> Iterator[ProcessPoolExecutor
     # run in an at-fork hook, where Python ignores the exception (the interrupt would be lost,
     # in the parent or in a child before its initializer): hold both signals until the fork is done.
     # A signal held meanwhile is raised at the unblocking, inside the try: the workers then stop too.
-    blocked = threading.current_thread() is threading.main_thread()
     try:
-        if blocked:
-            signal.pthread_sigmask(signal.SIG_BLOCK, _SIGNALS)
-        try:
+        with blocked():
             pool.submit(int)
-        finally:
-            if blocked:
-                signal.pthread_sigmask(signal.SIG_UNBLOCK, _SIGNALS)
         yield pool
     except BaseException:
         with deferred_signals():  # no second interrupt between the terminations

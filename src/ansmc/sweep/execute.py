@@ -10,12 +10,14 @@ and in whatever order; rows come back sorted by run id.
 
 from __future__ import annotations
 
+import logging
 import os
 from concurrent.futures import as_completed
 from typing import Any, Callable, Sequence
 
 from ansmc.geometry import Geometry
-from ansmc.interrupts import Interrupted, SweepInterrupted, acknowledge, process_pool
+from ansmc.interrupts import (Interrupted, SweepInterrupted, acknowledge, deferred_signals, ignored_by_children,
+                              process_pool)
 from ansmc.sweep.loop import LoopLibrary, library_for, run_one
 from ansmc.sweep.params import RunParams
 
@@ -95,10 +97,14 @@ def _run_dask(libraries: dict[str, LoopLibrary], batches: list[list[RunParams]],
         raise ValueError(f"the Dask engine needs dask[distributed] ({err}): "
                          "python3 -m pip install -e '.[sweep]'") from None
     cluster = None
-    if scheduler is None:
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               dashboard_address=None)
     try:
+        if scheduler is None:
+            # The workers ignore SIGINT (a terminal's Ctrl-C goes to the whole process group: this
+            # process decides, then closes the cluster); a signal meanwhile arrives once ``cluster``
+            # is set. silence_logs: the workers' warnings about cancelled tasks are not the user's.
+            with ignored_by_children():
+                cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                       dashboard_address=None, silence_logs=logging.ERROR)
         try:
             client = Client(scheduler or cluster)
         except OSError as err:
@@ -109,4 +115,5 @@ def _run_dask(libraries: dict[str, LoopLibrary], batches: list[list[RunParams]],
                 collect(future.result())
     finally:
         if cluster is not None:
-            cluster.close()
+            with deferred_signals():  # an interrupt's retry must not abort the close (the workers
+                cluster.close()       # would then wait for distributed's exit hook, 10 s)
