@@ -11,11 +11,15 @@ is not. The true base parameters come from the geometry through the standard -> 
 
     python3 benchmarks/identify.py [--readme docs/identification.md]
 
-Then computed-torque control (``computed_torque``) on the MuJoCo robot of the paper, its model
-taken from the true geometry, from the identified robot file, and from a nominal geometry whose
-masses and inertias are 20 % off either way, with the eq. (31) friction (which the law does not
-compensate) and without it (the model the only mismatch): the paper's circle, 10 s, no
-disturbance, no scaling of the model (``model_error = 0``).
+Then computed-torque control (``computed_torque``) on the MuJoCo robot of the paper with the
+eq. (31) friction, its model (inertia and friction) taken from the true geometry and eq. (31),
+from the identified robot file and friction, and from a nominal geometry whose masses and
+inertias are 20 % off either way with the eq. (31) friction
+(:func:`ansmc.interop.model_comparison.computed_torque_models`), the friction model evaluated
+over the 1 ms hold; then, for the reasons, the friction model evaluated at the sample, no
+friction model, and the true geometry corrected for MuJoCo's friction lag. The paper's circle
+(a trajectory the identification never saw), 10 s, no disturbance, no scaling of the model
+(``model_error = 0``).
 
 With ``--readme`` the ``identification`` and ``identification-control`` sections of that page
 are replaced and the validation figures are copied to ``docs/identification/``.
@@ -29,6 +33,7 @@ import shutil
 import sys
 import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -39,7 +44,8 @@ from ansmc.geometry import Geometry
 from ansmc.identify.base import base_map
 from ansmc.identify.log import JointLog, read_log, write_log
 from ansmc.identify.report import accuracy, identify
-from ansmc.interop.model_comparison import compare_models, scaled_masses
+from ansmc.interop.mjcf import MujocoSettings
+from ansmc.interop.model_comparison import compare_models, computed_torque_models
 from ansmc.interop.mujoco_log import RobotLogOptions, log_robot
 from ansmc.readme import replace_section
 from ansmc.sim.fourier import read_trajectory
@@ -60,24 +66,42 @@ def _log(geom: Geometry, trajectory, duration: float, seed: int, path: Path) -> 
 CONTROLLER = "computed_torque"
 
 
-def control(robot: Geometry) -> list[str]:
-    """The comparison of models under :data:`CONTROLLER` on the paper's MuJoCo robot, as table rows."""
+def control(robot: Geometry, friction: dict[str, list[float]]) -> list[str]:
+    """The comparison of models under :data:`CONTROLLER` on the paper's MuJoCo robot, as table rows.
+
+    ``robot`` and ``friction`` are the identified robot file and friction of ``table_i``.
+    """
     geom = Geometry.table_i()
-    models = {"true": geom, "identified": robot, "nominal, masses and inertias +20 %": scaled_masses(geom, 1.2),
-              "nominal, masses and inertias −20 %": scaled_masses(geom, 0.8)}
-    rows = ["| plant friction | controller model | RMS error per joint (rad) | against the true model |",
+    plant = PlantOptions(model_error=0.0, friction=True, disturbance=False)
+    scenario = Scenario(controller=CONTROLLER, mode="sampled", duration=10.0, plant=plant)
+    mid = computed_torque_models(geom, robot, friction, plant, hold=scenario.h)
+    at_sample = computed_torque_models(geom, robot, friction, plant, hold=0.0)
+    # MuJoCo holds the joint forces (the friction) over each of its steps: the robot's friction lags by
+    # half a step, as if each active link had F_v dt / 2 less inertia about A_i
+    lag = plant.viscous[0] * MujocoSettings().timestep / 2.0
+    lagged = replace(geom, active_link=replace(geom.active_link, inertia=geom.active_link.inertia - lag))
+    fv = ", ".join(f"{v:.5f}" for v in friction["viscous"])
+    fc = ", ".join(f"{v:.5f}" for v in friction["coulomb"])
+    runs = [("true", "eq. (31), mid-hold", mid["true"]),
+            ("identified", f"identified (F_v {fv}; F_c {fc}), mid-hold", mid["identified"]),
+            ("masses and inertias +20 %", "eq. (31), mid-hold", mid["+20 %"]),
+            ("masses and inertias −20 %", "eq. (31), mid-hold", mid["-20 %"]),
+            ("true", "eq. (31), at the sample (T = 0)", at_sample["true"]),
+            ("identified", "identified, at the sample (T = 0)", at_sample["identified"]),
+            ("true", "none (the default law)", (geom, None)),
+            (f"true, active links' ZZ − F_v dt/2 = −{lag:.3g} kg m²", "eq. (31), mid-hold", (lagged, mid["true"][1]))]
+    models = {f"{inertia}; {fric}": model for inertia, fric, model in runs}
+    errors = compare_models(geom, models, scenario, progress=lambda line: print(line, file=sys.stderr, flush=True))
+    reference = errors[f"{runs[0][0]}; {runs[0][1]}"]
+    rows = ["| inertial model | friction model | RMS error per joint (rad) | against the true model |",
             "|---|---|---|---|"]
-    for friction in (True, False):
-        scenario = Scenario(controller=CONTROLLER, mode="sampled", duration=10.0,
-                            plant=PlantOptions(model_error=0.0, friction=friction, disturbance=False))
-        errors = compare_models(geom, models, scenario, progress=lambda line: print(line, file=sys.stderr, flush=True))
-        for label, e in errors.items():
-            rows.append(f"| {'eq. (31)' if friction else 'none'} | {label} | " + ", ".join(f"{v:.3g}" for v in e)
-                        + f" | {float(np.mean(e / errors['true'])):.3f}× |")
+    for (inertia, fric, _), e in zip(runs, errors.values()):
+        rows.append(f"| {inertia} | {fric} | " + ", ".join(f"{v:.3g}" for v in e)
+                    + f" | {float(np.mean(e / reference)):.3f}× |")
     return rows
 
 
-def run(folder: Path) -> tuple[list[str], dict[str, Path], Geometry]:
+def run(folder: Path) -> tuple[list[str], dict[str, Path], Geometry, dict[str, list[float]]]:
     rows = ["| robot | well-excited base parameters | largest error of those (inertial) | largest friction error "
             "| held-out RMS torque error (per joint) | `ansmc identify` wall time |",
             "|---|---|---|---|---|---|"]
@@ -102,8 +126,8 @@ def run(folder: Path) -> tuple[list[str], dict[str, Path], Geometry]:
                     + ", ".join(f"{100 * v:.2f} %" for v in ident.validation["WLS"]) + f" | {wall:.1f} s |")
         figures[name] = out / "validation.png"
         if name == "table_i":
-            robot = ident.robot
-    return rows, figures, robot
+            robot, friction = ident.robot, ident.friction
+    return rows, figures, robot, friction
 
 
 def main() -> int:
@@ -111,14 +135,16 @@ def main() -> int:
     parser.add_argument("--readme", metavar="FILE", help="replace the identification section of FILE")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
-        rows, figures, robot = run(Path(tmp))
-        control_rows = control(robot)
+        rows, figures, robot, friction = run(Path(tmp))
+        control_rows = control(robot, friction)
         cores = len(os.sched_getaffinity(0))
         body = "\n".join(rows) + (f"\n\nMeasured by `benchmarks/identify.py` on {cores} cores (shared machine); "
                                   "errors of the WLS estimate against the true base parameters. A base parameter is "
                                   "well excited when its WLS relative standard deviation is at most 1.5 %.\n")
-        control_body = "\n".join(control_rows) + (f"\n\n`{CONTROLLER}` on the MuJoCo robot of `table_i`, the paper's "
-                                                   "circle for 10 s, measured by `benchmarks/identify.py`.\n")
+        control_body = "\n".join(control_rows) + (
+            f"\n\n`{CONTROLLER}` on the MuJoCo robot of `table_i` with the eq. (31) friction, the paper's circle for "
+            "10 s sampled at h = 1 ms (mid-hold: the friction model at θ̇a + (h/2) v, `hold = h`), measured by "
+            "`benchmarks/identify.py`.\n")
         print(body + "\n" + control_body)
         if args.readme:
             page = Path(args.readme)

@@ -46,23 +46,24 @@ def test_identified_within_tolerance_on_mujoco_logs(name: str) -> None:
 
 @pytest.mark.slow
 def test_computed_torque_with_the_identified_model_tracks_like_the_true_one() -> None:
-    from ansmc.interop.model_comparison import compare_models, scaled_masses
+    """Computed-torque control on the MuJoCo robot with eq. (31) friction, the paper's circle (held out
+    from the identification): each model is inertia and friction (``computed_torque_models``)."""
+    from ansmc.interop.model_comparison import compare_models, computed_torque_models
     from ansmc.sim.plant import PlantOptions
     from ansmc.sim.scenario import Scenario
 
     geom = Geometry.table_i()
     excitation = read_trajectory(ROOT / "examples" / "trajectories" / "excitation_table_i.toml")
-    robot = identify(geom, _log(geom, excitation, 48.0, 0), _log(geom, Circle(), 10.0, 1)).robot
-    models = {"true": geom, "identified": robot, "+20 %": scaled_masses(geom, 1.2), "-20 %": scaled_masses(geom, 0.8)}
-    errors = {}
-    for friction in (True, False):
-        scenario = Scenario(controller="computed_torque", mode="sampled", duration=10.0,
-                            plant=PlantOptions(model_error=0.0, friction=friction, disturbance=False))
-        errors[friction] = {k: float(np.mean(v)) for k, v in compare_models(geom, models, scenario).items()}
-    with_friction, without = errors[True], errors[False]
-    # eq. (31) friction, uncompensated by the law: the identified model within 10 % of the true one,
-    # a lighter nominal model clearly worse (a heavier one raises the loop gain against the friction)
-    assert abs(with_friction["identified"] / with_friction["true"] - 1.0) <= 0.10, with_friction
-    assert with_friction["-20 %"] >= 1.05 * with_friction["identified"], with_friction
-    # the model the only mismatch: the identified model an order of magnitude closer than either nominal one
-    assert without["identified"] <= 0.1 * min(without["+20 %"], without["-20 %"]), without
+    ident = identify(geom, _log(geom, excitation, 48.0, 0), _log(geom, Circle(), 10.0, 1))
+    plant = PlantOptions(model_error=0.0, friction=True, disturbance=False)
+    scenario = Scenario(controller="computed_torque", mode="sampled", duration=10.0, plant=plant)
+    models = computed_torque_models(geom, ident.robot, ident.friction, plant, hold=scenario.h)
+    errors = compare_models(geom, models, scenario)
+    # the identified model (base parameters and friction) tracks within 10 % of the true model's error,
+    # joint by joint (measured: about half of it: MuJoCo's friction lags by half a 0.25 ms step, an
+    # inertia deficit the identification sees and the geometry does not, see docs/identification.md)
+    assert np.all(errors["identified"] <= 1.10 * errors["true"]), errors
+    # and clearly better than a model whose masses and inertias are 20 % off (with the true friction):
+    # at least 10 times smaller an error, joint by joint, than either (measured: about 80 and 120 times)
+    for nominal in ("+20 %", "-20 %"):
+        assert np.all(errors[nominal] >= 10.0 * errors["identified"]), errors

@@ -55,6 +55,9 @@
  * Gains of computed_torque compiled in (its defaults):
  *   kp = (100.0, 100.0, 100.0)
  *   kd = (20.0, 20.0, 20.0)
+ *   viscous = (0.0, 0.0, 0.0)
+ *   coulomb = (0.0, 0.0, 0.0)
+ *   hold = 0.0
  * Gains of super_twisting compiled in (its defaults):
  *   c = (10.0, 10.0, 10.0)
  *   H = (5.0, 5.0, 5.0)

@@ -24,6 +24,9 @@
  * Gains of computed_torque compiled in (its defaults):
  *   kp = (100.0, 100.0, 100.0)
  *   kd = (20.0, 20.0, 20.0)
+ *   viscous = (0.0, 0.0, 0.0)
+ *   coulomb = (0.0, 0.0, 0.0)
+ *   hold = 0.0
  */
 #ifndef ANSMC_TABLE_I_COMPUTED_TORQUE_FLOAT_H
 #define ANSMC_TABLE_I_COMPUTED_TORQUE_FLOAT_H

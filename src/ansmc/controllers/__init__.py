@@ -28,6 +28,8 @@ from .gains import (
     gains_from_toml,
     gains_lines,
     gains_tables,
+    non_negative,
+    non_negative_per_joint,
     positive_per_joint,
     with_overrides,
 )
@@ -63,6 +65,8 @@ __all__ = [
     "make_controller",
     "names",
     "no_state",
+    "non_negative",
+    "non_negative_per_joint",
     "positive_per_joint",
     "register",
     "sigma_numpy",

@@ -108,6 +108,27 @@ def positive_per_joint(obj: Any, *names: str) -> None:
         _set_vector(obj, name, _positive, _POSITIVE)
 
 
+def _non_negative(v: float) -> bool:
+    return v >= 0.0
+
+
+_NON_NEGATIVE = "non-negative and finite"
+
+
+def non_negative_per_joint(obj: Any, *names: str) -> None:
+    """Like :func:`positive_per_joint` for per-joint values that may be zero (a model coefficient
+    that is absent by default, such as a friction coefficient)."""
+    for name in names:
+        _set_vector(obj, name, _non_negative, _NON_NEGATIVE)
+
+
+def non_negative(obj: Any, *names: str) -> None:
+    """Validate and normalise scalar fields ``names`` of the frozen dataclass ``obj``: each becomes
+    a non-negative finite float, otherwise :class:`ValueError` names the class, the field and the value."""
+    for name in names:
+        _set_scalar(obj, name, _non_negative, _NON_NEGATIVE)
+
+
 def _any(v: float) -> bool:
     return True
 
