@@ -117,14 +117,48 @@ _NON_NEGATIVE = "non-negative and finite"
 
 def non_negative_per_joint(obj: Any, *names: str) -> None:
     """Like :func:`positive_per_joint` for per-joint values that may be zero (a model coefficient
-    that is absent by default, such as a friction coefficient)."""
+    that is absent by default, such as a friction coefficient).
+
+    Examples
+    --------
+    >>> from dataclasses import dataclass
+    >>> from ansmc.controllers import non_negative_per_joint
+    >>> @dataclass(frozen=True)
+    ... class FrictionModel:
+    ...     viscous: tuple = (0.0, 0.0, 0.0)
+    ...     def __post_init__(self):
+    ...         non_negative_per_joint(self, "viscous")
+    >>> FrictionModel(viscous=2)
+    FrictionModel(viscous=(2.0, 2.0, 2.0))
+    >>> FrictionModel(viscous=(2.0, -0.1, 2.0))
+    Traceback (most recent call last):
+    ...
+    ValueError: FrictionModel.viscous[1] must be non-negative and finite, got -0.1
+    """
     for name in names:
         _set_vector(obj, name, _non_negative, _NON_NEGATIVE)
 
 
 def non_negative(obj: Any, *names: str) -> None:
     """Validate and normalise scalar fields ``names`` of the frozen dataclass ``obj``: each becomes
-    a non-negative finite float, otherwise :class:`ValueError` names the class, the field and the value."""
+    a non-negative finite float, otherwise :class:`ValueError` names the class, the field and the value.
+
+    Examples
+    --------
+    >>> from dataclasses import dataclass
+    >>> from ansmc.controllers import non_negative
+    >>> @dataclass(frozen=True)
+    ... class Hold:
+    ...     hold: float = 0.0
+    ...     def __post_init__(self):
+    ...         non_negative(self, "hold")
+    >>> Hold(hold=1)
+    Hold(hold=1.0)
+    >>> Hold(hold=-1e-3)
+    Traceback (most recent call last):
+    ...
+    ValueError: Hold.hold must be non-negative and finite, got -0.001
+    """
     for name in names:
         _set_scalar(obj, name, _non_negative, _NON_NEGATIVE)
 
