@@ -41,6 +41,7 @@ NOT_RUN = {
     "ansmc.derive.symbolic_regressor": "the SymPy regressor, about 4 s",
     "ansmc.derive.SymPyRegressor": "symbolic_regressor() and a SymPyModel, about 5 s",
     "ansmc.verify.run_checks": "every check of `ansmc verify`, both SymPy routes, about 8 s",
+    "ansmc.sim.simulate_numpy": "evaluates the SymPyModel at every stage, about 5 s for 10 steps",
     "ansmc.verify.energy_check": "a fixed 1 s ode5 run at 1 ms, 0.6 s (free_motion_energy shows it shorter)",
 }
 

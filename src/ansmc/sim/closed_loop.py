@@ -79,6 +79,19 @@ class ClosedLoop:
         error and the joint angles. In a
         parametric loop ``step``, ``signals`` and ``plant_step`` take ``p`` last
         (``step`` and ``signals`` with exact measurements).
+
+    Examples
+    --------
+    One step of h = 1 ms of `smc` from rest at home:
+
+    >>> import ansmc
+    >>> from ansmc.sim import LOG, Scenario, build_closed_loop
+    >>> loop = build_closed_loop(ansmc.Geometry.table_i(), Scenario(controller="smc", duration=0.01))
+    >>> loop.x0.shape, loop.plant_step is None, loop.control is None
+    ((6,), True, True)
+    >>> x1, log = loop.step(loop.x0, 0.0)
+    >>> x1.shape, log.shape, 3 * len(LOG)
+    ((6, 1), (24, 1), 24)
     """
 
     scenario: Scenario
@@ -101,6 +114,19 @@ def build_closed_loop(geom: Geometry, scenario: Scenario, parametric: bool = Fal
     The plant with a payload m: ``M + m Jᵀ J`` and ``C w + m Jᵀ (dJ w)``, J the
     first two rows of ``J_X`` (the velocity of the platform centre), ``dJ w`` by
     forward AD along ``dX = J_X dtheta_a``.
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.sim import Scenario, build_closed_loop
+    >>> geom = ansmc.Geometry.table_i()
+    >>> sampled = build_closed_loop(geom, Scenario(controller="smc", mode="sampled", duration=0.01))
+    >>> sampled.plant_step.name_in(), sampled.rhs.n_in()
+    (['xp', 'tau', 't'], 3)
+    >>> build_closed_loop(geom, Scenario(controller="smc", duration=0.01), parametric=True)
+    Traceback (most recent call last):
+    ...
+    ValueError: a parametric closed loop runs the sampled mode only
     """
     if parametric and scenario.mode != "sampled":
         raise ValueError("a parametric closed loop runs the sampled mode only")
@@ -236,6 +262,16 @@ class SimResult:
         States ``[X; dtheta_a; xc]``.
     signals : dict[str, ndarray]
         Each of :data:`LOG` as (n, 3).
+
+    Examples
+    --------
+    50 ms of `ansmc_itsm` on the paper's scenario:
+
+    >>> import ansmc
+    >>> from ansmc.sim import Scenario, simulate
+    >>> result = simulate(ansmc.Geometry.table_i(), Scenario(duration=0.05))
+    >>> result.t.shape, result.x.shape, sorted(result.signals)[:4], result.signals["tau"].shape
+    ((51,), (51, 33), ['dtheta_a', 'dtheta_d', 'f_hat', 'f_true'], (51, 3))
     """
 
     scenario: Scenario
@@ -246,16 +282,50 @@ class SimResult:
 
     @property
     def X(self) -> np.ndarray:
-        """Platform poses, (n, 3)."""
+        """Platform poses, (n, 3).
+
+        Examples
+        --------
+        >>> import ansmc
+        >>> from ansmc.sim import Scenario, simulate
+        >>> geom = ansmc.Geometry.table_i()
+        >>> result = simulate(geom, Scenario(controller="smc", duration=0.02))
+        >>> result.X.shape, bool((abs(result.X[0] - geom.home) < 1e-12).all())     # starts at rest at home
+        ((21, 3), True)
+        """
         return self.x[:, :3]
 
     @property
     def e(self) -> np.ndarray:
-        """Joint errors theta_d - theta_a, (n, 3), rad."""
+        """Joint errors theta_d - theta_a, (n, 3), rad.
+
+        Examples
+        --------
+        The reference starts off the home pose, so the error starts where the circle does:
+
+        >>> import ansmc
+        >>> from ansmc.sim import Scenario, simulate
+        >>> result = simulate(ansmc.Geometry.table_i(), Scenario(controller="smc", duration=0.02))
+        >>> result.e.shape, result.e[0].round(4)
+        ((21, 3), array([ 0.0191, -0.1523,  0.1437]))
+        """
         return self.signals["theta_d"] - self.signals["theta_a"]
 
     def controller_state(self, part: str) -> np.ndarray:
-        """``"integral"`` (n, 3), ``"W"`` (n, 3L) or ``"K"`` (n, 3) of the controller state."""
+        """``"integral"`` (n, 3), ``"W"`` (n, 3L) or ``"K"`` (n, 3) of the controller state.
+
+        Examples
+        --------
+        The adaptive gain K̂ starts at 0 and only grows (N m):
+
+        >>> import numpy as np
+        >>> import ansmc
+        >>> from ansmc.sim import Scenario, simulate
+        >>> result = simulate(ansmc.Geometry.table_i(), Scenario(duration=0.05))
+        >>> K = result.controller_state("K")
+        >>> K.shape, result.controller_state("W").shape, bool(np.all(np.diff(K, axis=0) >= 0)), K[-1].round(4)
+        ((51, 3), (51, 21), True, array([0.    , 0.0004, 0.    ]))
+        """
         return self.x[:, 6:][:, self.controller.layout[part]]
 
 

@@ -19,7 +19,14 @@ __all__ = ["Tableau", "ODE5", "RK4", "TABLEAUS", "rk_step", "rk_step_offsets", "
 
 @dataclass(frozen=True)
 class Tableau:
-    """Butcher tableau of an explicit method: nodes ``c``, matrix ``a`` (lower), weights ``b``."""
+    """Butcher tableau of an explicit method: nodes ``c``, matrix ``a`` (lower), weights ``b``.
+
+    Examples
+    --------
+    >>> from ansmc.sim import ODE5, RK4
+    >>> ODE5.name, ODE5.c[:4], round(sum(ODE5.b), 12), [round(b, 4) for b in RK4.b]
+    ('ode5', (0.0, 0.2, 0.3, 0.8), 1.0, [0.1667, 0.3333, 0.3333, 0.1667])
+    """
 
     name: str
     c: tuple[float, ...]
@@ -28,7 +35,14 @@ class Tableau:
 
     @property
     def stages(self) -> int:
-        """Number of stages (right-hand side evaluations per step)."""
+        """Number of stages (right-hand side evaluations per step).
+
+        Examples
+        --------
+        >>> from ansmc.sim import ODE5, RK4
+        >>> ODE5.stages, RK4.stages
+        (6, 4)
+        """
         return len(self.b)
 
 
@@ -80,7 +94,24 @@ def rk_step_offsets(f: Callable[[Any, Any], Any], x: Any, h: Any, tableau: Table
 
 def integrate(f: Callable[[float, np.ndarray], np.ndarray], x0: np.ndarray, h: float, n_steps: int,
               t0: float = 0.0, tableau: Tableau = ODE5) -> np.ndarray:
-    """Fixed-step integration; returns the states at ``t0 + k h``, (n_steps + 1, n)."""
+    """Fixed-step integration; returns the states at ``t0 + k h``, (n_steps + 1, n).
+
+    Examples
+    --------
+    ``dx/dt = -x`` over 1 s: RK4 at h = 0.1 s is accurate to 3e-7, ODE5 better:
+
+    >>> import numpy as np
+    >>> from ansmc.sim import ODE5, RK4, integrate
+    >>> for tableau in (RK4, ODE5):
+    ...     xs = integrate(lambda t, x: -x, np.array([1.0]), 0.1, 10, tableau=tableau)
+    ...     print(tableau.name, xs.shape, f"{abs(xs[-1, 0] - np.exp(-1.0)):.1e}")
+    rk4 (11, 1) 3.3e-07
+    ode5 (11, 1) 1.2e-09
+    >>> integrate(lambda t, x: -x, np.array([1.0]), 0.0, 10)
+    Traceback (most recent call last):
+    ...
+    ValueError: step h must be positive, got 0.0
+    """
     if not h > 0:
         raise ValueError(f"step h must be positive, got {h}")
     xs = np.empty((n_steps + 1, np.size(x0)))

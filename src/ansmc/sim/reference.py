@@ -48,7 +48,22 @@ def numpy_closed_loop_rhs(geom: Geometry, scenario: Scenario):
 
 
 def simulate_numpy(geom: Geometry, scenario: Scenario) -> np.ndarray:
-    """States at ``t = k h`` of the NumPy reference loop, (n_steps + 1, 6 + n_state)."""
+    """States at ``t = k h`` of the NumPy reference loop, (n_steps + 1, 6 + n_state).
+
+    It evaluates the SymPy-derived model at every stage: seconds for a few steps.
+
+    Examples
+    --------
+    The same 10 ms of `smc` as :func:`simulate`, by code that shares none of its evaluation:
+
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc.sim import Scenario, simulate, simulate_numpy
+    >>> geom, scenario = ansmc.Geometry.table_i(), Scenario(controller="smc", duration=0.01)
+    >>> x = simulate_numpy(geom, scenario)
+    >>> x.shape, float(np.abs(x - simulate(geom, scenario).x).max()) < 1e-12
+    ((11, 6), True)
+    """
     x0 = np.concatenate([geom.home, np.zeros(3), make_controller(scenario.controller, scenario.gains).initial_state()])
     return integrate(numpy_closed_loop_rhs(geom, scenario), x0, scenario.h, scenario.n_steps,
                      tableau=TABLEAUS[scenario.integrator])

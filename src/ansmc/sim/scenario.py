@@ -110,16 +110,45 @@ class Scenario:
 
     @property
     def n_steps(self) -> int:
-        """Number of integration steps, ``duration / h``."""
+        """Number of integration steps, ``duration / h``.
+
+        Examples
+        --------
+        >>> from ansmc.sim import Scenario
+        >>> Scenario().n_steps, Scenario(duration=0.5, h=1e-4).n_steps
+        (20000, 5000)
+        """
         return int(round(self.duration / self.h))
 
     @property
     def times(self) -> np.ndarray:
-        """Sample times ``k h``, k = 0..n_steps, s."""
+        """Sample times ``k h``, k = 0..n_steps, s.
+
+        Examples
+        --------
+        >>> from ansmc.sim import Scenario
+        >>> t = Scenario(duration=0.01).times
+        >>> t.shape, t[:3]
+        ((11,), array([0.   , 0.001, 0.002]))
+        """
         return np.arange(self.n_steps + 1) * self.h
 
     def replace(self, **changes: Any) -> "Scenario":
-        """A copy with fields changed (``gains`` reset to defaults when the controller changes)."""
+        """A copy with fields changed (``gains`` reset to defaults when the controller changes).
+
+        Examples
+        --------
+        >>> from ansmc.controllers import SMCGains
+        >>> from ansmc.sim import Scenario
+        >>> short = Scenario(duration=2.0)
+        >>> smc = short.replace(controller="smc")
+        >>> smc.controller, smc.gains, smc.duration
+        ('smc', SMCGains(c=(10.0, 10.0, 10.0), kappa=(0.9, 0.9, 0.9), H=(5.0, 5.0, 5.0)), 2.0)
+        >>> short.replace(gains=SMCGains())
+        Traceback (most recent call last):
+        ...
+        ValueError: controller 'ansmc_itsm' needs ITSMGains, got SMCGains
+        """
         if "controller" in changes and "gains" not in changes:
             changes["gains"] = None
         return dataclasses.replace(self, **changes)
@@ -130,6 +159,19 @@ class Scenario:
         The reference is sampled at every step and at 4 points within it. The margins are
         computed once per process for each robot, reference, duration and step (the
         controllers of one comparison share them).
+
+        Examples
+        --------
+        >>> import ansmc
+        >>> from ansmc.sim import Circle, Scenario
+        >>> geom = ansmc.Geometry.table_i()
+        >>> margins = Scenario(duration=2.0).check_workspace(geom)
+        >>> {name: round(value, 3) for name, value in margins.items()}
+        {'serial_min': 0.825, 'serial_threshold': 0.1, 'parallel_min': 0.742, 'parallel_threshold': 0.05}
+        >>> Scenario(trajectory=Circle(radius=0.2), duration=2.0).check_workspace(geom)
+        Traceback (most recent call last):
+        ...
+        ansmc.errors.UnreachablePoseError: leg 1 cannot reach the path at t = 0 s, pose [0.45, 0.144338, 0.0]
         """
         self.check_memory()
         return dict(_check_reference(geom, self.trajectory, self.duration, self.n_steps))
@@ -137,7 +179,16 @@ class Scenario:
     def memory_bytes(self) -> int:
         """Bytes a run of this scenario holds at its peak: the reference sampled 4 times per step
         for the workspace check (poses and times, 32 B a sample) and the result (states, errors,
-        torques and the logged signals, :data:`BYTES_PER_STEP` a step)."""
+        torques and the logged signals, :data:`BYTES_PER_STEP` a step).
+
+        Examples
+        --------
+        The paper's 20 s at 1 ms and a thousand times as many steps:
+
+        >>> from ansmc.sim import Scenario
+        >>> round(Scenario().memory_bytes() / 2**20, 1), round(Scenario(h=1e-6).memory_bytes() / 2**30, 1)   # MiB, GiB
+        (20.1, 19.7)
+        """
         return 4 * self.n_steps * 32 + (self.n_steps + 1) * BYTES_PER_STEP
 
     def check_memory(self, runs: int = 1) -> None:
@@ -148,6 +199,16 @@ class Scenario:
         ------
         MemoryError
             Naming the duration, the step and the memory needed and available.
+
+        Examples
+        --------
+        >>> from ansmc.sim import Scenario
+        >>> Scenario().check_memory() is None                         # 20 s at 1 ms fits
+        True
+        >>> Scenario(duration=1e5, h=1e-6).check_memory()
+        Traceback (most recent call last):
+        ...
+        MemoryError: --duration 100000 s at --h 1e-06 s is 100000000000 steps: 1 run(s) need about 9.83e+04 GiB, ... GiB is available; shorten the run or raise the step
         """
         need = runs * self.memory_bytes()
         have = _available_memory()
@@ -157,7 +218,18 @@ class Scenario:
                               "available; shorten the run or raise the step")
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready description."""
+        """JSON-ready description.
+
+        Examples
+        --------
+        >>> import json
+        >>> from ansmc.sim import Scenario
+        >>> d = Scenario(controller="smc", duration=2.0).to_dict()
+        >>> sorted(d), d["gains"]
+        (['controller', 'duration', 'gains', 'h', 'integrator', 'mode', 'plant', 'trajectory'], {'c': (10.0, 10.0, 10.0), 'kappa': (0.9, 0.9, 0.9), 'H': (5.0, 5.0, 5.0)})
+        >>> len(json.dumps(d)) > 100
+        True
+        """
         return {
             "controller": self.controller,
             "gains": dataclasses.asdict(self.gains),

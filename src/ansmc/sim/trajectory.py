@@ -42,6 +42,20 @@ class Circle:
         Angular rate, rad/s (paper: pi, a 2 s period).
     phi : float
         Constant platform orientation, rad (paper: 0).
+
+    Examples
+    --------
+    The paper's circle: 3 cm about home, one turn in 2 s:
+
+    >>> import ansmc
+    >>> from ansmc.sim import Circle
+    >>> circle = Circle()
+    >>> circle.radius, round(2 * 3.141592653589793 / circle.omega, 6), circle.phi      # m, s, rad
+    (0.03, 2.0, 0.0)
+    >>> Circle(radius=-0.01)
+    Traceback (most recent call last):
+    ...
+    ValueError: Circle.radius must be non-negative, got -0.01
     """
 
     center: tuple[float, float] | None = None
@@ -57,7 +71,16 @@ class Circle:
             raise ValueError(f"Circle.radius must be non-negative, got {self.radius}")
 
     def centre_for(self, geom: Geometry) -> tuple[float, float]:
-        """The circle's centre (x, y) in m: :attr:`center`, or the home position of ``geom``."""
+        """The circle's centre (x, y) in m: :attr:`center`, or the home position of ``geom``.
+
+        Examples
+        --------
+        >>> import ansmc
+        >>> from ansmc.sim import Circle
+        >>> geom = ansmc.Geometry.table_i()
+        >>> [round(v, 6) for v in Circle().centre_for(geom)], Circle(center=(0.26, 0.15)).centre_for(geom)
+        ([0.25, 0.144338], (0.26, 0.15))
+        """
         return (geom.home[0], geom.home[1]) if self.center is None else self.center
 
     def pose(self, xp: Any, geom: Geometry, t: Any,
@@ -65,6 +88,17 @@ class Circle:
         """``(X, dX, ddX)``, each a triple (x, y, phi) of xp scalars or arrays.
 
         With ``harmonics`` (CasADi only), ``cos(w t)`` and ``sin(w t)`` are its symbols.
+
+        Examples
+        --------
+        At t = 0.5 s (a quarter turn) the platform is at the top of the circle, moving in -x:
+
+        >>> import numpy as np
+        >>> import ansmc
+        >>> from ansmc.sim import Circle
+        >>> X, dX, ddX = Circle().pose(np, ansmc.Geometry.table_i(), 0.5)
+        >>> [np.round(v, 6) + 0.0 for v in (X, dX, ddX)]       # (m, m, rad) and their rates and accelerations
+        [array([0.25    , 0.174338, 0.      ]), array([-0.094248,  0.      ,  0.      ]), array([ 0.      , -0.296088,  0.      ])]
         """
         cx, cy = self.centre_for(geom)
         r, w = self.radius, self.omega
@@ -75,7 +109,17 @@ class Circle:
                 (-r * w * w * c, -r * w * w * s, zero))
 
     def poses(self, geom: Geometry, t: np.ndarray) -> np.ndarray:
-        """Poses at times t, (n, 3)."""
+        """Poses at times t, (n, 3).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import ansmc
+        >>> from ansmc.sim import Circle
+        >>> Circle().poses(ansmc.Geometry.table_i(), np.array([0.0, 1.0])).round(6)
+        array([[0.28    , 0.144338, 0.      ],
+               [0.22    , 0.144338, 0.      ]])
+        """
         return np.stack(self.pose(np, geom, np.asarray(t, dtype=float))[0], axis=-1)
 
 
@@ -89,6 +133,21 @@ def trajectory_from_toml(path: str | Path) -> Circle:
     ------
     GeometryError
         Naming the file and the key, for an unknown key or a value of the wrong type.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> import ansmc
+    >>> from ansmc.sim import trajectory_from_toml
+    >>> toml = ansmc.Geometry.table_i().to_toml()
+    >>> _ = Path("robot.toml").write_text(toml + "[trajectory]\\nradius = 0.02\\nomega = 1.0\\n")
+    >>> trajectory_from_toml("robot.toml")
+    Circle(center=None, radius=0.02, omega=1.0, phi=0.0)
+    >>> _ = Path("typo.toml").write_text(toml + "[trajectory]\\nradus = 0.02\\n")
+    >>> trajectory_from_toml("typo.toml")
+    Traceback (most recent call last):
+    ...
+    ansmc.errors.GeometryError: typo.toml: unknown key [trajectory].radus; known: center, omega, phi, radius
     """
     table = checked_table(read_toml(path, "geometry", GeometryError).get("trajectory", {}), f"{path}: trajectory",
                           GeometryError)
