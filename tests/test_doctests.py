@@ -42,6 +42,9 @@ NOT_RUN = {
     "ansmc.derive.SymPyRegressor": "symbolic_regressor() and a SymPyModel, about 5 s",
     "ansmc.verify.run_checks": "every check of `ansmc verify`, both SymPy routes, about 8 s",
     "ansmc.sim.simulate_numpy": "evaluates the SymPyModel at every stage, about 5 s for 10 steps",
+    # A C compiler (the doctests run with none; tests/test_runtime.py covers these).
+    "ansmc.export.load": "compiles the group's C",
+    "ansmc.runtime.CModel": "compiles the model's C",
     "ansmc.verify.energy_check": "a fixed 1 s ode5 run at 1 ms, 0.6 s (free_motion_energy shows it shorter)",
 }
 
@@ -104,6 +107,11 @@ def _run(test: doctest.DocTest) -> doctest.TestResults:
 @pytest.mark.parametrize("module", public_modules())
 def test_docstring_examples_run(module: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.chdir(tmp_path)  # examples that write files write them here
+    if not RUN_ALL:
+        # No example compiles C (a cache miss costs seconds, and CI starts with an empty cache):
+        # with no compiler the compiled paths fall back to CasADi or raise; those that need one
+        # are in NOT_RUN.
+        monkeypatch.setenv("CC", "ansmc-doctests-have-no-c-compiler")
     failures = []
     for test in _tests(module):
         if _not_run(test.name) and not RUN_ALL:

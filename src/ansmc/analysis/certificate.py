@@ -55,6 +55,13 @@ class Claim:
         Leakage rates of the K̂ and Ŵ update laws, 1/s (0: none, the paper's eqs. 19-20).
     source : str
         Where the claim is derived.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ansmc.analysis import Claim
+    >>> Claim(np.full(3, 5.0), 1e-4, 1e-4, "docs/certified_variant.md").sigma_K
+    0.0001
     """
 
     H: NDArray[np.float64]
@@ -73,6 +80,16 @@ def claim_of(gains: Any) -> Claim:
     Returns
     -------
     Claim
+
+    Examples
+    --------
+    >>> from ansmc.analysis import claim_of
+    >>> from ansmc.controllers import SigmaGains, default_gains
+    >>> paper = claim_of(default_gains("ansmc_itsm"))
+    >>> paper.H, paper.sigma_K, paper.source
+    (array([5., 5., 5.]), 0.0, "the paper's eq. (28): V_dot <= -s'Hs")
+    >>> claim_of(SigmaGains()).source
+    'docs/certified_variant.md (sigma-modification)'
     """
     sigma_K, sigma_W = float(getattr(gains, "sigma_K", 0.0)), float(getattr(gains, "sigma_W", 0.0))
     source = ("docs/certified_variant.md (sigma-modification)" if sigma_K or sigma_W
@@ -102,6 +119,21 @@ class CertificateReport:
     outside : numpy.ndarray of bool, (n,)
         Q > ρ (outside Ω).
     report : LyapunovReport
+
+    Examples
+    --------
+    200 ms of the certified variant `ansmc_sigma`: the claim holds at every sample, so none of
+    the three kinds of violation occurs:
+
+    >>> import ansmc
+    >>> from ansmc.analysis import check_certificate, lyapunov_monitor
+    >>> from ansmc.sim import Scenario
+    >>> geom = ansmc.Geometry.table_i()
+    >>> check = check_certificate(lyapunov_monitor(geom, Scenario(controller="ansmc_sigma", duration=0.2)))
+    >>> check.holds, int(check.violations.sum()), int(check.inequality_violations.sum())
+    (True, 0, 0)
+    >>> int(check.envelope_violations.sum()), round(check.ultimate_bound, 3), round(check.rho, 5)      # J, W
+    (0, 142.383, 0.01424)
     """
 
     claim: Claim
@@ -143,7 +175,18 @@ class CertificateReport:
         return V > self.envelope + ENVELOPE_RTOL * abs(V[0])
 
     def summary(self) -> dict[str, Any]:
-        """JSON-ready figures of the check (see the module docstring)."""
+        """JSON-ready figures of the check (see the module docstring).
+
+        Examples
+        --------
+        >>> import ansmc
+        >>> from ansmc.analysis import check_certificate, lyapunov_monitor
+        >>> from ansmc.sim import Scenario
+        >>> report = lyapunov_monitor(ansmc.Geometry.table_i(), Scenario(controller="smc", duration=1.0))
+        >>> figures = check_certificate(report).summary()
+        >>> figures["holds"], figures["claim"]["sigma_K"], figures["n_samples"]
+        (False, 0.0, 1001)
+        """
         rep = self.report
         t, h = rep.t, rep.result.scenario.h
         s = rep.result.signals["s"]
@@ -197,6 +240,22 @@ def check_certificate(report: LyapunovReport, claim: Claim | None = None) -> Cer
     Returns
     -------
     CertificateReport
+
+    Examples
+    --------
+    The paper's claim (eq. 28) on a run of `smc`, and a claim with a leakage the law lacks:
+
+    >>> import dataclasses
+    >>> import ansmc
+    >>> from ansmc.analysis import check_certificate, claim_of, lyapunov_monitor
+    >>> from ansmc.sim import Scenario
+    >>> report = lyapunov_monitor(ansmc.Geometry.table_i(), Scenario(controller="smc", duration=0.2))
+    >>> check = check_certificate(report)
+    >>> check.claim.source, check.alpha, check.Q.shape
+    ("the paper's eq. (28): V_dot <= -s'Hs", 0.0, (201,))
+    >>> leaky = dataclasses.replace(claim_of(report.result.scenario.gains), sigma_K=0.5)
+    >>> check_certificate(report, leaky).claim.sigma_K
+    0.5
     """
     claim = claim_of(report.result.scenario.gains) if claim is None else claim
     s = report.result.signals["s"]
@@ -231,6 +290,16 @@ def certificate_markdown(checks: Sequence[CertificateReport]) -> str:
     Returns
     -------
     str
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.analysis import certificate_markdown, check_certificate, lyapunov_monitor
+    >>> from ansmc.sim import Scenario
+    >>> report = lyapunov_monitor(ansmc.Geometry.table_i(), Scenario(controller="smc", duration=2.0))
+    >>> lines = certificate_markdown([check_certificate(report)]).splitlines()
+    >>> lines[0][:44], lines[2][:20]
+    ('| controller | mode | claim | samples with V', '| smc | continuous |')
     """
     lines = ["| controller | mode | claim | samples with V̇ ≤ tol | samples outside Ω | outside Ω with V̇ > tol "
              "| time inside Ω (s) | max V, last 5 s / claimed bound (J) | max \\|s\\|, last 5 s / bound of Ω (rad/s) "
@@ -269,6 +338,21 @@ def certificate_function(gains: SigmaGains | None = None) -> ca.Function:
     Returns
     -------
     casadi.Function
+
+    Examples
+    --------
+    At rest on the surface (s = 0, zero rates and estimates at their bounds) there is no fault:
+
+    >>> import numpy as np
+    >>> from ansmc.analysis import certificate_function
+    >>> f = certificate_function()
+    >>> f.name(), f.name_out()
+    ('certificate_check', ['V', 'dV', 'margin', 'fault'])
+    >>> xc = np.zeros(f.size1_in(4))
+    >>> V, dV, margin, fault = f(np.zeros(3), np.zeros(3), np.eye(3), np.zeros((3, 3)), xc, xc,
+    ...                          np.zeros(21), np.zeros(3), [1e-4, 1e-4], 1e-12)
+    >>> float(V), float(dV), float(fault)
+    (0.0, 0.0, 0.0)
     """
     gains = SigmaGains() if gains is None else gains
     ctrl = make_controller("ansmc_sigma", gains)

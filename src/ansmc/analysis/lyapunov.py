@@ -188,6 +188,20 @@ def fit_network(result: SimResult, window: tuple[float, float] | None = None,
         N m.
     zeta : numpy.ndarray, shape (n, 3)
         Residual at every sample of the run (not only the window), N m.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc.analysis import fit_network
+    >>> from ansmc.sim import Scenario, simulate
+    >>> result = simulate(ansmc.Geometry.table_i(), Scenario(duration=0.2))
+    >>> W_star, zeta = fit_network(result)
+    >>> W_star.shape, zeta.shape
+    ((7, 3), (201, 3))
+    >>> f = result.signals["f_true"]                           # the fit explains part of f
+    >>> bool(np.linalg.norm(zeta) < np.linalg.norm(f))
+    True
     """
     params = result.scenario.gains.rbf
     S = sigma_numpy(_network_input(result), params)
@@ -331,6 +345,13 @@ class Violation:
         max V̇ over the run, W.
     mean_terms : dict[str, float]
         Mean of each term of :data:`RATE_TERMS` over the run, W.
+
+    Examples
+    --------
+    >>> from ansmc.analysis import Violation
+    >>> v = Violation(0.012, 0.015, "residual", 3e-4, {"residual": 2e-4, "damping": -1e-4})
+    >>> round(v.end - v.start, 6), v.dominant
+    (0.003, 'residual')
     """
 
     start: float
@@ -340,7 +361,14 @@ class Violation:
     mean_terms: dict[str, float]
 
     def as_dict(self) -> dict[str, Any]:
-        """JSON-ready: ``start``, ``end``, ``dominant``, ``peak_V_dot``, ``mean_terms``."""
+        """JSON-ready: ``start``, ``end``, ``dominant``, ``peak_V_dot``, ``mean_terms``.
+
+        Examples
+        --------
+        >>> from ansmc.analysis import Violation
+        >>> Violation(0.012, 0.015, "residual", 3e-4, {"residual": 2e-4}).as_dict()
+        {'start': 0.012, 'end': 0.015, 'dominant': 'residual', 'peak_V_dot': 0.0003, 'mean_terms': {'residual': 0.0002}}
+        """
         return {"start": self.start, "end": self.end, "dominant": self.dominant, "peak_V_dot": self.peak,
                 "mean_terms": self.mean_terms}
 
@@ -382,6 +410,23 @@ class LyapunovReport:
         Singular value cutoff of the fit.
     tol : float
         A sample counts as V̇ ≤ 0 when V̇ ≤ tol, W.
+
+    Examples
+    --------
+    200 ms of `smc` on the paper's scenario: V rises while the reference pulls away from home,
+    in the intervals listed in ``violations``:
+
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc.analysis import lyapunov_monitor
+    >>> from ansmc.sim import Scenario
+    >>> report = lyapunov_monitor(ansmc.Geometry.table_i(), Scenario(controller="smc", duration=0.2))
+    >>> report.t.shape, report.V.shape, sorted(report.V_terms), report.W_star
+    ((201,), (201,), ['gain', 'sliding', 'weights'], None)
+    >>> round(report.fraction_nonpositive, 3), len(report.violations), bool(report.regularised.any())
+    (1.0, 0, False)
+    >>> bool(np.allclose(sum(report.rate_terms.values()), report.V_dot))
+    True
     """
 
     result: SimResult
@@ -433,7 +478,19 @@ class LyapunovReport:
         return np.any(np.abs(self.result.e) < eps, axis=1)
 
     def summary(self) -> dict[str, Any]:
-        """The ``lyapunov.json`` entry of this run (see :func:`write_lyapunov`)."""
+        """The ``lyapunov.json`` entry of this run (see :func:`write_lyapunov`).
+
+        Examples
+        --------
+        A run of at least 1 s (the figures "after reaching" start at t = 1 s):
+
+        >>> import ansmc
+        >>> from ansmc.analysis import lyapunov_monitor
+        >>> from ansmc.sim import Scenario
+        >>> entry = lyapunov_monitor(ansmc.Geometry.table_i(), Scenario(controller="smc", duration=1.0)).summary()
+        >>> entry["controller"], entry["duration"], round(entry["fraction_vdot_nonpositive"], 3), entry["n_violations"]
+        ('smc', 1.0, 0.998, 2)
+        """
         result, sc = self.result, self.result.scenario
         t, s = self.t, result.signals["s"]
         violations = self.violations
@@ -555,6 +612,16 @@ def lyapunov_markdown(reports: Sequence[LyapunovReport]) -> str:
     Returns
     -------
     str
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.analysis import lyapunov_markdown, lyapunov_monitor
+    >>> from ansmc.sim import Scenario
+    >>> report = lyapunov_monitor(ansmc.Geometry.table_i(), Scenario(controller="smc", duration=1.0))
+    >>> lines = lyapunov_markdown([report]).splitlines()
+    >>> lines[0][:60], lines[2][:26]
+    ('| controller | mode | samples with V̇ ≤ tol | steps with ΔV ', '| smc | continuous | 99.8%')
     """
     rows = [r.summary() for r in reports]
     lines = ["| controller | mode | samples with V̇ ≤ tol | steps with ΔV ≤ tol·h | intervals with V̇ > tol "

@@ -63,7 +63,19 @@ def rms_errors(t: np.ndarray, e: np.ndarray, window: tuple[float, float] = WINDO
 
 
 def total_variation_rate(t: np.ndarray, tau: np.ndarray, window: tuple[float, float] = WINDOW) -> list[float]:
-    """Chattering: total variation of tau_i per second over ``window``, N m/s, per joint."""
+    """Chattering: total variation of tau_i per second over ``window``, N m/s, per joint.
+
+    Examples
+    --------
+    A torque switching between ±0.5 N m every 10 ms varies by 1 N m a hundred times a second:
+
+    >>> import numpy as np
+    >>> from ansmc.analysis import total_variation_rate
+    >>> t = np.linspace(0.0, 20.0, 20001)
+    >>> tau = np.stack([0.5 * np.sign(np.sin(np.pi * t / 0.01 + 0.1)), np.zeros_like(t), 0.1 * t], axis=-1)
+    >>> [round(v, 3) for v in total_variation_rate(t, tau)]          # N m/s
+    [100.0, 0.0, 0.1]
+    """
     mask = _window(t, *window)
     duration = t[mask][-1] - t[mask][0]
     return (np.sum(np.abs(np.diff(tau[mask], axis=0)), axis=0) / duration).tolist()
@@ -94,6 +106,17 @@ def summary(result: SimResult) -> dict[str, Any]:
 
     ``tau_peak`` is max |tau_i| over the run (N m); ``f_rms``/``f_err_rms`` the RMS
     of the true lumped uncertainty and of ``f - f_hat`` over the window (N m).
+
+    Examples
+    --------
+    Two seconds of `smc` (the window is then t = 1…2 s):
+
+    >>> import ansmc
+    >>> from ansmc.analysis import summary
+    >>> from ansmc.sim import Scenario, simulate
+    >>> row = summary(simulate(ansmc.Geometry.table_i(), Scenario(controller="smc", duration=2.0)))
+    >>> sorted(row), [f"{E:.2e}" for E in row["E"]], row["t_conv"]      # rad, s
+    (['E', 'f_err_rms', 'f_rms', 't_conv', 'tau_peak', 'tv'], ['1.76e-03', '1.65e-03', '1.10e-03'], None)
     """
     t, e = result.t, result.e
     tau = result.signals["tau"]

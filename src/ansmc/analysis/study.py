@@ -40,6 +40,15 @@ class Case:
         Gain overrides as for :func:`~ansmc.controllers.with_overrides`.
     controllers : tuple of str, optional
         Which controllers the case concerns; default every registered one.
+
+    Examples
+    --------
+    >>> from ansmc.analysis import SENSITIVITIES, Case
+    >>> case = Case("h = 2 ms", scenario={"h": 2e-3})
+    >>> case.build("smc").h, case.build("smc").controller
+    (0.002, 'smc')
+    >>> [c.label for c in SENSITIVITIES][:3]
+    ['paper scenario', 'viscous friction off', 'viscous friction × 0.1']
     """
 
     label: str
@@ -49,11 +58,33 @@ class Case:
     controllers: tuple[str, ...] | None = None
 
     def concerns(self) -> tuple[str, ...]:
-        """The controllers of this case: ``controllers``, or every one registered now."""
+        """The controllers of this case: ``controllers``, or every one registered now.
+
+        Examples
+        --------
+        >>> from ansmc.analysis import Case
+        >>> Case("ε = 1e-3", gains={"eps": "1e-3"}, controllers=("ansmc_itsm",)).concerns()
+        ('ansmc_itsm',)
+        >>> Case("paper scenario").concerns()[:3]
+        ('smc', 'ansmc_pid', 'ansmc_itsm')
+        """
         return names() if self.controllers is None else self.controllers
 
     def build(self, controller: str) -> Scenario:
-        """The paper's scenario for ``controller`` with this case's changes applied."""
+        """The paper's scenario for ``controller`` with this case's changes applied.
+
+        Examples
+        --------
+        >>> from ansmc.analysis import Case
+        >>> case = Case("Φ = 100, no friction", plant={"friction": False}, gains={"rbf.Phi": "100"})
+        >>> scenario = case.build("ansmc_itsm")
+        >>> scenario.plant.friction, scenario.gains.rbf.Phi, scenario.duration
+        (False, (100.0, 100.0, 100.0), 20.0)
+        >>> case.build("smc")
+        Traceback (most recent call last):
+        ...
+        ValueError: unknown gain table 'rbf' in 'rbf.Phi' for smc
+        """
         base = Scenario(controller=controller)
         plant = dataclasses.replace(base.plant, **self.plant)
         return base.replace(plant=plant, gains=with_overrides(base.gains, self.gains), **self.scenario)
@@ -101,6 +132,19 @@ def run_cases(geom: Geometry, cases: Sequence[Case], processes: int | None = Non
 
     Every scenario is built (and so validated) and checked against the
     workspace before the first run.
+
+    Examples
+    --------
+    Two short cases of `smc`, in two worker processes:
+
+    >>> import ansmc
+    >>> from ansmc.analysis import Case, run_cases
+    >>> cases = [Case("2 s", scenario={"duration": 2.0}, controllers=("smc",)),
+    ...          Case("2 s, no friction", scenario={"duration": 2.0}, plant={"friction": False},
+    ...               controllers=("smc",))]
+    >>> out = run_cases(ansmc.Geometry.table_i(), cases, processes=2)
+    >>> list(out), list(out["2 s"]), sorted(out["2 s"]["smc"])[:3]
+    (['2 s', '2 s, no friction'], ['smc'], ['E', 'f_err_rms', 'f_rms'])
     """
     tasks = [(geom, case, name) for case in cases for name in case.concerns()]
     for _, case, name in tasks:
@@ -189,7 +233,27 @@ def _explanations(sens: Mapping[str, Mapping[str, Any]]) -> list[str]:
 
 def reproduction_report(geom: Geometry, processes: int | None = None,
                         progress: Callable[[int, int], None] | None = None) -> tuple[str, dict[str, Any]]:
-    """Run the settings and the sensitivities; return the Markdown report and its data."""
+    """Run the settings and the sensitivities; return the Markdown report and its data.
+
+    Examples
+    --------
+    The paper's cases take minutes (``ansmc report``); with one setting and three
+    sensitivities of `smc`, 2 s each, the report's form:
+
+    >>> from unittest import mock
+    >>> import ansmc
+    >>> from ansmc.analysis import Case, reproduction_report
+    >>> short = {"duration": 2.0}
+    >>> settings = (Case("continuous, friction on", short, controllers=("smc",)),)
+    >>> sensitivities = tuple(Case(label, short, plant, controllers=("smc",)) for label, plant in
+    ...                       [("paper scenario", {}), ("disturbance off", {"disturbance": False}),
+    ...                        ("model error 0", {"model_error": 0.0})])
+    >>> with mock.patch("ansmc.analysis.study.SETTINGS", settings):
+    ...     with mock.patch("ansmc.analysis.study.SENSITIVITIES", sensitivities):
+    ...         markdown, data = reproduction_report(ansmc.Geometry.table_i(), processes=1)
+    >>> sorted(data), list(data["sensitivities"]), markdown.splitlines()[0]
+    (['sensitivities', 'settings'], ['paper scenario', 'disturbance off', 'model error 0'], '#### Table III in both modes, friction on and off')
+    """
     settings = run_cases(geom, SETTINGS, processes, progress)
     sens = run_cases(geom, SENSITIVITIES, processes, progress)
     md = ["#### Table III in both modes, friction on and off", "", *_settings_table(settings), "",

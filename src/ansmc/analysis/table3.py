@@ -86,7 +86,19 @@ def run_controllers(geom: Geometry, scenario: Scenario, controllers: Sequence[st
 
 
 def table3(results: Mapping[str, SimResult]) -> dict[str, Any]:
-    """The ``table3.json`` structure: mode, the common scenario, per-controller metrics."""
+    """The ``table3.json`` structure: mode, the common scenario, per-controller metrics.
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.analysis import run_controllers, table3
+    >>> from ansmc.sim import Scenario
+    >>> results = run_controllers(ansmc.Geometry.table_i(), Scenario(duration=2.0), controllers=["smc"],
+    ...                           progress=False)
+    >>> table = table3(results)
+    >>> table["mode"], table["scenario"]["duration"], sorted(table["controllers"]["smc"])
+    ('continuous', 2.0, ['E', 'f_err_rms', 'f_rms', 'gains', 'in_paper', 't_conv', 'tau_peak', 'tv'])
+    """
     first = next(iter(results.values())).scenario.to_dict()
     common = {k: v for k, v in first.items() if k not in ("controller", "gains")}
     return {
@@ -102,7 +114,20 @@ def _ratio(ours: float, paper: float) -> str:
 
 
 def table3_markdown(table: Mapping[str, Any], title: str | None = None) -> str:
-    """Markdown: E1-E3 ours beside the paper's, ratios, chattering, convergence, peak torque."""
+    """Markdown: E1-E3 ours beside the paper's, ratios, chattering, convergence, peak torque.
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.analysis import run_controllers, table3, table3_markdown
+    >>> from ansmc.sim import Scenario
+    >>> results = run_controllers(ansmc.Geometry.table_i(), Scenario(duration=2.0), controllers=["smc"],
+    ...                           progress=False)
+    >>> lines = table3_markdown(table3(results)).splitlines()
+    >>> print(lines[0]); print(lines[2])
+    ### Table III, continuous mode
+    | controller | E1 (rad) | E2 (rad) | E3 (rad) | paper E1 | paper E2 | paper E3 | ours / paper |
+    """
     lines = [f"### {title or 'Table III, ' + table['mode'] + ' mode'}", "",
              "| controller | E1 (rad) | E2 (rad) | E3 (rad) | paper E1 | paper E2 | paper E3 | ours / paper |",
              "|---|---|---|---|---|---|---|---|"]

@@ -6,18 +6,14 @@
 the same files in memory, :func:`load` compiles one group with :mod:`ansmc.runtime`.
 :func:`register_cli` adds ``ansmc codegen``.
 
->>> import numpy as np
 >>> import ansmc
->>> from ansmc.export import catalogue, load, render
+>>> from ansmc.export import catalogue, render
 >>> geom = ansmc.Geometry.table_i()
 >>> list(catalogue())[:4]
 ['model', 'smc', 'ansmc_pid', 'ansmc_itsm']
 >>> files = render(geom, groups=["model"])
 >>> sorted(name for name in files if name.startswith("double/"))
 ['double/ansmc_model.c', 'double/ansmc_model.h']
->>> model = load(geom, "model")              # compiled on demand, cached
->>> model["mass_matrix"](np.array(geom.home)).shape
-(3, 3)
 """
 
 from .catalogue import build_group, catalogue

@@ -102,6 +102,16 @@ def catalogue(gains: Gains | None = None) -> dict[str, Callable[[Geometry], Grou
     gains : Mapping[str, object], optional
         Controller name -> gains compiled into its group and its closed loop (and listed in
         their headers); the controllers not named keep their defaults.
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.export import catalogue
+    >>> groups = catalogue()
+    >>> list(groups)[0], list(groups)[-2:], "ansmc_itsm" in groups
+    ('model', ['closed_loop', 'lyapunov_monitor'], True)
+    >>> sorted(groups["model"](ansmc.Geometry.table_i()).functions)[:4]
+    ['coriolis_matrix', 'fk', 'fk_step', 'forward_dynamics']
     """
     gains = {} if gains is None else dict(gains)
     return {
@@ -119,6 +129,22 @@ def build_group(geom: Geometry, group: str, gains: Gains | None = None) -> Group
     ------
     ValueError
         ``group`` is not in the :func:`catalogue`.
+
+    Examples
+    --------
+    The `smc` group with a gain compiled in; its controller component takes it as the default:
+
+    >>> import ansmc
+    >>> from ansmc.controllers import SMCGains
+    >>> from ansmc.export import build_group
+    >>> geom = ansmc.Geometry.table_i()
+    >>> group = build_group(geom, "smc", gains={"smc": SMCGains(kappa=1.2)})
+    >>> sorted(group.functions), group.component
+    (['smc_control', 'smc_rate', 'smc_step'], SMCGains(c=(10.0, 10.0, 10.0), kappa=(1.2, 1.2, 1.2), H=(5.0, 5.0, 5.0)))
+    >>> build_group(geom, "modle")
+    Traceback (most recent call last):
+    ...
+    ValueError: unknown group 'modle'; available: model, smc, ..., closed_loop, lyapunov_monitor
     """
     groups = catalogue(gains)
     if group not in groups:

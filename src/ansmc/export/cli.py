@@ -59,6 +59,16 @@ def register_cli(subparsers: argparse._SubParsersAction) -> argparse.ArgumentPar
     -------
     argparse.ArgumentParser
         The ``codegen`` parser.
+
+    Examples
+    --------
+    >>> import argparse
+    >>> from ansmc.export import register_cli
+    >>> parser = argparse.ArgumentParser(prog="ansmc")
+    >>> codegen = register_cli(parser.add_subparsers())
+    >>> args = parser.parse_args(["codegen", "--real", "float", "--out", "build"])
+    >>> args.real, args.out, args.geometry, callable(args.run)
+    ('float', 'build', None, True)
     """
     p = subparsers.add_parser("codegen", help="generate the C code of the model and controllers",
                               description="Write generated/<name>/{double,float}/ C sources, headers, "

@@ -76,12 +76,31 @@ def generate(geom: Geometry, out_root: str | Path = "generated", real: str = "do
     -------
     Path
         The precision folder ``<out_root>/<name>/<real>``.
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.export import generate
+    >>> folder = generate(ansmc.Geometry.table_i(), "generated", groups=["model"])
+    >>> folder.as_posix(), sorted(p.name for p in folder.iterdir())
+    ('generated/table_i/double', ['ansmc_model.c', 'ansmc_model.h'])
+    >>> sorted(p.name for p in folder.parent.iterdir() if p.is_file())
+    ['.gitignore', 'CMakeLists.txt', 'Makefile', 'README.md', 'example.c']
     """
     return write_files(geom, out_root, real, _built(geom, groups, gains))
 
 
 def group_code(geom: Geometry, group: str, real: str = "double", gains: Gains | None = None) -> GroupCode:
-    """The rendered C of catalogue group ``group`` (once per process and gains: ~0.1 s for the model)."""
+    """The rendered C of catalogue group ``group`` (once per process and gains: ~0.1 s for the model).
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.export import group_code
+    >>> code = group_code(ansmc.Geometry.table_i(), "model")
+    >>> code.stem, sorted(f.name for f in code.functions)[:3], code.source.startswith("/*")
+    ('ansmc_model', ['coriolis_matrix', 'fk', 'fk_step'], True)
+    """
     return _group_code(geom, group, real, tuple(sorted((gains or {}).items())))
 
 
