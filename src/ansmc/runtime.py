@@ -38,16 +38,31 @@ the status instead of raising.
 
 Examples
 --------
-The compiled model agrees with the CasADi functions it was generated from:
+The compiled model agrees with the CasADi functions it was generated from (this compiles the
+model on first use, a few seconds; then the cache serves it)::
 
->>> import numpy as np
->>> import ansmc
->>> from ansmc.runtime import CModel
->>> geom = ansmc.Geometry.table_i()
->>> c, casadi = CModel(geom), ansmc.Robot(geom)
->>> theta_a, _ = casadi.ik(geom.home)
->>> float(np.abs(c.mass_matrix(np.array(geom.home)) - casadi.mass_matrix(theta_a)).max())
-0.0
+    import numpy as np
+    import ansmc
+    from ansmc.runtime import CModel
+    geom = ansmc.Geometry.table_i()
+    c, casadi = CModel(geom), ansmc.Robot(geom)
+    theta_a, _ = casadi.ik(geom.home)
+    np.abs(c.mass_matrix(np.array(geom.home)) - casadi.mass_matrix(theta_a)).max()    # 0.0
+
+Where the libraries are cached, and what makes an entry stale:
+
+>>> import os
+>>> from pathlib import Path
+>>> from unittest import mock
+>>> from ansmc.runtime import cache_dir, package_digest
+>>> with mock.patch.dict(os.environ, {"ANSMC_CACHE": "/tmp/ansmc-cache"}):
+...     cache_dir().as_posix()
+'/tmp/ansmc-cache'
+>>> with mock.patch.dict(os.environ, {"ANSMC_CACHE": ""}):
+...     cache_dir() == Path.home() / ".cache" / "ansmc"
+True
+>>> len(package_digest())             # SHA-256 of the ansmc sources, in every key
+64
 """
 
 from __future__ import annotations
