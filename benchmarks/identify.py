@@ -28,6 +28,7 @@ are replaced and the validation figures are copied to ``docs/identification/``.
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import shutil
 import sys
@@ -69,7 +70,8 @@ CONTROLLER = "computed_torque"
 def control(robot: Geometry, friction: dict[str, list[float]]) -> list[str]:
     """The comparison of models under :data:`CONTROLLER` on the paper's MuJoCo robot, as table rows.
 
-    ``robot`` and ``friction`` are the identified robot file and friction of ``table_i``.
+    ``robot`` and ``friction`` are the identified robot file and friction of ``table_i``
+    (``identified.toml`` and the ``friction`` of ``identification.json``).
     """
     geom = Geometry.table_i()
     plant = PlantOptions(model_error=0.0, friction=True, disturbance=False)
@@ -125,8 +127,9 @@ def run(folder: Path) -> tuple[list[str], dict[str, Path], Geometry, dict[str, l
                     f"{100 * acc['friction_max']:.2f} % | "
                     + ", ".join(f"{100 * v:.2f} %" for v in ident.validation["WLS"]) + f" | {wall:.1f} s |")
         figures[name] = out / "validation.png"
-        if name == "table_i":
-            robot, friction = ident.robot, ident.friction
+        if name == "table_i":           # the controllers' model: what `ansmc identify` wrote
+            robot = Geometry.from_toml(out / "identified.toml")
+            friction = json.loads((out / "identification.json").read_text())["friction"]
     return rows, figures, robot, friction
 
 
