@@ -111,6 +111,25 @@ def test_friction_compensated_exactly_gives_the_linear_error_dynamics(table_i: G
     assert errors[1] > 1e-3, errors
 
 
+def test_friction_model_mid_hold_leaves_the_frictionless_sampling_error(table_i: Geometry) -> None:
+    """Sampled at h = 1 ms on the plant with eq. (31) friction (integrated continuously): with the
+    friction model evaluated mid-hold (hold = h) the error is that of the frictionless plant (the
+    sampling's own); evaluated at the sample (hold = 0), F_v (h/2) v is left over and the error is
+    several times larger (measured: 1.00-1.02x and about 10x)."""
+    plant = PlantOptions(model_error=0.0, friction=True, disturbance=False)
+
+    def rms(gains, options):
+        run = simulate(table_i, Scenario(controller="computed_torque", gains=gains, plant=options, mode="sampled",
+                                         duration=3.0))
+        return np.sqrt(np.mean(run.e[run.t > 1.0] ** 2, axis=0))
+
+    frictionless = rms(None, PlantOptions(model_error=0.0, friction=False, disturbance=False))
+    mid_hold = rms(ComputedTorqueGains(viscous=plant.viscous, coulomb=plant.coulomb, hold=1e-3), plant)
+    at_sample = rms(ComputedTorqueGains(viscous=plant.viscous, coulomb=plant.coulomb), plant)
+    np.testing.assert_allclose(mid_hold, frictionless, rtol=0.05)
+    assert np.all(at_sample >= 5.0 * mid_hold), (at_sample, mid_hold)
+
+
 @pytest.mark.skipif(not HAVE_CC, reason="no C compiler")
 def test_compiled_c_agrees_with_casadi(table_i: Geometry) -> None:
     ctrl = make_controller("computed_torque")
