@@ -76,6 +76,14 @@ def control_function(geom: Geometry, controller: str, gains: Gains | None = None
     (``C b`` costs less than forming ``C``), and the margins of :func:`~ansmc.codegen.guards.pose_margins`
     at ``X_fk``, all on shared kinematics. The component decides on the pose by the margins
     (``ansmc_pose_status``, the test of ``kinematics.check_pose``) and checks the outputs.
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.codegen import control_function
+    >>> f = control_function(ansmc.Geometry.table_i(), "smc")
+    >>> f.name(), f.name_in()[:3], f.name_out()
+    ('smc_control', ['X_fk', 'theta_a', 'dtheta_a'], ['tau', 'xc_next', 's', 'f_hat', 'cos_p', 'parallel'])
     """
     m = model_terms(geom) if terms is None else terms
     law, p, n_state = tunable_law(controller, gains)

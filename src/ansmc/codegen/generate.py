@@ -115,6 +115,21 @@ def render_group(geom: Geometry, group: str, real: str, built: Group) -> GroupCo
         Unknown precision.
     GenerationError
         If a function cannot be generated or CasADi's output is not in the expected style.
+
+    Examples
+    --------
+    >>> import casadi as ca
+    >>> import ansmc
+    >>> from ansmc.codegen import Group
+    >>> s, M_hat = ca.SX.sym("s", 3), ca.SX.sym("M_hat", 3, 3)
+    >>> V_s = 0.5 * ca.dot(s, ca.mtimes(M_hat, s))
+    >>> energy = Group({"sliding_energy": ca.Function("sliding_energy", [s, M_hat], [V_s], ["s", "M_hat"], ["V_s"])})
+    >>> from ansmc.codegen import render_group
+    >>> code = render_group(ansmc.Geometry.table_i(), "energy", "float", energy)
+    >>> code.stem, [f.symbol for f in code.functions], code.functions[0].work.n_in
+    ('ansmc_energy', ['ansmc_table_i_sliding_energy'], 12)
+    >>> "float" in code.header, code.source.count("double")      # true single precision
+    (True, 0)
     """
     if real not in PRECISIONS:
         raise ValueError(f"unknown precision {real!r}; available: {', '.join(PRECISIONS)}")
@@ -166,6 +181,18 @@ def render_files(geom: Geometry, real: str, groups: Mapping[str, Group]) -> dict
     dict
         Path relative to ``generated/<name>/`` (``"double/ansmc_model.c"``, ``"README.md"``…)
         -> file text.
+
+    Examples
+    --------
+    >>> import casadi as ca
+    >>> import ansmc
+    >>> from ansmc.codegen import Group
+    >>> s, M_hat = ca.SX.sym("s", 3), ca.SX.sym("M_hat", 3, 3)
+    >>> V_s = 0.5 * ca.dot(s, ca.mtimes(M_hat, s))
+    >>> energy = Group({"sliding_energy": ca.Function("sliding_energy", [s, M_hat], [V_s], ["s", "M_hat"], ["V_s"])})
+    >>> from ansmc.codegen import render_files
+    >>> sorted(render_files(ansmc.Geometry.table_i(), "double", {"energy": energy}))
+    ['.gitignore', 'CMakeLists.txt', 'Makefile', 'README.md', 'double/ansmc_energy.c', 'double/ansmc_energy.h']
     """
     names = list(groups)
     if not names:
@@ -215,6 +242,19 @@ def write_files(geom: Geometry, out_root: str | Path, real: str, groups: Mapping
     -------
     Path
         The precision folder ``<out_root>/<name>/<real>``.
+
+    Examples
+    --------
+    >>> import casadi as ca
+    >>> import ansmc
+    >>> from ansmc.codegen import Group
+    >>> s, M_hat = ca.SX.sym("s", 3), ca.SX.sym("M_hat", 3, 3)
+    >>> V_s = 0.5 * ca.dot(s, ca.mtimes(M_hat, s))
+    >>> energy = Group({"sliding_energy": ca.Function("sliding_energy", [s, M_hat], [V_s], ["s", "M_hat"], ["V_s"])})
+    >>> from ansmc.codegen import write_files
+    >>> folder = write_files(ansmc.Geometry.table_i(), "generated", "double", {"energy": energy})
+    >>> folder.as_posix(), sorted(p.name for p in folder.iterdir())
+    ('generated/table_i/double', ['ansmc_energy.c', 'ansmc_energy.h'])
     """
     root = Path(out_root) / geom.name
     files = render_files(geom, real, groups)

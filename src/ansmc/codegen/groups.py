@@ -44,6 +44,19 @@ class Group:
         For a controller group (named after the controller): the gains its controller
         component (``ansmc_ctrl_<group>.[ch]``, :mod:`ansmc.codegen.component`) takes as
         defaults; the component is generated when the model group is too.
+
+    Examples
+    --------
+    A one-function group (argument names from :data:`ansmc.codegen.docs.ARGUMENTS`):
+
+    >>> import casadi as ca
+    >>> import ansmc
+    >>> from ansmc.codegen import Group
+    >>> s, M_hat = ca.SX.sym("s", 3), ca.SX.sym("M_hat", 3, 3)
+    >>> V_s = 0.5 * ca.dot(s, ca.mtimes(M_hat, s))
+    >>> energy = Group({"sliding_energy": ca.Function("sliding_energy", [s, M_hat], [V_s], ["s", "M_hat"], ["V_s"])})
+    >>> list(energy.functions), energy.notes, energy.component
+    (['sliding_energy'], (), None)
     """
 
     functions: Mapping[str, ca.Function]
@@ -54,7 +67,15 @@ class Group:
 
 
 def model_group(geom: Geometry) -> Group:
-    """The ``model`` group of ``geom``: every model and FK function and ``pose_margins``."""
+    """The ``model`` group of ``geom``: every model and FK function and ``pose_margins``.
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.codegen import model_group
+    >>> sorted(model_group(ansmc.Geometry.table_i()).functions)
+    ['coriolis_matrix', 'fk', 'fk_step', 'forward_dynamics', 'ik', 'inverse_dynamics', 'kinetic_energy', 'mass_and_coriolis', 'mass_matrix', 'pose_margins', 'velocity_map']
+    """
     terms = model_terms(geom)
     return Group({**model_functions(geom, terms), **fk_functions(geom, terms=terms),
                   POSE_MARGINS: pose_margins(geom, terms)})

@@ -56,6 +56,19 @@ class WorkSizes:
         are stack, at most ``n_locals`` reals before register allocation.
     n_in, n_out : int
         Reals read from the inputs and written to the outputs.
+
+    Examples
+    --------
+    >>> import casadi as ca
+    >>> import ansmc
+    >>> from ansmc.codegen import Group
+    >>> s, M_hat = ca.SX.sym("s", 3), ca.SX.sym("M_hat", 3, 3)
+    >>> V_s = 0.5 * ca.dot(s, ca.mtimes(M_hat, s))
+    >>> energy = Group({"sliding_energy": ca.Function("sliding_energy", [s, M_hat], [V_s], ["s", "M_hat"], ["V_s"])})
+    >>> from ansmc.codegen import render_group
+    >>> work = render_group(ansmc.Geometry.table_i(), "energy", "double", energy).functions[0].work
+    >>> work.n_in, work.n_out, work.sz_w, work.sz_arg
+    (12, 1, 0, 2)
     """
 
     sz_arg: int
@@ -68,7 +81,17 @@ class WorkSizes:
 
     def caller_bytes(self, real: str, pointer_size: int = POINTER_SIZE_MCU,
                      int_size: int = INT_SIZE_MCU) -> int:
-        """Bytes of the caller-owned arrays ``arg``, ``res``, ``iw``, ``w`` (32-bit MCU default)."""
+        """Bytes of the caller-owned arrays ``arg``, ``res``, ``iw``, ``w`` (32-bit MCU default).
+
+        Examples
+        --------
+        One input and one output pointer, no work arrays: 8 bytes on a 32-bit MCU, 16 on a 64-bit host:
+
+        >>> from ansmc.codegen import WorkSizes
+        >>> work = WorkSizes(sz_arg=1, sz_res=1, sz_iw=0, sz_w=0, n_locals=3, n_in=3, n_out=3)
+        >>> work.caller_bytes("float"), work.caller_bytes("double", pointer_size=8)
+        (8, 16)
+        """
         return (self.sz_arg + self.sz_res) * pointer_size + self.sz_iw * int_size + self.sz_w * REAL_SIZE[real]
 
 
@@ -88,6 +111,19 @@ class GeneratedFunction:
     ops : OpCount
     checked : bool
         False for a kernel exported without the checks (its caller does them): it returns 0.
+
+    Examples
+    --------
+    >>> import casadi as ca
+    >>> import ansmc
+    >>> from ansmc.codegen import Group
+    >>> s, M_hat = ca.SX.sym("s", 3), ca.SX.sym("M_hat", 3, 3)
+    >>> V_s = 0.5 * ca.dot(s, ca.mtimes(M_hat, s))
+    >>> energy = Group({"sliding_energy": ca.Function("sliding_energy", [s, M_hat], [V_s], ["s", "M_hat"], ["V_s"])})
+    >>> from ansmc.codegen import render_group
+    >>> fn = render_group(ansmc.Geometry.table_i(), "energy", "double", energy).functions[0]
+    >>> fn.name, fn.symbol, fn.checked, fn.function.name_in()
+    ('sliding_energy', 'ansmc_table_i_sliding_energy', True, ['s', 'M_hat'])
     """
 
     name: str
@@ -121,6 +157,19 @@ class GroupCode:
         C name ``<prefix><group>_pose_margins``); declared in the header too.
     documentation : tuple of str
         The group's lines for the header's comment (:attr:`ansmc.codegen.Group.documentation`).
+
+    Examples
+    --------
+    >>> import casadi as ca
+    >>> import ansmc
+    >>> from ansmc.codegen import Group
+    >>> s, M_hat = ca.SX.sym("s", 3), ca.SX.sym("M_hat", 3, 3)
+    >>> V_s = 0.5 * ca.dot(s, ca.mtimes(M_hat, s))
+    >>> energy = Group({"sliding_energy": ca.Function("sliding_energy", [s, M_hat], [V_s], ["s", "M_hat"], ["V_s"])})
+    >>> from ansmc.codegen import render_group
+    >>> code = render_group(ansmc.Geometry.table_i(), "energy", "double", energy)
+    >>> code.group, code.real, code.prefix, code.stem, code.info_prefix, code.support
+    ('energy', 'double', 'ansmc_table_i_', 'ansmc_energy', 'ansmc_table_i_energy_', ())
     """
 
     group: str
@@ -135,10 +184,37 @@ class GroupCode:
 
     @property
     def stem(self) -> str:
-        """File name without extension: ``ansmc_<group>``."""
+        """File name without extension: ``ansmc_<group>``.
+
+        Examples
+        --------
+        >>> import casadi as ca
+        >>> import ansmc
+        >>> from ansmc.codegen import Group
+        >>> s, M_hat = ca.SX.sym("s", 3), ca.SX.sym("M_hat", 3, 3)
+        >>> V_s = 0.5 * ca.dot(s, ca.mtimes(M_hat, s))
+        >>> energy = Group({"sliding_energy": ca.Function("sliding_energy", [s, M_hat], [V_s], ["s", "M_hat"], ["V_s"])})
+        >>> from ansmc.codegen import render_group
+        >>> render_group(ansmc.Geometry.table_i(), "energy", "double", energy).stem
+        'ansmc_energy'
+        """
         return file_stem(self.group)
 
     @property
     def info_prefix(self) -> str:
-        """Prefix of the group's CasADi information symbols (``<prefix><group>_casadi_version``)."""
+        """Prefix of the group's CasADi information symbols (``<prefix><group>_casadi_version``).
+
+        Examples
+        --------
+        >>> import casadi as ca
+        >>> import ansmc
+        >>> from ansmc.codegen import Group
+        >>> s, M_hat = ca.SX.sym("s", 3), ca.SX.sym("M_hat", 3, 3)
+        >>> V_s = 0.5 * ca.dot(s, ca.mtimes(M_hat, s))
+        >>> energy = Group({"sliding_energy": ca.Function("sliding_energy", [s, M_hat], [V_s], ["s", "M_hat"], ["V_s"])})
+        >>> from ansmc.codegen import render_group
+        >>> code = render_group(ansmc.Geometry.table_i(), "energy", "double", energy)
+        >>> code.info_prefix, code.info_prefix + "casadi_version" in code.source
+        ('ansmc_table_i_energy_', True)
+        """
         return f"{self.prefix}{self.group}_"
