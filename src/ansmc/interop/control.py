@@ -78,6 +78,19 @@ def plant_system(geom: Geometry, options: PlantOptions = PlantOptions(),
         ``dtheta_a[0..2]`` (rad/s) and ``x, y, phi``. The right-hand side is the one of
         :func:`ansmc.sim.closed_loop.build_closed_loop` (sampled mode's plant),
         ``d/dt [X; dtheta_a] = [J_X dtheta_a; M^-1 (tau - C dtheta_a - F_a - rho(t))]``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc.interop import plant_system
+    >>> geom = ansmc.Geometry.table_i()
+    >>> plant = plant_system(geom)
+    >>> plant.nstates, plant.ninputs, plant.noutputs, plant.input_labels
+    (6, 3, 9, ['tau[0]', 'tau[1]', 'tau[2]'])
+    >>> x0 = np.concatenate([geom.home, np.zeros(3)])
+    >>> plant.output(0.0, x0, np.zeros(3))[:3].round(4)     # theta_a at home, rad
+    array([-0.4748,  1.6196, -2.5691])
     """
     rhs = build_closed_loop(geom, Scenario(controller="smc", plant=options, mode="sampled")).rhs
     ik = model_functions(geom)["ik"]
@@ -126,6 +139,14 @@ def controller_system(geom: Geometry, controller: str | Controller, model_error:
         rad/s^2) and ``x, y, phi``; outputs ``tau``, ``s``, ``f_hat`` (3 each; N m,
         rad/s, N m). The error is taken as wrap(theta_d - theta_a), immune to the wrap
         at +-pi, as in the project's closed loop.
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.interop import controller_system
+    >>> law = controller_system(ansmc.Geometry.table_i(), "ansmc_itsm")
+    >>> law.nstates, law.ninputs, law.output_labels[:3]
+    (27, 18, ['tau[0]', 'tau[1]', 'tau[2]'])
     """
     ctrl = make_controller(controller) if isinstance(controller, str) else controller
     model = model_functions(geom)
@@ -166,6 +187,21 @@ def reference_system(geom: Geometry, trajectory: Circle = Circle(),
         No states, no inputs; outputs ``theta_d``, ``dtheta_d``, ``ddtheta_d`` (3 each,
         rad, rad/s, rad/s^2): the closed-form IK of the pose of ``trajectory`` and its
         exact first two derivatives (:func:`ansmc.sim.trajectory.joint_reference_expr`).
+
+    Examples
+    --------
+    The same reference as :func:`ansmc.sim.joint_reference`:
+
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc.interop import reference_system
+    >>> from ansmc.sim import Circle, joint_reference
+    >>> geom = ansmc.Geometry.table_i()
+    >>> ref = reference_system(geom)
+    >>> y = ref.output(0.5, [], [])
+    >>> theta_d, dtheta_d, _ = joint_reference(geom, Circle(), np.array([0.5]))
+    >>> ref.nstates, bool(np.allclose(y[:3], theta_d[0])), bool(np.allclose(y[3:6], dtheta_d[0]))
+    (0, True, True)
     """
     t = ca.SX.sym("t")
     ref = ca.Function("reference", [t], [ca.vertcat(*joint_reference_expr(geom, trajectory, t))])
@@ -195,6 +231,15 @@ def closed_loop_system(geom: Geometry, scenario: Scenario) -> tuple[control.Inte
         ``f_hat`` (3 each).
     x0 : numpy.ndarray, shape (6 + n_state,)
         At rest at the home pose, controller state of conventions §5.
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.interop import closed_loop_system
+    >>> from ansmc.sim import Scenario
+    >>> system, x0 = closed_loop_system(ansmc.Geometry.table_i(), Scenario(controller="smc"))
+    >>> system.ninputs, system.nstates, x0.shape, system.output_labels[:3]
+    (0, 6, (6,), ['theta_a[0]', 'theta_a[1]', 'theta_a[2]'])
     """
     ctrl = make_controller(scenario.controller, scenario.gains)
     blocks = [plant_system(geom, scenario.plant), controller_system(geom, ctrl, scenario.plant.model_error),
@@ -229,6 +274,25 @@ def closed_loop_response(geom: Geometry, scenario: Scenario, method: str = "DOP8
     ------
     ValueError
         A sampled scenario (its zero-order hold is not a continuous system).
+
+    Examples
+    --------
+    10 ms of `smc` by SciPy's adaptive DOP853 agree with the project's fixed-step ode5 (to the
+    accuracy the discontinuous sgn(s) leaves ode5: 1e-7 m in the pose, 2e-5 rad/s in the rates):
+
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc.interop import closed_loop_response
+    >>> from ansmc.sim import Scenario, simulate
+    >>> geom, scenario = ansmc.Geometry.table_i(), Scenario(controller="smc", duration=0.01)
+    >>> response = closed_loop_response(geom, scenario, rtol=1e-8, atol=1e-10)
+    >>> difference = np.abs(response.states - simulate(geom, scenario).x.T).max(axis=1)
+    >>> response.states.shape, bool(difference[:3].max() < 1e-6), bool(difference[3:].max() < 1e-4)
+    ((6, 11), True, True)
+    >>> closed_loop_response(geom, scenario.replace(mode="sampled"))
+    Traceback (most recent call last):
+    ...
+    ValueError: python-control integrates the continuous mode only, got 'sampled'
     """
     if scenario.mode != "continuous":
         raise ValueError(f"python-control integrates the continuous mode only, got {scenario.mode!r}")

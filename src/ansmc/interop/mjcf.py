@@ -75,6 +75,17 @@ class MujocoSettings:
 
     The solver is left at MuJoCo's default (Newton, tolerance 1e-8): with equality
     constraints only its problem is quadratic and it converges in one iteration.
+
+    Examples
+    --------
+    >>> from ansmc.interop import MujocoSettings
+    >>> settings = MujocoSettings()
+    >>> settings.timestep, settings.integrator
+    (0.00025, 'RK4')
+    >>> MujocoSettings(timestep=1e-3, solref=(1e-3, 1.0))
+    Traceback (most recent call last):
+    ...
+    ValueError: MujocoSettings.solref time constant 0.001 s is below 2 timestep = 0.002 s: MuJoCo would silently raise it
     """
 
     timestep: float = 2.5e-4
@@ -202,6 +213,14 @@ def build_model(geom: Geometry, settings: MujocoSettings = MujocoSettings()) -> 
     -------
     mujoco.MjModel
         nq = nv = 9, three connect equalities (9 constraint rows), three motors.
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.interop import build_model
+    >>> model = build_model(ansmc.Geometry.table_i())
+    >>> model.nq, model.nv, model.neq, model.nu
+    (9, 9, 3, 3)
     """
     import mujoco
 
