@@ -8,6 +8,13 @@
 * :mod:`ansmc.sweep.figures`: heat maps; :mod:`ansmc.sweep.report`: all of it in one call;
 * :mod:`ansmc.sweep.certificate`: the Lyapunov map, V̇ ≤ tol, E and chattering over the design
   parameters (:data:`MAP_PANELS`, :func:`run_map`, :func:`map_markdown`).
+
+A study's runs are drawn before anything is compiled or run:
+
+>>> from ansmc.sweep import preset
+>>> runs = preset("quick").runs(8)
+>>> [(r.run, r.controller, r.delta_M) for r in runs[:3]]      # the nominal run of each controller first
+[(0, 'smc', 0.1), (1, 'ansmc_pid', 0.1), (2, 'ansmc_itsm', 0.1)]
 """
 
 from __future__ import annotations

@@ -67,6 +67,17 @@ class DesignPoint:
     controller : str
     duration : float
         s (the paper's 20 s; shorter in the tests).
+
+    Examples
+    --------
+    >>> from ansmc.sweep import DesignPoint
+    >>> point = DesignPoint(lam=1e-3, K0=1.0, duration=2.0)
+    >>> point.controller, point.Phi, point.disturbance_scale
+    ('ansmc_itsm', 500.0, 1.0)
+    >>> DesignPoint(mode="hybrid")
+    Traceback (most recent call last):
+    ...
+    ValueError: design point: unknown mode 'hybrid'; available: continuous, sampled
     """
 
     mode: str = "continuous"
@@ -88,7 +99,19 @@ class DesignPoint:
             object.__setattr__(self, key, float(value))
 
     def scenario(self) -> Scenario:
-        """The scenario of this point; invalid gains raise ValueError naming the field."""
+        """The scenario of this point; invalid gains raise ValueError naming the field.
+
+        Examples
+        --------
+        >>> from ansmc.sweep import DesignPoint
+        >>> scenario = DesignPoint(mode="sampled", lam=1e-3, K0=1.0, duration=2.0).scenario()
+        >>> scenario.mode, scenario.gains.adapt.lam, scenario.gains.adapt.K0, scenario.duration
+        ('sampled', (0.001, 0.001, 0.001), (1.0, 1.0, 1.0), 2.0)
+        >>> DesignPoint(gamma=-1.0).scenario()
+        Traceback (most recent call last):
+        ...
+        ValueError: AdaptParams.gamma[0] must be positive and finite, got -1.0
+        """
         gains = default_gains(self.controller)
         gains = dataclasses.replace(
             gains, rbf=dataclasses.replace(gains.rbf, Phi=self.Phi),
@@ -98,7 +121,18 @@ class DesignPoint:
 
     @property
     def library_key(self) -> tuple[Any, ...]:
-        """What the compiled closed loop depends on (all but K̂(0))."""
+        """What the compiled closed loop depends on (all but K̂(0)).
+
+        Examples
+        --------
+        Points that differ only in K̂(0) share one compiled loop:
+
+        >>> from ansmc.sweep import DesignPoint
+        >>> DesignPoint(K0=0.0).library_key == DesignPoint(K0=4.0).library_key
+        True
+        >>> DesignPoint(lam=1e-3).library_key == DesignPoint().library_key
+        False
+        """
         return (self.controller, self.mode, self.lam, self.gamma, self.Phi, self.disturbance_scale, self.duration)
 
 
@@ -115,6 +149,16 @@ class Panel:
     x_levels, y_levels : tuple of float
     fixed : dict
         Other design values of every run of the panel.
+
+    Examples
+    --------
+    >>> from ansmc.sweep import MAP_PANELS, Panel
+    >>> [panel.name for panel in MAP_PANELS]
+    ['dead_zone_K0', 'rates', 'disturbance']
+    >>> Panel("bad", "lam", (1.0,), "speed", (1.0,))
+    Traceback (most recent call last):
+    ...
+    ValueError: panel bad: unknown design key 'speed'; known: lam, gamma, K0, Phi, disturbance_scale
     """
 
     name: str
@@ -135,15 +179,39 @@ class Panel:
 
     @property
     def others(self) -> dict[str, float]:
-        """The design values off the axes: ``fixed``, else the paper's."""
+        """The design values off the axes: ``fixed``, else the paper's.
+
+        Examples
+        --------
+        >>> from ansmc.sweep import Panel
+        >>> Panel("rates", "gamma", (0.1, 1.0), "Phi", (50.0, 500.0), {"lam": 1e-4}).others
+        {'lam': 0.0001, 'K0': 0.0, 'disturbance_scale': 1.0}
+        """
         return {k: self.fixed.get(k, getattr(DesignPoint(), k)) for k in DESIGN_KEYS if k not in (self.x, self.y)}
 
     def point(self, mode: str, x: float, y: float, duration: float = 20.0) -> DesignPoint:
-        """The run of this panel at ``x``, ``y`` in ``mode``."""
+        """The run of this panel at ``x``, ``y`` in ``mode``.
+
+        Examples
+        --------
+        >>> from ansmc.sweep import Panel
+        >>> panel = Panel("dead_zone", "lam", (1e-3, 2.0), "K0", (0.0, 1.0))
+        >>> point = panel.point("sampled", 1e-3, 1.0, duration=2.0)
+        >>> point.mode, point.lam, point.K0, point.duration
+        ('sampled', 0.001, 1.0, 2.0)
+        """
         return DesignPoint(mode=mode, duration=duration, **{**self.fixed, self.x: x, self.y: y})
 
     def points(self, mode: str, duration: float = 20.0) -> list[DesignPoint]:
-        """Every run of this panel in ``mode``, y-major."""
+        """Every run of this panel in ``mode``, y-major.
+
+        Examples
+        --------
+        >>> from ansmc.sweep import Panel
+        >>> panel = Panel("dead_zone", "lam", (1e-3, 2.0), "K0", (0.0, 1.0))
+        >>> [(p.lam, p.K0) for p in panel.points("continuous")]
+        [(0.001, 0.0), (2.0, 0.0), (0.001, 1.0), (2.0, 1.0)]
+        """
         return [self.point(mode, x, y, duration) for y in self.y_levels for x in self.x_levels]
 
 
@@ -207,6 +275,18 @@ def run_map(geom: Geometry, panels: Sequence[Panel], out: Path, modes: Sequence[
     rows : list of dict
         One per distinct point, in :func:`points` order.
     files : list of Path
+
+    Examples
+    --------
+    It compiles the closed loop of each distinct point (the test re-runs ``SMALL_PANELS``)::
+
+        rows, files = run_map(ansmc.Geometry.table_i(), SMALL_PANELS, Path("map"), duration=2.0)
+
+    >>> from ansmc.sweep import run_map
+    >>> from ansmc.sweep.certificate import SMALL_PANELS, compile_count, points
+    >>> design = points(SMALL_PANELS, duration=2.0)
+    >>> len(design), compile_count(design)          # runs, compiled loops
+    (4, 4)
     """
     design = points(panels, modes, duration)
     workers = workers or os.cpu_count() or 1
@@ -295,7 +375,21 @@ def map_findings(rows: Sequence[dict[str, Any]], modes: Sequence[str] = MODES) -
 def map_markdown(rows: Sequence[dict[str, Any]], panels: Sequence[Panel], modes: Sequence[str] = MODES,
                  duration: float = 20.0, figure_dir: str = "") -> str:
     """Markdown of a map: what it shows (:func:`map_findings`), then per panel a table (one row per
-    point: V̇ share in each mode, E and chattering) and its figure."""
+    point: V̇ share in each mode, E and chattering) and its figure.
+
+    Examples
+    --------
+    The committed map of docs/lyapunov_map.md, read back:
+
+    >>> import json
+    >>> from pathlib import Path
+    >>> import ansmc
+    >>> from ansmc.sweep import MAP_PANELS, map_markdown
+    >>> data = json.loads((Path(ansmc.__file__).parents[2] / "docs" / "lyapunov_map" / "map.json").read_text())
+    >>> text = map_markdown(data["rows"], MAP_PANELS[:1], duration=data["duration"])
+    >>> [line for line in text.splitlines() if line.startswith("| 0 | 1e-06 |")][0][:40]
+    '| 0 | 1e-06 | 100.0% | 7.89e-06, 8.11e-0'
+    """
     findings = map_findings(rows, modes)
     lines = [findings, ""] if findings else []
     for panel in panels:

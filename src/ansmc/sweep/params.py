@@ -71,6 +71,17 @@ class RunParams:
         Controller period as a multiple of the 1 ms plant step.
     delay : int
         Control delay in controller samples: tau computed at sample j acts from j + delay.
+
+    Examples
+    --------
+    >>> from ansmc.sweep import RunParams
+    >>> run = RunParams(run=3, controller="smc", payload=0.2, encoder_cpr=65536)
+    >>> run.delta_M, run.payload, run.tau_max, run.sample_ratio
+    (0.1, 0.2, inf, 1)
+    >>> RunParams(delta_M=2.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: delta_M must be in [-0.5, 1.0], got 2.0
     """
 
     run: int = 0
@@ -121,12 +132,29 @@ class RunParams:
 
     @property
     def model_params(self) -> list[float]:
-        """``p`` of the parametric loop (:data:`ansmc.sim.closed_loop.PARAMS`)."""
+        """``p`` of the parametric loop (:data:`ansmc.sim.closed_loop.PARAMS`).
+
+        Examples
+        --------
+        >>> from ansmc.sim.closed_loop import PARAMS
+        >>> from ansmc.sweep import RunParams
+        >>> dict(zip(PARAMS, RunParams(payload=0.2).model_params))
+        {'delta_M': 0.1, 'delta_C': 0.1, 'payload': 0.2, 'friction_scale': 1.0, 'disturbance_scale': 1.0, 'disturbance_onset': 8.0}
+        """
         return [self.delta_M, self.delta_C, self.payload, self.friction_scale,
                 self.disturbance_scale, self.disturbance_onset]
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready fields."""
+        """JSON-ready fields.
+
+        Examples
+        --------
+        >>> import json
+        >>> from ansmc.sweep import RunParams
+        >>> row = RunParams(run=1).to_dict()
+        >>> row["run"], row["controller"], row["tau_max"], json.dumps(row)[:30]
+        (1, 'ansmc_itsm', inf, '{"run": 1, "controller": "ansm')
+        """
         return dataclasses.asdict(self)
 
 
@@ -157,6 +185,19 @@ class Study:
     fixed : dict
         Parameter -> value for every run (besides the nominal runs).
     seed : int
+
+    Examples
+    --------
+    Every level and both ends of every draw are checked when the study is made:
+
+    >>> from ansmc.sweep import Study
+    >>> study = Study(controllers=("smc",), grid={"delta_M": [0.0, 0.5]}, random={"payload": ["uniform", 0.0, 0.5]})
+    >>> study.axes, len(study.cells())
+    (['delta_M'], 2)
+    >>> Study(controllers=("smc",), grid={"delta_M": [0.0, 5.0]})
+    Traceback (most recent call last):
+    ...
+    ValueError: delta_M must be in [-0.5, 1.0], got 5.0
     """
 
     name: str = "custom"
@@ -203,16 +244,42 @@ class Study:
 
     @property
     def axes(self) -> list[str]:
-        """Names of the grid's parameters, in order."""
+        """Names of the grid's parameters, in order.
+
+        Examples
+        --------
+        >>> from ansmc.sweep import preset
+        >>> preset("digital").axes
+        ['sample_ratio', 'delay']
+        """
         return list(self.grid)
 
     def cells(self) -> list[tuple[str, dict[str, Any]]]:
-        """(controller, grid values) of every cell, controller-major."""
+        """(controller, grid values) of every cell, controller-major.
+
+        Examples
+        --------
+        >>> from ansmc.sweep import Study
+        >>> Study(controllers=("smc", "ansmc_itsm"), grid={"delay": [0, 1]}).cells()
+        [('smc', {'delay': 0}), ('smc', {'delay': 1}), ('ansmc_itsm', {'delay': 0}), ('ansmc_itsm', {'delay': 1})]
+        """
         levels = list(itertools.product(*self.grid.values()))
         return [(c, dict(zip(self.grid, combo))) for c in self.controllers for combo in levels]
 
     def runs(self, n: int) -> list[RunParams]:
-        """``n`` runs: first the nominal point per controller, then the cells round-robin."""
+        """``n`` runs: first the nominal point per controller, then the cells round-robin.
+
+        Examples
+        --------
+        >>> from ansmc.sweep import Study
+        >>> study = Study(controllers=("smc",), grid={"delay": [0, 2]}, random={"payload": ["uniform", 0.0, 0.5]}, seed=1)
+        >>> [(r.run, r.delay, round(r.payload, 3)) for r in study.runs(4)]
+        [(0, 0, 0.0), (1, 0, 0.166), (2, 2, 0.224), (3, 0, 0.007)]
+        >>> study.runs(0)
+        Traceback (most recent call last):
+        ...
+        ValueError: --runs must be at least 1 (one nominal run per controller)
+        """
         if n < len(self.controllers):
             raise ValueError(f"--runs must be at least {len(self.controllers)} (one nominal run per controller)")
         runs = [RunParams(run=i, controller=c) for i, c in enumerate(self.controllers)]
@@ -230,7 +297,14 @@ class Study:
         return runs
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready fields."""
+        """JSON-ready fields.
+
+        Examples
+        --------
+        >>> from ansmc.sweep import preset
+        >>> preset("quick").to_dict()["grid"]
+        {'model_error': [0.0, 0.5, 1.0], 'disturbance_scale': [1.0, 10.0]}
+        """
         return dataclasses.asdict(self)
 
 

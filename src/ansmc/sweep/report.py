@@ -21,7 +21,16 @@ __all__ = ["SweepOutput", "run_sweep", "markdown"]
 
 @dataclass(frozen=True)
 class SweepOutput:
-    """What :func:`run_sweep` returns: the table's rows, the summary and the files it wrote."""
+    """What :func:`run_sweep` returns: the table's rows, the summary and the files it wrote.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from ansmc.sweep import SweepOutput
+    >>> out = SweepOutput(rows=[{"run": 0, "stable": True}], summary={"runs": 1}, files=[Path("out/summary.json")])
+    >>> out.summary["runs"], [f.name for f in out.files]
+    (1, ['summary.json'])
+    """
 
     rows: list[dict[str, Any]]
     summary: dict[str, Any]
@@ -41,6 +50,24 @@ def run_sweep(geom: Geometry, study: Study, n_runs: int, out: Path, engine: str 
         On SIGINT or SIGTERM; the runs finished so far are written first, with ``partial`` in the
         summary, and the exception's ``output`` is their :class:`SweepOutput` (None when no run
         had finished).
+
+    Examples
+    --------
+    It compiles the parametric loop of each controller (``ansmc sweep --preset quick --runs 40
+    --out sweep`` on the command line)::
+
+        output = run_sweep(ansmc.Geometry.table_i(), preset("quick"), 40, Path("sweep"))
+        sorted(f.name for f in output.files)   # [... 'runs.parquet', 'summary.json', 'summary.md']
+
+    A study is refused before anything is compiled:
+
+    >>> from pathlib import Path
+    >>> import ansmc
+    >>> from ansmc.sweep import preset, run_sweep
+    >>> run_sweep(ansmc.Geometry.table_i(), preset("quick"), 2, Path("sweep"))
+    Traceback (most recent call last):
+    ...
+    ValueError: --runs must be at least ... (one nominal run per controller)
     """
     runs = study.runs(n_runs)
     start = time.perf_counter()
@@ -86,7 +113,20 @@ def _range(tol: dict[str, Any] | None, unit: str = "") -> str:
 def markdown(summary: dict[str, Any], figures: list[str], figure_dir: str = "",
              benchmark: dict[str, Any] | None = None) -> str:
     """The summary as Markdown: tolerances per controller, counts, the criterion, the figures,
-    and the result of ``benchmarks/sweep.py`` when given."""
+    and the result of ``benchmarks/sweep.py`` when given.
+
+    Examples
+    --------
+    The committed summary of docs/robustness.md, as Markdown:
+
+    >>> import json
+    >>> from pathlib import Path
+    >>> import ansmc
+    >>> from ansmc.sweep import markdown
+    >>> summary = json.loads((Path(ansmc.__file__).parents[2] / "docs" / "robustness" / "summary.json").read_text())
+    >>> markdown(summary, []).startswith("`ansmc sweep` runs Monte Carlo and grid studies")
+    True
+    """
     study = summary["study"]
     grid = ", ".join(f"`{k}` ∈ {{{', '.join(f'{v:g}' for v in lv)}}}" for k, lv in study["grid"].items())
     drawn = ", ".join(f"`{k}` uniform in [{spec[1]:g}, {spec[2]:g}]" if spec[0] == "uniform" else
