@@ -90,6 +90,16 @@ def register_cli(subparsers: argparse._SubParsersAction) -> argparse.ArgumentPar
     -------
     argparse.ArgumentParser
         The ``mcu`` parser (its namespace's ``run(args)`` does the work).
+
+    Examples
+    --------
+    >>> import argparse
+    >>> from ansmc.mcu import register_cli
+    >>> parser = argparse.ArgumentParser(prog="ansmc")
+    >>> _ = register_cli(parser.add_subparsers(dest="command"))
+    >>> args = parser.parse_args(["mcu", "--target", "m7", "--steps", "500", "--json"])
+    >>> args.target, args.steps, args.json
+    (['m7'], 500, True)
     """
     p = subparsers.add_parser(
         "mcu", help="run the control loop on emulated microcontrollers (Cortex-M0 to M55, RISC-V) and report costs",
@@ -122,7 +132,20 @@ def register_cli(subparsers: argparse._SubParsersAction) -> argparse.ArgumentPar
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m ansmc.mcu [options]``: the ``ansmc mcu`` subcommand on its own."""
+    """``python -m ansmc.mcu [options]``: the ``ansmc mcu`` subcommand on its own.
+
+    Examples
+    --------
+    Bad input is one line on stderr and exit status 2, before anything is built:
+
+    >>> import contextlib
+    >>> import sys
+    >>> from ansmc.mcu import main
+    >>> with contextlib.redirect_stderr(sys.stdout):
+    ...     main(["--target", "m5"])
+    ansmc mcu: unknown target 'm5': one of m0, m3, m4f, m7, m33, m55, rv32imafc (or their QEMU machines microbit, mps2-an385, mps2-an386, mps2-an500, mps2-an505, mps3-an547, virt), or 'all'
+    2
+    """
     parser = argparse.ArgumentParser(prog="python -m ansmc.mcu")
     register_cli(parser.add_subparsers(dest="command", required=True))
     args = parser.parse_args(["mcu", *(sys.argv[1:] if argv is None else argv)])

@@ -25,7 +25,15 @@ _MARKER = ".ansmc-mcu-work"
 
 
 def firmware_dir() -> Path:
-    """The firmware sources: ``ansmc/_firmware`` (the checkout's ``firmware/`` through a link)."""
+    """The firmware sources: ``ansmc/_firmware`` (the checkout's ``firmware/`` through a link).
+
+    Examples
+    --------
+    >>> from ansmc.mcu import firmware_dir
+    >>> folder = firmware_dir()
+    >>> (folder / "Makefile").is_file(), sorted(p.name for p in folder.iterdir() if p.is_dir())[:4]
+    (True, ['gen', 'include', 'port', 'src'])
+    """
     return (Path(__file__).resolve().parents[1] / "_firmware").resolve()
 
 
@@ -53,6 +61,18 @@ def work_folder(work: str | Path | None, in_place: bool, robot: str = "table_i")
     ------
     FileExistsError
         If ``work`` is a non-empty folder that ``ansmc mcu`` did not create.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from ansmc.mcu import work_folder
+    >>> work_folder("build", in_place=False).as_posix()
+    'build'
+    >>> _ = Path("mine").mkdir(), Path("mine/notes.txt").write_text("keep")
+    >>> work_folder("mine", in_place=False)
+    Traceback (most recent call last):
+    ...
+    FileExistsError: mine: not empty and not an ansmc mcu work folder; give an empty or new folder (--work DIR)
     """
     source = firmware_dir()
     if work is None and in_place and _writable(source):

@@ -46,6 +46,22 @@ class Run:
         Building block -> (ticks, calls).
     status : int
         The harness' exit status (the controller's fault code).
+
+    Examples
+    --------
+    A two-sample log (the values are the hex of their bits), as the harness prints it:
+
+    >>> import struct
+    >>> from ansmc.mcu import parse_log
+    >>> f, d = (lambda x: struct.pack(">f", x).hex()), (lambda x: struct.pack(">d", x).hex())
+    >>> log = "\\n".join(["H m4f ansmc_itsm float 2 1 40", f"I 0 {f(1e-7)}",
+    ...                  *[f"S {k} {f(0.5)} {f(-0.1)} {f(0.0)} {d(1e-3)} {d(0.0)} {d(0.0)} {d(1e-7)} {100 + k}"
+    ...                    for k in range(2)],
+    ...                  f"R rms {d(1e-6)} {d(2e-6)} {d(3e-6)}", f"R fk {d(5e-7)} {d(4e-8)}", "R stack 420",
+    ...                  "B fk_step 108 4", "E 0"])
+    >>> run = parse_log(log)
+    >>> run.platform, run.controller, run.tau.shape, run.tau[0], run.rms, run.stack_bytes, run.status
+    ('m4f', 'ansmc_itsm', (2, 3), array([ 0.5, -0.1,  0. ]), array([0.000001, 0.000002, 0.000003]), 420, 0)
     """
 
     platform: str
@@ -69,11 +85,31 @@ class Run:
     status: int
 
     def instructions(self) -> np.ndarray:
-        """Instructions of each step (ticks times instructions per tick)."""
+        """Instructions of each step (ticks times instructions per tick).
+
+        Examples
+        --------
+        >>> from ansmc.mcu import parse_log
+        >>> log = "H m4f smc float 0 1 40\\nB fk_step 108 4\\nE 0\\n"
+        >>> parse_log(log).instructions().shape
+        (0,)
+        >>> import struct
+        >>> z = struct.pack(">d", 0.0).hex()
+        >>> row = " ".join(["S 0", *[struct.pack(">f", 0.0).hex()] * 3, *[z] * 4, "100"])
+        >>> parse_log(f"H m4f smc float 1 1 40\\n{row}\\nE 0\\n").instructions()      # 100 ticks of 40
+        array([4000])
+        """
         return self.ticks * self.instructions_per_tick
 
     def block_instructions(self) -> dict[str, float]:
-        """Instructions of one call of each building block."""
+        """Instructions of one call of each building block.
+
+        Examples
+        --------
+        >>> from ansmc.mcu import parse_log
+        >>> parse_log("H m4f smc float 0 1 40\\nB fk_step 108 4\\nB sinf 20 10\\nE 0\\n").block_instructions()
+        {'fk_step': 1080.0, 'sinf': 80.0}
+        """
         return {name: ticks * self.instructions_per_tick / calls for name, (ticks, calls) in self.blocks.items()}
 
 
@@ -89,6 +125,17 @@ def parse_log(text: str) -> Run:
     ------
     ValueError
         If the log is truncated (no ``E`` record) or a record is malformed.
+
+    Examples
+    --------
+    >>> from ansmc.mcu import parse_log
+    >>> run = parse_log("H m4f smc double 0 1 40\\nR stack 512\\nE 3\\n")
+    >>> run.precision, run.stack_bytes, run.status
+    ('double', 512, 3)
+    >>> parse_log("H m4f smc double 0 1 40\\n")
+    Traceback (most recent call last):
+    ...
+    ValueError: truncated harness log: no H or no E record
     """
     header: list[str] | None = None
     raw, rows, blocks = [], [], {}
@@ -138,7 +185,18 @@ def parse_log(text: str) -> Run:
 
 
 def parse_size(text: str) -> dict[str, int]:
-    """GNU ``size`` (Berkeley format) of one file -> ``{"text", "data", "bss"}``, bytes."""
+    """GNU ``size`` (Berkeley format) of one file -> ``{"text", "data", "bss"}``, bytes.
+
+    Examples
+    --------
+    >>> from ansmc.mcu import parse_size
+    >>> parse_size("   text\\t   data\\t    bss\\t    dec\\t    hex\\tfilename\\n  22512\\t      0\\t    408\\t  22920\\t   5988\\tfw.elf\\n")
+    {'text': 22512, 'data': 0, 'bss': 408}
+    >>> parse_size("no size here")
+    Traceback (most recent call last):
+    ...
+    ValueError: unexpected size output: 'no size here'
+    """
     lines = [line.split() for line in text.strip().splitlines()]
     if len(lines) < 2 or lines[0][:3] != ["text", "data", "bss"]:
         raise ValueError(f"unexpected size output: {text!r}")
@@ -165,6 +223,15 @@ def parse_map(text: str) -> dict[str, int]:
 
     Counts the input sections ``.isr_vector``, ``.text*``, ``.rodata*`` and ``.data*``
     (the latter's load image) of the memory map; anything else is ``"other"``.
+
+    Examples
+    --------
+    >>> from ansmc.mcu import parse_map
+    >>> text = ("Linker script and memory map\\n\\n"
+    ...         " .text.ansmc_ctrl_step\\n                0x00000268      0x288 build/m4f/ansmc_ctrl.o\\n"
+    ...         " .text          0x00005588       0xb0 build/m4f/newlib/libm.a(kf_sin.o)\\n")
+    >>> parse_map(text)
+    {'control loop (ansmc_ctrl.c)': 648, 'libm (newlib 3.3.0, from source)': 176}
     """
     body = text.split("Linker script and memory map", 1)[-1]
     sizes: dict[str, int] = {}
@@ -205,6 +272,24 @@ def parse_stack(ci_texts: Sequence[str], root: str = "ansmc_ctrl_step",
     ------
     ValueError
         If the call graph has a cycle below ``root`` (recursion: no static bound).
+
+    Examples
+    --------
+    ``root`` (16 bytes) calls ``a`` (100 bytes, which calls memcpy) and ``b`` (40 bytes):
+
+    >>> from ansmc.mcu import parse_stack
+    >>> ci = ('node: { title: "root" label: "root\\\\nf.c:1:1\\\\n16 bytes (static)" }\\n'
+    ...       'node: { title: "a" label: "a\\\\nf.c:2:1\\\\n100 bytes (static)" }\\n'
+    ...       'node: { title: "b" label: "b\\\\nf.c:3:1\\\\n40 bytes (static)" }\\n'
+    ...       'edge: { sourcename: "root" targetname: "a" }\\n'
+    ...       'edge: { sourcename: "root" targetname: "b" }\\n'
+    ...       'edge: { sourcename: "a" targetname: "memcpy" }\\n')
+    >>> parse_stack([ci], root="root")
+    (116, ['root', 'a'], ['memcpy'])
+    >>> parse_stack([ci + 'edge: { sourcename: "b" targetname: "root" }\\n'], root="root")
+    Traceback (most recent call last):
+    ...
+    ValueError: recursion through root: no static stack bound
     """
     frame: dict[str, int] = {}
     edges: dict[str, list[str]] = {}

@@ -46,7 +46,26 @@ def _blocks_table(r: McuResult, ctrl: str, real: str) -> list[str]:
 
 def report_markdown(result: McuResult) -> str:
     """The cost report: the matrix (target × controller × precision), the targets, acceptance,
-    building blocks, flash by origin, notes with the toolchain and QEMU versions."""
+    building blocks, flash by origin, notes with the toolchain and QEMU versions.
+
+    Examples
+    --------
+    A result built by hand (:func:`~ansmc.mcu.run` measures one):
+
+    >>> import dataclasses
+    >>> from ansmc.mcu import Build
+    >>> zero = {f.name: 0 for f in dataclasses.fields(Build)}
+    >>> build = Build(**{**zero, "target": "m4f", "controller": "ansmc_itsm", "precision": "float", "libm": "newlib",
+    ...                  "max_rel_err_vs_host": 3e-7, "rms_rel_err_vs_host": 1e-8, "bit_identical": False,
+    ...                  "instructions_per_step_max": 4800, "flash_bytes": 20000, "ram_bytes": 3000,
+    ...                  "rms_error": (1e-6, 2e-6, 3e-6), "blocks": {}, "flash_by_origin": {},
+    ...                  "stack_path": [], "stack_uncounted": []})
+    >>> from ansmc.mcu import McuResult
+    >>> result = McuResult(steps=2000, fk_steps=1, robot="table_i", builds=[build], toolchain={}, elapsed_s=12.0)
+    >>> from ansmc.mcu import report_markdown
+    >>> report_markdown(result).splitlines()[0]
+    '# The control loop on emulated microcontrollers (`ansmc mcu`)'
+    """
     r = result
     lines = [
         "# The control loop on emulated microcontrollers (`ansmc mcu`)",

@@ -99,6 +99,21 @@ class Build:
     firmware_status : int
         Exit status of the stand-alone image under QEMU (0: ran, no fault).
     host_status, target_status : int
+
+    Examples
+    --------
+    A float build on the M4F that differs from the host by 3e-7 (built here by hand; :func:`run`
+    measures them):
+
+    >>> import dataclasses
+    >>> from ansmc.mcu import Build
+    >>> zero = {f.name: 0 for f in dataclasses.fields(Build)}
+    >>> build = Build(**{**zero, "target": "m4f", "controller": "ansmc_itsm", "precision": "float", "libm": "newlib",
+    ...                  "max_rel_err_vs_host": 3e-7, "rms_rel_err_vs_host": 1e-8, "bit_identical": False,
+    ...                  "instructions_per_step_max": 4800, "flash_bytes": 20000, "ram_bytes": 3000,
+    ...                  "rms_error": (1e-6, 2e-6, 3e-6), "blocks": {}, "flash_by_origin": {}})
+    >>> build.tolerance, build.agrees, build.ok
+    (1e-05, True, True)
     """
 
     target: str
@@ -132,25 +147,82 @@ class Build:
     @property
     def tolerance(self) -> float:
         """The agreement required (relative): 0 (bit for bit) in double and :data:`FLOAT_TOLERANCE`
-        in float with the host's libm, :data:`OTHER_LIBM_TOLERANCE` with another."""
+        in float with the host's libm, :data:`OTHER_LIBM_TOLERANCE` with another.
+
+        Examples
+        --------
+        >>> import dataclasses
+        >>> from ansmc.mcu import Build
+        >>> zero = {f.name: 0 for f in dataclasses.fields(Build)}
+        >>> build = Build(**{**zero, "target": "m4f", "controller": "ansmc_itsm", "precision": "float", "libm": "newlib",
+        ...                  "max_rel_err_vs_host": 3e-7, "rms_rel_err_vs_host": 1e-8, "bit_identical": False,
+        ...                  "instructions_per_step_max": 4800, "flash_bytes": 20000, "ram_bytes": 3000,
+        ...                  "rms_error": (1e-6, 2e-6, 3e-6), "blocks": {}, "flash_by_origin": {}})
+        >>> build.tolerance, dataclasses.replace(build, precision="double").tolerance
+        (1e-05, 0.0)
+        >>> dataclasses.replace(build, libm="picolibc").tolerance
+        0.001
+        """
         if self.libm != "newlib":
             return OTHER_LIBM_TOLERANCE[self.precision]
         return 0.0 if self.precision == "double" else FLOAT_TOLERANCE
 
     @property
     def agrees(self) -> bool:
-        """Target and host agree as required (:attr:`tolerance`)."""
+        """Target and host agree as required (:attr:`tolerance`).
+
+        Examples
+        --------
+        >>> import dataclasses
+        >>> from ansmc.mcu import Build
+        >>> zero = {f.name: 0 for f in dataclasses.fields(Build)}
+        >>> build = Build(**{**zero, "target": "m4f", "controller": "ansmc_itsm", "precision": "float", "libm": "newlib",
+        ...                  "max_rel_err_vs_host": 3e-7, "rms_rel_err_vs_host": 1e-8, "bit_identical": False,
+        ...                  "instructions_per_step_max": 4800, "flash_bytes": 20000, "ram_bytes": 3000,
+        ...                  "rms_error": (1e-6, 2e-6, 3e-6), "blocks": {}, "flash_by_origin": {}})
+        >>> build.agrees, dataclasses.replace(build, max_rel_err_vs_host=1e-3).agrees
+        (True, False)
+        >>> dataclasses.replace(build, precision="double").agrees        # double must agree bit for bit
+        False
+        """
         if self.tolerance == 0.0:
             return self.bit_identical
         return self.max_rel_err_vs_host <= self.tolerance and self.rms_rel_err_vs_host <= self.tolerance
 
     @property
     def ok(self) -> bool:
-        """Agrees with the host, and the harness, the host and the stand-alone image ran without a fault."""
+        """Agrees with the host, and the harness, the host and the stand-alone image ran without a fault.
+
+        Examples
+        --------
+        >>> import dataclasses
+        >>> from ansmc.mcu import Build
+        >>> zero = {f.name: 0 for f in dataclasses.fields(Build)}
+        >>> build = Build(**{**zero, "target": "m4f", "controller": "ansmc_itsm", "precision": "float", "libm": "newlib",
+        ...                  "max_rel_err_vs_host": 3e-7, "rms_rel_err_vs_host": 1e-8, "bit_identical": False,
+        ...                  "instructions_per_step_max": 4800, "flash_bytes": 20000, "ram_bytes": 3000,
+        ...                  "rms_error": (1e-6, 2e-6, 3e-6), "blocks": {}, "flash_by_origin": {}})
+        >>> build.ok, dataclasses.replace(build, firmware_status=1).ok
+        (True, False)
+        """
         return self.agrees and self.firmware_status == 0 and self.host_status == 0 and self.target_status == 0
 
     def as_dict(self) -> dict[str, Any]:
-        """JSON-ready."""
+        """JSON-ready.
+
+        Examples
+        --------
+        >>> import dataclasses
+        >>> from ansmc.mcu import Build
+        >>> zero = {f.name: 0 for f in dataclasses.fields(Build)}
+        >>> build = Build(**{**zero, "target": "m4f", "controller": "ansmc_itsm", "precision": "float", "libm": "newlib",
+        ...                  "max_rel_err_vs_host": 3e-7, "rms_rel_err_vs_host": 1e-8, "bit_identical": False,
+        ...                  "instructions_per_step_max": 4800, "flash_bytes": 20000, "ram_bytes": 3000,
+        ...                  "rms_error": (1e-6, 2e-6, 3e-6), "blocks": {}, "flash_by_origin": {}})
+        >>> d = build.as_dict()
+        >>> d["target"], d["agrees"], d["tolerance"], d["rms_error"]
+        ('m4f', True, 1e-05, [1e-06, 2e-06, 3e-06])
+        """
         d = dataclasses.asdict(self)
         d["rms_error"] = list(self.rms_error)
         d["agrees"], d["tolerance"] = self.agrees, self.tolerance
@@ -174,6 +246,20 @@ class McuResult:
         Versions of the compilers and QEMU.
     elapsed_s : float
         Wall time of the builds, runs and comparison.
+
+    Examples
+    --------
+    >>> import dataclasses
+    >>> from ansmc.mcu import Build
+    >>> zero = {f.name: 0 for f in dataclasses.fields(Build)}
+    >>> build = Build(**{**zero, "target": "m4f", "controller": "ansmc_itsm", "precision": "float", "libm": "newlib",
+    ...                  "max_rel_err_vs_host": 3e-7, "rms_rel_err_vs_host": 1e-8, "bit_identical": False,
+    ...                  "instructions_per_step_max": 4800, "flash_bytes": 20000, "ram_bytes": 3000,
+    ...                  "rms_error": (1e-6, 2e-6, 3e-6), "blocks": {}, "flash_by_origin": {}})
+    >>> from ansmc.mcu import McuResult
+    >>> result = McuResult(steps=2000, fk_steps=1, robot="table_i", builds=[build], toolchain={}, elapsed_s=12.0)
+    >>> [t.name for t in result.targets], result.passed
+    (['m4f'], True)
     """
 
     steps: int
@@ -185,11 +271,45 @@ class McuResult:
 
     @property
     def targets(self) -> list[Target]:
-        """The targets measured, in order."""
+        """The targets measured, in order.
+
+        Examples
+        --------
+        >>> import dataclasses
+        >>> from ansmc.mcu import Build
+        >>> zero = {f.name: 0 for f in dataclasses.fields(Build)}
+        >>> build = Build(**{**zero, "target": "m4f", "controller": "ansmc_itsm", "precision": "float", "libm": "newlib",
+        ...                  "max_rel_err_vs_host": 3e-7, "rms_rel_err_vs_host": 1e-8, "bit_identical": False,
+        ...                  "instructions_per_step_max": 4800, "flash_bytes": 20000, "ram_bytes": 3000,
+        ...                  "rms_error": (1e-6, 2e-6, 3e-6), "blocks": {}, "flash_by_origin": {}})
+        >>> from ansmc.mcu import McuResult
+        >>> result = McuResult(steps=2000, fk_steps=1, robot="table_i", builds=[build], toolchain={}, elapsed_s=12.0)
+        >>> result.targets[0].core
+        'Cortex-M4F'
+        """
         return [TARGETS[name] for name in dict.fromkeys(b.target for b in self.builds)]
 
     def build(self, controller: str, precision: str, target: str = "m4f") -> Build:
-        """One build; KeyError if it was not measured."""
+        """One build; KeyError if it was not measured.
+
+        Examples
+        --------
+        >>> import dataclasses
+        >>> from ansmc.mcu import Build
+        >>> zero = {f.name: 0 for f in dataclasses.fields(Build)}
+        >>> build = Build(**{**zero, "target": "m4f", "controller": "ansmc_itsm", "precision": "float", "libm": "newlib",
+        ...                  "max_rel_err_vs_host": 3e-7, "rms_rel_err_vs_host": 1e-8, "bit_identical": False,
+        ...                  "instructions_per_step_max": 4800, "flash_bytes": 20000, "ram_bytes": 3000,
+        ...                  "rms_error": (1e-6, 2e-6, 3e-6), "blocks": {}, "flash_by_origin": {}})
+        >>> from ansmc.mcu import McuResult
+        >>> result = McuResult(steps=2000, fk_steps=1, robot="table_i", builds=[build], toolchain={}, elapsed_s=12.0)
+        >>> result.build("ansmc_itsm", "float").flash_bytes
+        20000
+        >>> result.build("smc", "float")
+        Traceback (most recent call last):
+        ...
+        KeyError: 'no build of smc float on m4f'
+        """
         for b in self.builds:
             if (b.target, b.controller, b.precision) == (target, controller, precision):
                 return b
@@ -197,7 +317,22 @@ class McuResult:
 
     def acceptance(self) -> dict[str, tuple[float, float, bool]]:
         """The limits of the builds measured (:data:`PAPER_LIMITS` for the paper's robot, else
-        :data:`LIMITS`): ``"<target> <ctrl> <real>: <figure>"`` -> (value, limit, passed)."""
+        :data:`LIMITS`): ``"<target> <ctrl> <real>: <figure>"`` -> (value, limit, passed).
+
+        Examples
+        --------
+        >>> import dataclasses
+        >>> from ansmc.mcu import Build
+        >>> zero = {f.name: 0 for f in dataclasses.fields(Build)}
+        >>> build = Build(**{**zero, "target": "m4f", "controller": "ansmc_itsm", "precision": "float", "libm": "newlib",
+        ...                  "max_rel_err_vs_host": 3e-7, "rms_rel_err_vs_host": 1e-8, "bit_identical": False,
+        ...                  "instructions_per_step_max": 4800, "flash_bytes": 20000, "ram_bytes": 3000,
+        ...                  "rms_error": (1e-6, 2e-6, 3e-6), "blocks": {}, "flash_by_origin": {}})
+        >>> from ansmc.mcu import McuResult
+        >>> result = McuResult(steps=2000, fk_steps=1, robot="table_i", builds=[build], toolchain={}, elapsed_s=12.0)
+        >>> result.acceptance()
+        {'m4f ansmc_itsm float: instructions_per_step': (4800, 5000, True), 'm4f ansmc_itsm float: flash_bytes': (20000, 24576, True), 'm4f ansmc_itsm float: ram_bytes': (3000, 4096, True)}
+        """
         out = {}
         for (target, ctrl, real), limits in (PAPER_LIMITS if self.robot == "table_i" else LIMITS).items():
             try:
@@ -212,11 +347,42 @@ class McuResult:
 
     @property
     def passed(self) -> bool:
-        """Every comparison agrees, every image ran, the limits hold."""
+        """Every comparison agrees, every image ran, the limits hold.
+
+        Examples
+        --------
+        >>> import dataclasses
+        >>> from ansmc.mcu import Build
+        >>> zero = {f.name: 0 for f in dataclasses.fields(Build)}
+        >>> build = Build(**{**zero, "target": "m4f", "controller": "ansmc_itsm", "precision": "float", "libm": "newlib",
+        ...                  "max_rel_err_vs_host": 3e-7, "rms_rel_err_vs_host": 1e-8, "bit_identical": False,
+        ...                  "instructions_per_step_max": 4800, "flash_bytes": 20000, "ram_bytes": 3000,
+        ...                  "rms_error": (1e-6, 2e-6, 3e-6), "blocks": {}, "flash_by_origin": {}})
+        >>> from ansmc.mcu import McuResult
+        >>> result = McuResult(steps=2000, fk_steps=1, robot="table_i", builds=[build], toolchain={}, elapsed_s=12.0)
+        >>> result.passed, dataclasses.replace(result, builds=[dataclasses.replace(build, flash_bytes=30000)]).passed
+        (True, False)
+        """
         return all(b.ok for b in self.builds) and all(p for _, _, p in self.acceptance().values())
 
     def as_dict(self) -> dict[str, Any]:
-        """JSON-ready: ``builds`` nested by target, controller, then precision."""
+        """JSON-ready: ``builds`` nested by target, controller, then precision.
+
+        Examples
+        --------
+        >>> import dataclasses
+        >>> from ansmc.mcu import Build
+        >>> zero = {f.name: 0 for f in dataclasses.fields(Build)}
+        >>> build = Build(**{**zero, "target": "m4f", "controller": "ansmc_itsm", "precision": "float", "libm": "newlib",
+        ...                  "max_rel_err_vs_host": 3e-7, "rms_rel_err_vs_host": 1e-8, "bit_identical": False,
+        ...                  "instructions_per_step_max": 4800, "flash_bytes": 20000, "ram_bytes": 3000,
+        ...                  "rms_error": (1e-6, 2e-6, 3e-6), "blocks": {}, "flash_by_origin": {}})
+        >>> from ansmc.mcu import McuResult
+        >>> result = McuResult(steps=2000, fk_steps=1, robot="table_i", builds=[build], toolchain={}, elapsed_s=12.0)
+        >>> d = result.as_dict()
+        >>> sorted(d), list(d["builds"]["m4f"]["ansmc_itsm"]), d["duration_s"]
+        (['acceptance', 'builds', 'duration_s', 'elapsed_s', 'fk_steps', 'passed', 'robot', 'steps', 'targets', 'toolchain'], ['float'], 2.0)
+        """
         nested: dict[str, dict[str, dict[str, Any]]] = {}
         for b in self.builds:
             nested.setdefault(b.target, {}).setdefault(b.controller, {})[b.precision] = b.as_dict()
@@ -329,6 +495,25 @@ def run(targets: Sequence[str | Target] | None = None, controllers: Sequence[str
         If a cross compiler, QEMU or the newlib sources are not installed.
     RuntimeError
         If a build or a run fails.
+
+    Examples
+    --------
+    It cross-compiles and runs under QEMU (minutes; ``ansmc mcu`` on the command line)::
+
+        result = run(["m4f"], ["ansmc_itsm"], ["float"])
+        result.passed, result.build("ansmc_itsm", "float").instructions_per_step
+
+    Its arguments are checked before anything is built:
+
+    >>> from ansmc.mcu import run
+    >>> run(["m4f"], controllers=["itsm"])
+    Traceback (most recent call last):
+    ...
+    ValueError: unknown controller itsm: one of smc, ...
+    >>> run(["m4f"], precisions=["half"])
+    Traceback (most recent call last):
+    ...
+    ValueError: unknown precision half: one of float, double
     """
     if steps < 1 or fk_steps < 1:
         raise ValueError(f"steps and fk_steps must be positive, got {steps}, {fk_steps}")

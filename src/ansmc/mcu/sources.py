@@ -187,6 +187,17 @@ def render_firmware_sources(geom: Geometry | None = None, trajectory: Any = None
     dict
         Path relative to ``firmware/gen/`` (``"float/ansmc_reference.c"``, ``"plant/ansmc_plant.h"``,
         ``"ansmc_scenario.h"``, ``"ansmc_robot.h"``, ``"ansmc_controllers.h"``, ``"controllers.mk"``) -> text.
+
+    Examples
+    --------
+    About 0.4 s (the reference and the plant are generated):
+
+    >>> from ansmc.mcu import render_firmware_sources
+    >>> files = render_firmware_sources()
+    >>> sorted(files)[:5]
+    ['ansmc_controllers.h', 'ansmc_robot.h', 'ansmc_scenario.h', 'controllers.mk', 'double/ansmc_reference.c']
+    >>> "#define ANSMC_SCN_PERIOD_TICKS 2000u" in files["ansmc_scenario.h"]     # the circle's 2 s at 1 kHz
+    True
     """
 
     geom = Geometry.table_i() if geom is None else geom
@@ -214,6 +225,17 @@ def write_firmware_sources(folder: str | Path | None = None, geom: Geometry | No
     -------
     list of Path
         The files that were (re)written.
+
+    Examples
+    --------
+    A second call writes nothing:
+
+    >>> from ansmc.mcu import write_firmware_sources
+    >>> written = write_firmware_sources("firmware")
+    >>> len(written), all(path.is_relative_to("firmware/gen") for path in written)
+    (10, True)
+    >>> write_firmware_sources("firmware")
+    []
     """
     root = (firmware_dir() if folder is None else Path(folder)) / "gen"
     written = []

@@ -66,6 +66,13 @@ class Target:
     libm : str
         ``"newlib"`` (3.3.0 compiled from source with the host's flags: the host's libm) or
         ``"picolibc"`` (the toolchain's prebuilt one).
+
+    Examples
+    --------
+    >>> from ansmc.mcu import TARGETS
+    >>> m4f = TARGETS["m4f"]
+    >>> m4f.core, m4f.fpu, m4f.qemu, m4f.part, m4f.libm
+    ('Cortex-M4F', 'single', 'qemu-system-arm', 'STM32F407 at 168 MHz', 'newlib')
     """
 
     name: str
@@ -83,11 +90,27 @@ class Target:
 
     @property
     def is_arm(self) -> bool:
-        """A Cortex-M (arm-none-eabi toolchain, newlib)."""
+        """A Cortex-M (arm-none-eabi toolchain, newlib).
+
+        Examples
+        --------
+        >>> from ansmc.mcu import TARGETS
+        >>> TARGETS["m7"].is_arm, TARGETS["rv32imafc"].is_arm
+        (True, False)
+        """
         return self.compiler.startswith("arm-")
 
     def loop_share(self, instructions: float) -> float:
-        """Share of a :data:`LOOP_HZ` loop on :attr:`part` at ``instructions`` per step."""
+        """Share of a :data:`LOOP_HZ` loop on :attr:`part` at ``instructions`` per step.
+
+        Examples
+        --------
+        5,000 instructions at 1.25 cycles each, a thousand times a second on a 168 MHz STM32F407:
+
+        >>> from ansmc.mcu import TARGETS
+        >>> round(TARGETS["m4f"].loop_share(5000), 4)
+        0.0372
+        """
         return instructions * self.cycles_per_instruction * LOOP_HZ / self.clock_hz
 
 
@@ -135,6 +158,18 @@ def resolve_targets(names: Iterable[str | Target] | None) -> list[Target]:
     ------
     ValueError
         One line naming the unknown target and the known ones.
+
+    Examples
+    --------
+    >>> from ansmc.mcu import resolve_targets
+    >>> [t.name for t in resolve_targets(["m4f,mps2-an500"])], len(resolve_targets(["all"]))
+    (['m4f', 'm7'], 7)
+    >>> [t.name for t in resolve_targets(None)]
+    ['m4f']
+    >>> resolve_targets(["m5"])
+    Traceback (most recent call last):
+    ...
+    ValueError: unknown target 'm5': one of m0, m3, m4f, m7, m33, m55, rv32imafc (or their QEMU machines microbit, mps2-an385, mps2-an386, mps2-an500, mps2-an505, mps3-an547, virt), or 'all'
     """
     out: list[Target] = []
     by_machine = {t.machine: t for t in TARGETS.values()}
@@ -186,12 +221,31 @@ def missing_tools(targets: Sequence[Target] | None = None) -> list[str]:
 
 
 def missing_packages(targets: Sequence[Target] | None = None) -> list[str]:
-    """The Debian packages that provide :func:`missing_tools`, for ``apt-get install``."""
+    """The Debian packages that provide :func:`missing_tools`, for ``apt-get install``.
+
+    Examples
+    --------
+    >>> from ansmc.mcu import TARGETS, missing_packages, missing_tools
+    >>> packages = missing_packages([TARGETS["rv32imafc"]])
+    >>> len(packages) <= len(missing_tools([TARGETS["rv32imafc"]]))     # empty when everything is installed
+    True
+    """
     return list(dict.fromkeys(_PACKAGES[item] for item in missing_tools(targets)))
 
 
 def require_tools(targets: Sequence[Target]) -> None:
-    """Raise :class:`MissingToolError` naming the missing tools and their Debian packages."""
+    """Raise :class:`MissingToolError` naming the missing tools and their Debian packages.
+
+    Examples
+    --------
+    >>> from unittest import mock
+    >>> from ansmc.mcu import TARGETS, require_tools
+    >>> with mock.patch("shutil.which", return_value=None):
+    ...     require_tools([TARGETS["m4f"]])
+    Traceback (most recent call last):
+    ...
+    ansmc.errors.MissingToolError: missing make, cc, arm-none-eabi-gcc, ... (for m4f): apt-get install -y make gcc gcc-arm-none-eabi ...
+    """
     missing = missing_tools(targets)
     if missing:
         raise MissingToolError(f"missing {', '.join(missing)} (for {', '.join(t.name for t in targets)}): "
