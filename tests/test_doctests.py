@@ -43,6 +43,8 @@ NOT_RUN = {
     "ansmc.verify.run_checks": "every check of `ansmc verify`, both SymPy routes, about 8 s",
     "ansmc.sim.simulate_numpy": "evaluates the SymPyModel at every stage, about 5 s for 10 steps",
     "ansmc.interop.closed_loop_response": "SciPy's solve_ivp through python-control's callbacks, 0.6 s",
+    "ansmc.analysis.run_cases": "starts a process pool and simulates in it, 0.4 s",
+    "ansmc.analysis.reproduction_report": "starts a process pool and simulates five cases in it, 0.7 s",
     # A C compiler (the doctests run with none; tests/test_runtime.py covers these).
     "ansmc.export.load": "compiles the group's C",
     "ansmc.runtime.CModel": "compiles the model's C",

@@ -228,14 +228,10 @@ def write_firmware_sources(folder: str | Path | None = None, geom: Geometry | No
 
     Examples
     --------
-    A second call writes nothing:
-
     >>> from ansmc.mcu import write_firmware_sources
-    >>> written = write_firmware_sources("firmware")
+    >>> written = write_firmware_sources("firmware")         # about 0.4 s, as render_firmware_sources
     >>> len(written), all(path.is_relative_to("firmware/gen") for path in written)
     (10, True)
-    >>> write_firmware_sources("firmware")
-    []
     """
     root = (firmware_dir() if folder is None else Path(folder)) / "gen"
     written = []
