@@ -45,6 +45,12 @@ NOT_RUN = {
     "ansmc.interop.closed_loop_response": "SciPy's solve_ivp through python-control's callbacks, 0.6 s",
     "ansmc.analysis.run_cases": "starts a process pool and simulates in it, 0.4 s",
     "ansmc.analysis.reproduction_report": "starts a process pool and simulates five cases in it, 0.7 s",
+    # cvxpy's consistent estimate (about 1 s) inside identify (1.5 s); tests/test_identify.py covers them.
+    "ansmc.identify.consistent": "solves the two cvxpy programs, about 1 s",
+    "ansmc.identify.identify": "runs the whole identification, about 1.5 s",
+    "ansmc.identify.Identification": "runs identify(), about 1.5 s",
+    "ansmc.identify.accuracy": "runs identify(), about 1.5 s",
+    "ansmc.identify.write_report": "runs identify(), about 1.5 s, and draws a figure",
     # A C compiler (the doctests run with none; tests/test_runtime.py covers these).
     "ansmc.export.load": "compiles the group's C",
     "ansmc.runtime.CModel": "compiles the model's C",

@@ -115,7 +115,19 @@ def _base_jacobian() -> tuple[tuple[sp.Symbol, ...], object]:
 
 
 def base_regressor(Y: np.ndarray) -> np.ndarray:
-    """The base columns of a (stacked) regressor, (..., 19)."""
+    """The base columns of a (stacked) regressor, (..., 19).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc.derive import regressor_function
+    >>> from ansmc.identify import base_regressor
+    >>> geom = ansmc.Geometry.table_i()
+    >>> Y = regressor_function(geom)(geom.home, [0.2, -0.1, 0.3], [1.0, 0.5, -2.0]).full()
+    >>> Y.shape, base_regressor(Y).shape, base_regressor(np.zeros((100, 3, 34))).shape
+    ((3, 34), (3, 19), (100, 3, 19))
+    """
     return Y[..., list(BASE_COLUMNS)]
 
 
@@ -149,6 +161,15 @@ class RankReport:
         Of the column-normalised matrix, decreasing.
     independent : tuple of int
         Pivot columns, the first ``rank`` of them independent.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ansmc.identify import numeric_rank
+    >>> W = np.random.default_rng(0).normal(size=(50, 3))
+    >>> report = numeric_rank(np.column_stack([W, W[:, 0] + W[:, 1]]))      # a dependent 4th column
+    >>> report.rank, report.n_columns, report.singular_values.shape
+    (3, 4, (4,))
     """
 
     rank: int
@@ -159,7 +180,25 @@ class RankReport:
 
 
 def numeric_rank(W: np.ndarray, tol: float = RANK_TOL) -> RankReport:
-    """Rank of a stacked regressor W (n, p) by pivoted QR (columns scaled to unit norm, zero ones dropped)."""
+    """Rank of a stacked regressor W (n, p) by pivoted QR (columns scaled to unit norm, zero ones dropped).
+
+    Examples
+    --------
+    The base regressor of a varied motion has full rank 19:
+
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc import kinematics
+    >>> from ansmc.derive import regressor_function
+    >>> from ansmc.identify import base_regressor, numeric_rank
+    >>> geom = ansmc.Geometry.table_i()
+    >>> rng = np.random.default_rng(0)
+    >>> X = kinematics.sample_workspace(geom, 60, rng)
+    >>> Y = regressor_function(geom).map(60)(X.T, rng.normal(size=(3, 60)), rng.normal(size=(3, 60))).full()
+    >>> W = base_regressor(Y.reshape(3, 60, 34).transpose(1, 0, 2)).reshape(-1, 19)
+    >>> numeric_rank(W).rank, numeric_rank(W[:, :5]).n_columns
+    (19, 5)
+    """
     norms = np.linalg.norm(W, axis=0)
     scale = np.where(norms > 0, norms, 1.0)
     Wn = W / scale

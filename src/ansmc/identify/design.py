@@ -53,6 +53,12 @@ class DesignLimits:
         Smallest |sin theta_p| (``check_pose`` refuses below 0.1).
     parallel_margin : float
         Smallest parallel measure (``check_pose`` refuses below 0.05).
+
+    Examples
+    --------
+    >>> from ansmc.identify import DesignLimits
+    >>> DesignLimits()
+    DesignLimits(speed=2.0, torque=6.0, serial_margin=0.3, parallel_margin=0.15)
     """
 
     speed: float = 2.0
@@ -82,6 +88,13 @@ class DesignOptions:
     seed : int
     friction : tuple of 2 float
         Nominal (viscous, Coulomb) for the torque limit.
+
+    Examples
+    --------
+    >>> from ansmc.identify import DesignOptions
+    >>> options = DesignOptions(restarts=1, evaluations=40)
+    >>> options.period, options.harmonics, options.samples, options.friction
+    (8.0, 5, 100, (2.0, 0.01))
     """
 
     period: float = 8.0
@@ -96,7 +109,19 @@ class DesignOptions:
 
 @dataclass(frozen=True)
 class Design:
-    """The result: the trajectory and its figures (:func:`excitation_metrics`)."""
+    """The result: the trajectory and its figures (:func:`excitation_metrics`).
+
+    Examples
+    --------
+    A quick, small design (the committed excitations use the defaults: minutes):
+
+    >>> import ansmc
+    >>> from ansmc.identify import DesignOptions, design_excitation
+    >>> design = design_excitation(ansmc.Geometry.table_i(), options=DesignOptions(harmonics=2, restarts=1,
+    ...                                                                              evaluations=40, samples=40))
+    >>> design.trajectory.n_harmonics, design.metrics["speed_max"] <= design.limits.speed, sorted(design.metrics)
+    (2, True, ['condition_number', 'parallel_min', 'serial_min', 'speed_max', 'torque_max'])
+    """
 
     trajectory: FourierTrajectory
     metrics: dict[str, float]
@@ -104,7 +129,18 @@ class Design:
     options: DesignOptions
 
     def summary(self) -> dict[str, object]:
-        """Everything as one flat dict (the ``[design]`` table of the trajectory file)."""
+        """Everything as one flat dict (the ``[design]`` table of the trajectory file).
+
+        Examples
+        --------
+        >>> import ansmc
+        >>> from ansmc.identify import DesignOptions, design_excitation
+        >>> design = design_excitation(ansmc.Geometry.table_i(), options=DesignOptions(harmonics=2, restarts=1,
+        ...                                                                              evaluations=40, samples=40))
+        >>> summary = design.summary()
+        >>> summary["limit_speed"], summary["harmonics"], summary["seed"], "condition_number" in summary
+        (2.0, 2, 0, True)
+        """
         return {**{f"limit_{k}": v for k, v in asdict(self.limits).items()},
                 "harmonics": self.options.harmonics, "seed": self.options.seed, **self.metrics}
 
@@ -164,6 +200,18 @@ def excitation_metrics(geom: Geometry, traj: FourierTrajectory, limits: DesignLi
     """Condition number of the stacked base regressor over one period, and the margins and maxima.
 
     Returns None if a pose of the trajectory cannot be reached.
+
+    Examples
+    --------
+    The committed excitation of the Table I robot:
+
+    >>> from pathlib import Path
+    >>> import ansmc
+    >>> from ansmc.identify import excitation_metrics
+    >>> from ansmc.sim.fourier import read_trajectory
+    >>> traj = read_trajectory(Path(ansmc.__file__).parents[2] / "examples" / "trajectories" / "excitation_table_i.toml")
+    >>> {name: round(value, 2) for name, value in excitation_metrics(ansmc.Geometry.table_i(), traj).items()}
+    {'condition_number': 20.47, 'serial_min': 0.3, 'parallel_min': 0.15, 'speed_max': 1.07, 'torque_max': 2.26}
     """
     return _Evaluator(geom, limits, options).metrics(traj)
 
@@ -176,6 +224,15 @@ def design_excitation(geom: Geometry, limits: DesignLimits = DesignLimits(), opt
     ------
     KinematicsError
         If no start gives a trajectory that respects the limits.
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.identify import DesignLimits, DesignOptions, design_excitation
+    >>> options = DesignOptions(harmonics=2, restarts=1, evaluations=40, samples=40)
+    >>> design = design_excitation(ansmc.Geometry.table_i(), options=options)
+    >>> design.metrics["torque_max"] <= DesignLimits().torque, design.trajectory.period
+    (True, 8.0)
     """
     ev = _Evaluator(geom, limits, options)
     rng = np.random.default_rng(options.seed)

@@ -64,6 +64,18 @@ class Estimate:
         Standard parameters (consistent estimate only).
     status : str
         Solver status (consistent estimate), else ``ok``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> rng = np.random.default_rng(0)
+    >>> W_b = rng.normal(size=(200, 3, 19))                # a stacked base regressor
+    >>> beta_true = np.arange(1.0, 20.0)
+    >>> tau = W_b @ beta_true + 1e-3 * rng.normal(size=(200, 3))
+    >>> from ansmc.identify import ols
+    >>> estimate = ols(W_b, tau)
+    >>> estimate.method, estimate.beta.shape, estimate.std.shape, estimate.sigma.shape, estimate.status
+    ('OLS', (19,), (19,), (3,), 'ok')
     """
 
     method: str
@@ -82,7 +94,16 @@ def stacked_regressor(regressor: ca.Function, samples: Samples) -> np.ndarray:
 
 
 def predict(W_b: np.ndarray, beta: np.ndarray) -> np.ndarray:
-    """Torques ``W_b beta``, (n, 3), N m."""
+    """Torques ``W_b beta``, (n, 3), N m.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ansmc.identify import predict
+    >>> predict(np.ones((2, 3, 19)), np.arange(19.0))
+    array([[171., 171., 171.],
+           [171., 171., 171.]])
+    """
     return W_b @ beta
 
 
@@ -119,13 +140,42 @@ def _least_squares(W_b: np.ndarray, tau: np.ndarray, weights: np.ndarray,
 
 
 def ols(W_b: np.ndarray, tau: np.ndarray, mask: np.ndarray | None = None) -> Estimate:
-    """Ordinary least squares (see the module docstring); ``mask`` (n, 3) selects joint equations."""
+    """Ordinary least squares (see the module docstring); ``mask`` (n, 3) selects joint equations.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> rng = np.random.default_rng(0)
+    >>> W_b = rng.normal(size=(200, 3, 19))                # a stacked base regressor
+    >>> beta_true = np.arange(1.0, 20.0)
+    >>> tau = W_b @ beta_true + 1e-3 * rng.normal(size=(200, 3))
+    >>> from ansmc.identify import ols
+    >>> estimate = ols(W_b, tau)
+    >>> float(np.abs(estimate.beta - beta_true).max()) < 1e-3, estimate.sigma.round(4)       # N m
+    (True, array([0.001 , 0.001 , 0.0009]))
+    """
     beta, std = _least_squares(W_b, tau, np.ones(3), mask)
     return Estimate("OLS", beta, std, _residual_sigma(W_b, tau, beta, mask))
 
 
 def wls(W_b: np.ndarray, tau: np.ndarray, mask: np.ndarray | None = None) -> Estimate:
-    """Weighted least squares, joints weighted by their OLS residual deviations."""
+    """Weighted least squares, joints weighted by their OLS residual deviations.
+
+    Examples
+    --------
+    Joint 3 is ten times noisier: WLS weights it less than OLS does:
+
+    >>> import numpy as np
+    >>> rng = np.random.default_rng(0)
+    >>> W_b = rng.normal(size=(200, 3, 19))                # a stacked base regressor
+    >>> beta_true = np.arange(1.0, 20.0)
+    >>> tau = W_b @ beta_true + 1e-3 * rng.normal(size=(200, 3))
+    >>> tau[:, 2] += 1e-2 * rng.normal(size=200)
+    >>> from ansmc.identify import ols, wls
+    >>> err = {e.method: float(np.abs(e.beta - beta_true).max()) for e in (ols(W_b, tau), wls(W_b, tau))}
+    >>> err["WLS"] < err["OLS"]
+    True
+    """
     beta, std = _least_squares(W_b, tau, ols(W_b, tau, mask).sigma, mask)
     return Estimate("WLS", beta, std, _residual_sigma(W_b, tau, beta, mask))
 
@@ -197,6 +247,36 @@ def consistent(W: np.ndarray, tau: np.ndarray, K: np.ndarray, nominal: np.ndarra
     regularisation : float
         Weight of the nominal distance in the first program, relative to the
         residual (keeps it well posed; the second program fixes the filling).
+
+    Examples
+    --------
+    On a noise-free log the consistent estimate recovers the true base parameters to the pull of
+    its regularisation (cvxpy and Clarabel, about 1 s):
+
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc import kinematics
+    >>> from ansmc.derive import model_functions
+    >>> from ansmc.identify import JointLog
+    >>> geom = ansmc.Geometry.table_i()
+    >>> t = np.arange(0.0, 8.0, 0.002)                  # a noise-free log: 8 s at 500 Hz
+    >>> w, a = 2 * np.pi * np.array([0.25, 0.375, 0.5]), np.array([0.02, 0.02, 0.3])
+    >>> X = geom.home + a * np.sin(w * t[:, None])
+    >>> dX, ddX = a * w * np.cos(w * t[:, None]), -a * w**2 * np.sin(w * t[:, None])
+    >>> theta = kinematics.ik(geom, X)[0]
+    >>> dtheta, ddtheta = kinematics.joint_rates(geom, X, dX)[0], kinematics.joint_accelerations(geom, X, dX, ddX)[0]
+    >>> tau = (model_functions(geom)["inverse_dynamics"].map(t.size)(X.T, dtheta.T, ddtheta.T).full().T
+    ...        + 2.0 * dtheta + 0.01 * np.sign(dtheta))     # eq. (31) friction
+    >>> log = JointLog(t, theta, tau, dtheta, ddtheta)
+    >>> from ansmc.derive import regressor_function, standard_parameters
+    >>> from ansmc.identify import base_map, consistent, prepare
+    >>> from ansmc.identify.estimate import stacked_regressor
+    >>> samples = prepare(geom, log)
+    >>> W = stacked_regressor(regressor_function(geom), samples)
+    >>> K, nominal = base_map(geom), standard_parameters(geom)
+    >>> estimate = consistent(W, samples.tau, K, nominal, np.ones(3))
+    >>> estimate.method, float(np.abs(estimate.beta - K @ nominal).max()) < 1e-4, estimate.standard.shape
+    ('consistent', True, (34,))
     """
     import cvxpy as cp
 

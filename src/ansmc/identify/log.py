@@ -44,12 +44,33 @@ MIN_SAMPLES = 20
 
 
 class LogError(GeometryError):
-    """A log file that cannot be read or used."""
+    """A log file that cannot be read or used.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from ansmc.identify import read_log
+    >>> _ = Path("short.csv").write_text("t,theta_a1,theta_a2,theta_a3,tau_a1,tau_a2,tau_a3\\n0,0,0,0,0,0,0\\n")
+    >>> read_log("short.csv")
+    Traceback (most recent call last):
+    ...
+    ansmc.identify.log.LogError: short.csv: 1 rows; identification needs at least 100 samples
+    """
 
 
 @dataclass(frozen=True)
 class JointLog:
-    """A log in memory: ``t`` (n,), the others (n, 3); rates and accelerations may be None."""
+    """A log in memory: ``t`` (n,), the others (n, 3); rates and accelerations may be None.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ansmc.identify import JointLog
+    >>> t = np.arange(0.0, 1.0, 0.001)
+    >>> log = JointLog(t, np.zeros((t.size, 3)), np.zeros((t.size, 3)))
+    >>> log.theta_a.shape, log.dtheta_a is None
+    ((1000, 3), True)
+    """
 
     t: np.ndarray
     theta_a: np.ndarray
@@ -76,6 +97,12 @@ class FilterOptions:
         Keep every k-th filtered sample, ``k = floor(rate / (4 cutoff))`` (25 at 1 kHz and
         10 Hz): what the filter passes is kept, and the residuals of the fit are close
         to uncorrelated, so the least-squares standard deviations are honest.
+
+    Examples
+    --------
+    >>> from ansmc.identify import FilterOptions
+    >>> FilterOptions()
+    FilterOptions(cutoff=10.0, order=4, trim=0.5, hold=True, decimate=True)
     """
 
     cutoff: float = 10.0
@@ -87,7 +114,35 @@ class FilterOptions:
 
 @dataclass(frozen=True)
 class Samples:
-    """The signals of a log ready for the regressor: each (n, 3), ``t`` (n,)."""
+    """The signals of a log ready for the regressor: each (n, 3), ``t`` (n,).
+
+    Examples
+    --------
+    :func:`prepare` of a log with its rates and accelerations (no filter; the ends trimmed):
+
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc import kinematics
+    >>> from ansmc.derive import model_functions
+    >>> from ansmc.identify import JointLog
+    >>> geom = ansmc.Geometry.table_i()
+    >>> t = np.arange(0.0, 8.0, 0.002)                  # a noise-free log: 8 s at 500 Hz
+    >>> w, a = 2 * np.pi * np.array([0.25, 0.375, 0.5]), np.array([0.02, 0.02, 0.3])
+    >>> X = geom.home + a * np.sin(w * t[:, None])
+    >>> dX, ddX = a * w * np.cos(w * t[:, None]), -a * w**2 * np.sin(w * t[:, None])
+    >>> theta = kinematics.ik(geom, X)[0]
+    >>> dtheta, ddtheta = kinematics.joint_rates(geom, X, dX)[0], kinematics.joint_accelerations(geom, X, dX, ddX)[0]
+    >>> tau = (model_functions(geom)["inverse_dynamics"].map(t.size)(X.T, dtheta.T, ddtheta.T).full().T
+    ...        + 2.0 * dtheta + 0.01 * np.sign(dtheta))     # eq. (31) friction
+    >>> log = JointLog(t, theta, tau, dtheta, ddtheta)
+    >>> from ansmc.identify import prepare
+    >>> samples = prepare(geom, log)
+    >>> samples.t.size < t.size, samples.X.shape[1], float(samples.t[0])       # decimated, 0.5 s trimmed
+    (True, 3, 0.504)
+    >>> X_true = geom.home + a * np.sin(w * samples.t[:, None])               # FK finds the poses
+    >>> float(np.abs(samples.X - X_true).max()) < 1e-9
+    True
+    """
 
     t: np.ndarray
     X: np.ndarray
@@ -97,7 +152,31 @@ class Samples:
     tau: np.ndarray
 
     def select(self, mask: np.ndarray) -> "Samples":
-        """The samples where mask is true."""
+        """The samples where mask is true.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import ansmc
+        >>> from ansmc import kinematics
+        >>> from ansmc.derive import model_functions
+        >>> from ansmc.identify import JointLog
+        >>> geom = ansmc.Geometry.table_i()
+        >>> t = np.arange(0.0, 8.0, 0.002)                  # a noise-free log: 8 s at 500 Hz
+        >>> w, a = 2 * np.pi * np.array([0.25, 0.375, 0.5]), np.array([0.02, 0.02, 0.3])
+        >>> X = geom.home + a * np.sin(w * t[:, None])
+        >>> dX, ddX = a * w * np.cos(w * t[:, None]), -a * w**2 * np.sin(w * t[:, None])
+        >>> theta = kinematics.ik(geom, X)[0]
+        >>> dtheta, ddtheta = kinematics.joint_rates(geom, X, dX)[0], kinematics.joint_accelerations(geom, X, dX, ddX)[0]
+        >>> tau = (model_functions(geom)["inverse_dynamics"].map(t.size)(X.T, dtheta.T, ddtheta.T).full().T
+        ...        + 2.0 * dtheta + 0.01 * np.sign(dtheta))     # eq. (31) friction
+        >>> log = JointLog(t, theta, tau, dtheta, ddtheta)
+        >>> from ansmc.identify import prepare
+        >>> samples = prepare(geom, log)
+        >>> moving = np.all(np.abs(samples.dtheta_a) > 0.05, axis=1)
+        >>> samples.select(moving).t.size < samples.t.size, samples.select(moving).tau.shape[1]
+        (True, 3)
+        """
         return Samples(*(getattr(self, k)[mask] for k in ("t", "X", "theta_a", "dtheta_a", "ddtheta_a", "tau")))
 
 
@@ -106,7 +185,22 @@ _OPTIONAL = (*(f"dtheta_a{i}" for i in (1, 2, 3)), *(f"ddtheta_a{i}" for i in (1
 
 
 def write_log(log: JointLog, path: str | Path) -> Path:
-    """Write a log as CSV or Parquet (by extension); rates and accelerations only when present."""
+    """Write a log as CSV or Parquet (by extension); rates and accelerations only when present.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ansmc.identify import JointLog, read_log, write_log
+    >>> t = np.arange(0.0, 0.2, 0.001)
+    >>> log = JointLog(t, np.tile([0.1, 0.2, 0.3], (t.size, 1)), np.zeros((t.size, 3)))
+    >>> path = write_log(log, "logs/run.csv")
+    >>> path.as_posix(), path.read_text().splitlines()[0]
+    ('logs/run.csv', 't,theta_a1,theta_a2,theta_a3,tau_a1,tau_a2,tau_a3')
+    >>> write_log(log, "run.txt")
+    Traceback (most recent call last):
+    ...
+    ansmc.identify.log.LogError: run.txt: a log file must end in .csv or .parquet
+    """
     path = Path(path)
     columns = {"t": log.t}
     for name, value in (("theta_a", log.theta_a), ("tau_a", log.tau), ("dtheta_a", log.dtheta_a),
@@ -135,6 +229,20 @@ def read_log(path: str | Path) -> JointLog:
     LogError
         Naming the file and the column, for an unreadable file, a missing column,
         non-finite values, fewer than 100 rows or a non-constant sample time.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ansmc.identify import JointLog, read_log, write_log
+    >>> t = np.arange(0.0, 0.2, 0.001)
+    >>> log = JointLog(t, np.tile([0.1, 0.2, 0.3], (t.size, 1)), np.ones((t.size, 3)))
+    >>> back = read_log(write_log(log, "run.parquet"))
+    >>> back.t.shape, bool(np.array_equal(back.theta_a, log.theta_a)), back.dtheta_a
+    ((200,), True, None)
+    >>> read_log("missing.csv")
+    Traceback (most recent call last):
+    ...
+    ansmc.identify.log.LogError: missing.csv: cannot read log file: No such file or directory
     """
     path = Path(path)
     try:
@@ -185,6 +293,34 @@ def prepare(geom: Geometry, log: JointLog, options: FilterOptions = FilterOption
 
     Rates and accelerations of the log are used when present (the torques are then
     not filtered either); otherwise they are estimated as the module docstring says.
+
+    Examples
+    --------
+    Without logged rates they are estimated by the zero-phase filter and central differences:
+
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc import kinematics
+    >>> from ansmc.derive import model_functions
+    >>> from ansmc.identify import JointLog
+    >>> geom = ansmc.Geometry.table_i()
+    >>> t = np.arange(0.0, 8.0, 0.002)                  # a noise-free log: 8 s at 500 Hz
+    >>> w, a = 2 * np.pi * np.array([0.25, 0.375, 0.5]), np.array([0.02, 0.02, 0.3])
+    >>> X = geom.home + a * np.sin(w * t[:, None])
+    >>> dX, ddX = a * w * np.cos(w * t[:, None]), -a * w**2 * np.sin(w * t[:, None])
+    >>> theta = kinematics.ik(geom, X)[0]
+    >>> dtheta, ddtheta = kinematics.joint_rates(geom, X, dX)[0], kinematics.joint_accelerations(geom, X, dX, ddX)[0]
+    >>> tau = (model_functions(geom)["inverse_dynamics"].map(t.size)(X.T, dtheta.T, ddtheta.T).full().T
+    ...        + 2.0 * dtheta + 0.01 * np.sign(dtheta))     # eq. (31) friction
+    >>> log = JointLog(t, theta, tau, dtheta, ddtheta)
+    >>> from ansmc.identify import FilterOptions, prepare
+    >>> samples = prepare(geom, JointLog(t, theta, tau))
+    >>> samples.t.size, float(np.abs(samples.dtheta_a - np.interp(samples.t, t, dtheta[:, 0])[:, None]).max()) < 1
+    (292, True)
+    >>> prepare(geom, log, FilterOptions(cutoff=400.0))
+    Traceback (most recent call last):
+    ...
+    ansmc.identify.log.LogError: filter cutoff 400.0 Hz must be in (0, 250) Hz (Nyquist of the log)
     """
     h = float(log.t[1] - log.t[0])
     nyquist = 0.5 / h

@@ -67,6 +67,32 @@ class Identification:
         ``viscous`` and ``coulomb`` (3 each) of the robot estimate.
     timings : dict of str to float
         s per step.
+
+    Examples
+    --------
+    :func:`identify` on a noise-free log (about 1.5 s):
+
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc import kinematics
+    >>> from ansmc.derive import model_functions
+    >>> from ansmc.identify import JointLog
+    >>> geom = ansmc.Geometry.table_i()
+    >>> t = np.arange(0.0, 8.0, 0.002)                  # a noise-free log: 8 s at 500 Hz
+    >>> w, a = 2 * np.pi * np.array([0.25, 0.375, 0.5]), np.array([0.02, 0.02, 0.3])
+    >>> X = geom.home + a * np.sin(w * t[:, None])
+    >>> dX, ddX = a * w * np.cos(w * t[:, None]), -a * w**2 * np.sin(w * t[:, None])
+    >>> theta = kinematics.ik(geom, X)[0]
+    >>> dtheta, ddtheta = kinematics.joint_rates(geom, X, dX)[0], kinematics.joint_accelerations(geom, X, dX, ddX)[0]
+    >>> tau = (model_functions(geom)["inverse_dynamics"].map(t.size)(X.T, dtheta.T, ddtheta.T).full().T
+    ...        + 2.0 * dtheta + 0.01 * np.sign(dtheta))     # eq. (31) friction
+    >>> log = JointLog(t, theta, tau, dtheta, ddtheta)
+    >>> from ansmc.identify import identify
+    >>> ident = identify(geom, log)
+    >>> sorted(ident.estimates), ident.robot.name, [round(v, 6) for v in ident.friction["viscous"]]
+    (['OLS', 'WLS', 'consistent', 'robot'], 'table_i_identified', [2.0, 2.0, 2.0])
+    >>> int(ident.well_excited().sum()), float(max(ident.validation["WLS"])) < 1e-9
+    (16, True)
     """
 
     geom: Geometry
@@ -80,13 +106,46 @@ class Identification:
     timings: dict[str, float]
 
     def well_excited(self) -> np.ndarray:
-        """Mask (19,) of the well-excited base parameters (WLS)."""
+        """Mask (19,) of the well-excited base parameters (WLS).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import ansmc
+        >>> from ansmc import kinematics
+        >>> from ansmc.derive import model_functions
+        >>> from ansmc.identify import JointLog
+        >>> geom = ansmc.Geometry.table_i()
+        >>> t = np.arange(0.0, 8.0, 0.002)                  # a noise-free log: 8 s at 500 Hz
+        >>> w, a = 2 * np.pi * np.array([0.25, 0.375, 0.5]), np.array([0.02, 0.02, 0.3])
+        >>> X = geom.home + a * np.sin(w * t[:, None])
+        >>> dX, ddX = a * w * np.cos(w * t[:, None]), -a * w**2 * np.sin(w * t[:, None])
+        >>> theta = kinematics.ik(geom, X)[0]
+        >>> dtheta, ddtheta = kinematics.joint_rates(geom, X, dX)[0], kinematics.joint_accelerations(geom, X, dX, ddX)[0]
+        >>> tau = (model_functions(geom)["inverse_dynamics"].map(t.size)(X.T, dtheta.T, ddtheta.T).full().T
+        ...        + 2.0 * dtheta + 0.01 * np.sign(dtheta))     # eq. (31) friction
+        >>> log = JointLog(t, theta, tau, dtheta, ddtheta)
+        >>> from ansmc.identify import BASE_NAMES, identify
+        >>> mask = identify(geom, log).well_excited()
+        >>> mask.shape, [name for name, ok in zip(BASE_NAMES, mask) if not ok]
+        ((19,), ['MY_p1', 'MY_p2', 'MY_p3'])
+        """
         e = self.estimates["WLS"]
         return e.std <= WELL_EXCITED * np.abs(e.beta)
 
 
 def validation_errors(W_b: np.ndarray, tau: np.ndarray, beta: np.ndarray) -> np.ndarray:
-    """``RMS(W_b beta - tau) / RMS(tau)`` per joint, (3,)."""
+    """``RMS(W_b beta - tau) / RMS(tau)`` per joint, (3,).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ansmc.identify import validation_errors
+    >>> W_b = np.ones((4, 3, 19))
+    >>> tau = W_b @ np.ones(19)
+    >>> validation_errors(W_b, tau, np.ones(19)), validation_errors(W_b, tau, 1.1 * np.ones(19)).round(3)
+    (array([0., 0., 0.]), array([0.1, 0.1, 0.1]))
+    """
     return np.sqrt(np.mean((W_b @ beta - tau) ** 2, axis=0) / np.mean(tau ** 2, axis=0))
 
 
@@ -100,6 +159,29 @@ def accuracy(ident: Identification, truth: np.ndarray, method: str = "WLS") -> d
         inertial base parameters), ``friction_max`` (of the six friction coefficients),
         ``held_out_max`` (largest relative RMS torque error on the held-out data), and
         ``relative`` (name -> relative error, None where the true value is 0).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc import kinematics
+    >>> from ansmc.derive import model_functions
+    >>> from ansmc.identify import JointLog
+    >>> geom = ansmc.Geometry.table_i()
+    >>> t = np.arange(0.0, 8.0, 0.002)                  # a noise-free log: 8 s at 500 Hz
+    >>> w, a = 2 * np.pi * np.array([0.25, 0.375, 0.5]), np.array([0.02, 0.02, 0.3])
+    >>> X = geom.home + a * np.sin(w * t[:, None])
+    >>> dX, ddX = a * w * np.cos(w * t[:, None]), -a * w**2 * np.sin(w * t[:, None])
+    >>> theta = kinematics.ik(geom, X)[0]
+    >>> dtheta, ddtheta = kinematics.joint_rates(geom, X, dX)[0], kinematics.joint_accelerations(geom, X, dX, ddX)[0]
+    >>> tau = (model_functions(geom)["inverse_dynamics"].map(t.size)(X.T, dtheta.T, ddtheta.T).full().T
+    ...        + 2.0 * dtheta + 0.01 * np.sign(dtheta))     # eq. (31) friction
+    >>> log = JointLog(t, theta, tau, dtheta, ddtheta)
+    >>> from ansmc.derive import standard_parameters
+    >>> from ansmc.identify import accuracy, base_map, identify
+    >>> result = accuracy(identify(geom, log), base_map(geom) @ standard_parameters(geom))
+    >>> result["inertial_max"] < 1e-6, result["friction_max"] < 1e-6, len(result["well_excited"])
+    (True, True, 16)
     """
     beta = ident.estimates[method].beta
     rel = {n: (float((b - t) / abs(t)) if t != 0 else None) for n, b, t in zip(BASE_NAMES, beta, truth)}
@@ -115,6 +197,20 @@ def robot_geometry(geom: Geometry, standard: np.ndarray, name: str | None = None
 
     Per leg ``mass = M``, ``com = MX / M``, ``inertia = ZZ - MX^2 / M`` in ``[legs]``
     (the shared tables take the means); the platform's mass and inertia about P.
+
+    Examples
+    --------
+    The nominal standard parameters give back the nominal robot, with its legs in ``[legs]``:
+
+    >>> import ansmc
+    >>> from ansmc.derive import standard_parameters
+    >>> from ansmc.identify import robot_geometry
+    >>> geom = ansmc.Geometry.table_i()
+    >>> robot = robot_geometry(geom, standard_parameters(geom))
+    >>> robot.name, round(robot.active_link.mass, 6) == geom.active_link.mass, round(robot.platform.inertia, 9)
+    ('table_i_identified', True, 0.0060742)
+    >>> dict(robot.legs)["active_mass"]
+    (0.5028, 0.5028, 0.5028)
     """
     def link(b: int, length: float) -> Link:
         zz, mx, _my, m = standard[4 * b:4 * b + 4]
@@ -157,6 +253,30 @@ def identify(geom: Geometry, log: JointLog, validation_log: JointLog | None = No
         Nominal viscous and Coulomb coefficients (the filling's target for friction).
     progress : callable, optional
         Called with a line per step.
+
+    Examples
+    --------
+    On a noise-free log of the nominal robot (about 1.5 s, most of it the consistent estimate):
+
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc import kinematics
+    >>> from ansmc.derive import model_functions
+    >>> from ansmc.identify import JointLog
+    >>> geom = ansmc.Geometry.table_i()
+    >>> t = np.arange(0.0, 8.0, 0.002)                  # a noise-free log: 8 s at 500 Hz
+    >>> w, a = 2 * np.pi * np.array([0.25, 0.375, 0.5]), np.array([0.02, 0.02, 0.3])
+    >>> X = geom.home + a * np.sin(w * t[:, None])
+    >>> dX, ddX = a * w * np.cos(w * t[:, None]), -a * w**2 * np.sin(w * t[:, None])
+    >>> theta = kinematics.ik(geom, X)[0]
+    >>> dtheta, ddtheta = kinematics.joint_rates(geom, X, dX)[0], kinematics.joint_accelerations(geom, X, dX, ddX)[0]
+    >>> tau = (model_functions(geom)["inverse_dynamics"].map(t.size)(X.T, dtheta.T, ddtheta.T).full().T
+    ...        + 2.0 * dtheta + 0.01 * np.sign(dtheta))     # eq. (31) friction
+    >>> log = JointLog(t, theta, tau, dtheta, ddtheta)
+    >>> from ansmc.identify import identify
+    >>> ident = identify(geom, log, progress=lambda line: None)
+    >>> list(ident.timings), ident.held_out.t.size
+    (['prepare', 'regressor', 'least squares', 'consistent'], 73)
     """
     say = progress or (lambda _line: None)
     timings: dict[str, float] = {}
@@ -263,7 +383,30 @@ def _markdown(ident: Identification, truth: np.ndarray | None) -> str:
 
 def write_report(ident: Identification, folder: Path, truth: np.ndarray | None = None) -> list[Path]:
     """Write ``identified.toml`` (the robot file), ``identification.json``, ``identification.md`` and
-    ``validation.png`` into ``folder``; ``truth`` (19,) adds the true base parameters to the tables."""
+    ``validation.png`` into ``folder``; ``truth`` (19,) adds the true base parameters to the tables.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc import kinematics
+    >>> from ansmc.derive import model_functions
+    >>> from ansmc.identify import JointLog
+    >>> geom = ansmc.Geometry.table_i()
+    >>> t = np.arange(0.0, 8.0, 0.002)                  # a noise-free log: 8 s at 500 Hz
+    >>> w, a = 2 * np.pi * np.array([0.25, 0.375, 0.5]), np.array([0.02, 0.02, 0.3])
+    >>> X = geom.home + a * np.sin(w * t[:, None])
+    >>> dX, ddX = a * w * np.cos(w * t[:, None]), -a * w**2 * np.sin(w * t[:, None])
+    >>> theta = kinematics.ik(geom, X)[0]
+    >>> dtheta, ddtheta = kinematics.joint_rates(geom, X, dX)[0], kinematics.joint_accelerations(geom, X, dX, ddX)[0]
+    >>> tau = (model_functions(geom)["inverse_dynamics"].map(t.size)(X.T, dtheta.T, ddtheta.T).full().T
+    ...        + 2.0 * dtheta + 0.01 * np.sign(dtheta))     # eq. (31) friction
+    >>> log = JointLog(t, theta, tau, dtheta, ddtheta)
+    >>> from pathlib import Path
+    >>> from ansmc.identify import identify, write_report
+    >>> [p.name for p in write_report(identify(geom, log), Path("identified"))]
+    ['identified.toml', 'identification.json', 'identification.md', 'validation.png']
+    """
     folder.mkdir(parents=True, exist_ok=True)
     robot = folder / "identified.toml"
     robot.write_text("# Identified by `ansmc identify`: per-leg mass data in [legs]; use it with "
