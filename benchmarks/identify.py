@@ -16,10 +16,11 @@ eq. (31) friction, its model (inertia and friction) taken from the true geometry
 from the identified robot file and friction, and from a nominal geometry whose masses and
 inertias are 20 % off either way with the eq. (31) friction
 (:func:`ansmc.interop.model_comparison.computed_torque_models`), the friction model evaluated
-over the 1 ms hold; then, for the reasons, the friction model evaluated at the sample, no
-friction model, and the true geometry corrected for MuJoCo's friction lag. The paper's circle
-(a trajectory the identification never saw), 10 s, no disturbance, no scaling of the model
-(``model_error = 0``).
+over the 1 ms hold, the controller reading the robot's 2^16-count encoders; then, for the
+reasons, the friction model evaluated at the sample, the true geometry corrected for MuJoCo's
+friction lag, MuJoCo's exact angles and velocities instead of the encoders, and no friction
+model. The paper's circle (a trajectory the identification never saw), 10 s, no disturbance,
+no scaling of the model (``model_error = 0``).
 
 With ``--readme`` the ``identification`` and ``identification-control`` sections of that page
 are replaced and the validation figures are copied to ``docs/identification/``.
@@ -71,7 +72,8 @@ def control(robot: Geometry, friction: dict[str, list[float]]) -> list[str]:
     """The comparison of models under :data:`CONTROLLER` on the paper's MuJoCo robot, as table rows.
 
     ``robot`` and ``friction`` are the identified robot file and friction of ``table_i``
-    (``identified.toml`` and the ``friction`` of ``identification.json``).
+    (``identified.toml`` and the ``friction`` of ``identification.json``). First with the robot's
+    encoders (those of the log), then with MuJoCo's exact angles and velocities.
     """
     geom = Geometry.table_i()
     plant = PlantOptions(model_error=0.0, friction=True, disturbance=False)
@@ -84,22 +86,28 @@ def control(robot: Geometry, friction: dict[str, list[float]]) -> list[str]:
     lagged = replace(geom, active_link=replace(geom.active_link, inertia=geom.active_link.inertia - lag))
     fv = ", ".join(f"{v:.5f}" for v in friction["viscous"])
     fc = ", ".join(f"{v:.5f}" for v in friction["coulomb"])
-    runs = [("true", "eq. (31), mid-hold", mid["true"]),
-            ("identified", f"identified (F_v {fv}; F_c {fc}), mid-hold", mid["identified"]),
-            ("masses and inertias +20 %", "eq. (31), mid-hold", mid["+20 %"]),
-            ("masses and inertias −20 %", "eq. (31), mid-hold", mid["-20 %"]),
-            ("true", "eq. (31), at the sample (T = 0)", at_sample["true"]),
-            ("identified", "identified, at the sample (T = 0)", at_sample["identified"]),
-            ("true", "none (the default law)", (geom, None)),
-            (f"true, active links' ZZ − F_v dt/2 = −{lag:.3g} kg m²", "eq. (31), mid-hold", (lagged, mid["true"][1]))]
-    models = {f"{inertia}; {fric}": model for inertia, fric, model in runs}
-    errors = compare_models(geom, models, scenario, progress=lambda line: print(line, file=sys.stderr, flush=True))
-    reference = errors[f"{runs[0][0]}; {runs[0][1]}"]
-    rows = ["| inertial model | friction model | RMS error per joint (rad) | against the true model |",
-            "|---|---|---|---|"]
-    for (inertia, fric, _), e in zip(runs, errors.values()):
-        rows.append(f"| {inertia} | {fric} | " + ", ".join(f"{v:.3g}" for v in e)
-                    + f" | {float(np.mean(e / reference)):.3f}× |")
+    common = [("true", "eq. (31), mid-hold", mid["true"]),
+              ("identified", f"identified (F_v {fv}; F_c {fc}), mid-hold", mid["identified"]),
+              ("masses and inertias +20 %", "eq. (31), mid-hold", mid["+20 %"]),
+              ("masses and inertias −20 %", "eq. (31), mid-hold", mid["-20 %"])]
+    corrected = (f"true, active links' ZZ − F_v dt/2 = −{lag:.3g} kg m²", "eq. (31), mid-hold",
+                 (lagged, mid["true"][1]))
+    counts = RobotLogOptions().counts
+    sensors = [(f"encoders, {counts} counts/rev", counts,
+                common + [("true", "eq. (31), at the sample (T = 0)", at_sample["true"]),
+                          ("identified", "identified, at the sample (T = 0)", at_sample["identified"]), corrected]),
+               ("MuJoCo's exact angles and velocities", None,
+                common + [corrected, ("true", "none (the default law)", (geom, None))])]
+    rows = ["| controller reads | inertial model | friction model | RMS error per joint (rad) "
+            "| against the true model (same readings) |", "|---|---|---|---|---|"]
+    for reads, n_counts, runs in sensors:
+        models = {f"{inertia}; {fric}": model for inertia, fric, model in runs}
+        errors = compare_models(geom, models, scenario, counts=n_counts,
+                                progress=lambda line: print(line, file=sys.stderr, flush=True))
+        reference = errors[f"{runs[0][0]}; {runs[0][1]}"]
+        for (inertia, fric, _), e in zip(runs, errors.values()):
+            rows.append(f"| {reads} | {inertia} | {fric} | " + ", ".join(f"{v:.3g}" for v in e)
+                        + f" | {float(np.mean(e / reference)):.3f}× |")
     return rows
 
 
@@ -146,7 +154,8 @@ def main() -> int:
                                   "well excited when its WLS relative standard deviation is at most 1.5 %.\n")
         control_body = "\n".join(control_rows) + (
             f"\n\n`{CONTROLLER}` on the MuJoCo robot of `table_i` with the eq. (31) friction, the paper's circle for "
-            "10 s sampled at h = 1 ms (mid-hold: the friction model at θ̇a + (h/2) v, `hold = h`), measured by "
+            "10 s sampled at h = 1 ms (encoders: the angles rounded to the counts, the velocity their backward "
+            "difference; mid-hold: the friction model at θ̇a + (h/2) v, `hold = h`), measured by "
             "`benchmarks/identify.py`.\n")
         print(body + "\n" + control_body)
         if args.readme:

@@ -163,3 +163,11 @@ def test_mujoco_plant_takes_the_controllers_model_from_another_robot_file(table_
     other = Geometry.from_toml(ROOT / "examples" / "geometries" / "asymmetric.toml")
     with pytest.raises(ValueError, match="other kinematics"):
         simulate_mujoco(table_i, scenario, model_geom=other)
+    # with encoders the controller reads rounded angles and their backward difference; the log is MuJoCo's
+    counts = 2 ** 16
+    read = simulate_mujoco(table_i, scenario, counts=counts)
+    np.testing.assert_allclose(read.signals["theta_a"], read.mujoco.qpos[:, :3], rtol=0, atol=1e-12)
+    assert not np.allclose(read.signals["tau"][1:], same.signals["tau"][1:], rtol=1e-6)
+    for bad in (0, 2.5, True):
+        with pytest.raises(ValueError, match="encoder counts per revolution must be a positive integer"):
+            simulate_mujoco(table_i, scenario, counts=bad)

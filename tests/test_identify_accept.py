@@ -46,8 +46,9 @@ def test_identified_within_tolerance_on_mujoco_logs(name: str) -> None:
 
 @pytest.mark.slow
 def test_computed_torque_with_the_identified_model_tracks_like_the_true_one() -> None:
-    """Computed-torque control on the MuJoCo robot with eq. (31) friction, the paper's circle (held out
-    from the identification): each model is inertia and friction (``computed_torque_models``)."""
+    """Computed-torque control on the MuJoCo robot with eq. (31) friction, reading the robot's encoders
+    (those of the log), the paper's circle (held out from the identification): each model is inertia and
+    friction (``computed_torque_models``)."""
     from ansmc.interop.model_comparison import compare_models, computed_torque_models
     from ansmc.sim.plant import PlantOptions
     from ansmc.sim.scenario import Scenario
@@ -58,12 +59,12 @@ def test_computed_torque_with_the_identified_model_tracks_like_the_true_one() ->
     plant = PlantOptions(model_error=0.0, friction=True, disturbance=False)
     scenario = Scenario(controller="computed_torque", mode="sampled", duration=10.0, plant=plant)
     models = computed_torque_models(geom, ident.robot, ident.friction, plant, hold=scenario.h)
-    errors = compare_models(geom, models, scenario)
+    errors = compare_models(geom, models, scenario, counts=RobotLogOptions().counts)
     # the identified model (base parameters and friction) tracks within 10 % of the true model's error,
-    # joint by joint (measured: about half of it: MuJoCo's friction lags by half a 0.25 ms step, an
-    # inertia deficit the identification sees and the geometry does not, see docs/identification.md)
+    # joint by joint (measured: 0.85-0.88 of it; the geometry misses that MuJoCo's friction lags by half
+    # a 0.25 ms step, which the identification sees: docs/identification.md)
     assert np.all(errors["identified"] <= 1.10 * errors["true"]), errors
     # and clearly better than a model whose masses and inertias are 20 % off (with the true friction):
-    # at least 10 times smaller an error, joint by joint, than either (measured: about 80 and 120 times)
+    # at least 10 times smaller an error, joint by joint, than either (measured: 17 and 25 times)
     for nominal in ("+20 %", "-20 %"):
         assert np.all(errors[nominal] >= 10.0 * errors["identified"]), errors

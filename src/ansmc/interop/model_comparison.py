@@ -41,7 +41,7 @@ def scaled_masses(geom: Geometry, factor: float) -> Geometry:
 
 
 def compare_models(geom: Geometry, models: Mapping[str, tuple[Geometry, Any]], scenario: Scenario,
-                   progress: Callable[[str], None] | None = None) -> dict[str, np.ndarray]:
+                   progress: Callable[[str], None] | None = None, counts: int | None = None) -> dict[str, np.ndarray]:
     """RMS tracking error per joint (3,), rad, of ``scenario`` on the MuJoCo robot ``geom`` per controller model.
 
     Parameters
@@ -55,13 +55,16 @@ def compare_models(geom: Geometry, models: Mapping[str, tuple[Geometry, Any]], s
         Should have ``plant.model_error = 0`` so that each model is used as it is.
     progress : callable, optional
         Called with a line per run.
+    counts : int, optional
+        Encoder counts per revolution the controller reads (:func:`simulate_mujoco`); default
+        MuJoCo's exact joint angles and velocities.
     """
     out = {}
     for label, (model, gains) in models.items():
         if progress is not None:
             progress(f"{scenario.controller} with the {label} model ...")
         run = scenario if gains is None else scenario.replace(gains=gains)
-        out[label] = np.asarray(summary(simulate_mujoco(geom, run, model_geom=model))["E"])
+        out[label] = np.asarray(summary(simulate_mujoco(geom, run, model_geom=model, counts=counts))["E"])
     return out
 
 

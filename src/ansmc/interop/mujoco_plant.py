@@ -7,9 +7,11 @@ loops are closed by MuJoCo's (soft) ``connect`` constraints, integrated by MuJoC
 The controller only sees what a microcontroller would:
 
 * every sample ``t_k = k h`` it reads the active joints (MuJoCo's qpos and qvel of the
-  hinges ``a1..a3``), finds the platform pose by the compiled forward kinematics
-  (warm-started from the previous sample's pose) and evaluates its model
-  ``M_hat = (1 - delta) M``, ``C_hat = (1 - delta) C`` with the compiled model;
+  hinges ``a1..a3``; or, with ``counts``, encoders: the angles rounded to ``counts`` per
+  revolution and the velocity the backward difference of two readings over h), finds the
+  platform pose by the compiled forward kinematics (warm-started from the previous sample's
+  pose) and evaluates its model ``M_hat = (1 - delta) M``, ``C_hat = (1 - delta) C`` with
+  the compiled model;
 * the compiled controller step (C generated from the scenario's controller, called
   through :class:`ansmc.runtime.CFunction`) returns tau and the next controller state;
 * tau is held for the sample (zero-order hold) while MuJoCo takes ``h / timestep``
@@ -189,7 +191,8 @@ def _kinematics(geom: Geometry) -> tuple:
 
 
 def simulate_mujoco(geom: Geometry, scenario: Scenario, progress: Callable[[float], None] | None = None,
-                    settings: MujocoSettings = MujocoSettings(), model_geom: Geometry | None = None) -> MujocoResult:
+                    settings: MujocoSettings = MujocoSettings(), model_geom: Geometry | None = None,
+                    counts: int | None = None) -> MujocoResult:
     """Run ``scenario`` with MuJoCo as the plant (a drop-in for :func:`ansmc.sim.closed_loop.simulate`).
 
     Parameters
@@ -208,6 +211,12 @@ def simulate_mujoco(geom: Geometry, scenario: Scenario, progress: Callable[[floa
         The robot the controller believes in: its compiled model gives ``M_hat`` and ``C_hat``
         (still scaled by ``1 - model_error``), for instance a robot file of ``ansmc identify``.
         It must have the plant's kinematics. Default ``geom``.
+    counts : int, optional
+        Encoder counts per revolution: the controller reads the active angles rounded to
+        ``2 pi / counts`` and the velocity ``(reading_k - reading_k-1) / h`` (0 at the first
+        sample: the robot starts at rest), like :mod:`ansmc.interop.mujoco_log`'s robot. Default
+        None: MuJoCo's exact angles and velocities. The logged ``theta_a``, ``dtheta_a`` and
+        the error are MuJoCo's (the robot's), not the readings.
 
     Returns
     -------
@@ -217,7 +226,8 @@ def simulate_mujoco(geom: Geometry, scenario: Scenario, progress: Callable[[floa
     Raises
     ------
     ValueError
-        Continuous mode, h not a multiple of the MuJoCo timestep, or a model robot of other kinematics.
+        Continuous mode, h not a multiple of the MuJoCo timestep, a model robot of other kinematics,
+        or ``counts`` not a positive integer.
     ansmc.kinematics.KinematicsError
         The reference leaves the workspace, or FK of the measured joints fails
         (:data:`FK_TOLERANCE`).
@@ -231,6 +241,8 @@ def simulate_mujoco(geom: Geometry, scenario: Scenario, progress: Callable[[floa
     substeps = int(round(h / dt))
     if substeps < 1 or abs(substeps * dt - h) > 1e-9 * h:
         raise ValueError(f"the sample time h = {h} s is not a whole number of MuJoCo timesteps {dt} s")
+    if counts is not None and (isinstance(counts, bool) or not isinstance(counts, int) or counts < 1):
+        raise ValueError(f"encoder counts per revolution must be a positive integer, got {counts!r}")
     scenario.check_workspace(geom)
 
     robot = MujocoRobot(geom, settings)
@@ -255,17 +267,25 @@ def simulate_mujoco(geom: Geometry, scenario: Scenario, progress: Callable[[floa
     closure = np.empty(n)
     X, xc, zero = np.array(geom.home, dtype=float), ctrl.initial_state(), np.zeros(3)
 
+    quantum, reading = (None if counts is None else 2.0 * np.pi / counts), None
     for k in range(n):
         theta_a, v = wrap_angle(d.qpos[qa]), d.qvel[va].copy()
-        X_fk, residual = fk(theta_a, X)
+        if quantum is None:
+            theta_m, v_m = theta_a, v
+        else:
+            theta_m = wrap_angle(np.round(theta_a / quantum) * quantum)
+            v_m = zero if reading is None else wrap_angle(theta_m - reading) / h
+            reading = theta_m
+        X_fk, residual = fk(theta_m, X)
         if not float(residual[0, 0]) < FK_TOLERANCE:       # also catches NaN
             raise FKConvergenceError(f"{scenario.controller}: FK of the measured joints failed at t = {t[k]:.3f} s "
                                      f"(residual {float(residual[0, 0]):.3g} rad from X = {X.tolist()})")
         X = X_fk[:, 0]
-        M_hat, C_hat = k_hat * mass_matrix(X), k_hat * coriolis_matrix(X, v)
-        e = wrap_angle(theta_d[k] - theta_a)
+        M_hat, C_hat = k_hat * mass_matrix(X), k_hat * coriolis_matrix(X, v_m)
         # Like the closed loop, the controller gets (e, 0) for (theta_d, theta_a): immune to the wrap at +-pi.
-        tau, xc_next, s, f_hat = step(xc, e, dtheta_d[k], ddtheta_d[k], zero, v, M_hat, C_hat, h)
+        tau, xc_next, s, f_hat = step(xc, wrap_angle(theta_d[k] - theta_m), dtheta_d[k], ddtheta_d[k], zero, v_m,
+                                      M_hat, C_hat, h)
+        e = wrap_angle(theta_d[k] - theta_a)
         d.ctrl[:] = tau[:, 0]
         d.qfrc_applied[va] = -external(t[k], v).full()[:, 0]
         mujoco.mj_forward(m, d)                             # accelerations and sites at t_k
