@@ -61,7 +61,7 @@ def test_computed_torque_with_the_identified_model_tracks_like_the_true_one() ->
     models = computed_torque_models(geom, ident.robot, ident.friction, plant, hold=scenario.h)
     errors = compare_models(geom, models, scenario, counts=RobotLogOptions().counts)
     # the identified model (base parameters and friction) tracks within 10 % of the true model's error,
-    # joint by joint (measured: 0.85-0.88 of it; the geometry misses that MuJoCo's friction lags by half
+    # joint by joint (measured: 0.85-0.90 of it; the geometry misses that MuJoCo's friction lags by half
     # a 0.25 ms step, which the identification sees: docs/identification.md)
     assert np.all(errors["identified"] <= 1.10 * errors["true"]), errors
     # and clearly better than a model whose masses and inertias are 20 % off (with the true friction):
