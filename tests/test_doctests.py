@@ -116,6 +116,7 @@ def _run(test: doctest.DocTest) -> doctest.TestResults:
 @pytest.mark.parametrize("module", public_modules())
 def test_docstring_examples_run(module: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.chdir(tmp_path)  # examples that write files write them here
+    monkeypatch.setenv("ANSMC_CACHE", str(tmp_path / "cache"))  # and compiled libraries, with ANSMC_DOCTESTS=all
     if not RUN_ALL:
         # No example compiles C (a cache miss costs seconds, and CI starts with an empty cache):
         # with no compiler the compiled paths fall back to CasADi or raise; those that need one

@@ -134,7 +134,16 @@ _DTYPES = {"double": np.float64, "float": np.float32}
 
 
 class CacheWarning(UserWarning):
-    """The cache folder cannot be written: libraries are built per process, nothing is reused."""
+    """The cache folder cannot be written: libraries are built per process, nothing is reused.
+
+    Examples
+    --------
+    A warning, not an error: a read-only cache only costs the reuse.
+
+    >>> from ansmc.runtime import CacheWarning
+    >>> issubclass(CacheWarning, UserWarning)
+    True
+    """
 
 
 #: Status code -> (its name, the exception raised for it).
@@ -156,7 +165,17 @@ def _values(a: np.ndarray) -> list[float]:
 
 
 def cache_dir() -> Path:
-    """Folder of compiled libraries: ``$ANSMC_CACHE``, else ``~/.cache/ansmc``."""
+    """Folder of compiled libraries: ``$ANSMC_CACHE``, else ``~/.cache/ansmc``.
+
+    Examples
+    --------
+    >>> import os
+    >>> from unittest import mock
+    >>> from ansmc.runtime import cache_dir
+    >>> with mock.patch.dict(os.environ, {"ANSMC_CACHE": "/tmp/ansmc-cache"}):
+    ...     cache_dir().as_posix()
+    '/tmp/ansmc-cache'
+    """
     return Path(os.environ.get("ANSMC_CACHE") or Path.home() / ".cache" / "ansmc")
 
 
@@ -172,6 +191,23 @@ def find_compiler() -> list[str]:
     ------
     CompilerNotFoundError
         Saying how to install a compiler or set ``CC``.
+
+    Examples
+    --------
+    ``$CC`` may carry options; a name that is not on PATH is refused:
+
+    >>> import os
+    >>> import shutil
+    >>> from unittest import mock
+    >>> from ansmc.runtime import find_compiler
+    >>> with mock.patch.dict(os.environ, {"CC": "sh -O2"}):
+    ...     find_compiler() == [shutil.which("sh"), "-O2"]
+    True
+    >>> with mock.patch.dict(os.environ, {"CC": "no-such-cc"}):
+    ...     find_compiler()
+    Traceback (most recent call last):
+    ...
+    ansmc.errors.CompilerNotFoundError: no C compiler found (CC='no-such-cc' is not an executable). Install one (Debian/Ubuntu: `apt-get install gcc`; Fedora: `dnf install gcc`; macOS: `xcode-select --install`) or set CC to a C compiler, e.g. `export CC=gcc`.
     """
     cc = os.environ.get("CC")
     for candidate in [cc] if cc else ["cc", "gcc", "clang"]:
@@ -188,7 +224,15 @@ def find_compiler() -> list[str]:
 
 @lru_cache(maxsize=None)
 def package_digest() -> str:
-    """SHA-256 of the ansmc sources: whatever was built from them is stale once they change."""
+    """SHA-256 of the ansmc sources: whatever was built from them is stale once they change.
+
+    Examples
+    --------
+    >>> from ansmc.runtime import package_digest
+    >>> digest = package_digest()
+    >>> len(digest), all(c in "0123456789abcdef" for c in digest), package_digest() is digest   # cached
+    (64, True, True)
+    """
     digest = hashlib.sha256()
     root = Path(__file__).parent                      # the ansmc package
     for source in sorted(root.rglob("*.py")):
@@ -280,6 +324,18 @@ def compile_library(sources: Mapping[str, str], name: str, meta: Mapping[str, An
     Raises
     ------
     CompilerNotFoundError, CompilationError
+
+    Examples
+    --------
+    A C file with one function, compiled once and then served from the cache:
+
+    >>> import ctypes
+    >>> from ansmc.runtime import compile_library
+    >>> path = compile_library({"twice.c": "double twice(double x) { return 2.0 * x; }\\n"}, "doctest_twice")
+    >>> twice = ctypes.CDLL(str(path)).twice
+    >>> twice.restype, twice.argtypes = ctypes.c_double, [ctypes.c_double]
+    >>> twice(21.0), compile_library({"twice.c": "double twice(double x) { return 2.0 * x; }\\n"}, "doctest_twice") == path
+    (42.0, True)
     """
     command = _command()
     if key is None:
@@ -316,6 +372,25 @@ class CFunction:
         float64 or float32: inputs are converted to it, outputs returned in it.
     library : ctypes.CDLL
         The loaded library (also the C functions' companions: ``<symbol>_work``...).
+
+    Examples
+    --------
+    >>> import casadi as ca
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc.codegen import Group, render_group
+    >>> s, M_hat = ca.SX.sym("s", 3), ca.SX.sym("M_hat", 3, 3)
+    >>> V_s = 0.5 * ca.dot(s, ca.mtimes(M_hat, s))
+    >>> energy = Group({"sliding_energy": ca.Function("sliding_energy", [s, M_hat], [V_s], ["s", "M_hat"], ["V_s"])})
+    >>> code = render_group(ansmc.Geometry.table_i(), "energy", "double", energy)
+    >>> from ansmc.runtime import load_code
+    >>> f = load_code(code)["sliding_energy"]
+    >>> f.name, f.n_in, f.name_in, f(np.ones(3), np.eye(3)).item()       # V_s = 1/2 s' M s, J
+    ('sliding_energy', 2, ('s', 'M_hat'), 1.5)
+    >>> f(np.array([np.nan, 0.0, 0.0]), np.eye(3))
+    Traceback (most recent call last):
+    ...
+    ansmc.errors.NonFiniteInputError: sliding_energy: argument s[0] is nan; every input must be finite (s = [nan, 0.0, 0.0])
     """
 
     def __init__(self, library: ctypes.CDLL, generated: GeneratedFunction, real: str) -> None:
@@ -380,6 +455,24 @@ class CFunction:
         """Evaluate without raising on the status: ``(status, outputs)``, outputs as ``__call__``'s.
 
         On a nonzero status the outputs are what the C wrote: NaN when it rejected the inputs.
+
+        Examples
+        --------
+        >>> import casadi as ca
+        >>> import numpy as np
+        >>> import ansmc
+        >>> from ansmc.codegen import Group, render_group
+        >>> s, M_hat = ca.SX.sym("s", 3), ca.SX.sym("M_hat", 3, 3)
+        >>> V_s = 0.5 * ca.dot(s, ca.mtimes(M_hat, s))
+        >>> energy = Group({"sliding_energy": ca.Function("sliding_energy", [s, M_hat], [V_s], ["s", "M_hat"], ["V_s"])})
+        >>> code = render_group(ansmc.Geometry.table_i(), "energy", "double", energy)
+        >>> from ansmc.runtime import load_code
+        >>> f = load_code(code)["sliding_energy"]
+        >>> f.evaluate(np.ones(3), 2 * np.eye(3))
+        (0, array([[3.]]))
+        >>> status, V = f.evaluate(np.array([np.inf, 0.0, 0.0]), np.eye(3))
+        >>> status, bool(np.isnan(V))
+        (1, True)
         """
         if len(args) != self.n_in:
             raise ValueError(f"{self.name} takes {self.n_in} arguments ({', '.join(self.name_in)}), got {len(args)}")
@@ -476,6 +569,21 @@ def compile_group(code: GroupCode, extra_sources: Mapping[str, str] | None = Non
     ------
     CompilerNotFoundError, CompilationError
         No compiler, it failed, or the library's real and int sizes are not the expected ones.
+
+    Examples
+    --------
+    >>> import casadi as ca
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc.codegen import Group, render_group
+    >>> s, M_hat = ca.SX.sym("s", 3), ca.SX.sym("M_hat", 3, 3)
+    >>> V_s = 0.5 * ca.dot(s, ca.mtimes(M_hat, s))
+    >>> energy = Group({"sliding_energy": ca.Function("sliding_energy", [s, M_hat], [V_s], ["s", "M_hat"], ["V_s"])})
+    >>> code = render_group(ansmc.Geometry.table_i(), "energy", "double", energy)
+    >>> from ansmc.runtime import compile_group
+    >>> library = compile_group(code)
+    >>> hasattr(library, "ansmc_table_i_sliding_energy")
+    True
     """
     sources = {f"{code.stem}.c": code.source, f"{code.stem}.h": code.header, **(extra_sources or {})}
     path = compile_library(sources, f"{code.info_prefix}{tag or code.real}", meta, key)
@@ -518,12 +626,42 @@ def load_group(geom: Geometry, group: str, real: str, built: Group) -> dict[str,
 
     Each function's errors name the problem; those of a function with a pose
     input name the leg or the singularity, from the group's ``pose_margins``.
+
+    Examples
+    --------
+    >>> import casadi as ca
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc.codegen import Group
+    >>> from ansmc.runtime import load_group
+    >>> s, M_hat = ca.SX.sym("s", 3), ca.SX.sym("M_hat", 3, 3)
+    >>> f = ca.Function("sliding_energy", [s, M_hat], [0.5 * ca.dot(s, ca.mtimes(M_hat, s))], ["s", "M_hat"], ["V_s"])
+    >>> functions = load_group(ansmc.Geometry.table_i(), "energy", "float", Group({"sliding_energy": f}))
+    >>> V = functions["sliding_energy"](np.ones(3), np.eye(3))
+    >>> V.item(), V.dtype
+    (1.5, dtype('float32'))
     """
     return load_code(render_group(geom, group, real, built))
 
 
 def load_code(code: GroupCode) -> dict[str, CFunction]:
-    """Compile (or reuse from the cache) and load one rendered group: :func:`load_group`'s second half."""
+    """Compile (or reuse from the cache) and load one rendered group: :func:`load_group`'s second half.
+
+    Examples
+    --------
+    >>> import casadi as ca
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc.codegen import Group, render_group
+    >>> s, M_hat = ca.SX.sym("s", 3), ca.SX.sym("M_hat", 3, 3)
+    >>> V_s = 0.5 * ca.dot(s, ca.mtimes(M_hat, s))
+    >>> energy = Group({"sliding_energy": ca.Function("sliding_energy", [s, M_hat], [V_s], ["s", "M_hat"], ["V_s"])})
+    >>> code = render_group(ansmc.Geometry.table_i(), "energy", "double", energy)
+    >>> from ansmc.runtime import load_code
+    >>> functions = load_code(code)
+    >>> list(functions), functions["sliding_energy"](np.ones(3), np.eye(3)).item()
+    (['sliding_energy'], 1.5)
+    """
     library = compile_group(code)
     functions = {fn.name: CFunction(library, fn, code.real) for fn in code.functions}
     margins = functions.get(POSE_MARGINS) or next(
@@ -567,11 +705,38 @@ class CModel:
         return f"CModel({self.geom.name!r}, real={self.real!r})"
 
     def mass_matrix(self, X: np.ndarray) -> np.ndarray:
-        """M(X), (3, 3), kg m^2, for the pose X = (x, y, phi), (3,), m, m, rad."""
+        """M(X), (3, 3), kg m^2, for the pose X = (x, y, phi), (3,), m, m, rad.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import ansmc
+        >>> from ansmc.runtime import CModel
+        >>> geom = ansmc.Geometry.table_i()
+        >>> M = CModel(geom).mass_matrix(np.array(geom.home))
+        >>> bool(np.allclose(M, ansmc.Robot(geom).mass_matrix(ansmc.Robot(geom).ik(geom.home)[0]), rtol=1e-14))
+        True
+        >>> CModel(geom).mass_matrix(np.array([0.25, 0.38, 0.0]))
+        Traceback (most recent call last):
+        ...
+        ansmc.errors.SingularPoseError: mass_matrix: argument X = [0.25, 0.38, 0.0] is near a serial singularity: leg 3 has |sin theta_p| = 0.0948 < threshold 0.1 (the leg is almost straight or folded)
+        """
         return self.functions["mass_matrix"](X)
 
     def coriolis_matrix(self, X: np.ndarray, dtheta_a: np.ndarray) -> np.ndarray:
-        """C(X, dtheta_a), (3, 3), kg m^2/s; dtheta_a (3,), rad/s."""
+        """C(X, dtheta_a), (3, 3), kg m^2/s; dtheta_a (3,), rad/s.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import ansmc
+        >>> from ansmc.runtime import CModel
+        >>> geom = ansmc.Geometry.table_i()
+        >>> CModel(geom, "float").coriolis_matrix(np.array(geom.home), np.ones(3)).round(4)
+        array([[-0.0217, -0.0476,  0.0041],
+               [ 0.0041, -0.0217, -0.0476],
+               [-0.0476,  0.0041, -0.0217]], dtype=float32)
+        """
         return self.functions["coriolis_matrix"](X, dtheta_a)
 
 
@@ -619,6 +784,20 @@ class CClosedLoop:
         The step, s.
 
     :func:`compiled_closed_loop` makes one from the cache without the step function.
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.sim import Scenario
+    >>> geom, scenario = ansmc.Geometry.table_i(), Scenario(controller="smc", duration=0.01)
+    >>> import numpy as np
+    >>> from ansmc.runtime import CClosedLoop
+    >>> from ansmc.sim import build_closed_loop, simulate
+    >>> loop = build_closed_loop(geom, scenario)
+    >>> compiled = CClosedLoop(loop.step, geom, scenario.h)
+    >>> xs, logs = compiled.run(loop.x0, 0, 10)
+    >>> xs.shape, logs.shape, bool(np.allclose(xs, simulate(geom, scenario).x, rtol=0, atol=1e-13))
+    ((11, 6), (10, 24), True)
     """
 
     def __init__(self, step: ca.Function, geom: Geometry, h: float) -> None:
@@ -648,6 +827,21 @@ class CClosedLoop:
             A step computed NaN or an infinity: the run diverged. The exception's
             ``step`` is the index k of that step (t = (k0 + k) h), ``states`` the
             k + 1 states before it and ``logs`` the k logs.
+
+        Examples
+        --------
+        >>> import ansmc
+        >>> from ansmc.sim import Scenario
+        >>> geom, scenario = ansmc.Geometry.table_i(), Scenario(controller="smc", duration=0.01)
+        >>> from ansmc.runtime import compiled_closed_loop
+        >>> compiled, x0 = compiled_closed_loop(geom, scenario)
+        >>> xs, logs = compiled.run(x0, 0, 5)
+        >>> xs.shape, logs.shape
+        ((6, 6), (5, 24))
+        >>> compiled.run(x0[:3], 0, 5)
+        Traceback (most recent call last):
+        ...
+        ValueError: x0 must have shape (6,), got (3,)
         """
         x0 = np.ascontiguousarray(x0, dtype=np.float64)
         if x0.shape != (self.n_x,):
@@ -674,6 +868,22 @@ class CClosedLoop:
         ------
         ValueError, NonFiniteInputError, NonFiniteOutputError
             As :meth:`run`'s (``states`` and ``logs`` of the error count from row k).
+
+        Examples
+        --------
+        Two chunks of 5 steps give the same states as one of 10:
+
+        >>> import ansmc
+        >>> from ansmc.sim import Scenario
+        >>> geom, scenario = ansmc.Geometry.table_i(), Scenario(controller="smc", duration=0.01)
+        >>> import numpy as np
+        >>> from ansmc.runtime import compiled_closed_loop
+        >>> compiled, x0 = compiled_closed_loop(geom, scenario)
+        >>> xs, logs = np.empty((11, compiled.n_x)), np.empty((10, compiled.n_log))
+        >>> xs[0] = x0
+        >>> compiled.advance(xs, logs, 0, 5); compiled.advance(xs, logs, 5, 5)
+        >>> bool(np.array_equal(xs, compiled.run(x0, 0, 10)[0]))
+        True
         """
         for a, width, rows, what in ((xs, self.n_x, k + n + 1, "xs"), (logs, self.n_log, k + n, "logs")):
             if not (a.dtype == np.float64 and a.flags.c_contiguous and a.ndim == 2 and a.shape[1] == width
@@ -713,6 +923,18 @@ def closed_loop_key(geom: Geometry, scenario: Scenario) -> str:
     The ansmc sources, the robot (its content hash and name, which names the C symbols), the
     scenario without its duration (controller, gains, plant options, reference, step, mode,
     integrator), CasADi's version, and the compiler with its flags.
+
+    Examples
+    --------
+    The duration is not in the key; the controller is:
+
+    >>> import ansmc
+    >>> from ansmc.runtime import closed_loop_key
+    >>> from ansmc.sim import Scenario
+    >>> geom = ansmc.Geometry.table_i()
+    >>> key = closed_loop_key(geom, Scenario(duration=2.0))
+    >>> len(key), key == closed_loop_key(geom, Scenario(duration=20.0)), key == closed_loop_key(geom, Scenario(controller="smc"))
+    (20, True, False)
     """
     text = json.dumps({"ansmc": package_digest(), "casadi": ca.__version__, "compiler": _command(),
                        "geometry": geom.content_hash, "name": geom.name,
@@ -721,12 +943,31 @@ def closed_loop_key(geom: Geometry, scenario: Scenario) -> str:
 
 
 def closed_loop_library(geom: Geometry, scenario: Scenario) -> Path:
-    """Where the compiled closed loop of ``scenario`` is cached (see :func:`is_cached`)."""
+    """Where the compiled closed loop of ``scenario`` is cached (see :func:`is_cached`).
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.runtime import cache_dir, closed_loop_key, closed_loop_library
+    >>> from ansmc.sim import Scenario
+    >>> geom, scenario = ansmc.Geometry.table_i(), Scenario(controller="smc")
+    >>> library = closed_loop_library(geom, scenario)
+    >>> library.name == f"closed_loop_table_i-{closed_loop_key(geom, scenario)}.so"
+    True
+    """
     return _writable_cache() / f"closed_loop_{geom.name}-{closed_loop_key(geom, scenario)}.so"
 
 
 def is_cached(library: Path) -> bool:
-    """Whether a cache entry is there and matches its manifest."""
+    """Whether a cache entry is there and matches its manifest.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from ansmc.runtime import is_cached
+    >>> is_cached(Path("nowhere/closed_loop_table_i-0123.so"))
+    False
+    """
     return _verified(library) is not None
 
 
@@ -747,6 +988,16 @@ def compiled_closed_loop(geom: Geometry, scenario: Scenario) -> tuple[CClosedLoo
     Raises
     ------
     CompilerNotFoundError, CompilationError
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.sim import Scenario
+    >>> geom, scenario = ansmc.Geometry.table_i(), Scenario(controller="smc", duration=0.01)
+    >>> from ansmc.runtime import closed_loop_library, compiled_closed_loop, is_cached
+    >>> compiled, x0 = compiled_closed_loop(geom, scenario)
+    >>> is_cached(closed_loop_library(geom, scenario)), x0.shape, compiled.n_x, compiled.h
+    (True, (6,), 6, 0.001)
     """
     target = closed_loop_library(geom, scenario)
     meta = _verified(target)
@@ -789,6 +1040,22 @@ class CSampleMap:
 
     Made by :func:`compiled_sample_map`. ``t`` is a scalar, ``x`` a vector, ``p`` a vector
     shared by the samples; every output is dense.
+
+    Examples
+    --------
+    ``x p t`` at every sample:
+
+    >>> import casadi as ca
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc.runtime import compiled_sample_map
+    >>> t, x, p = ca.SX.sym("t"), ca.SX.sym("x", 2), ca.SX.sym("p")
+    >>> scaled = compiled_sample_map(ansmc.Geometry.table_i(), "lyapunov_monitor", "doctest",
+    ...                              lambda: ca.Function("scaled", [t, x, p], [x * p * t], ["t", "x", "p"], ["V"]))
+    >>> scaled(np.array([0.0, 1.0, 2.0]), np.ones((3, 2)), np.array([10.0]))
+    (array([[ 0.,  0.],
+           [10., 10.],
+           [20., 20.]]),)
     """
 
     def _bind(self, library: ctypes.CDLL, meta: Mapping[str, Any]) -> None:
@@ -821,7 +1088,16 @@ class CSampleMap:
 
 
 def sample_map_library(geom: Geometry, name: str, key: str) -> Path:
-    """Where :func:`compiled_sample_map` caches ``name`` under ``key`` (see :func:`is_cached`)."""
+    """Where :func:`compiled_sample_map` caches ``name`` under ``key`` (see :func:`is_cached`).
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.runtime import sample_map_library
+    >>> path = sample_map_library(ansmc.Geometry.table_i(), "lyapunov_monitor", "v1")
+    >>> path.name.startswith("lyapunov_monitor_table_i-"), path.suffix
+    (True, '.so')
+    """
     digest = hashlib.sha256("\0".join([package_digest(), ca.__version__, *_command(), geom.content_hash,
                                        geom.name, key]).encode()).hexdigest()[:20]
     return _writable_cache() / f"{name}_{geom.name}-{digest}.so"
@@ -845,6 +1121,21 @@ def compiled_sample_map(geom: Geometry, name: str, key: str, build: Callable[[],
     Raises
     ------
     CompilerNotFoundError, CompilationError
+
+    Examples
+    --------
+    >>> import casadi as ca
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc.runtime import compiled_sample_map, is_cached, sample_map_library
+    >>> geom = ansmc.Geometry.table_i()
+    >>> t, x, p = ca.SX.sym("t"), ca.SX.sym("x", 2), ca.SX.sym("p")
+    >>> build = lambda: ca.Function("scaled", [t, x, p], [x * p * t, ca.sum1(x)], ["t", "x", "p"], ["V", "dV"])
+    >>> scaled = compiled_sample_map(geom, "lyapunov_monitor", "doctest-two-outputs", build)
+    >>> is_cached(sample_map_library(geom, "lyapunov_monitor", "doctest-two-outputs"))
+    True
+    >>> [output.shape for output in scaled(np.zeros(4), np.ones((4, 2)), [2.0])]
+    [(4, 2), (4, 1)]
     """
     target = sample_map_library(geom, name, key)
     meta = _verified(target)
@@ -866,13 +1157,41 @@ def compiled_sample_map(geom: Geometry, name: str, key: str, build: Callable[[],
 
 
 def c_runner(step: ca.Function, geom: Geometry, h: float) -> Run:
-    """A :data:`~ansmc.sim.closed_loop.Runner` on compiled C: ``CClosedLoop(step, geom, h).run``."""
+    """A :data:`~ansmc.sim.closed_loop.Runner` on compiled C: ``CClosedLoop(step, geom, h).run``.
+
+    Examples
+    --------
+    ``simulate`` with the step run in C, built from the step function:
+
+    >>> import ansmc
+    >>> from ansmc.sim import Scenario
+    >>> geom, scenario = ansmc.Geometry.table_i(), Scenario(controller="smc", duration=0.01)
+    >>> import numpy as np
+    >>> from ansmc.runtime import c_runner
+    >>> from ansmc.sim import simulate
+    >>> bool(np.allclose(simulate(geom, scenario, backend=c_runner).x, simulate(geom, scenario).x, atol=1e-13))
+    True
+    """
     return CClosedLoop(step, geom, h).run
 
 
 def c_loader(geom: Geometry, scenario: Scenario) -> tuple[Advance, np.ndarray]:
     """A :data:`~ansmc.sim.closed_loop.Loader` on compiled C, from the cache without the CasADi graph
-    (:func:`compiled_closed_loop`)."""
+    (:func:`compiled_closed_loop`).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import ansmc
+    >>> from ansmc.runtime import c_loader
+    >>> from ansmc.sim import Scenario
+    >>> advance, x0 = c_loader(ansmc.Geometry.table_i(), Scenario(controller="smc", duration=0.01))
+    >>> xs, logs = np.zeros((3, x0.size)), np.zeros((2, 24))
+    >>> xs[0] = x0
+    >>> advance(xs, logs, 0, 2)
+    >>> bool(np.all(np.isfinite(xs))), bool((xs[2] != xs[0]).any())
+    (True, True)
+    """
     compiled, x0 = compiled_closed_loop(geom, scenario)
     return compiled.advance, x0
 
