@@ -29,33 +29,34 @@ from ansmc_api import public_modules  # noqa: E402  (docs/_ext: the list the API
 FLAGS = doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE
 RUN_ALL = os.environ.get("ANSMC_DOCTESTS") == "all"
 
-#: Examples the default run skips, with the reason (``ANSMC_DOCTESTS=all`` runs them). A name
-#: covers its methods. Keep this short: an example that can be made fast belongs in the run.
-NOT_RUN = {
-    # SymPy derivation of the whole robot (conventions §2); tests/test_dynamics.py, test_skew.py
-    # and test_regressor.py check the results.
-    "ansmc.derive.derive": "derives the full model symbolically, about 2.5 s",
-    "ansmc.derive.SymbolicModel": "shows derive()'s result, about 2.5 s",
-    "ansmc.derive.SymPyModel": "derive() and a lambdify of M_q, C_q, Phi_q, about 3.5 s",
-    "ansmc.derive.prove_skew_symmetry": "derive() and the symbolic proof, about 3.5 s",
-    "ansmc.derive.symbolic_regressor": "the SymPy regressor, about 4 s",
-    "ansmc.derive.SymPyRegressor": "symbolic_regressor() and a SymPyModel, about 5 s",
-    "ansmc.verify.run_checks": "every check of `ansmc verify`, both SymPy routes, about 8 s",
-    "ansmc.sim.simulate_numpy": "evaluates the SymPyModel at every stage, about 5 s for 10 steps",
-    "ansmc.interop.closed_loop_response": "SciPy's solve_ivp through python-control's callbacks, 0.6 s",
-    "ansmc.analysis.run_cases": "starts a process pool and simulates in it, 0.4 s",
-    "ansmc.analysis.reproduction_report": "starts a process pool and simulates five cases in it, 0.7 s",
-    # cvxpy's consistent estimate (about 1 s) inside identify (1.5 s); tests/test_identify.py covers them.
-    "ansmc.identify.consistent": "solves the two cvxpy programs, about 1 s",
-    "ansmc.identify.identify": "runs the whole identification, about 1.5 s",
-    "ansmc.identify.Identification": "runs identify(), about 1.5 s",
-    "ansmc.identify.accuracy": "runs identify(), about 1.5 s",
-    "ansmc.identify.write_report": "runs identify(), about 1.5 s, and draws a figure",
-    # A C compiler (the doctests run with none; tests/test_runtime.py covers these).
-    "ansmc.export.load": "compiles the group's C",
-    "ansmc.runtime.CModel": "compiles the model's C",
-    "ansmc.verify.energy_check": "a fixed 1 s ode5 run at 1 ms, 0.6 s (free_motion_energy shows it shorter)",
+#: The examples the default run skips, grouped by the reason (``ANSMC_DOCTESTS=all`` runs them,
+#: and they pass). A name covers its methods. Keep this short: an example that can be made fast
+#: belongs in the run; each of these needs what a doctest must not (a compiler, QEMU, a SymPy
+#: derivation of the whole robot, seconds).
+NOT_RUN: dict[str, tuple[str, ...]] = {
+    # 2.5-8 s each; tests/test_dynamics.py, test_skew.py, test_regressor.py check the results.
+    "derives the whole robot in SymPy": (
+        "ansmc.derive.derive", "ansmc.derive.SymbolicModel", "ansmc.derive.SymPyModel",
+        "ansmc.derive.prove_skew_symmetry", "ansmc.derive.symbolic_regressor", "ansmc.derive.SymPyRegressor",
+        "ansmc.verify.run_checks", "ansmc.sim.simulate_numpy"),
+    # The doctests run with no compiler (CC names none); tests/test_runtime.py covers these.
+    "compiles C": (
+        "ansmc.export.load", "ansmc.runtime.compile_library", "ansmc.runtime.CFunction",
+        "ansmc.runtime.compile_group", "ansmc.runtime.load_group", "ansmc.runtime.load_code",
+        "ansmc.runtime.CModel", "ansmc.runtime.CClosedLoop", "ansmc.runtime.closed_loop_key",
+        "ansmc.runtime.closed_loop_library", "ansmc.runtime.compiled_closed_loop", "ansmc.runtime.CSampleMap",
+        "ansmc.runtime.sample_map_library", "ansmc.runtime.compiled_sample_map", "ansmc.runtime.c_runner",
+        "ansmc.runtime.c_loader"),
+    # cvxpy's physically consistent estimate, about 1 s, inside identify (1.5 s); tests/test_identify.py.
+    "solves cvxpy programs": (
+        "ansmc.identify.consistent", "ansmc.identify.identify", "ansmc.identify.Identification",
+        "ansmc.identify.accuracy", "ansmc.identify.write_report"),
+    # 0.4-0.7 s: worker processes, SciPy's adaptive solver, a fixed 1 s run.
+    "starts a process pool": ("ansmc.analysis.run_cases", "ansmc.analysis.reproduction_report"),
+    "integrates with SciPy's solve_ivp through python-control's callbacks": ("ansmc.interop.closed_loop_response",),
+    "integrates a fixed 1 s at 1 ms (free_motion_energy shows it shorter)": ("ansmc.verify.energy_check",),
 }
+_SKIPPED = {name: reason for reason, names in NOT_RUN.items() for name in names}
 
 
 def _is_alias(obj: object) -> bool:
@@ -104,7 +105,7 @@ def _tests(module: str) -> list[doctest.DocTest]:
 
 
 def _not_run(name: str) -> bool:
-    return any(name == skip or name.startswith(skip + ".") for skip in NOT_RUN)
+    return any(name == skip or name.startswith(skip + ".") for skip in _SKIPPED)
 
 
 def _run(test: doctest.DocTest) -> doctest.TestResults:

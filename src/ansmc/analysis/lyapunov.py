@@ -567,6 +567,18 @@ def lyapunov_monitor(geom: Geometry, run: SimResult | Scenario, tol: float = TOL
     Returns
     -------
     LyapunovReport
+
+    Examples
+    --------
+    200 ms of the proposed controller: V̇ ≤ 0 at most samples during the reaching phase, and the
+    proof's constants fitted from the run:
+
+    >>> import ansmc
+    >>> from ansmc.analysis import lyapunov_monitor
+    >>> from ansmc.sim import Scenario
+    >>> report = lyapunov_monitor(ansmc.Geometry.table_i(), Scenario(duration=0.2))
+    >>> report.W_star.shape, report.zeta_N.shape, round(report.fraction_nonpositive, 2) > 0.5
+    ((7, 3), (3,), True)
     """
     result = run if isinstance(run, SimResult) else simulate(geom, run)
     sc = result.scenario

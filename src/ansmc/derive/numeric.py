@@ -90,16 +90,55 @@ class SymPyModel:
 
     # ------------------------------------------------------------ coordinates
     def full_coordinates(self, X: np.ndarray) -> np.ndarray:
-        """q = (theta_a, theta_p, x, y, phi), (9,), from the pose X by IK."""
+        """q = (theta_a, theta_p, x, y, phi), (9,), from the pose X by IK.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import ansmc
+        >>> from ansmc.derive import SymPyModel
+        >>> geom = ansmc.Geometry.table_i()
+        >>> model = SymPyModel(geom)                     # derive() and lambdify: seconds
+        >>> model.full_coordinates(geom.home).round(4)
+        array([-0.4748,  1.6196, -2.5691,  1.9967,  1.9967,  1.9967,  0.25  ,
+                0.1443,  0.    ])
+        """
         theta_a, theta_p = kinematics.ik(self.geom, X)
         return np.concatenate([theta_a, theta_p, np.asarray(X, dtype=float)])
 
     def constraint_residual(self, q: np.ndarray) -> np.ndarray:
-        """Phi(q), (6,), m: zero on the loop closure."""
+        """Phi(q), (6,), m: zero on the loop closure.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import ansmc
+        >>> from ansmc.derive import SymPyModel
+        >>> geom = ansmc.Geometry.table_i()
+        >>> model = SymPyModel(geom)                     # derive() and lambdify: seconds
+        >>> q = model.full_coordinates(geom.home)
+        >>> float(np.abs(model.constraint_residual(q)).max()) < 1e-12, float(np.abs(model.constraint_residual(q + 0.01)).max()) > 1e-3
+        (True, True)
+        """
         return np.asarray(self._Phi(q), dtype=float).ravel()
 
     def S(self, q: np.ndarray) -> np.ndarray:
-        """Basis of the constrained velocities, (9, 3): ``dq = S dtheta_a``."""
+        """Basis of the constrained velocities, (9, 3): ``dq = S dtheta_a``.
+
+        Examples
+        --------
+        The platform rows of S are the velocity map:
+
+        >>> import numpy as np
+        >>> import ansmc
+        >>> from ansmc.derive import SymPyModel
+        >>> geom = ansmc.Geometry.table_i()
+        >>> model = SymPyModel(geom)                     # derive() and lambdify: seconds
+        >>> from ansmc import kinematics
+        >>> S = model.S(model.full_coordinates(geom.home))
+        >>> S.shape, bool(np.allclose(S[6:] @ [0.1, 0.0, 0.0], kinematics.velocity_map(geom, geom.home, [0.1, 0.0, 0.0])))
+        ((9, 3), True)
+        """
         Phi_q = np.asarray(self._Phi_q(q), dtype=float)
         S = np.zeros((9, 3))
         S[:3] = np.eye(3)
@@ -107,7 +146,26 @@ class SymPyModel:
         return S
 
     def dS(self, q: np.ndarray, dq: np.ndarray, S: np.ndarray) -> np.ndarray:
-        """Time derivative of S, (9, 3), from ``d/dt (Phi_q S) = 0``."""
+        """Time derivative of S, (9, 3), from ``d/dt (Phi_q S) = 0``.
+
+        Examples
+        --------
+        Against a central difference of S along the motion:
+
+        >>> import numpy as np
+        >>> import ansmc
+        >>> from ansmc.derive import SymPyModel
+        >>> geom = ansmc.Geometry.table_i()
+        >>> model = SymPyModel(geom)                     # derive() and lambdify: seconds
+        >>> from ansmc import kinematics
+        >>> X, v = np.array(geom.home), np.array([0.1, -0.2, 0.3])
+        >>> q = model.full_coordinates(X)
+        >>> S = model.S(q)
+        >>> dX, h = kinematics.velocity_map(geom, X, v), 1e-6
+        >>> fd = (model.S(model.full_coordinates(X + h * dX)) - model.S(model.full_coordinates(X - h * dX))) / (2 * h)
+        >>> bool(np.allclose(model.dS(q, S @ v, S), fd, atol=1e-7))
+        True
+        """
         Phi_q = np.asarray(self._Phi_q(q), dtype=float)
         dS = np.zeros((9, 3))
         dS[3:] = -np.linalg.solve(Phi_q[:, 3:], np.asarray(self._dPhi_q(q, dq), dtype=float) @ S)
@@ -115,13 +173,40 @@ class SymPyModel:
 
     # --------------------------------------------------------------- dynamics
     def mass_matrix(self, X: np.ndarray) -> np.ndarray:
-        """Reduced mass matrix ``S^T M_q S``, (3, 3), kg m^2."""
+        """Reduced mass matrix ``S^T M_q S``, (3, 3), kg m^2.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import ansmc
+        >>> from ansmc.derive import SymPyModel
+        >>> geom = ansmc.Geometry.table_i()
+        >>> model = SymPyModel(geom)                     # derive() and lambdify: seconds
+        >>> model.mass_matrix(geom.home).round(4)
+        array([[ 0.0553, -0.0045, -0.0045],
+               [-0.0045,  0.0553, -0.0045],
+               [-0.0045, -0.0045,  0.0553]])
+        """
         q = self.full_coordinates(X)
         S = self.S(q)
         return S.T @ np.asarray(self._M_q(q), dtype=float) @ S
 
     def coriolis_matrix(self, X: np.ndarray, dtheta_a: np.ndarray) -> np.ndarray:
-        """Reduced Coriolis matrix ``S^T (M_q dS + C_q S)``, (3, 3), kg m^2/s."""
+        """Reduced Coriolis matrix ``S^T (M_q dS + C_q S)``, (3, 3), kg m^2/s.
+
+        Examples
+        --------
+        The same as the CasADi model's, an independent derivation:
+
+        >>> import numpy as np
+        >>> import ansmc
+        >>> from ansmc.derive import SymPyModel
+        >>> geom = ansmc.Geometry.table_i()
+        >>> model = SymPyModel(geom)                     # derive() and lambdify: seconds
+        >>> C = model.coriolis_matrix(geom.home, np.ones(3))
+        >>> bool(np.allclose(C, ansmc.Robot(geom).coriolis_matrix(ansmc.Robot(geom).ik(geom.home)[0], np.ones(3)), rtol=1e-12))
+        True
+        """
         q = self.full_coordinates(X)
         S = self.S(q)
         dq = S @ np.asarray(dtheta_a, dtype=float)
@@ -130,7 +215,18 @@ class SymPyModel:
         return S.T @ (M_q @ self.dS(q, dq, S) + C_q @ S)
 
     def forward_dynamics(self, X: np.ndarray, dtheta_a: np.ndarray, tau: np.ndarray) -> np.ndarray:
-        """``M^-1 (tau - C dtheta_a)``, (3,), rad/s^2."""
+        """``M^-1 (tau - C dtheta_a)``, (3,), rad/s^2.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import ansmc
+        >>> from ansmc.derive import SymPyModel
+        >>> geom = ansmc.Geometry.table_i()
+        >>> model = SymPyModel(geom)                     # derive() and lambdify: seconds
+        >>> model.forward_dynamics(geom.home, np.zeros(3), [0.01, 0.0, 0.0]).round(4)       # rad/s^2
+        array([0.1835, 0.0163, 0.0163])
+        """
         dtheta_a = np.asarray(dtheta_a, dtype=float)
         rhs = np.asarray(tau, dtype=float) - self.coriolis_matrix(X, dtheta_a) @ dtheta_a
         return np.linalg.solve(self.mass_matrix(X), rhs)
@@ -148,6 +244,20 @@ class SymPyModel:
             Accelerations of all coordinates.
         lam : ndarray, (6,)
             Constraint forces at the C_i, N.
+
+        Examples
+        --------
+        The multipliers' solve gives the reduced model's accelerations:
+
+        >>> import numpy as np
+        >>> import ansmc
+        >>> from ansmc.derive import SymPyModel
+        >>> geom = ansmc.Geometry.table_i()
+        >>> model = SymPyModel(geom)                     # derive() and lambdify: seconds
+        >>> tau, v = np.array([0.01, 0.0, -0.01]), np.array([0.1, -0.2, 0.3])
+        >>> ddq, lam = model.kkt_accelerations(geom.home, v, tau)
+        >>> bool(np.allclose(ddq[:3], model.forward_dynamics(geom.home, v, tau), rtol=1e-10)), lam.shape
+        (True, (6,))
         """
         q = self.full_coordinates(X)
         dq = self.S(q) @ np.asarray(dtheta_a, dtype=float)
