@@ -1,10 +1,11 @@
 """The examples (``>>>``) in the docstrings of the public API run and print what they show.
 
 Every public name (each entry of a public module's ``__all__`` that is a function or a class,
-and every public method and property of those classes) has an ``Examples`` section with at
-least one doctest. The examples run here, fast (each well under 0.2 s) and in a temporary
-directory; the few listed in :data:`NOT_RUN` are skipped by default because they need a C
-compiler, QEMU or a SymPy derivation of the whole robot. ``ANSMC_DOCTESTS=all`` runs those too.
+and every public method of those classes) has an ``Examples`` section with at least one
+doctest; a property has its own or is used in its class's example. The examples run here,
+fast and in a temporary directory, with no C compiler; the few listed in :data:`NOT_RUN` are
+skipped by default because they need a compiler, a SymPy derivation of the whole robot, cvxpy
+or seconds. ``ANSMC_DOCTESTS=all`` runs those too (with the system's compiler).
 """
 
 from __future__ import annotations
@@ -55,6 +56,7 @@ NOT_RUN: dict[str, tuple[str, ...]] = {
     "starts a process pool": ("ansmc.analysis.run_cases", "ansmc.analysis.reproduction_report"),
     "integrates with SciPy's solve_ivp through python-control's callbacks": ("ansmc.interop.closed_loop_response",),
     "integrates a fixed 1 s at 1 ms (free_motion_energy shows it shorter)": ("ansmc.verify.energy_check",),
+    "renders six PNG files, about 3 s (each figure's own example draws it)": ("ansmc.analysis.save_figures",),
 }
 _SKIPPED = {name: reason for reason, names in NOT_RUN.items() for name in names}
 
@@ -133,33 +135,39 @@ def test_docstring_examples_run(module: str, tmp_path: Path, monkeypatch: pytest
     assert not failures, f"docstring examples failed (output above): {', '.join(failures)}"
 
 
-def test_the_entry_points_have_examples() -> None:
-    """The functions and classes a user starts from each show an example."""
-    names = {t.name for m in public_modules() for t in _tests(m)}
-    for entry in ENTRY_POINTS:
-        assert any(n == entry or n.startswith(entry + ".") for n in names), f"{entry} has no docstring example"
+def _examples(obj: object) -> list[doctest.Example]:
+    """The doctest examples of ``obj``'s own ``Examples`` section (an inherited docstring does not count)."""
+    doc = inspect.getdoc(obj) or ""
+    return doctest.DocTestParser().get_examples(doc) if "Examples\n--------" in doc else []
 
 
-#: The functions and classes a user starts from: each must show an example.
-ENTRY_POINTS = [
-    "ansmc.Geometry", "ansmc.Geometry.from_toml", "ansmc.Robot", "ansmc.Robot.mass_matrix",
-    "ansmc.Robot.forward_dynamics", "ansmc.kinematics.ik", "ansmc.kinematics.fk", "ansmc.kinematics.check_pose",
-    "ansmc.derive.model_functions", "ansmc.derive.SymPyModel", "ansmc.controllers.make_controller",
-    "ansmc.controllers.default_gains", "ansmc.controllers.gains_from_toml", "ansmc.sim.Scenario",
-    "ansmc.sim.simulate", "ansmc.analysis.rms_errors", "ansmc.verify.skew_check", "ansmc.export.render",
-    "ansmc.export.load", "ansmc.runtime.CModel", "ansmc.interop.linearize_plant", "ansmc.interop.mjcf_xml",
-]
+def test_every_public_name_has_an_example() -> None:
+    """Each public function, class and method has an ``Examples`` section with a doctest; a
+    property has one or is used in its class's example (``.name``)."""
+    objects = public_objects()
+    missing = []
+    for name, obj in objects.items():
+        if _examples(obj):
+            continue
+        owner, _, attr = name.rpartition(".")
+        cls = objects.get(owner)
+        if (inspect.isclass(cls) and isinstance(vars(cls).get(attr), property)
+                and any(f".{attr}" in example.source for example in _examples(cls))):
+            continue
+        missing.append(name)
+    assert not missing, f"{len(missing)} public names without an Examples doctest: {', '.join(missing)}"
 
 
 def test_every_public_module_has_an_example() -> None:
-    names = {t.name for m in public_modules() for t in _tests(m)}
+    """Each public module's docstring shows an example that runs by default."""
     for module in public_modules():
-        assert any(n == module or n.startswith(module + ".") for n in names), f"{module} has no docstring example"
+        assert doctest.DocTestParser().get_examples(importlib.import_module(module).__doc__ or ""), module
+        assert not _not_run(module), f"{module}'s own example must run"
 
 
 def test_the_skipped_examples_exist() -> None:
     """Every entry of NOT_RUN is a public name with an example (no stale entries)."""
     objects = public_objects()
-    for name in NOT_RUN:
+    for name in _SKIPPED:
         assert name in objects, f"NOT_RUN lists {name}, not a public name"
-        assert doctest.DocTestParser().get_examples(inspect.getdoc(objects[name]) or ""), name
+        assert _examples(objects[name]), f"NOT_RUN lists {name}, which has no example"

@@ -176,7 +176,17 @@ def decimate_lines(fig: Figure, dpi: float, oversample: float = 2.0) -> None:
 
 
 def is_neural(result: SimResult) -> bool:
-    """Whether the run's controller has network weights ``W`` and an adaptive gain ``K`` (Figs. 9, 10)."""
+    """Whether the run's controller has network weights ``W`` and an adaptive gain ``K`` (Figs. 9, 10).
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.analysis import is_neural
+    >>> from ansmc.sim import Scenario, simulate
+    >>> geom = ansmc.Geometry.table_i()
+    >>> is_neural(simulate(geom, Scenario(duration=0.01))), is_neural(simulate(geom, Scenario(controller="smc", duration=0.01)))
+    (True, False)
+    """
     return {"W", "K"} <= set(result.controller.layout)
 
 
@@ -256,6 +266,17 @@ def fig5_xy(results: Results, geom: Geometry, reach: float = REACH) -> Figure:
 
     Left: the whole run, equal aspect. Right: zoom on the reaching phase
     ``0 <= t <= reach`` from the home start to the circle.
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.sim import Scenario, simulate
+    >>> geom = ansmc.Geometry.table_i()
+    >>> results = {"ansmc_itsm": simulate(geom, Scenario(duration=0.3))}      # 0.3 s of the paper's run
+    >>> from ansmc.analysis import fig5_xy
+    >>> fig = fig5_xy(results, geom)
+    >>> fig.get_size_inches().tolist(), fig.axes[0].get_xlabel()       # inches
+    ([12.0, 6.6], 'x (m)')
     """
     runs = _ordered(results)
     ref = _reference(runs)
@@ -323,7 +344,19 @@ def fig5_xy(results: Results, geom: Geometry, reach: float = REACH) -> Figure:
 # --------------------------------------------------------------------------- Fig. 6
 
 def fig6_phi(results: Results, geom: Geometry, zoom_end: float = 1.0) -> Figure:
-    """Fig. 6: desired and actual platform angle phi(t), in mrad; bottom: zoom on ``0 <= t <= zoom_end``."""
+    """Fig. 6: desired and actual platform angle phi(t), in mrad; bottom: zoom on ``0 <= t <= zoom_end``.
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.sim import Scenario, simulate
+    >>> geom = ansmc.Geometry.table_i()
+    >>> results = {"ansmc_itsm": simulate(geom, Scenario(duration=0.3))}      # 0.3 s of the paper's run
+    >>> from ansmc.analysis import fig6_phi
+    >>> fig = fig6_phi(results, geom, zoom_end=0.2)
+    >>> len(fig.axes), [float(v) for v in fig.axes[1].get_xlim()]      # the zoom, s
+    (2, [0.0, 0.2])
+    """
     runs = _ordered(results)
     ref = _reference(runs)
     fig = new_figure(11.0, 7.6, margins=(0.75, 0.19, 0.52, 0.78), grid=(2, 1), gaps=(0.0, 0.73))
@@ -359,6 +392,17 @@ def fig7_errors(results: Results, geom: Geometry, floor: float = ERROR_FLOOR,
     axis, the disturbance onset a dotted vertical line. Right column: the
     same on the reaching phase ``0 <= t <= zoom_end``, same y axis per row.
     Zeros are clipped to ``floor`` (rad) so that the log scale can draw them.
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.sim import Scenario, simulate
+    >>> geom = ansmc.Geometry.table_i()
+    >>> results = {"ansmc_itsm": simulate(geom, Scenario(duration=0.3))}      # 0.3 s of the paper's run
+    >>> from ansmc.analysis import fig7_errors
+    >>> fig = fig7_errors(results, geom, zoom_end=0.2)
+    >>> len(fig.axes), fig.axes[0].get_yscale()
+    (6, 'log')
     """
     runs = _ordered(results)
     ref = _reference(runs)
@@ -398,6 +442,17 @@ def fig8_torques(results: Results, geom: Geometry, window: float = CHATTER_WINDO
     chattering of the switching term. The rows share their y axis, so the
     controllers compare directly; the y range follows ``t >= 0.5 s`` (the
     reaching transient is cut and its peak written in the panel).
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.sim import Scenario, simulate
+    >>> geom = ansmc.Geometry.table_i()
+    >>> results = {"ansmc_itsm": simulate(geom, Scenario(duration=0.3))}      # 0.3 s of the paper's run
+    >>> from ansmc.analysis import fig8_torques
+    >>> fig = fig8_torques(results, geom)
+    >>> fig.get_size_inches().round(1).tolist(), fig.axes[0].get_ylabel()     # one column per controller
+    ([5.6, 9.0], 'τ$_1$ (N m)')
     """
     runs = _ordered(results)
     ref = _reference(runs)
@@ -447,6 +502,19 @@ def fig9_uncertainty(results: Results, geom: Geometry) -> Figure:
     Rows joints, columns the neural controllers. The y range follows the true
     f with margin; where f_hat's reaching transient leaves it, its peak is
     written in the panel and an inset shows the first 0.5 s in full.
+
+    Examples
+    --------
+    Only the neural controllers are drawn:
+
+    >>> import ansmc
+    >>> from ansmc.sim import Scenario, simulate
+    >>> geom = ansmc.Geometry.table_i()
+    >>> results = {"ansmc_itsm": simulate(geom, Scenario(duration=0.3))}      # 0.3 s of the paper's run
+    >>> from ansmc.analysis import fig9_uncertainty
+    >>> fig = fig9_uncertainty(results, geom)
+    >>> fig.axes[0].get_title()
+    'ANSMC-ITSM, proposed (eqs. 9, 18-20)'
     """
     runs = _ordered(results, neural=True)
     ref = _reference(runs)
@@ -512,6 +580,17 @@ def fig10_gains(results: Results, geom: Geometry, zoom_end: float = 1.0, floor: 
     it moves or not: eq. (19) raises K_hat_i only while abs(s_i) > lambda_i,
     so abs(s_i) is drawn on a log scale over ``0 <= t <= zoom_end`` against the
     threshold lambda_i (dotted).
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.sim import Scenario, simulate
+    >>> geom = ansmc.Geometry.table_i()
+    >>> results = {"ansmc_itsm": simulate(geom, Scenario(duration=0.3))}      # 0.3 s of the paper's run
+    >>> from ansmc.analysis import fig10_gains
+    >>> fig = fig10_gains(results, geom, zoom_end=0.2)
+    >>> len(fig.axes), fig.axes[1].get_yscale()
+    (6, 'log')
     """
     runs = _ordered(results, neural=True)
     ref = _reference(runs)
@@ -635,6 +714,18 @@ def save_figures(results: Results, geom: Geometry, out_dir: str | Path, dpi: int
 
     Figs. 9 and 10 are skipped when ``results`` holds no neural controller.
     Returns the paths written, in figure order.
+
+    Examples
+    --------
+    About 3 s (six PNG files rendered):
+
+    >>> import ansmc
+    >>> from ansmc.sim import Scenario, simulate
+    >>> geom = ansmc.Geometry.table_i()
+    >>> results = {"ansmc_itsm": simulate(geom, Scenario(duration=0.3))}      # 0.3 s of the paper's run
+    >>> from ansmc.analysis import save_figures
+    >>> [path.name for path in save_figures(results, geom, "figures", dpi=20, processes=1)]
+    ['fig5_xy.png', 'fig6_phi.png', 'fig7_errors.png', 'fig8_torques.png', 'fig9_uncertainty.png', 'fig10_gains.png']
     """
     Path(out_dir).mkdir(parents=True, exist_ok=True)
     return render_figures(figure_jobs(results, geom, out_dir), dpi, processes)

@@ -77,6 +77,15 @@ def lyapunov_figure(report: LyapunovReport) -> Figure:
         Three panels sharing the time axis: V and its terms (J, log scale); V̇ (W, symmetric
         log scale) with the violation intervals shaded; the non-vanishing terms of eq. (27)
         (W, symmetric log scale), with the size of the vanishing ones in the legend.
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.analysis import lyapunov_figure, lyapunov_monitor
+    >>> from ansmc.sim import Scenario
+    >>> fig = lyapunov_figure(lyapunov_monitor(ansmc.Geometry.table_i(), Scenario(controller="smc", duration=0.2)))
+    >>> len(fig.axes), [ax.get_yscale() for ax in fig.axes]
+    (3, ['log', 'symlog', 'symlog'])
     """
     sc = report.result.scenario
     t = report.t
@@ -156,6 +165,19 @@ def write_lyapunov(reports: Mapping[str, LyapunovReport], out_dir: str | Path, f
     ------
     ValueError
         Reports of several modes, or a key that is not its report's controller.
+
+    Examples
+    --------
+    >>> import json
+    >>> import ansmc
+    >>> from ansmc.analysis import lyapunov_monitor, write_lyapunov
+    >>> from ansmc.sim import Scenario
+    >>> report = lyapunov_monitor(ansmc.Geometry.table_i(), Scenario(controller="smc", duration=1.0))
+    >>> [path.as_posix() for path in write_lyapunov({"smc": report}, "lyapunov", figures=False)]
+    ['lyapunov/lyapunov.json']
+    >>> from pathlib import Path
+    >>> list(json.loads(Path("lyapunov/lyapunov.json").read_text()))[:3]
+    ['mode', 'definition', 'controllers']
     """
     modes = {r.result.scenario.mode for r in reports.values()}
     if len(modes) != 1:
