@@ -60,7 +60,8 @@ def test_a_broken_contract_fails(tmp_path: Path) -> None:
 
 def test_no_import_inside_a_function_reaches_into_ansmc_below_cli() -> None:
     """Imports of ansmc modules sit at the top of the module, except the few listed with their reason."""
-    allowed = {("cli", None), ("robot", "ansmc.derive.numeric")}   # start-up time only (see the comments)
+    # start-up time only (see the comments); __main__ loads the CLI after installing the signal handlers
+    allowed = {("cli", None), ("robot", "ansmc.derive.numeric"), ("__main__", "ansmc.cli")}
     found = []
     for path in sorted(SRC.rglob("*.py")):
         module = path.relative_to(SRC).with_suffix("").as_posix().replace("/", ".")
