@@ -236,7 +236,7 @@ def read_log(path: str | Path) -> JointLog:
     >>> from ansmc.identify import JointLog, read_log, write_log
     >>> t = np.arange(0.0, 0.2, 0.001)
     >>> log = JointLog(t, np.tile([0.1, 0.2, 0.3], (t.size, 1)), np.ones((t.size, 3)))
-    >>> back = read_log(write_log(log, "run.parquet"))
+    >>> back = read_log(write_log(log, "run.csv"))          # or .parquet
     >>> back.t.shape, bool(np.array_equal(back.theta_a, log.theta_a)), back.dtheta_a
     ((200,), True, None)
     >>> read_log("missing.csv")
