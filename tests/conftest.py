@@ -156,6 +156,12 @@ SLOW: frozenset[str] = frozenset({
 })
 
 
+#: Files whose tests build in a folder of the checkout that other files' tests build in too
+#: (``ansmc mcu`` builds the paper's robot in firmware/ itself): one xdist group, so one process
+#: at a time. Every other file is its own group (``--dist loadgroup`` in pyproject.toml).
+SHARED_FOLDERS = {file: "firmware" for file in ("test_mcu.py", "test_mcu_targets.py", "test_mcu_libm.py")}
+
+
 @pytest.hookimpl(tryfirst=True)          # before -m deselects
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
     """Mark the tests of :data:`SLOW`; an entry naming no test function of its file is an error (a stale list)."""
@@ -168,5 +174,7 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
     if stale:
         raise pytest.UsageError(f"tests/conftest.py SLOW names tests that do not exist: {', '.join(stale)}")
     for item in items:
-        if f"{Path(item.fspath).name}::{item.originalname}" in SLOW:
+        file = Path(item.fspath).name
+        if f"{file}::{item.originalname}" in SLOW:
             item.add_marker(pytest.mark.slow)
+        item.add_marker(pytest.mark.xdist_group(SHARED_FOLDERS.get(file, file)))

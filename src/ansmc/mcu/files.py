@@ -31,8 +31,8 @@ def firmware_dir() -> Path:
     --------
     >>> from ansmc.mcu import firmware_dir
     >>> folder = firmware_dir()
-    >>> (folder / "Makefile").is_file(), sorted(p.name for p in folder.iterdir() if p.is_dir())[:4]
-    (True, ['gen', 'include', 'port', 'src'])
+    >>> (folder / "Makefile").is_file(), {"gen", "include", "port", "src"} <= {p.name for p in folder.iterdir()}
+    (True, True)
     """
     return (Path(__file__).resolve().parents[1] / "_firmware").resolve()
 
