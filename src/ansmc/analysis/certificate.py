@@ -192,6 +192,9 @@ class CertificateReport:
         s = rep.result.signals["s"]
         final = t >= t[-1] - FINAL - 1e-9
         after = t >= REACHED
+        if not after.any():  # the summary's "after reaching" figures start there
+            raise ValueError(f"the certificate summary needs a run of at least {REACHED:g} s, this one ends at "
+                             f"t = {t[-1]:g} s: simulate longer (Scenario(duration=...))")
         ultimate = self.ultimate_bound
         return {
             "claim": {"H": self.claim.H.tolist(), "sigma_K": self.claim.sigma_K, "sigma_W": self.claim.sigma_W,

@@ -495,6 +495,9 @@ class LyapunovReport:
         t, s = self.t, result.signals["s"]
         violations = self.violations
         after = t >= REACHED
+        if not after.any():  # the summary's "after reaching" figures start there
+            raise ValueError(f"the Lyapunov summary needs a run of at least {REACHED:g} s, this one ends at "
+                             f"t = {t[-1]:g} s: simulate longer (Scenario(duration=...))")
         k_max = int(np.argmax(self.V_dot))
         regular = ~self.singular & ~self.regularised
         out: dict[str, Any] = {
