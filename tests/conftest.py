@@ -68,6 +68,7 @@ SLOW: frozenset[str] = frozenset({
     "test_codegen.py::test_cmake_snippet_builds_with_add_subdirectory",
     "test_codegen.py::test_regeneration_is_byte_identical_across_processes",
     # test_component.py
+    "test_component.py::test_hostile_inputs_on_the_host",            # a C build per controller and precision
     "test_component.py::test_hostile_inputs_on_the_emulated_m4f",
     "test_component.py::test_consumer_cmake_project_builds_against_the_installed_package",
     "test_component.py::test_generate_writes_the_component_of_a_non_paper_robot",
@@ -87,6 +88,7 @@ SLOW: frozenset[str] = frozenset({
     "test_generate.py::test_a_late_failure_is_a_fail_row_not_a_traceback",
     # test_hardening.py
     "test_hardening.py::test_closed_loop_rejects_a_nonfinite_start",
+    "test_hardening.py::test_firmware_step_returns_the_status_of_a_rejected_input",
     "test_hardening.py::test_closed_loop_reports_the_step_that_diverged",
     # test_identify.py
     "test_identify.py::test_short_log_identifies_the_inertial_base_parameters",
@@ -136,6 +138,7 @@ SLOW: frozenset[str] = frozenset({
     "test_outputs.py::test_generate_never_touches_the_project",
     # test_record.py
     "test_record.py::test_committed_record_is_fresh",
+    "test_record.py::test_record_content",                             # the whole derivation record, 6 s
     "test_record.py::test_cli_derive_writes_record_for_a_geometry_file",
     "test_record.py::test_cli_verify_exit_status",
     "test_record.py::test_python_dash_m_works",
