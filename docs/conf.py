@@ -50,6 +50,9 @@ nb_execution_cache_path = str(HERE / "_build" / ".jupyter_cache")
 nb_execution_timeout = 900
 nb_execution_raise_on_error = True
 nb_merge_streams = True
+# Markdown that a cell displays (Table III, the Lyapunov table) is MyST like the pages, so its pipe
+# tables render as tables (the default, CommonMark, has none and shows the pipes as text).
+nb_render_markdown_format = "myst"
 _NOTEBOOK_OUTPUT = tempfile.TemporaryDirectory(prefix="ansmc-docs-notebooks-")
 os.environ.setdefault("ANSMC_NOTEBOOK_OUTPUT", _NOTEBOOK_OUTPUT.name)
 

@@ -163,6 +163,9 @@ SLOW: frozenset[str] = frozenset({
 #: (``ansmc mcu`` builds the paper's robot in firmware/ itself): one xdist group, so one process
 #: at a time. Every other file is its own group (``--dist loadgroup`` in pyproject.toml).
 SHARED_FOLDERS = {file: "firmware" for file in ("test_mcu.py", "test_mcu_targets.py", "test_mcu_libm.py")}
+#: Files whose tests share no fixture and no folder: each test is a group of its own, so that their
+#: long tests (the notebooks, 10-90 s each) run side by side.
+INDEPENDENT = {"test_notebooks.py"}
 
 
 @pytest.hookimpl(tryfirst=True)          # before -m deselects
@@ -180,4 +183,4 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
         file = Path(item.fspath).name
         if f"{file}::{item.originalname}" in SLOW:
             item.add_marker(pytest.mark.slow)
-        item.add_marker(pytest.mark.xdist_group(SHARED_FOLDERS.get(file, file)))
+        item.add_marker(pytest.mark.xdist_group(item.nodeid if file in INDEPENDENT else SHARED_FOLDERS.get(file, file)))
