@@ -30,7 +30,7 @@ import casadi as ca
 import numpy as np
 from numpy.typing import NDArray
 
-from ansmc.analysis.lyapunov import REACHED, LyapunovReport
+from ansmc.analysis.lyapunov import LyapunovReport
 from ansmc.analysis.metrics import rms_errors, total_variation_rate
 from ansmc.controllers import SigmaGains, make_controller
 
@@ -191,10 +191,7 @@ class CertificateReport:
         t, h = rep.t, rep.result.scenario.h
         s = rep.result.signals["s"]
         final = t >= t[-1] - FINAL - 1e-9
-        after = t >= REACHED
-        if not after.any():  # the summary's "after reaching" figures start there
-            raise ValueError(f"the certificate summary needs a run of at least {REACHED:g} s, this one ends at "
-                             f"t = {t[-1]:g} s: simulate longer (Scenario(duration=...))")
+        after = rep.after_reaching
         ultimate = self.ultimate_bound
         return {
             "claim": {"H": self.claim.H.tolist(), "sigma_K": self.claim.sigma_K, "sigma_W": self.claim.sigma_W,

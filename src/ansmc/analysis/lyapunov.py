@@ -477,6 +477,31 @@ class LyapunovReport:
             return np.zeros(self.t.size, dtype=bool)
         return np.any(np.abs(self.result.e) < eps, axis=1)
 
+    @property
+    def after_reaching(self) -> NDArray[np.bool_]:
+        """Samples with t ≥ :data:`REACHED`, (n,), where the summaries' "after reaching" figures are taken.
+
+        Raises
+        ------
+        ValueError
+            For a run that ends before :data:`REACHED`.
+
+        Examples
+        --------
+        >>> import ansmc
+        >>> from ansmc.analysis import lyapunov_monitor
+        >>> from ansmc.sim import Scenario
+        >>> report = lyapunov_monitor(ansmc.Geometry.table_i(), Scenario(controller="smc", duration=1.5))
+        >>> int(report.after_reaching.sum()), report.t.size              # t = 1.0 ... 1.5 s at 1 ms
+        (501, 1501)
+        """
+        after = self.t >= REACHED
+        if not after.any():
+            raise ValueError(f"the summary of a run needs at least {REACHED:g} s (its 'after reaching' figures "
+                             f"start there), this one ends at t = {self.t[-1]:g} s: simulate longer "
+                             "(Scenario(duration=...))")
+        return after
+
     def summary(self) -> dict[str, Any]:
         """The ``lyapunov.json`` entry of this run (see :func:`write_lyapunov`).
 
@@ -494,10 +519,7 @@ class LyapunovReport:
         result, sc = self.result, self.result.scenario
         t, s = self.t, result.signals["s"]
         violations = self.violations
-        after = t >= REACHED
-        if not after.any():  # the summary's "after reaching" figures start there
-            raise ValueError(f"the Lyapunov summary needs a run of at least {REACHED:g} s, this one ends at "
-                             f"t = {t[-1]:g} s: simulate longer (Scenario(duration=...))")
+        after = self.after_reaching
         k_max = int(np.argmax(self.V_dot))
         regular = ~self.singular & ~self.regularised
         out: dict[str, Any] = {
