@@ -71,7 +71,8 @@ def _again(signum: int, frame: FrameType | None) -> None:
 def _unraisable(unraisable: Any, default: Any = sys.unraisablehook) -> None:
     """``sys.unraisablehook``: an :class:`Interrupted` that Python could not raise (the handler ran
     in a ``__del__`` or a callback) is dropped silently, the retry raises it again where it can
-    be caught; anything else goes to the hook that was there before."""
+    be caught; anything else goes to the hook in place when this module was imported (Python's
+    default, unless something replaced it earlier)."""
     if not isinstance(unraisable.exc_value, Interrupted):
         default(unraisable)
 
