@@ -25,8 +25,10 @@ import numpy as np
 import pytest
 
 from ansmc.codegen.component import control_function
-from ansmc.controllers import make_controller
-from ansmc.controllers.tunable import gain_vector, tunable_step
+from ansmc.controllers import Controller, get, make_controller, names, with_overrides
+from ansmc.controllers.library.computed_torque import ComputedTorqueGains
+from ansmc.controllers.library.super_twisting import SuperTwistingGains
+from ansmc.controllers.tunable import gain_vector, tunable_fields, tunable_step
 from ansmc.derive.casadi_model import model_functions
 from ansmc.geometry import Geometry
 
@@ -44,16 +46,44 @@ M4F_APT = "gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi qemu
 
 
 # ------------------------------------------------------------------ the kernel
-@pytest.mark.parametrize("name", PAPER)
+def _step_args(ctrl: Controller, rng: np.random.Generator) -> list[object]:
+    args: list[object] = [rng.normal(size=ctrl.step.size_in(i)) for i in range(ctrl.step.n_in())]
+    args[6] = np.diag(rng.uniform(0.03, 0.07, 3)) + 0.01 * rng.normal(size=(3, 3))
+    args[8] = 1e-3
+    return args
+
+
+#: Gains other than the defaults, every tunable field changed (computed_torque: with the
+#: friction model of eq. 31, the term its defaults leave out of the compiled-in law).
+CHANGED = {
+    "computed_torque": ComputedTorqueGains(kp=(90.0, 100.0, 110.0), kd=(18.0, 21.0, 22.0), viscous=(2.0, 1.5, 2.5),
+                                           coulomb=(0.01, 0.02, 0.0)),
+    "super_twisting": SuperTwistingGains(c=(8.0, 10.0, 12.0), H=(4.0, 5.0, 6.0), k1=(4.0, 4.5, 5.0), k2=(9.0, 9.9, 11.0)),
+}
+
+
+@pytest.mark.parametrize("name", names())
 def test_tunable_step_is_the_step_at_its_gains(name: str) -> None:
     ctrl, tunable = make_controller(name), tunable_step(name)
+    assert tunable.size_in("gains") == (3 * len(get(name).tunable), 1)
     rng = np.random.default_rng(1)
     for _ in range(20):
-        args = [rng.normal(size=ctrl.step.size_in(i)) for i in range(ctrl.step.n_in())]
-        args[6] = np.diag(rng.uniform(0.03, 0.07, 3)) + 0.01 * rng.normal(size=(3, 3))
-        args[8] = 1e-3
-        for a, b in zip(ctrl.step(*args), tunable(*args, gain_vector(ctrl.gains))):
+        args = _step_args(ctrl, rng)
+        for a, b in zip(ctrl.step(*args), tunable(*args, gain_vector(name, ctrl.gains))):
             assert np.array_equal(np.asarray(a), np.asarray(b))  # the same operations
+
+
+@pytest.mark.parametrize("name", sorted(CHANGED))
+def test_tunable_step_at_other_gains_is_their_step(name: str) -> None:
+    """Built at the defaults, given other gains at run time: the step built with those gains."""
+    changed, tunable = make_controller(name, CHANGED[name]), tunable_step(name)
+    rng = np.random.default_rng(4)
+    for _ in range(20):
+        args = _step_args(changed, rng)
+        want = changed.step(*args)
+        for a, b in zip(want, tunable(*args, gain_vector(name, CHANGED[name]))):
+            np.testing.assert_allclose(np.asarray(b), np.asarray(a), rtol=1e-13, atol=1e-13)
+        assert not np.allclose(np.asarray(want[0]), np.asarray(make_controller(name).step(*args)[0]))
 
 
 @pytest.mark.parametrize("name", PAPER)
@@ -71,11 +101,136 @@ def test_kernel_is_the_law_on_the_scaled_model(name: str) -> None:
         k = 0.9
         M, C = (np.asarray(v) for v in model["mass_and_coriolis"](X, dtheta_a))
         want = ctrl.step(xc, theta_d, dtheta_d, ddtheta_d, theta_a, dtheta_a, k * M, k * C, 1e-3)
-        got = kernel(X, theta_a, dtheta_a, theta_d, dtheta_d, ddtheta_d, xc, 1e-3, gain_vector(ctrl.gains), k)
+        got = kernel(X, theta_a, dtheta_a, theta_d, dtheta_d, ddtheta_d, xc, 1e-3, gain_vector(name, ctrl.gains), k)
         for a, b in zip(want, got[:4]):
             np.testing.assert_allclose(np.asarray(b), np.asarray(a), rtol=1e-12, atol=1e-12)
         cos_p = np.asarray(got[4]).ravel()
         assert np.all(np.abs(cos_p) < 1.0) and 0.0 < float(got[5]) <= 1.0
+
+
+# ------------------------------------------------------------------ run-time gains in the compiled component
+_GAINS_MAIN = """#include <stdio.h>
+#include <stdlib.h>
+#include "ansmc_ctrl_@NAME@.h"
+
+/* argv: theta_a, dtheta_a, theta_d, dtheta_d, ddtheta_d (3 each), then a tunable field's index
+   (-1: none) and its three values. Prints init's status, or per step: status, pose, torque. */
+int main(int argc, char** argv) {
+  static @BASE@_t ctx;
+  @BASE@_params_t p;
+  ansmc_table_i_ctrl_measurement_t m;
+  ansmc_table_i_ctrl_reference_t r;
+  double v[15], tau[3];
+  int i, k, field, status;
+  if (argc != 20) return 1;
+  for (i = 0; i < 15; ++i) v[i] = strtod(argv[1 + i], NULL);
+  field = atoi(argv[16]);
+  @BASE@_defaults(&p);
+  for (i = 0; i < 3; ++i) {
+    const double x = strtod(argv[17 + i], NULL);
+    switch (field) {
+@CASES@
+      default: break;
+    }
+    m.theta_a[i] = v[i]; m.dtheta_a[i] = v[3 + i];
+    r.theta_d[i] = v[6 + i]; r.dtheta_d[i] = v[9 + i]; r.ddtheta_d[i] = v[12 + i];
+  }
+  status = @BASE@_init(&ctx, &p);
+  printf("init %d\\n", status);
+  for (k = 0; k < 2 && status == ANSMC_CTRL_OK; ++k) {
+    const ansmc_table_i_ctrl_telemetry_t* tm;
+    status = @BASE@_step(&ctx, &m, &r, tau);
+    tm = @BASE@_telemetry(&ctx);
+    printf("%d %.17g %.17g %.17g %.17g %.17g %.17g\\n", status, tm->X[0], tm->X[1], tm->X[2], tau[0], tau[1], tau[2]);
+  }
+  return 0;
+}
+"""
+
+
+@pytest.fixture(scope="module")
+def gains_program(tmp_path_factory: pytest.TempPathFactory):
+    """``name -> run(field, values)``: the double component of ``name`` built with a small main that
+    sets one run-time gain before init (built once per controller)."""
+    built: dict[str, Path] = {}
+    gen = GEN / "double"
+
+    def program(name: str) -> Path:
+        if name not in built:
+            cases = "\n".join(f"      case {k}: p.gains.{path.rsplit('.', 1)[-1]}[i] = x; break;"
+                               for k, path in enumerate(tunable_fields(name)))
+            folder = tmp_path_factory.mktemp(f"gains_{name}")
+            main = folder / "main.c"
+            main.write_text(_GAINS_MAIN.replace("@NAME@", name).replace("@BASE@", f"ansmc_table_i_{name}_ctrl")
+                            .replace("@CASES@", cases))
+            exe = folder / "gains"
+            build = subprocess.run(["cc", *STRICT, "-Werror", *OPT, f"-I{gen}", str(main), *_sources(gen, name), "-lm",
+                                    "-o", str(exe)], capture_output=True, text=True)
+            assert build.returncode == 0, build.stderr
+            built[name] = exe
+        return built[name]
+
+    def run(name: str, inputs: list[np.ndarray], field: int, values: tuple[float, ...]) -> list[list[float]]:
+        args = [repr(float(x)) for v in inputs for x in v] + [str(field)] + [repr(float(x)) for x in values]
+        proc = subprocess.run([str(program(name)), *args], capture_output=True, text=True, timeout=60, check=True)
+        return [[float(x) for x in line.split()[1:]] if line.startswith("init") else [float(x) for x in line.split()]
+                for line in proc.stdout.splitlines()]
+
+    return run
+
+
+def _inputs(geom: Geometry, rng: np.random.Generator) -> list[np.ndarray]:
+    X = np.asarray(geom.home) + rng.uniform(-0.01, 0.01, 3)
+    theta_a = np.asarray(model_functions(geom)["ik"](X)[0]).ravel()
+    return [theta_a, rng.normal(size=3), theta_a + 0.05 * rng.normal(size=3), rng.normal(size=3), rng.normal(size=3)]
+
+
+@pytest.mark.parametrize("name", sorted(CHANGED))
+def test_a_run_time_gain_of_the_compiled_component_is_that_gain(gains_program, name: str) -> None:
+    """Each tunable field of a baseline set in the C parameters before init: two steps of the compiled
+    component give the torques of ``make_controller(name, gains with that field).step`` at the
+    component's pose estimate (and differ from the defaults' torques)."""
+    geom, model = Geometry.table_i(), model_functions(Geometry.table_i())
+    rng = np.random.default_rng(5)
+    for k, path in enumerate(tunable_fields(name)):
+        value = getattr(CHANGED[name], path)
+        inputs = _inputs(geom, rng)
+        theta_a, dtheta_a, theta_d, dtheta_d, ddtheta_d = inputs
+        changed = make_controller(name, with_overrides(get(name).gains(), {path: ",".join(map(repr, value))}))
+        got, default = gains_program(name, inputs, k, value), gains_program(name, inputs, -1, value)
+        assert got[0] == [0.0] and [row[0] for row in got[1:]] == [0.0, 0.0], got
+        xc = changed.initial_state()
+        for row, row_default in zip(got[1:], default[1:]):
+            X, tau = np.array(row[1:4]), np.array(row[4:7])
+            M, C = (np.asarray(v) for v in model["mass_and_coriolis"](X, dtheta_a))
+            want, xc_next, _, _ = changed.step(xc, theta_d, dtheta_d, ddtheta_d, theta_a, dtheta_a, 0.9 * M, 0.9 * C,
+                                               1e-3)
+            np.testing.assert_allclose(tau, np.asarray(want).ravel(), rtol=1e-12, atol=1e-12, err_msg=path)
+            xc = np.asarray(xc_next).ravel()
+        # the gain acts: at the first step, or (k2, the rate of the state) at the second
+        assert max(abs(a - b) for a, b in zip(got[2][4:], default[2][4:])) > 1e-6, (path, got, default)
+
+
+@pytest.mark.parametrize(("name", "path", "value", "fault"), [
+    ("computed_torque", "kp", (0.0, 100.0, 100.0), 2),          # kp positive (positive_per_joint)
+    ("computed_torque", "viscous", (0.0, 0.0, 0.0), 0),          # friction non-negative: 0 is the default
+    ("computed_torque", "coulomb", (0.01, -0.01, 0.0), 2),
+    ("computed_torque", "kd", (20.0, float("nan"), 20.0), 2),
+    ("super_twisting", "k2", (9.9, 9.9, 0.0), 2),
+    ("super_twisting", "c", (10.0, float("inf"), 10.0), 2),
+])
+def test_init_accepts_the_gains_its_gains_class_accepts(gains_program, name: str, path: str,
+                                                       value: tuple[float, ...], fault: int) -> None:
+    """``init`` rejects a run-time gain (ANSMC_CTRL_FAULT_PARAMS) exactly where the gains class raises."""
+    inputs = _inputs(Geometry.table_i(), np.random.default_rng(6))
+    out = gains_program(name, inputs, tunable_fields(name).index(path), value)
+    assert out[0] == [float(fault)], out
+    raises = False
+    try:
+        with_overrides(get(name).gains(), {path: ",".join(map(repr, value))})
+    except ValueError:
+        raises = True
+    assert raises == (fault != 0)
 
 
 # ------------------------------------------------------------------ hostile inputs

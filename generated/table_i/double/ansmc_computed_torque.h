@@ -193,7 +193,7 @@ void ansmc_table_i_computed_torque_step_decref(void);
  *   arg[5] ddtheta_d  3x1   desired joint accelerations [rad/s^2]
  *   arg[6] xc         0x1   controller state (layout: see its group in README.md) [integral: rad s or rad^n s; W, K: N m]
  *   arg[7] h          1x1   sample time [s]
- *   arg[8] gains      0x1   the controller's tunable gains, three per field, fields in the order of its README notes [each field's]
+ *   arg[8] gains      12x1  the controller's tunable gains, three per field, fields in the order of its README notes [each field's]
  *   arg[9] model_scale 1x1   scale of the controller's model: it uses model_scale * M, model_scale * C [1]
  *   res[0] tau        3x1   active joint torques [N m]
  *   res[1] xc_next    0x1   controller state at the next sample, xc + h dxc [as xc]
@@ -203,7 +203,7 @@ void ansmc_table_i_computed_torque_step_decref(void);
  *   res[5] parallel   1x1   inverse condition number of the dimensionless platform Jacobian B diag(1, 1, 1/l3): 0 at a parallel singularity, 1 at best [1]
  *
  * Work: SZ_ARG 10, SZ_RES 6, SZ_IW 0, SZ_W 0 (iw, w may be NULL).
- * Operations: 765 = 749 arithmetic (161 add, 23 div, 418 mul, 27 sq, 109 sub, 11 twice) + 11 math (1 atan, 2 cos, 1 sin, 7 sqrt) + 5 other (4 fmax, 1 fmin).
+ * Operations: 783 = 764 arithmetic (167 add, 23 div, 427 mul, 27 sq, 109 sub, 11 twice) + 11 math (1 atan, 2 cos, 1 sin, 7 sqrt) + 8 other (4 fmax, 1 fmin, 3 sign).
  * Returns: ANSMC_STATUS_OK always: no checks (the controller component checks its inputs and outputs; call it through the component).
  */
 #define ansmc_table_i_computed_torque_control_SZ_ARG 10

@@ -24,7 +24,7 @@
 #define INV_TWO_PI_R 0.15915494309189533577
 
 static const ansmc_table_i_computed_torque_ctrl_params_t defaults = {
-    {0},
+    {{100.0, 100.0, 100.0}, {20.0, 20.0, 20.0}, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}},
     {0.0},
     0.9, 0.001, {100.0, 100.0, 100.0}, {0.0, 0.0, 0.0},
     64.0, 1000.0, 100000.0, {0.25, 0.14433756729740643, 0.0}, 1};
@@ -63,6 +63,15 @@ static int positive(const double* v, int n)
     return ok;
 }
 
+static int non_negative(const double* v, int n)
+{
+    int i, ok = 1;
+    for (i = 0; i < n; ++i) {
+        ok &= v[i] >= 0 && isfinite(v[i]);
+    }
+    return ok;
+}
+
 static int valid(const ansmc_table_i_computed_torque_ctrl_params_t* p)
 {
     int i, ok = positive(p->tau_max, 3) &&
@@ -83,9 +92,12 @@ int ansmc_table_i_computed_torque_ctrl_init(ansmc_table_i_computed_torque_ctrl_t
     ctx->p = *params;
     ctx->magic = MAGIC;
     for (i = 0; i < 3; ++i) {
-
+        ctx->gains[0 + i] = params->gains.kp[i];
+        ctx->gains[3 + i] = params->gains.kd[i];
+        ctx->gains[6 + i] = params->gains.viscous[i];
+        ctx->gains[9 + i] = params->gains.coulomb[i];
     }
-    if (!(valid(params) && positive(ctx->gains, ANSMC_TABLE_I_COMPUTED_TORQUE_CTRL_NGAINS))) {
+    if (!(valid(params) && positive(ctx->gains, 6) && non_negative(ctx->gains + 6, 6))) {
         for (i = 0; i < 3; ++i) {
             ctx->p.tau_safe[i] = 0;
         }

@@ -23,8 +23,8 @@ extern "C" {
 #define ANSMC_TABLE_I_COMPUTED_TORQUE_CTRL_NXC 0
 #define ANSMC_TABLE_I_COMPUTED_TORQUE_CTRL_NXC_ALLOC 1
 /* Length of the gains vector the law takes (the fields of ansmc_table_i_computed_torque_ctrl_gains_t, in order). */
-#define ANSMC_TABLE_I_COMPUTED_TORQUE_CTRL_NGAINS 0
-#define ANSMC_TABLE_I_COMPUTED_TORQUE_CTRL_NGAINS_ALLOC 1
+#define ANSMC_TABLE_I_COMPUTED_TORQUE_CTRL_NGAINS 12
+#define ANSMC_TABLE_I_COMPUTED_TORQUE_CTRL_NGAINS_ALLOC 12
 /* Newton FK steps from params.X0 at the first step after init or reset (cold start), at most;
    also the largest params.fk_steps. Compile-time: it bounds a step. */
 #define ANSMC_TABLE_I_COMPUTED_TORQUE_CTRL_FK_COLD_STEPS 20
@@ -91,15 +91,18 @@ typedef struct {
 #endif
 
 /* The gains of computed_torque that are data (the law's input 'gains', in this order). Compiled in:
-   nothing. */
+   hold = 0.0. */
 typedef struct {
-    double unused; /* no tunable gains: all compiled in */
+    double kp[3]; /* proportional gain Kp of v = ddtheta_d + Kd de + Kp e, 1/s^2 */
+    double kd[3]; /* derivative gain Kd of v, 1/s */
+    double viscous[3]; /* viscous friction Fv of the friction model, N m s/rad, >= 0 */
+    double coulomb[3]; /* Coulomb friction Fc of the friction model, N m, >= 0 */
 } ansmc_table_i_computed_torque_ctrl_gains_t;
 
 /* Parameters: ansmc_table_i_computed_torque_ctrl_defaults() fills them; change any before init(). */
 typedef struct {
     ansmc_table_i_computed_torque_ctrl_gains_t gains;
-    double xc0[ANSMC_TABLE_I_COMPUTED_TORQUE_CTRL_NXC_ALLOC]; /* controller state at init/reset: none (smc has no state) */
+    double xc0[ANSMC_TABLE_I_COMPUTED_TORQUE_CTRL_NXC_ALLOC]; /* controller state at init/reset: none (computed_torque has no state) */
     double model_scale;     /* the controller's model is model_scale * (M, C), 1 (0.9 in the paper) */
     double h;               /* sample time, s (the rate step() is called at) */
     double tau_max[3];      /* torque saturation |tau_i| <= tau_max[i], N m, > 0 */

@@ -24,7 +24,7 @@
 #define INV_TWO_PI_R 0.15915494309189533577
 
 static const ansmc_table_i_super_twisting_ctrl_params_t defaults = {
-    {0},
+    {{10.0, 10.0, 10.0}, {5.0, 5.0, 5.0}, {4.5, 4.5, 4.5}, {9.9, 9.9, 9.9}},
     {0.0, 0.0, 0.0},
     0.9, 0.001, {100.0, 100.0, 100.0}, {0.0, 0.0, 0.0},
     64.0, 1000.0, 100000.0, {0.25, 0.14433756729740643, 0.0}, 1};
@@ -83,7 +83,10 @@ int ansmc_table_i_super_twisting_ctrl_init(ansmc_table_i_super_twisting_ctrl_t* 
     ctx->p = *params;
     ctx->magic = MAGIC;
     for (i = 0; i < 3; ++i) {
-
+        ctx->gains[0 + i] = params->gains.c[i];
+        ctx->gains[3 + i] = params->gains.H[i];
+        ctx->gains[6 + i] = params->gains.k1[i];
+        ctx->gains[9 + i] = params->gains.k2[i];
     }
     if (!(valid(params) && positive(ctx->gains, ANSMC_TABLE_I_SUPER_TWISTING_CTRL_NGAINS))) {
         for (i = 0; i < 3; ++i) {

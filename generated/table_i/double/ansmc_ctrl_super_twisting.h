@@ -23,8 +23,8 @@ extern "C" {
 #define ANSMC_TABLE_I_SUPER_TWISTING_CTRL_NXC 3
 #define ANSMC_TABLE_I_SUPER_TWISTING_CTRL_NXC_ALLOC 3
 /* Length of the gains vector the law takes (the fields of ansmc_table_i_super_twisting_ctrl_gains_t, in order). */
-#define ANSMC_TABLE_I_SUPER_TWISTING_CTRL_NGAINS 0
-#define ANSMC_TABLE_I_SUPER_TWISTING_CTRL_NGAINS_ALLOC 1
+#define ANSMC_TABLE_I_SUPER_TWISTING_CTRL_NGAINS 12
+#define ANSMC_TABLE_I_SUPER_TWISTING_CTRL_NGAINS_ALLOC 12
 /* Newton FK steps from params.X0 at the first step after init or reset (cold start), at most;
    also the largest params.fk_steps. Compile-time: it bounds a step. */
 #define ANSMC_TABLE_I_SUPER_TWISTING_CTRL_FK_COLD_STEPS 20
@@ -93,7 +93,10 @@ typedef struct {
 /* The gains of super_twisting that are data (the law's input 'gains', in this order). Compiled in:
    nothing. */
 typedef struct {
-    double unused; /* no tunable gains: all compiled in */
+    double c[3]; /* surface slope c of s = de + c e, 1/s */
+    double H[3]; /* linear reaching gain H of H s, N m s/rad */
+    double k1[3]; /* gain k1 of k1 |s|^(1/2) sgn(s), N m (rad/s)^(-1/2) */
+    double k2[3]; /* rate k2 of the integral term, dv/dt = k2 sgn(s), N m/s */
 } ansmc_table_i_super_twisting_ctrl_gains_t;
 
 /* Parameters: ansmc_table_i_super_twisting_ctrl_defaults() fills them; change any before init(). */

@@ -24,7 +24,7 @@
 #define INV_TWO_PI_R 0.15915494f
 
 static const ansmc_table_i_super_twisting_ctrl_params_t defaults = {
-    {0},
+    {{10.0f, 10.0f, 10.0f}, {5.0f, 5.0f, 5.0f}, {4.5f, 4.5f, 4.5f}, {9.9f, 9.9f, 9.9f}},
     {0.0f, 0.0f, 0.0f},
     0.9f, 0.001f, {100.0f, 100.0f, 100.0f}, {0.0f, 0.0f, 0.0f},
     64.0f, 1000.0f, 100000.0f, {0.25f, 0.14433756f, 0.0f}, 1};
@@ -83,7 +83,10 @@ int ansmc_table_i_super_twisting_ctrl_init(ansmc_table_i_super_twisting_ctrl_t* 
     ctx->p = *params;
     ctx->magic = MAGIC;
     for (i = 0; i < 3; ++i) {
-
+        ctx->gains[0 + i] = params->gains.c[i];
+        ctx->gains[3 + i] = params->gains.H[i];
+        ctx->gains[6 + i] = params->gains.k1[i];
+        ctx->gains[9 + i] = params->gains.k2[i];
     }
     if (!(valid(params) && positive(ctx->gains, ANSMC_TABLE_I_SUPER_TWISTING_CTRL_NGAINS))) {
         for (i = 0; i < 3; ++i) {

@@ -192,7 +192,7 @@ void ansmc_table_i_super_twisting_step_decref(void);
  *   arg[5] ddtheta_d  3x1   desired joint accelerations [rad/s^2]
  *   arg[6] xc         3x1   controller state (layout: see its group in README.md) [integral: rad s or rad^n s; W, K: N m]
  *   arg[7] h          1x1   sample time [s]
- *   arg[8] gains      0x1   the controller's tunable gains, three per field, fields in the order of its README notes [each field's]
+ *   arg[8] gains      12x1  the controller's tunable gains, three per field, fields in the order of its README notes [each field's]
  *   arg[9] model_scale 1x1   scale of the controller's model: it uses model_scale * M, model_scale * C [1]
  *   res[0] tau        3x1   active joint torques [N m]
  *   res[1] xc_next    3x1   controller state at the next sample, xc + h dxc [as xc]

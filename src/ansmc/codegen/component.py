@@ -20,13 +20,15 @@ model scale; torque limits are a placeholder the integrator sets.
 
 from __future__ import annotations
 
+import dataclasses
+from itertools import groupby
 from string import Template
 
 import casadi as ca
 
-from ansmc.controllers import make_controller
+from ansmc.controllers import get, make_controller
 from ansmc.controllers.gains import Gains
-from ansmc.controllers.tunable import gain_vector, tunable_fields, tunable_law
+from ansmc.controllers.tunable import gain_signs, gain_vector, tunable_fields, tunable_law
 from ansmc.derive.casadi_model import ModelTerms, model_terms
 from ansmc.geometry import Geometry
 
@@ -46,18 +48,6 @@ COMPONENT_DEFAULTS: dict[str, float] = {
     "h": 1e-3, "model_scale": 0.9, "tau_max": 100.0, "tau_safe": 0.0,
     "theta_limit": 64.0, "rate_limit": 1000.0, "accel_limit": 1.0e5,
 }
-
-#: Units and meaning of the tunable gains, by field path.
-_GAIN_DOCS = {
-    "c": ("surface slope c (smc, ansmc_pid) or terminal-term gain c (ansmc_itsm)", "1/s or rad^(1-m)/s"),
-    "beta": ("integral surface gain beta", "1/s^2 or rad^(1-n)/s^2"),
-    "H": ("linear reaching gain H of H s", "N m s/rad"),
-    "kappa": ("switching gain kappa of kappa sgn(s)", "N m"),
-    "rbf.Phi": ("learning rates Phi of the RBF weights", "N m/rad"),
-    "adapt.gamma": ("adaptation rate gamma of the switching gain K", "N m/rad"),
-    "adapt.lam": ("dead-zone half width lambda of the K adaptation", "rad/s"),
-}
-
 
 #: Inputs and outputs of the component's kernel ``<controller>_control``.
 CONTROL_INPUTS = ("X_fk", "theta_a", "dtheta_a", "theta_d", "dtheta_d", "ddtheta_d", "xc", "h", "gains",
@@ -107,6 +97,32 @@ def component_stem(controller: str) -> str:
 
 def _c_name(path: str) -> str:
     return path.split(".")[-1]
+
+
+#: The C test of each rule of :data:`ansmc.controllers.tunable.SIGNS` (``non_negative`` is
+#: emitted only where a controller needs it: -Wunused-function).
+_SIGN_CHECK = {"positive": "positive", "non-negative": "non_negative", "finite": "finite"}
+_NON_NEGATIVE = r"""
+static int non_negative(const ${R}* v, int n)
+{
+    int i, ok = 1;
+    for (i = 0; i < n; ++i) {
+        ok &= v[i] >= 0 && isfinite(v[i]);
+    }
+    return ok;
+}
+"""
+
+
+def _gains_check(controller: str, macro_prefix: str) -> str:
+    """The C expression checking ``ctx->gains`` in init: each run of fields with one rule of
+    :func:`~ansmc.controllers.tunable.gain_signs` by its test (one rule, or none: one call)."""
+    runs = [(sign, 3 * len(list(group))) for sign, group in groupby(gain_signs(controller).values())]
+    if len(runs) <= 1:
+        return f"{_SIGN_CHECK[runs[0][0] if runs else 'positive']}(ctx->gains, {macro_prefix}NGAINS)"
+    starts = [sum(n for _, n in runs[:k]) for k in range(len(runs))]
+    return " && ".join(f"{_SIGN_CHECK[sign]}(ctx->gains{f' + {at}' if at else ''}, {n})"
+                       for (sign, n), at in zip(runs, starts))
 
 
 def _list(values: object) -> str:
@@ -330,7 +346,7 @@ static int positive(const ${R}* v, int n)
     }
     return ok;
 }
-
+${non_negative}
 static int valid(const ${base}_params_t* p)
 {
     int i, ok = positive(p->tau_max, 3) &&
@@ -353,7 +369,7 @@ int ${base}_init(${base}_t* ctx, const ${base}_params_t* params)
     for (i = 0; i < 3; ++i) {
 ${pack}
     }
-    if (!(valid(params) && positive(ctx->gains, ${BU}NGAINS))) {
+    if (!(valid(params) && ${gains_check})) {
         for (i = 0; i < 3; ++i) {
             ctx->p.tau_safe[i] = 0;
         }
@@ -608,7 +624,8 @@ def render_component(geom: Geometry, controller: str, real: str, gains: Gains | 
     ----------
     geom : Geometry
     controller : str
-        ``"smc"``, ``"ansmc_pid"`` or ``"ansmc_itsm"``.
+        A registered controller (``"smc"``, ``"ansmc_pid"``, ``"ansmc_itsm"``...); its
+        ``ControllerType.tunable`` gains are the fields of ``<base>_gains_t``.
     real : {"double", "float"}
     gains : Gains, optional
         The defaults of the gains and of xc0 (Table II when None).
@@ -622,21 +639,25 @@ def render_component(geom: Geometry, controller: str, real: str, gains: Gains | 
     prefix = symbol_prefix(geom)
     stem = component_stem(controller)
     base = f"{prefix}{controller}_ctrl"
-    fields = tunable_fields(ctrl.gains)
-    values = gain_vector(ctrl.gains)
+    fields = tunable_fields(controller)
+    docs = get(controller).tunable
+    values = gain_vector(controller, ctrl.gains)
     xc0 = ctrl.initial_state() if ctrl.n_state else [0.0]
     d = COMPONENT_DEFAULTS
     g = ctrl.gains
-    structure = ", ".join(f"{k} = {getattr(g, k)!r}" for k in ("p", "q", "l", "r", "eps") if hasattr(g, k))
+    # Compiled in: the gains' own values not taken as data (the ITSM exponents and eps, the CTC's
+    # hold...), and the network's structure; its initial weights and K0 are xc0.
+    structure = ", ".join(f"{f.name} = {getattr(g, f.name)!r}" for f in dataclasses.fields(g)
+                          if f.name not in fields and not dataclasses.is_dataclass(getattr(g, f.name)))
     if hasattr(g, "rbf"):
         structure += (", " if structure else "") + f"RBF width {g.rbf.width!r}, centres {list(g.rbf.centers)!r}"
     layout = (", ".join(f"{k} = xc[{sl.start}:{sl.stop}]" for k, sl in ctrl.layout.items())
-              if ctrl.n_state else "none (smc has no state)")
+              if ctrl.n_state else f"none ({controller} has no state)")
     subs = {
         "GUARD": f"{base.upper()}_H", "P": prefix, "PU": prefix.upper(), "BU": base.upper() + "_",
         "base": base, "ctrl": controller, "stem": stem, "law_stem": file_stem(controller), "R": real,
         "nxc": ctrl.n_state, "nxc_alloc": max(ctrl.n_state, 1), "ngains": len(values), "ngains_alloc": max(len(values), 1),
-        "gain_fields": "\n".join(f"    {real} {_c_name(f)}[3]; /* {_GAIN_DOCS[f][0]}, {_GAIN_DOCS[f][1]} */"
+        "gain_fields": "\n".join(f"    {real} {_c_name(f)}[3]; /* {docs[f]} */"
                                  for f in fields) or f"    {real} unused; /* no tunable gains: all compiled in */",
         "structure": structure or "nothing", "layout": layout,
         "defaults_doc": (f"the gains and xc0 of {controller} as generated ({type(g).__name__}), X0 = the home "
@@ -645,6 +666,9 @@ def render_component(geom: Geometry, controller: str, real: str, gains: Gains | 
                          f"{d['theta_limit']!r} rad, rate_limit = {d['rate_limit']!r} rad/s, accel_limit = "
                          f"{d['accel_limit']!r} rad/s^2, fk_steps = 1"),
         "pad": " " * len(f"int {base}_step("),
+        "gains_check": _gains_check(controller, base.upper() + "_"),
+        "non_negative": (Template(_NON_NEGATIVE).substitute(R=real)
+                         if "non-negative" in gain_signs(controller).values() else ""),
         "pack": "\n".join(f"        ctx->gains[{3 * k} + i] = params->gains.{_c_name(f)}[i];"
                            for k, f in enumerate(fields)),
         "gain_values": ", ".join(_list(values[3 * k:3 * k + 3]) for k in range(len(fields))) or "0",

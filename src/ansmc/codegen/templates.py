@@ -251,10 +251,13 @@ def _component_section(prefix: str, components: Sequence[str]) -> list[str]:
         "bit as they were, returns `tau_safe` (zero by default) and latches an `ANSMC_CTRL_FAULT_*` "
         "reason (`ansmc_ctrl_fault_string`; telemetry `.status` holds the generated function's "
         "`ANSMC_STATUS_*`) until `reset()`. Every step takes bounded time for every input bit pattern.",
-        "- **Parameters are data**: the gains (`.gains`), the initial state `xc0`, `model_scale`, `h`, "
-        "torque limits, input ranges and the FK cold-start pose `X0`; `defaults()` gives those this "
-        "folder was generated with. The law's structure (ITSM exponents and eps, RBF width and centres) "
-        "is compiled in: regenerate to change it.",
+        "- **Parameters are data**: the gains (`.gains`: those the controller declares tunable, "
+        "`ControllerType.tunable`, listed with their units in the header), the initial state `xc0`, "
+        "`model_scale`, `h`, torque limits, input ranges and the FK cold-start pose `X0`; `defaults()` "
+        "gives those this folder was generated with, and `init()` takes a gain of the sign its gains "
+        "class takes (positive; non-negative for computed_torque's friction model). The rest is "
+        "compiled in (ITSM exponents and eps, RBF width and centres, computed_torque's hold: each "
+        "header says which): regenerate to change it.",
         "- **Floating point**: IEEE semantics required (`-ffast-math` / `-ffinite-math-only` are an "
         "`#error`). On finite inputs within the limits no divide-by-zero, invalid or overflow flag is "
         "raised (the tests check with `fetestexcept`); inexact and underflow can be.",

@@ -26,7 +26,14 @@ A controller type states once everything the rest of ansmc needs of a control la
   without one); dxc the state rate (n_state, 1). Only SX operations, so that the law
   generates to C;
 * optionally its ``lyapunov`` terms (:class:`LyapunovTerms`), for the monitor of
-  :mod:`ansmc.analysis.lyapunov`.
+  :mod:`ansmc.analysis.lyapunov`;
+* optionally its run-time ``tunable`` gains: the dotted paths of the per-joint triples of its
+  gains dataclass (``"kp"``, ``"rbf.Phi"``) that the firmware controller component takes as
+  data, each with its meaning and units (``{"kp": "Kp, proportional gain, 1/s^2"}``), in the
+  order of the component's ``gains`` vector (:mod:`ansmc.controllers.tunable`). Everything
+  else is compiled in; the default is none (all compiled in). The law then also runs on
+  gains whose declared triples hold SX symbols: it must not test their values (``ca.DM``,
+  ``if``), only compute with them (``ca.vertcat(*gains.kp)``).
 
 Register a type with :func:`ansmc.controllers.register`; everything above the controllers
 (simulation, Table III, figures, C export, firmware, sweeps) iterates the registry.
@@ -37,7 +44,9 @@ from __future__ import annotations
 import dataclasses
 import re
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from numbers import Real
+from types import MappingProxyType
 from typing import Any
 
 import casadi as ca
@@ -53,6 +62,7 @@ Product = Callable[[ca.SX], ca.SX]
 Law = Callable[..., tuple[ca.SX, ca.SX, ca.SX, ca.SX]]
 
 _NAME = re.compile(r"[a-z][a-z0-9_]*")
+_IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 
 
 def no_state(gains: Any) -> dict[str, slice]:
@@ -119,6 +129,42 @@ class LyapunovTerms:
     adaptive: bool = False
 
 
+def _triple_at(name: str, gains: Any, path: str) -> None:
+    """Raise unless ``path`` (dotted) names a triple of numbers of ``gains``."""
+    obj, walked = gains, type(gains).__name__
+    for part in path.split("."):
+        if not (dataclasses.is_dataclass(obj) and part in {f.name for f in dataclasses.fields(obj)}):
+            known = ", ".join(f.name for f in dataclasses.fields(obj)) if dataclasses.is_dataclass(obj) else "none"
+            raise ValueError(f"controller {name!r}: tunable gain {path!r} is not a field of {walked} "
+                             f"(fields: {known})")
+        obj, walked = getattr(obj, part), f"{walked}.{part}"
+    if not (isinstance(obj, tuple) and len(obj) == 3
+            and all(isinstance(v, Real) and not isinstance(v, bool) for v in obj)):
+        raise ValueError(f"controller {name!r}: tunable gain {path!r} must be a per-joint triple of numbers "
+                         f"(one value per joint), its default is {obj!r}")
+
+
+def _checked_tunable(name: str, gains: type, tunable: Mapping[str, str]) -> dict[str, str]:
+    """``tunable`` as a dict after the checks of :class:`ControllerType` (see ``tunable`` there)."""
+    if not isinstance(tunable, Mapping):
+        raise ValueError(f"controller {name!r}: tunable must be a mapping of gain path -> meaning and units, "
+                         f"got {type(tunable).__name__}")
+    defaults, seen = (gains() if tunable else None), {}
+    for path, doc in tunable.items():
+        if not isinstance(path, str) or not all(_IDENTIFIER.fullmatch(p) for p in path.split(".")):
+            raise ValueError(f"controller {name!r}: tunable gain {path!r} must be a dotted path of field names")
+        if not isinstance(doc, str) or not doc.strip() or "\n" in doc or "*/" in doc:
+            raise ValueError(f"controller {name!r}: tunable gain {path!r} needs its meaning and units, one line "
+                             f"of text (it documents a C struct field), got {doc!r}")
+        _triple_at(name, defaults, path)
+        leaf = path.rsplit(".", 1)[-1]
+        if leaf in seen:
+            raise ValueError(f"controller {name!r}: tunable gains {seen[leaf]!r} and {path!r} would both be the "
+                             f"component's parameter {leaf!r}; declare one of them")
+        seen[leaf] = path
+    return dict(tunable)
+
+
 @dataclass(frozen=True)
 class ControllerType:
     """A control law and everything stated once about it (see the module docstring).
@@ -149,6 +195,13 @@ class ControllerType:
         True: one of the controllers the commands run side by side (``reproduce``, ``codegen``,
         ``mcu``, ``sweep``, ``report``). False: registered for use by name only
         (``simulate --controller``, Python), e.g. a variant studied on a page of its own.
+    tunable : Mapping[str, str]
+        The gains the firmware controller component takes at run time: dotted path of a
+        per-joint triple of ``gains()`` -> its meaning and units (one line, it documents the
+        field of the component's parameters struct, named by the path's last part), in the
+        order of the component's ``gains`` vector. Default empty: every gain compiled in.
+        Stored read-only; a path that is not a triple of ``gains()``, or two paths ending in
+        the same name, raise :class:`ValueError`.
 
     Examples
     --------
@@ -170,8 +223,27 @@ class ControllerType:
     ...     tau = M_times(ddtheta_d) + C_times(dtheta_d) + kp * e + kd * de
     ...     return tau, ca.SX.zeros(0, 1), de + e, ca.SX.zeros(3, 1)
     >>> pd = ControllerType(name="pd", label="PD", reference=None, color="#7f7f7f", gains=PDGains, law=pd_law)
-    >>> pd.title, pd.description, pd.in_paper
-    ('PD (not in the paper)', 'PD', False)
+    >>> pd.title, pd.description, pd.in_paper, dict(pd.tunable)
+    ('PD (not in the paper)', 'PD', False, {})
+
+    Its gains taken at run time by the firmware component instead of compiled in: the law
+    must then compute with them (``ca.vertcat``), as it would with numbers:
+
+    >>> def pd_law(gains, layout, xc, theta_d, dtheta_d, ddtheta_d, theta_a, dtheta_a, M_times, C_times):
+    ...     import casadi as ca
+    ...     e, de = theta_d - theta_a, dtheta_d - dtheta_a
+    ...     kp, kd = ca.vertcat(*gains.kp), ca.vertcat(*gains.kd)
+    ...     tau = M_times(ddtheta_d) + C_times(dtheta_d) + kp * e + kd * de
+    ...     return tau, ca.SX.zeros(0, 1), de + e, ca.SX.zeros(3, 1)
+    >>> pd = ControllerType(name="pd", label="PD", reference=None, color="#7f7f7f", gains=PDGains, law=pd_law,
+    ...                     tunable={"kp": "proportional gain Kp, 1/s^2", "kd": "derivative gain Kd, 1/s"})
+    >>> list(pd.tunable)
+    ['kp', 'kd']
+    >>> ControllerType(name="pd", label="PD", reference=None, color="k", gains=PDGains, law=pd_law,
+    ...                tunable={"ki": "integral gain Ki, 1/s^3"})
+    Traceback (most recent call last):
+    ...
+    ValueError: controller 'pd': tunable gain 'ki' is not a field of PDGains (fields: kp, kd)
     >>> ControllerType(name="PD-1", label="PD", reference=None, color="k", gains=PDGains, law=pd_law)
     Traceback (most recent call last):
     ...
@@ -189,6 +261,7 @@ class ControllerType:
     lyapunov: LyapunovTerms | None = None
     description: str = ""
     listed: bool = True
+    tunable: Mapping[str, str] = field(default_factory=dict, hash=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not _NAME.fullmatch(self.name):
@@ -203,6 +276,7 @@ class ControllerType:
             raise ValueError(f"controller {self.name!r}: reference must be a string or None")
         if not self.description:
             object.__setattr__(self, "description", self.label)
+        object.__setattr__(self, "tunable", MappingProxyType(_checked_tunable(self.name, self.gains, self.tunable)))
 
     @property
     def in_paper(self) -> bool:

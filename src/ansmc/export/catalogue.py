@@ -60,7 +60,7 @@ def _controller(name: str, gains: Gains, geom: Geometry) -> Group:
         notes.append("No controller state: `xc` is empty (0×1); pass NULL.")
     notes.append(f"`{name}_control`: the controller component's kernel (`ansmc_ctrl_{name}.c` calls it): "
                  "the step at the FK pose X_fk with the model 'model_scale * (M, C)' of this robot and the "
-                 f"gains as data (`gains`: {', '.join(tunable_fields(ctrl.gains)) or 'none'}, three values each, "
+                 f"gains as data (`gains`: {', '.join(tunable_fields(name)) or 'none'}, three values each, "
                  "in this order), and the pose margins. Exported without checks: use the component.")
     control = control_function(geom, name, ctrl.gains)
     return Group({f.name(): f for f in (ctrl.rate, ctrl.step, control)}, tuple(notes),

@@ -97,18 +97,26 @@ def _law(gains: ComputedTorqueGains, layout: Mapping[str, slice], xc: ca.SX, the
     """``(tau, dxc, s, f_hat)``: τ = M̂ v + Ĉ θ̇a + F̂v w + F̂c sgn(w); no state, f̂ = 0."""
     del layout, xc                              # no controller state
     e, de = theta_d - theta_a, dtheta_d - dtheta_a
-    kp, kd = ca.DM(gains.kp), ca.DM(gains.kd)
+    kp, kd = ca.vertcat(*gains.kp), ca.vertcat(*gains.kd)
     v = ddtheta_d + kd * de + kp * e
     tau = M_hat_times(v) + C_hat_times(dtheta_a)
-    if any(gains.viscous) or any(gains.coulomb):    # without a friction model the law (and its C) has no such term
+    # The friction term is left out only when the friction gains are numbers all 0 (no friction
+    # model: the default, and its compiled-in C has no such term); run-time gains (SX symbols of
+    # the firmware component) or non-zero numbers keep it.
+    friction = (*gains.viscous, *gains.coulomb)
+    if not all(isinstance(g, (int, float)) and g == 0.0 for g in friction):
         w = dtheta_a + 0.5 * gains.hold * v
-        tau = tau + ca.DM(gains.viscous) * w + ca.DM(gains.coulomb) * ca.sign(w)
+        tau = tau + ca.vertcat(*gains.viscous) * w + ca.vertcat(*gains.coulomb) * ca.sign(w)
     s = de + 0.5 * kd * e
     return tau, ca.SX(0, 1), s, ca.SX.zeros(3, 1)
 
 
 COMPUTED_TORQUE = ControllerType(
     name="computed_torque", label="CTC", reference=None, color="#9467bd", gains=ComputedTorqueGains, law=_law,
-    description="computed-torque control, feedback linearisation with PD on e (not in the paper)")
+    description="computed-torque control, feedback linearisation with PD on e (not in the paper)",
+    tunable={"kp": "proportional gain Kp of v = ddtheta_d + Kd de + Kp e, 1/s^2",
+             "kd": "derivative gain Kd of v, 1/s",
+             "viscous": "viscous friction Fv of the friction model, N m s/rad, >= 0",
+             "coulomb": "Coulomb friction Fc of the friction model, N m, >= 0"})
 
 CONTROLLERS = (COMPUTED_TORQUE,)

@@ -23,8 +23,8 @@ from .. import adaptive, rbf, surfaces
 from ..gains import ITSMGains, PIDGains, SMCGains
 from ..protocol import ControllerType, LyapunovTerms, Product, no_state
 
-__all__ = ["ANSMC_ITSM", "ANSMC_PID", "CONTROLLERS", "NEURAL_LYAPUNOV", "SMC", "neural_initial_state", "neural_layout",
-           "paper_updates", "sliding_law"]
+__all__ = ["ANSMC_ITSM", "ANSMC_PID", "CONTROLLERS", "NEURAL_LYAPUNOV", "NEURAL_TUNABLE", "SMC", "SMC_TUNABLE",
+           "neural_initial_state", "neural_layout", "paper_updates", "sliding_law"]
 
 _N = 3
 Surface = Callable[[ca.SX, ca.SX, ca.SX, Any], surfaces.Surface]
@@ -90,6 +90,18 @@ def sliding_law(surface: Surface, updates: Updates, gains: Any, layout: Mapping[
     return tau, dxc, s, f_hat
 
 
+#: The run-time gains of the firmware component (``ControllerType.tunable``): the surface
+#: and reaching gains, and for the neural laws the learning rates and the dead zone; the
+#: ITSM exponents, eps and the network's width and centres stay compiled in.
+_C = {"c": "surface slope c (smc, ansmc_pid) or terminal-term gain c (ansmc_itsm), 1/s or rad^(1-m)/s"}
+_H = {"H": "linear reaching gain H of H s, N m s/rad"}
+SMC_TUNABLE = {**_C, "kappa": "switching gain kappa of kappa sgn(s), N m", **_H}
+NEURAL_TUNABLE = {**_C, "beta": "integral surface gain beta, 1/s^2 or rad^(1-n)/s^2", **_H,
+                  "rbf.Phi": "learning rates Phi of the RBF weights, N m/rad",
+                  "adapt.gamma": "adaptation rate gamma of the switching gain K, N m/rad",
+                  "adapt.lam": "dead-zone half width lambda of the K adaptation, rad/s"}
+
+
 def _damping(gains: Any) -> tuple[float, ...]:
     return gains.H
 
@@ -101,17 +113,17 @@ SMC = ControllerType(
     name="smc", label="SMC", reference="eq. 7", color="#d62728", gains=SMCGains,
     law=partial(sliding_law, _linear, paper_updates), layout=no_state,
     lyapunov=LyapunovTerms(switching_gain=lambda gains, layout, xc: ca.DM(gains.kappa), damping=_damping),
-    description="classic sliding mode control (eq. 7)")
+    description="classic sliding mode control (eq. 7)", tunable=SMC_TUNABLE)
 ANSMC_PID = ControllerType(
     name="ansmc_pid", label="ANSMC-PID, method [20]", reference="eq. 29", color="#1f77b4", gains=PIDGains,
     law=partial(sliding_law, surfaces.pid, paper_updates), layout=neural_layout, initial_state=neural_initial_state,
     lyapunov=NEURAL_LYAPUNOV,
-    description="adaptive neural PID sliding mode control, method [20] (eq. 29)")
+    description="adaptive neural PID sliding mode control, method [20] (eq. 29)", tunable=NEURAL_TUNABLE)
 ANSMC_ITSM = ControllerType(
     name="ansmc_itsm", label="ANSMC-ITSM, proposed", reference="eqs. 9, 18-20", color="#2ca02c", gains=ITSMGains,
     law=partial(sliding_law, surfaces.itsm, paper_updates), layout=neural_layout, initial_state=neural_initial_state,
     lyapunov=NEURAL_LYAPUNOV,
-    description="adaptive neural integral terminal sliding mode control (eqs. 9, 18-20)")
+    description="adaptive neural integral terminal sliding mode control (eqs. 9, 18-20)", tunable=NEURAL_TUNABLE)
 
 #: Registered in this order: the columns of the paper's comparison.
 CONTROLLERS = (SMC, ANSMC_PID, ANSMC_ITSM)

@@ -70,17 +70,21 @@ def _law(gains: SuperTwistingGains, layout: Mapping[str, slice], xc: ca.SX, thet
          C_hat_times: Product) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
     """``(tau, dxc, s, f_hat)`` of the super-twisting law; f̂ = 0."""
     e, de = theta_d - theta_a, dtheta_d - dtheta_a
-    c = ca.DM(gains.c)
+    c = ca.vertcat(*gains.c)
     v = xc[layout["v"]]
     s = de + c * e
     sgn = ca.sign(s)
-    tau = (M_hat_times(ddtheta_d + c * de) + C_hat_times(dtheta_d + c * e) + ca.DM(gains.H) * s
-           + ca.DM(gains.k1) * ca.sqrt(ca.fabs(s)) * sgn + v)
-    return tau, ca.DM(gains.k2) * sgn, s, ca.SX.zeros(3, 1)
+    tau = (M_hat_times(ddtheta_d + c * de) + C_hat_times(dtheta_d + c * e) + ca.vertcat(*gains.H) * s
+           + ca.vertcat(*gains.k1) * ca.sqrt(ca.fabs(s)) * sgn + v)
+    return tau, ca.vertcat(*gains.k2) * sgn, s, ca.SX.zeros(3, 1)
 
 
 SUPER_TWISTING = ControllerType(
     name="super_twisting", label="STA", reference=None, color="#ff7f0e", gains=SuperTwistingGains, law=_law,
-    layout=_layout, description="super-twisting sliding mode control, continuous second order (not in the paper)")
+    layout=_layout, description="super-twisting sliding mode control, continuous second order (not in the paper)",
+    tunable={"c": "surface slope c of s = de + c e, 1/s",
+             "H": "linear reaching gain H of H s, N m s/rad",
+             "k1": "gain k1 of k1 |s|^(1/2) sgn(s), N m (rad/s)^(-1/2)",
+             "k2": "rate k2 of the integral term, dv/dt = k2 sgn(s), N m/s"})
 
 CONTROLLERS = (SUPER_TWISTING,)
