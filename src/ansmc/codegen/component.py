@@ -114,10 +114,11 @@ static int non_negative(const ${R}* v, int n)
 """
 
 
-def _gains_check(controller: str, macro_prefix: str) -> str:
+def _gains_check(signs: list[str], macro_prefix: str) -> str:
     """The C expression checking ``ctx->gains`` in init: each run of fields with one rule of
-    :func:`~ansmc.controllers.tunable.gain_signs` by its test (one rule, or none: one call)."""
-    runs = [(sign, 3 * len(list(group))) for sign, group in groupby(gain_signs(controller).values())]
+    :func:`~ansmc.controllers.tunable.gain_signs` (``signs``, in field order) by its test (one
+    rule, or none: one call)."""
+    runs = [(sign, 3 * len(list(group))) for sign, group in groupby(signs)]
     if len(runs) <= 1:
         return f"{_SIGN_CHECK[runs[0][0] if runs else 'positive']}(ctx->gains, {macro_prefix}NGAINS)"
     starts = [sum(n for _, n in runs[:k]) for k in range(len(runs))]
@@ -640,7 +641,7 @@ def render_component(geom: Geometry, controller: str, real: str, gains: Gains | 
     stem = component_stem(controller)
     base = f"{prefix}{controller}_ctrl"
     fields = tunable_fields(controller)
-    docs = get(controller).tunable
+    docs, signs = get(controller).tunable, list(gain_signs(controller).values())
     values = gain_vector(controller, ctrl.gains)
     xc0 = ctrl.initial_state() if ctrl.n_state else [0.0]
     d = COMPONENT_DEFAULTS
@@ -666,9 +667,8 @@ def render_component(geom: Geometry, controller: str, real: str, gains: Gains | 
                          f"{d['theta_limit']!r} rad, rate_limit = {d['rate_limit']!r} rad/s, accel_limit = "
                          f"{d['accel_limit']!r} rad/s^2, fk_steps = 1"),
         "pad": " " * len(f"int {base}_step("),
-        "gains_check": _gains_check(controller, base.upper() + "_"),
-        "non_negative": (Template(_NON_NEGATIVE).substitute(R=real)
-                         if "non-negative" in gain_signs(controller).values() else ""),
+        "gains_check": _gains_check(signs, base.upper() + "_"),
+        "non_negative": Template(_NON_NEGATIVE).substitute(R=real) if "non-negative" in signs else "",
         "pack": "\n".join(f"        ctx->gains[{3 * k} + i] = params->gains.{_c_name(f)}[i];"
                            for k, f in enumerate(fields)),
         "gain_values": ", ".join(_list(values[3 * k:3 * k + 3]) for k in range(len(fields))) or "0",
