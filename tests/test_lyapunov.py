@@ -261,7 +261,8 @@ def test_figure_panels(paper) -> None:
     fig = lyapunov_figure(paper["ansmc_itsm", "sampled"])
     ax_v, ax_dv, ax_terms = fig.axes
     assert ax_v.get_yscale() == "log" and ax_dv.get_yscale() == "symlog"
-    assert len(ax_dv.patches) == len(paper["ansmc_itsm", "sampled"].violations)
+    shaded = [c for c in ax_dv.collections if c.get_label() == "V̇ > tol (shaded)"]
+    assert len(shaded) == 1 and len(shaded[0].get_paths()) == len(paper["ansmc_itsm", "sampled"].violations)
     assert "sampled mode" in fig._suptitle.get_text()
     fig.canvas.draw()
 

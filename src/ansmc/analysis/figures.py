@@ -27,7 +27,7 @@ import multiprocessing
 import os
 from functools import partial
 from pathlib import Path
-from typing import Callable, Mapping
+from typing import Any, Callable, Mapping
 
 import numpy as np
 from matplotlib.axes import Axes
@@ -57,6 +57,7 @@ __all__ = [
     "figure_legend",
     "figure_title",
     "new_figure",
+    "panel_title",
     "save_figures",
 ]
 #: Line style of the desired trajectory.
@@ -255,6 +256,18 @@ def figure_title(fig: Figure, text: str, fontsize: float = 13) -> None:
     fig.suptitle(text, fontsize=fontsize, y=1.0 - TITLE_PAD / fig.get_figheight())
 
 
+def panel_title(ax: Axes, text: str, **kwargs: Any) -> None:
+    """``ax.set_title(text, **kwargs)`` at the fixed height y = 1 (plus the title's pad).
+
+    Left to itself, matplotlib places a title when the figure is drawn by measuring every tick
+    label of the axes, to lift the title above top ticks or an offset text: a third of the
+    drawing time of these figures. Their panels have neither, so the fixed height draws the
+    same pixels. A panel with an offset text (``ticklabel_format(style="sci")``) keeps
+    ``ax.set_title``.
+    """
+    ax.set_title(text, y=1.0, **kwargs)
+
+
 def _title(fig: Figure, number: int, text: str) -> None:
     figure_title(fig, f"Fig. {number} \u2013 {text}")
 
@@ -332,8 +345,8 @@ def fig5_xy(results: Results, geom: Geometry, reach: float = REACH) -> Figure:
         a.set_xlabel("x (m)")
         a.set_ylabel("y (m)")
         a.grid(True, alpha=0.3)
-    ax.set_title(f"whole run, 0\u2013{ref.t[-1]:g} s")
-    zoom.set_title(f"zoom: reaching phase, 0\u2013{reach:g} s")
+    panel_title(ax, f"whole run, 0\u2013{ref.t[-1]:g} s")
+    panel_title(zoom, f"zoom: reaching phase, 0\u2013{reach:g} s")
     # One legend for both panels, outside them: the home start sits in the middle of the circle.
     handles, labels = zoom.get_legend_handles_labels()
     key.legend(handles, labels, loc="center", ncol=min(len(labels), 4), fontsize=9)
@@ -374,8 +387,8 @@ def fig6_phi(results: Results, geom: Geometry, zoom_end: float = 1.0) -> Figure:
         a.set_ylabel("\u03c6 (mrad)")
         a.grid(True, alpha=0.3)
     mark_onset(ax, disturbance_onset(ref), ref.t[-1], label=True)
-    ax.set_title("whole run")
-    zoom.set_title(f"zoom: first {zoom_end:g} s (reaching phase)")
+    panel_title(ax, "whole run")
+    panel_title(zoom, f"zoom: first {zoom_end:g} s (reaching phase)")
     handles, labels = ax.get_legend_handles_labels()
     figure_legend(fig, handles, labels, ncol=len(labels))
     _title(fig, 6, "desired and actual rotation angle \u03c6 of the platform")
@@ -423,8 +436,8 @@ def fig7_errors(results: Results, geom: Geometry, floor: float = ERROR_FLOOR,
         ax.set_ylabel(f"|e$_{i + 1}$| (rad)")
         for a in (ax, zoom):
             a.grid(True, which="major", alpha=0.3)
-        ax.set_title(f"joint {i + 1}", fontsize=10, loc="left")
-        zoom.set_title(f"joint {i + 1}, zoom 0\u2013{zoom_end:g} s", fontsize=10, loc="left")
+        panel_title(ax, f"joint {i + 1}", fontsize=10, loc="left")
+        panel_title(zoom, f"joint {i + 1}, zoom 0\u2013{zoom_end:g} s", fontsize=10, loc="left")
     axes[-1, 0].set_xlabel("t (s)")
     axes[-1, 1].set_xlabel("t (s)")
     handles, labels = axes[0, 0].get_legend_handles_labels()
@@ -482,10 +495,10 @@ def fig8_torques(results: Results, geom: Geometry, window: float = CHATTER_WINDO
             inset.plot(r.t[w], tau[w], color=get(name).color, linewidth=0.8, marker=".", markersize=1.5)
             inset.set_xlim(t_zoom, t_zoom + window)
             inset.tick_params(labelsize=6)
-            inset.set_title(f"{t_zoom:g}\u2013{t_zoom + window:g} s", fontsize=7, pad=2)
+            panel_title(inset, f"{t_zoom:g}\u2013{t_zoom + window:g} s", fontsize=7, pad=2)
             inset.grid(True, alpha=0.3)
             if i == 0:
-                ax.set_title(get(name).title, color=get(name).color, fontsize=11)
+                panel_title(ax, get(name).title, color=get(name).color, fontsize=11)
             if j == 0:
                 ax.set_ylabel(f"\u03c4$_{i + 1}$ (N m)")
             if i == 2:
@@ -551,10 +564,10 @@ def fig9_uncertainty(results: Results, geom: Geometry) -> Figure:
                 inset.plot(r.t[w], f_true[w], color="black", linewidth=0.8, linestyle="--")
                 inset.set_xlim(0, REACH)
                 inset.tick_params(labelsize=6)
-                inset.set_title(f"0\u2013{REACH:g} s", fontsize=7, pad=2)
+                panel_title(inset, f"0\u2013{REACH:g} s", fontsize=7, pad=2)
                 inset.grid(True, alpha=0.3)
             if i == 0:
-                ax.set_title(get(name).title, color=get(name).color, fontsize=11)
+                panel_title(ax, get(name).title, color=get(name).color, fontsize=11)
                 ax.legend(loc="upper left", fontsize=8, ncol=2, framealpha=0.9)
             if j == 0:
                 ax.set_ylabel(f"f$_{i + 1}$ (N m)")
@@ -621,12 +634,12 @@ def fig10_gains(results: Results, geom: Geometry, zoom_end: float = 1.0, floor: 
         sax.set_xlim(0, zoom_end)
         sax.grid(True, alpha=0.3)
         sax.set_ylabel(f"|s$_{i + 1}$| (rad/s)")
-        sax.set_title(f"joint {i + 1}: |s$_{i + 1}$| against \u03bb$_{i + 1}$, 0\u2013{zoom_end:g} s",
+        panel_title(sax, f"joint {i + 1}: |s$_{i + 1}$| against \u03bb$_{i + 1}$, 0\u2013{zoom_end:g} s",
                       fontsize=10, loc="left")
         ax.set_ylabel(f"$\\hat{{K}}_{i + 1}$ (N m)")
         ax.set_xlim(0, ref.t[-1])
         ax.grid(True, alpha=0.3)
-        ax.set_title(f"joint {i + 1}", fontsize=10, loc="left")
+        ax.set_title(f"joint {i + 1}", fontsize=10, loc="left")   # placed above the offset text (x10^k)
         mark_onset(ax, onset, ref.t[-1])
         ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 3), useMathText=True)
         lo, hi = ax.get_ylim()
@@ -656,10 +669,15 @@ FigureJob = tuple[Callable[[], Figure], Path]
 _JOBS: list[tuple[Callable[[], Figure], Path, int]] = []
 
 
+#: zlib level of the PNG files: 3 writes them in three quarters of the time of the default 6,
+#: 3-6 % larger (measured on the nine figures of ``ansmc reproduce``).
+PNG_COMPRESSION = 3
+
+
 def save_figure(fig: Figure, path: Path, dpi: int = DPI) -> Path:
     """Write ``fig`` as PNG at ``dpi``, its long lines reduced to what the pixels show first."""
     decimate_lines(fig, dpi)
-    fig.savefig(path, dpi=dpi)
+    fig.savefig(path, dpi=dpi, pil_kwargs={"compress_level": PNG_COMPRESSION})
     return path
 
 

@@ -13,9 +13,10 @@ from pathlib import Path
 
 import numpy as np
 from matplotlib.axes import Axes
+from matplotlib.collections import PolyCollection
 from matplotlib.figure import Figure
 
-from ansmc.analysis.figures import (DPI, FigureJob, disturbance_onset, figure_title, mark_onset, new_figure,
+from ansmc.analysis.figures import (DPI, FigureJob, disturbance_onset, figure_title, mark_onset, new_figure, panel_title,
                                     render_figures)
 from ansmc.analysis.lyapunov import DEFINITION, LyapunovReport
 from ansmc.controllers import get
@@ -57,11 +58,19 @@ def _symlog(ax: Axes, linthresh: float, values: list[np.ndarray]) -> None:
 
 
 def _shade(ax: Axes, report: LyapunovReport, label: bool) -> None:
-    """Shade the violation intervals, each at least MIN_SPAN of the time axis wide (to stay visible)."""
-    width = max(report.result.scenario.h, MIN_SPAN * (report.t[-1] - report.t[0]))
-    for i, v in enumerate(report.violations):
-        ax.axvspan(v.start, max(v.end + report.result.scenario.h, v.start + width), color="#d62728", alpha=0.15,
-                   linewidth=0, label="V̇ > tol (shaded)" if label and i == 0 else None)
+    """Shade the violation intervals, each at least MIN_SPAN of the time axis wide (to stay visible).
+
+    One collection of rectangles (x in data, y over the whole axes), not a patch per interval:
+    a run of the paper's SMC has about 400 intervals, and 400 patches took half the figure's time.
+    """
+    h = report.result.scenario.h
+    width = max(h, MIN_SPAN * (report.t[-1] - report.t[0]))
+    spans = [(v.start, max(v.end + h, v.start + width)) for v in report.violations]
+    if spans:
+        ax.add_collection(PolyCollection([[(a, 0.0), (a, 1.0), (b, 1.0), (b, 0.0)] for a, b in spans],
+                                         transform=ax.get_xaxis_transform(), facecolor="#d62728", alpha=0.15,
+                                         linewidth=0, label="V̇ > tol (shaded)" if label else None),
+                          autolim=False)
 
 
 def lyapunov_figure(report: LyapunovReport) -> Figure:
@@ -101,7 +110,7 @@ def lyapunov_figure(report: LyapunovReport) -> Figure:
             ax_v.semilogy(t, np.where(values > 0, values, np.nan), color=TERM_COLORS[name], linewidth=1.0,
                           label=labels[name])
     ax_v.set_ylabel("V and its terms (J)")
-    ax_v.set_title("Lyapunov function of eq. (23)", loc="left", fontsize=10)
+    panel_title(ax_v, "Lyapunov function of eq. (23)", loc="left", fontsize=10)
 
     thresh = _linthresh(report.V_dot)
     ax_dv.plot(t, report.V_dot, color=get(sc.controller).color, linewidth=0.8, label="V̇ (AD)")
@@ -109,7 +118,7 @@ def lyapunov_figure(report: LyapunovReport) -> Figure:
     _symlog(ax_dv, thresh, [report.V_dot])
     _shade(ax_dv, report, label=True)
     ax_dv.set_ylabel("V̇ (W)")
-    ax_dv.set_title(f"V̇ ≤ {report.tol:g} W on {report.fraction_nonpositive:.1%} of the samples; "
+    panel_title(ax_dv, f"V̇ ≤ {report.tol:g} W on {report.fraction_nonpositive:.1%} of the samples; "
                     f"{len(report.violations)} intervals with V̇ > tol (shaded); linear within ±{thresh:.1g} W",
                     loc="left", fontsize=10)
 
@@ -126,7 +135,7 @@ def lyapunov_figure(report: LyapunovReport) -> Figure:
     _shade(ax_terms, report, label=False)
     ax_terms.set_ylabel("terms of eq. (27) (W)")
     ax_terms.set_xlabel("t (s)")
-    ax_terms.set_title(f"{RATE_EQUATION[neural]}; linear within ±{terms_thresh:.1g} W", loc="left", fontsize=10)
+    panel_title(ax_terms, f"{RATE_EQUATION[neural]}; linear within ±{terms_thresh:.1g} W", loc="left", fontsize=10)
 
     for i, ax in enumerate((ax_v, ax_dv, ax_terms)):
         mark_onset(ax, onset, t[-1], label=i == 1)
