@@ -41,6 +41,7 @@ def states(geom: Geometry) -> tuple[np.ndarray, np.ndarray]:
 
 #: Test ids (file::name, without parameters: every parametrisation) marked ``slow``.
 SLOW: frozenset[str] = frozenset({
+    "test_dynamics.py::test_the_stored_simplifications_are_what_sympy_gives",
     # the slowest of the fast subset (measured 2026-12-16, loaded machine: 10-60 s each)
     "test_certificate.py::test_certificate_markdown",
     "test_certificate.py::test_custom_claim_is_checked",

@@ -37,7 +37,7 @@ RUN_ALL = os.environ.get("ANSMC_DOCTESTS") == "all"
 NOT_RUN: dict[str, tuple[str, ...]] = {
     # 2.5-8 s each; tests/test_dynamics.py, test_skew.py, test_regressor.py check the results.
     "derives the whole robot in SymPy": (
-        "ansmc.derive.derive", "ansmc.derive.SymbolicModel", "ansmc.derive.SymPyModel",
+        "ansmc.derive.derive", "ansmc.derive.derive_with", "ansmc.derive.SymbolicModel", "ansmc.derive.SymPyModel",
         "ansmc.derive.prove_skew_symmetry", "ansmc.derive.symbolic_regressor", "ansmc.derive.SymPyRegressor",
         "ansmc.verify.run_checks", "ansmc.sim.simulate_numpy"),
     # The doctests run with no compiler (CC names none); tests/test_runtime.py covers these.

@@ -4,10 +4,15 @@ the second (SymPy) derivation, and conservation of energy."""
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 
 from ansmc import Geometry, Robot
+from ansmc.derive import derive
+from ansmc.derive.memo import MEMO_FILE, Memo
+from ansmc.derive.symbolic import derive_with
 from ansmc.derive.numeric import SymPyModel
 from ansmc.kinematics import ik
 from ansmc.verify import free_motion_energy
@@ -109,3 +114,14 @@ def test_robot_api_resolves_and_checks_the_pose(table_i: Geometry) -> None:
     with pytest.raises(ValueError, match=r"unknown backend 'cuda'; available: casadi, numpy"):
         Robot(table_i, backend="cuda")
     assert robot.kinetic_energy(theta_a, np.ones(3)) > 0
+
+
+def test_the_stored_simplifications_are_what_sympy_gives() -> None:
+    """memo.json is fresh: every sp.simplify of the derivation, run again, gives the stored result,
+    and the model derived from the stored results is the model SymPy derives."""
+    recording = Memo({})
+    fresh = derive_with(recording)
+    stored = json.loads(MEMO_FILE.read_text(encoding="utf-8"))["results"]
+    assert recording.made == stored, "src/ansmc/derive/memo.json is stale: run `ansmc derive --write-memo`"
+    assert fresh.M_q == derive().M_q and fresh.C_q == derive().C_q
+    assert len(stored) > 10 and all(fresh.M_q[r, r] != 0 for r in range(9))

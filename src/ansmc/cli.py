@@ -74,10 +74,14 @@ def _options(args: argparse.Namespace) -> dict[str, object]:
 
 
 def _cmd_derive(args: argparse.Namespace) -> int:
-    from ansmc.record import write_record
+    from ansmc.record import write_memo, write_record
 
     geom = _geometry(args.geometry)
     start = time.perf_counter()
+    if args.write_memo:
+        _say("running every SymPy step of the derivation and the proof (no stored results) ...")
+        path = write_memo()
+        _say(f"wrote {path} in {time.perf_counter() - start:.1f} s")
     folder = Path(args.out) / geom.name
     with output_folder(folder, "derive", {"geometry": args.geometry}, foreign="carry") as stage:
         _say(f"deriving {geom.name} (SymPy derivation, skew-symmetry proof, CasADi functions) ...")
@@ -496,6 +500,9 @@ def _parser() -> argparse.ArgumentParser:
     p = sub.add_parser("derive", help="derive the model and write derivation/<name>/")
     p.add_argument("--geometry", metavar="FILE", help="geometry TOML file (default: the paper's Table I robot)")
     p.add_argument("--out", default="derivation", metavar="DIR", help="parent folder (default: derivation)")
+    p.add_argument("--write-memo", action="store_true",
+                   help="first rewrite the package's stored SymPy results (src/ansmc/derive/memo.json) "
+                        "by running every step; for developers, after changing the derivation")
     p.set_defaults(run=_cmd_derive)
 
     p = sub.add_parser("verify", help="check the model: skew-symmetry, SPD, two derivations, KKT, energy, FK")

@@ -32,12 +32,13 @@ import sympy as sp
 
 import ansmc
 from ansmc.derive.casadi_model import fk_functions, model_functions
+from ansmc.derive.memo import MEMO_FILE, Memo
 from ansmc.derive.skew import SkewCertificate, prove_skew_symmetry
-from ansmc.derive.symbolic import SymbolicModel, derive, parameter_values
+from ansmc.derive.symbolic import SymbolicModel, derive, derive_with, parameter_values
 from ansmc.geometry import Geometry
 from ansmc.verify import Check, energy_check, skew_check
 
-__all__ = ["write_record", "record_files"]
+__all__ = ["write_memo", "write_record", "record_files"]
 
 _COORD_LATEX = [r"\theta_{a1}", r"\theta_{a2}", r"\theta_{a3}", r"\theta_{p1}", r"\theta_{p2}",
                 r"\theta_{p3}", "x", "y", r"\phi"]
@@ -173,7 +174,7 @@ def _walkthrough(geom: Geometry, model: SymbolicModel, cert: SkewCertificate, ch
 def record_files(geom: Geometry) -> dict[str, bytes]:
     """Every file of ``derivation/<name>/`` as ``relative path -> bytes``."""
     model = derive()
-    cert = prove_skew_symmetry(model)
+    cert = prove_skew_symmetry()            # of derive(), proved once per process (verify's too)
     checks = [skew_check(geom), energy_check(geom)]
     files: dict[str, bytes] = {
         "README.md": _walkthrough(geom, model, cert, checks).encode(),
@@ -198,6 +199,17 @@ def record_files(geom: Geometry) -> dict[str, bytes]:
     }
     files["manifest.json"] = (json.dumps(manifest, indent=2) + "\n").encode()
     return files
+
+
+def write_memo(path: str | Path = MEMO_FILE) -> Path:
+    """Run the derivation with every SymPy step and write the results to ``path``.
+
+    What :func:`~ansmc.derive.derive` looks up afterwards (:mod:`ansmc.derive.memo`);
+    ``ansmc derive --write-memo``.
+    """
+    memo = Memo({})
+    derive_with(memo)
+    return memo.write(path)
 
 
 def write_record(geom: Geometry, root: str | Path = "derivation") -> Path:

@@ -25,7 +25,8 @@ The names load their module on first use (SymPy only when a SymPy name is used).
 from ansmc.lazy import lazy_exports
 
 __all__, __getattr__, __dir__ = lazy_exports(__name__, {
-    "Body": "symbolic", "SymbolicModel": "symbolic", "derive": "symbolic", "parameter_values": "symbolic",
+    "Body": "symbolic", "SymbolicModel": "symbolic", "derive": "symbolic", "derive_with": "symbolic",
+    "parameter_values": "symbolic",
     "SymPyModel": "numeric",
     "SkewCertificate": "skew", "prove_skew_symmetry": "skew",
     "ModelTerms": "casadi_model", "model_terms": "casadi_model", "model_functions": "casadi_model",

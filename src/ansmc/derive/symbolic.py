@@ -31,9 +31,10 @@ from functools import lru_cache
 
 import sympy as sp
 
+from ansmc.derive.memo import Memo, shipped
 from ansmc.geometry import Geometry
 
-__all__ = ["Body", "SymbolicModel", "derive", "parameter_values"]
+__all__ = ["Body", "SymbolicModel", "derive", "derive_with", "parameter_values"]
 
 t = sp.Symbol("t", real=True)
 
@@ -149,11 +150,16 @@ def christoffel(M: sp.Matrix, q: sp.Matrix, dq: sp.Matrix) -> sp.Matrix:
     return C
 
 
-@lru_cache(maxsize=1)
-def derive() -> SymbolicModel:
-    """Derive the model (symbolic in every geometry parameter; cached).
+@lru_cache(maxsize=2)
+def derive(stored: bool = True) -> SymbolicModel:
+    """Derive the model (symbolic in every geometry parameter; cached for the process).
 
-    About 2.5 s on first use; the result is cached for the process.
+    Parameters
+    ----------
+    stored : bool
+        Take SymPy's simplifications of ``M_q`` and ``C_q`` from the results shipped with
+        ansmc (:mod:`ansmc.derive.memo`, looked up by their input: about 0.6 s in all); False:
+        run ``sp.simplify`` on every entry (about 3 s), which is how those results were made.
 
     Examples
     --------
@@ -166,6 +172,24 @@ def derive() -> SymbolicModel:
     ('platform', ['I_P', 'I_a1', 'I_a2', 'I_a3'])
     >>> model.M_q[6, 6], model.M_q[8, 8], model.M_q[6, 8]     # x, phi rows of the platform
     (m_P, I_P, 0)
+    """
+    return derive_with(shipped() if stored else Memo({}))
+
+
+def derive_with(memo: Memo) -> SymbolicModel:
+    """:func:`derive` with the simplifications of ``memo`` (:class:`~ansmc.derive.memo.Memo`).
+
+    Examples
+    --------
+    An empty memo runs every ``sp.simplify`` (about 2 s) and records what it gave, which is
+    what ``memo.json`` holds (``ansmc derive --write-memo`` writes it):
+
+    >>> from ansmc.derive.memo import Memo, shipped
+    >>> from ansmc.derive.symbolic import derive_with
+    >>> recording = Memo({})
+    >>> model = derive_with(recording)
+    >>> recording.made == shipped().results
+    True
     """
     # 1. Coordinates
     theta_a = [sp.Function(f"theta_a{i + 1}", real=True)(t) for i in range(3)]
@@ -207,8 +231,8 @@ def derive() -> SymbolicModel:
     dq = q.diff(t)
     v = sp.Matrix(sp.symbols("v0:9"))                     # placeholders for the Hessian
     T_v = T.subs(dict(zip(dq, v)))
-    M_q = sp.Matrix(9, 9, lambda r, s: sp.simplify(T_v.diff(v[r], v[s])))
-    C_q = christoffel(M_q, q, dq).applyfunc(sp.simplify)
+    M_q = sp.Matrix(9, 9, lambda r, s: memo.simplify(T_v.diff(v[r], v[s])))
+    C_q = christoffel(M_q, q, dq).applyfunc(memo.simplify)
     Phi_q = Phi.jacobian(q)
     dPhi_q = Phi_q.diff(t)
     return SymbolicModel(q, dq, params, tuple(bodies), T, Phi, M_q, C_q, Phi_q, dPhi_q)
