@@ -50,6 +50,7 @@ import json
 import multiprocessing
 import os
 import shutil
+import sys
 import tempfile
 import time
 from dataclasses import asdict, dataclass
@@ -153,32 +154,41 @@ def _smoke_scenario(traj: Circle) -> Scenario:
     return Scenario(controller="ansmc_itsm", trajectory=traj, duration=1.0)
 
 
-def _compile(geom: Geometry, traj: Circle, real: str) -> None:
-    """Build the libraries of the compiled steps into the cache: the model group and the smoke loop.
+def _generate_and_compile(geom: Geometry, traj: Circle, real: str, generated: Path) -> None:
+    """Write ``generated/`` and build the libraries of the compiled steps into the cache: the model
+    group and the smoke loop.
 
-    Run in a worker process: it ignores SIGINT and dies on SIGTERM (:func:`ansmc.interrupts.worker_signals`).
+    Run in a worker process: it ignores SIGINT and dies on SIGTERM (:func:`ansmc.interrupts.worker_signals`);
+    an error ends it with exit status 1 and no output (the parent then generates the C itself,
+    and meets and reports the error there).
     """
     worker_signals()
-    load(geom, "model", real)
-    compiled_closed_loop(geom, _smoke_scenario(traj))
+    try:
+        generate_c(geom, generated, real)
+        load(geom, "model", real)
+        compiled_closed_loop(geom, _smoke_scenario(traj))
+    except Exception:               # reported by the parent, which meets it again
+        sys.exit(1)
 
 
-def _compile_ahead(geom: Geometry, traj: Circle, real: str) -> multiprocessing.process.BaseProcess | None:
-    """Start :func:`_compile` in a forked process, so that the C compiler runs while SymPy derives.
+def _generate_ahead(geom: Geometry, traj: Circle, real: str,
+                    generated: Path) -> multiprocessing.process.BaseProcess | None:
+    """Start :func:`_generate_and_compile` in a forked process, so that CasADi's code generation
+    and the C compiler run on a second core while SymPy and the checks run on this one.
 
-    The later steps find the libraries in the cache (a failure there is met, and reported, again
-    by the step that needs the library). None where processes cannot be forked. The caller
-    terminates the process if it leaves early (:func:`_stopped`).
+    None where processes cannot be forked. The caller terminates the process if it leaves early
+    (:func:`_stopped`).
     """
     if "fork" not in multiprocessing.get_all_start_methods():
         return None
-    process = multiprocessing.get_context("fork").Process(target=_compile, args=(geom, traj, real), daemon=True)
+    process = multiprocessing.get_context("fork").Process(target=_generate_and_compile,
+                                                          args=(geom, traj, real, generated), daemon=True)
     process.start()
     return process
 
 
 def _stopped(process: multiprocessing.process.BaseProcess | None) -> None:
-    """Terminate and reap the process of :func:`_compile_ahead` if it still runs."""
+    """Terminate and reap the process of :func:`_generate_ahead` if it still runs."""
     if process is not None and process.is_alive():
         process.terminate()
         process.join()
@@ -285,13 +295,13 @@ def _build(geom: Geometry, traj: Circle, margins: dict[str, float], real: str, w
            step: Callable[[str], None]) -> list[Check]:
     """Derive, verify, generate and compile, smoke-run; write the reports into ``work``."""
 
-    ahead = _compile_ahead(geom, traj, real)
+    ahead = _generate_ahead(geom, traj, real, work / "generated")
     try:
-        step("deriving the model (SymPy, CasADi) and writing the derivation record"
-             + ("; compiling the C meanwhile" if ahead else ""))
-        write_record(geom, work / "derivation")
-        step("verifying: skew-symmetry, SPD mass matrix, two derivations, KKT, energy, FK")
+        step("verifying: skew-symmetry, SPD mass matrix, two derivations, KKT, energy, FK"
+             + (f"; generating and compiling the C ({real}) meanwhile" if ahead else ""))
         checks = run_checks(geom)
+        step("writing the derivation record (SymPy, CasADi)")
+        write_record(geom, work / "derivation", checks)
         home = np.asarray(geom.home)
         checks.insert(0, Check("workspace", max(margins["serial_threshold"] / margins["serial_min"],
                                                 margins["parallel_threshold"] / margins["parallel_min"]), 1.0,
@@ -299,12 +309,14 @@ def _build(geom: Geometry, traj: Circle, margins: dict[str, float], real: str, w
                                f"(serial min {margins['serial_min']:.3g}, parallel min {margins['parallel_min']:.3g}; "
                                f"at home {kinematics.serial_measure(geom, home).min():.3g}, "
                                f"{float(kinematics.parallel_measure(geom, home)):.3g})"))
-        step(f"generating the C ({real})" + (" and waiting for its compilation" if ahead else " and compiling it"))
-        generate_c(geom, work / "generated", real)
-        if ahead:
+        if ahead is not None:
+            step(f"waiting for the C ({real}) and its compilation")
             ahead.join()
+        if ahead is None or ahead.exitcode != 0:
+            step(f"generating the C ({real}) and compiling it")
+            generate_c(geom, work / "generated", real)
     finally:
-        _stopped(ahead)          # an error or an interrupt: the compiler process goes with the command
+        _stopped(ahead)          # an error or an interrupt: the worker goes with the command
     checks.append(_late(f"compiled_c_{real}", lambda: _compiled_vs_casadi(geom, real),
                         1e-13 if real == "double" else 1e-5, "compiled model functions vs CasADi"))
     step("smoke simulation: 1 s of the compiled closed loop")

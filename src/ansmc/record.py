@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+from collections.abc import Sequence
 from pathlib import Path
 
 import casadi as ca
@@ -171,11 +172,21 @@ def _walkthrough(geom: Geometry, model: SymbolicModel, cert: SkewCertificate, ch
     return "\n".join(out) + "\n"
 
 
-def record_files(geom: Geometry) -> dict[str, bytes]:
-    """Every file of ``derivation/<name>/`` as ``relative path -> bytes``."""
+#: The checks of :func:`ansmc.verify.run_checks` the record holds.
+RECORDED_CHECKS = ("skew_numeric", "energy")
+
+
+def record_files(geom: Geometry, checks: Sequence[Check] | None = None) -> dict[str, bytes]:
+    """Every file of ``derivation/<name>/`` as ``relative path -> bytes``.
+
+    ``checks``: those of ``run_checks(geom)`` when already run (the record takes its
+    :data:`RECORDED_CHECKS`, which are those of their default states); default: run those two.
+    """
     model = derive()
     cert = prove_skew_symmetry()            # of derive(), proved once per process (verify's too)
-    checks = [skew_check(geom), energy_check(geom)]
+    if checks is None:
+        checks = [skew_check(geom), energy_check(geom)]
+    checks = [next(c for c in checks if c.name == name) for name in RECORDED_CHECKS]
     files: dict[str, bytes] = {
         "README.md": _walkthrough(geom, model, cert, checks).encode(),
         "geometry.toml": geom.to_toml().encode(),
@@ -212,10 +223,13 @@ def write_memo(path: str | Path = MEMO_FILE) -> Path:
     return memo.write(path)
 
 
-def write_record(geom: Geometry, root: str | Path = "derivation") -> Path:
-    """Write ``root/<name>/`` and return its path; files no longer produced are removed."""
+def write_record(geom: Geometry, root: str | Path = "derivation", checks: Sequence[Check] | None = None) -> Path:
+    """Write ``root/<name>/`` and return its path; files no longer produced are removed.
+
+    ``checks``: as for :func:`record_files`.
+    """
     folder = Path(root) / geom.name
-    files = record_files(geom)
+    files = record_files(geom, checks)
     for path, data in files.items():
         target = folder / path
         target.parent.mkdir(parents=True, exist_ok=True)
