@@ -20,11 +20,12 @@ import pytest
 
 from ansmc import cli
 from ansmc.controllers import (ControllerType, from_dict, gains_from_toml, get, load_file, make_controller, names,
-                               register, unregister)
+                               register, source_digest, unregister)
 from ansmc.controllers.registry import FILES_VARIABLE
 from ansmc.export import load
 from ansmc.geometry import Geometry
-from ansmc.runtime import CompilerNotFoundError, find_compiler
+from ansmc.runtime import CompilerNotFoundError, closed_loop_key, find_compiler
+from ansmc.sim import Scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 TOY = ROOT / "tests" / "plugins" / "toy_controller.py"
@@ -143,3 +144,19 @@ def test_sweep_runs_the_toy(toy: ControllerType, tmp_path: Path) -> None:
     toy = summary["controllers"]["toy"]
     assert toy["runs"] >= 2 and toy["runs"] + summary["controllers"]["smc"]["runs"] == 4
     assert toy["nominal"]["stable"] and 0 < toy["nominal"]["rms"] < 0.05
+
+
+def test_an_edited_plugin_gets_a_new_cache_key(toy: ControllerType, tmp_path: Path) -> None:
+    """The compiled loop of a plugin controller is keyed on the plugin's file: editing its law
+    compiles it again instead of running the old library; the paper's controllers are not
+    affected by which plugins are loaded."""
+    geom = Geometry.table_i()
+    scenario = Scenario(controller="toy", duration=0.1)
+    before, smc_before = closed_loop_key(geom, scenario), closed_loop_key(geom, Scenario(controller="smc"))
+    edited = tmp_path / "toy_controller.py"
+    edited.write_text(TOY.read_text() + "\n# an edit\n")
+    unregister("toy")
+    load_file(edited)
+    assert closed_loop_key(geom, scenario) != before
+    assert closed_loop_key(geom, Scenario(controller="smc")) == smc_before
+    assert source_digest("toy") != source_digest("smc")

@@ -62,6 +62,7 @@ import numpy as np
 
 import ansmc
 from ansmc import kinematics
+from ansmc.controllers import source_digest
 from ansmc.derive.casadi_model import model_functions
 from ansmc.export import generate as generate_c
 from ansmc.export import load
@@ -114,7 +115,8 @@ class GenerateResult:
 
 def _cache_key(geom: Geometry, traj: Circle, real: str) -> str:
     text = json.dumps({"geometry": geom.content_hash, "name": geom.name, "trajectory": asdict(traj),
-                       "real": real, "ansmc": package_digest(), "casadi": ca.__version__}, sort_keys=True)
+                       "real": real, "ansmc": package_digest(), "controllers": source_digest(),
+                       "casadi": ca.__version__}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:24]
 
 

@@ -87,6 +87,7 @@ import casadi as ca
 import numpy as np
 
 from ansmc.codegen import GeneratedFunction, Group, GroupCode, model_group, render_group
+from ansmc.controllers import source_digest
 from ansmc.codegen.guards import FK_TOLERANCE, POSE_INPUT, POSE_MARGINS, STATUSES
 from ansmc.geometry import Geometry
 from ansmc.errors import (CompilationError, CompilerNotFoundError, FKConvergenceError, NonFiniteInputError,
@@ -920,9 +921,10 @@ def _closed_loop_sources(step: ca.Function, geom: Geometry) -> tuple[dict[str, s
 def closed_loop_key(geom: Geometry, scenario: Scenario) -> str:
     """Cache key of a scenario's compiled closed loop: hash of everything its graph and its build depend on.
 
-    The ansmc sources, the robot (its content hash and name, which names the C symbols), the
-    scenario without its duration (controller, gains, plant options, reference, step, mode,
-    integrator), CasADi's version, and the compiler with its flags.
+    The ansmc sources, the controller's law where it is defined outside them (a plugin file:
+    :func:`ansmc.controllers.source_digest`), the robot (its content hash and name, which names
+    the C symbols), the scenario without its duration (controller, gains, plant options,
+    reference, step, mode, integrator), CasADi's version, and the compiler with its flags.
 
     Examples
     --------
@@ -936,7 +938,8 @@ def closed_loop_key(geom: Geometry, scenario: Scenario) -> str:
     >>> len(key), key == closed_loop_key(geom, Scenario(duration=20.0)), key == closed_loop_key(geom, Scenario(controller="smc"))
     (20, True, False)
     """
-    text = json.dumps({"ansmc": package_digest(), "casadi": ca.__version__, "compiler": _command(),
+    text = json.dumps({"ansmc": package_digest(), "controller": source_digest(scenario.controller),
+                       "casadi": ca.__version__, "compiler": _command(),
                        "geometry": geom.content_hash, "name": geom.name,
                        "scenario": {**scenario.to_dict(), "duration": None}}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:20]

@@ -36,7 +36,7 @@ from .gains import (
 from .laws import INPUT_NAMES, OUTPUT_NAMES, Controller, make_controller
 from .protocol import ControllerType, LyapunovTerms, Product, no_state, zero_state
 from .rbf import sigma_numpy, weight_rate
-from .registry import controllers, get, load_file, names, register, unregister
+from .registry import controllers, get, load_file, names, register, source_digest, unregister
 from .library.certified import SigmaGains
 
 __all__ = [
@@ -70,6 +70,7 @@ __all__ = [
     "positive_per_joint",
     "register",
     "sigma_numpy",
+    "source_digest",
     "unregister",
     "weight_rate",
     "with_overrides",

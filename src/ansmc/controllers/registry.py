@@ -19,9 +19,13 @@ order above (library modules by file name). :func:`names` and :func:`controllers
 from __future__ import annotations
 
 import difflib
+import functools
+import hashlib
 import importlib
 import importlib.metadata
 import importlib.util
+import inspect
+import marshal
 import os
 import pkgutil
 import sys
@@ -33,7 +37,7 @@ from . import library
 from .protocol import ControllerType
 
 __all__ = ["ENTRY_POINT_GROUP", "FILES_VARIABLE", "controllers", "get", "load_file", "names", "register",
-           "unregister"]
+           "source_digest", "unregister"]
 
 #: Entry-point group of controller plugins in installed distributions.
 ENTRY_POINT_GROUP = "ansmc.controllers"
@@ -165,6 +169,47 @@ def controllers(paper_only: bool = False, unlisted: bool = False) -> tuple[Contr
     [('smc', 'SMC', 'eq. 7'), ('ansmc_pid', 'ANSMC-PID, method [20]', 'eq. 29'), ('ansmc_itsm', 'ANSMC-ITSM, proposed', 'eqs. 9, 18-20')]
     """
     return tuple(_REGISTRY[n] for n in names(paper_only, unlisted))
+
+
+_PACKAGE = Path(__file__).resolve().parents[1]
+
+
+def _law_source(controller: ControllerType) -> bytes:
+    """What ``controller``'s law is made of outside the ansmc sources: its defining file, or for a
+    law defined where no file holds it, its code; nothing for a law of the package."""
+    law = controller.law
+    while isinstance(law, functools.partial):
+        law = law.func
+    try:
+        path = inspect.getsourcefile(law)
+    except TypeError:
+        path = None
+    if path is not None and Path(path).is_file():
+        if Path(path).resolve().is_relative_to(_PACKAGE):
+            return b""
+        return Path(path).read_bytes()
+    code = getattr(law, "__code__", None)
+    return marshal.dumps(code) if code is not None else repr(law).encode()
+
+
+def source_digest(name: str | None = None) -> str:
+    """SHA-256 of what generated code for the registered controllers is made of beyond the ansmc
+    sources: the registered names in order, and the file of each law defined outside the
+    package (a plugin file, an entry point's module). ``name``: that controller only.
+
+    A cache of compiled code keys on it, so that an edited plugin is compiled again.
+
+    Examples
+    --------
+    >>> from ansmc.controllers import source_digest
+    >>> len(source_digest()), source_digest("smc") == source_digest("ansmc_itsm")   # both in the package
+    (64, False)
+    """
+    digest = hashlib.sha256()
+    for controller in (controllers(unlisted=True) if name is None else (get(name),)):
+        digest.update(f"\0{controller.name}\0".encode())
+        digest.update(_law_source(controller))
+    return digest.hexdigest()
 
 
 def _controllers_of(value: object, where: str) -> tuple[ControllerType, ...]:
