@@ -54,6 +54,7 @@ import sys
 import tempfile
 import time
 from dataclasses import asdict, dataclass
+from functools import partial
 from pathlib import Path
 from typing import Callable
 
@@ -156,43 +157,47 @@ def _smoke_scenario(traj: Circle) -> Scenario:
     return Scenario(controller="ansmc_itsm", trajectory=traj, duration=1.0)
 
 
-def _generate_and_compile(geom: Geometry, traj: Circle, real: str, generated: Path) -> None:
-    """Write ``generated/`` and build the libraries of the compiled steps into the cache: the model
-    group and the smoke loop.
-
-    Run in a worker process: it ignores SIGINT and dies on SIGTERM (:func:`ansmc.interrupts.worker_signals`);
-    an error ends it with exit status 1 and no output (the parent then generates the C itself,
-    and meets and reports the error there).
-    """
+def _in_worker(work: Callable[[], object]) -> None:
+    """Run ``work`` in a worker process: SIGINT ignored, SIGTERM fatal
+    (:func:`ansmc.interrupts.worker_signals`); an error ends it with exit status 1 and no output
+    (the parent does the work itself afterwards, and meets and reports the error there)."""
     worker_signals()
     try:
-        generate_c(geom, generated, real)
-        load(geom, "model", real)
-        compiled_closed_loop(geom, _smoke_scenario(traj))
+        work()
     except Exception:               # reported by the parent, which meets it again
         sys.exit(1)
 
 
 def _generate_ahead(geom: Geometry, traj: Circle, real: str,
-                    generated: Path) -> multiprocessing.process.BaseProcess | None:
-    """Start :func:`_generate_and_compile` in a forked process, so that CasADi's code generation
-    and the C compiler run on a second core while SymPy and the checks run on this one.
+                    generated: Path) -> list[multiprocessing.process.BaseProcess]:
+    """Start the C's generation and compilation in two forked processes, so that they run on the
+    other core while SymPy and the checks run on this one: CasADi's code generation of
+    ``generated/`` and the build of the model group, and the build of the smoke run's closed
+    loop (one gcc run each of 1-3 s; the later steps find both libraries in the cache).
 
-    None where processes cannot be forked. The caller terminates the process if it leaves early
+    Empty where processes cannot be forked. The caller terminates them if it leaves early
     (:func:`_stopped`).
     """
     if "fork" not in multiprocessing.get_all_start_methods():
-        return None
-    process = multiprocessing.get_context("fork").Process(target=_generate_and_compile,
-                                                          args=(geom, traj, real, generated), daemon=True)
-    process.start()
-    return process
+        return []
+
+    def write_and_build_model() -> None:
+        generate_c(geom, generated, real)
+        load(geom, "model", real)
+
+    jobs = (write_and_build_model, partial(compiled_closed_loop, geom, _smoke_scenario(traj)))
+    processes = [multiprocessing.get_context("fork").Process(target=_in_worker, args=(job,), daemon=True)
+                 for job in jobs]
+    for process in processes:
+        process.start()
+    return processes
 
 
-def _stopped(process: multiprocessing.process.BaseProcess | None) -> None:
-    """Terminate and reap the process of :func:`_generate_ahead` if it still runs."""
-    if process is not None and process.is_alive():
-        process.terminate()
+def _stopped(processes: list[multiprocessing.process.BaseProcess]) -> None:
+    """Terminate and reap the processes of :func:`_generate_ahead` that still run."""
+    for process in processes:
+        if process.is_alive():
+            process.terminate()
         process.join()
 
 
@@ -311,10 +316,11 @@ def _build(geom: Geometry, traj: Circle, margins: dict[str, float], real: str, w
                                f"(serial min {margins['serial_min']:.3g}, parallel min {margins['parallel_min']:.3g}; "
                                f"at home {kinematics.serial_measure(geom, home).min():.3g}, "
                                f"{float(kinematics.parallel_measure(geom, home)):.3g})"))
-        if ahead is not None:
+        if ahead:
             step(f"waiting for the C ({real}) and its compilation")
-            ahead.join()
-        if ahead is None or ahead.exitcode != 0:
+            for process in ahead:
+                process.join()
+        if not ahead or ahead[0].exitcode != 0:
             step(f"generating the C ({real}) and compiling it")
             generate_c(geom, work / "generated", real)
     finally:
