@@ -60,11 +60,13 @@ def test_small_map_command(tmp_path: Path) -> None:
     certificate check of both controllers, and the sections of the pages given with --readme."""
     out = tmp_path / "docs" / "lyapunov_map"
     pages = {name: tmp_path / "docs" / f"{name}.md" for name in ("lyapunov_map", "lyapunov")}
+    readme = tmp_path / "README.md"
     out.parent.mkdir(parents=True)
     pages["lyapunov_map"].write_text("# map\n<!-- BEGIN lyapunov-map -->\n<!-- END lyapunov-map -->\n")
     pages["lyapunov"].write_text("# page\n<!-- BEGIN certificate -->\n<!-- END certificate -->\n")
-    assert main(["lyapunov-map", "--small", "--out", str(out), "--workers", "1",
-                 "--readme", str(pages["lyapunov_map"]), "--readme", str(pages["lyapunov"])]) == 0
+    readme.write_text("# ansmc\n<!-- BEGIN certificate-summary -->\n<!-- END certificate-summary -->\n")
+    assert main(["lyapunov-map", "--small", "--out", str(out), "--workers", "1", "--readme", str(pages["lyapunov_map"]),
+                 "--readme", str(pages["lyapunov"]), "--readme", str(readme)]) == 0
     rows = json.loads((out / "map.json").read_text())["rows"]
     assert len(rows) == 4 and (out / f"{SMALL_PANELS[0].name}.png").stat().st_size > 10_000
     share = {(r["mode"], r["lam"]): r["fraction_vdot_nonpositive"] for r in rows}
@@ -77,3 +79,7 @@ def test_small_map_command(tmp_path: Path) -> None:
     assert "| 0 | 0.001 |" in pages["lyapunov_map"].read_text()
     assert "](lyapunov_map/dead_zone.png)" in pages["lyapunov_map"].read_text()
     assert pages["lyapunov"].read_text().count("| ansmc_sigma |") == 2
+    # the README's glance: the paper's controller and the variant, both modes, their V̇ shares
+    glance = readme.read_text()
+    assert glance.count("| ANSMC-ITSM, proposed") == 2 and glance.count("| ANSMC-σ, certified variant") == 2
+    assert f"| {checks[2]['fraction_vdot_nonpositive']:.1%} |" in glance

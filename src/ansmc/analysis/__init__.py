@@ -40,5 +40,6 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
     "lyapunov_markdown": "lyapunov", "lyapunov_monitor": "lyapunov", "write_lyapunov": "lyapunov_figures",
     "lyapunov_figure": "lyapunov_figures",
     "Claim": "certificate", "CertificateReport": "certificate", "check_certificate": "certificate",
-    "claim_of": "certificate", "certificate_markdown": "certificate", "certificate_function": "certificate",
+    "claim_of": "certificate", "certificate_markdown": "certificate",
+    "certificate_summary_markdown": "certificate", "certificate_function": "certificate",
 })

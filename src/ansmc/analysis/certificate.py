@@ -32,9 +32,10 @@ from numpy.typing import NDArray
 
 from ansmc.analysis.lyapunov import LyapunovReport
 from ansmc.analysis.metrics import rms_errors, total_variation_rate
-from ansmc.controllers import SigmaGains, make_controller
+from ansmc.controllers import SigmaGains, get, make_controller
 
-__all__ = ["Claim", "CertificateReport", "FINAL", "certificate_function", "certificate_markdown", "check_certificate",
+__all__ = ["Claim", "CertificateReport", "FINAL", "certificate_function", "certificate_markdown",
+           "certificate_summary_markdown", "check_certificate",
            "claim_of"]
 
 #: s: the trajectory's ultimate bound is the largest V (and |s|) over the last FINAL s of the run.
@@ -316,6 +317,34 @@ def certificate_markdown(checks: Sequence[CertificateReport]) -> str:
             f"| {m['n_outside']} of {m['n_samples']} | {m['n_violations_outside']} | {m['time_inside']:.2f} "
             f"| {m['V_final_max']:.6g} / {bound} "
             f"| {max(m['s_abs_max_final']):.2g} / {max(m['s_bound_of_omega']):.2g} "
+            f"| {', '.join(f'{v:.3g}' for v in rms_errors(result.t, result.e))} "
+            f"| {', '.join(f'{v:.3g}' for v in total_variation_rate(result.t, result.signals['tau']))} "
+            f"| {'yes' if c.holds else 'no'} |")
+    return "\n".join(lines) + "\n"
+
+
+def certificate_summary_markdown(checks: Sequence[CertificateReport]) -> str:
+    """The few columns of :func:`certificate_markdown` that compare controllers at a glance: the
+    share of samples with V̇ ≤ tol, the violations of the claim, tracking and chattering.
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.analysis import certificate_summary_markdown, check_certificate, lyapunov_monitor
+    >>> from ansmc.sim import Scenario
+    >>> report = lyapunov_monitor(ansmc.Geometry.table_i(), Scenario(controller="smc", duration=2.0))
+    >>> certificate_summary_markdown([check_certificate(report)]).splitlines()[2].split(" | ")[:3]
+    ['| SMC (eq. 7)', 'continuous', 'V̇ ≤ −sᵀHs (eq. 28)']
+    """
+    lines = ["| controller | mode | claim | samples with V̇ ≤ tol | samples outside Ω with V̇ > tol "
+             "| E per joint (rad) | chattering per joint (N m/s) | claim holds |",
+             "|---|---|---|---|---|---|---|---|"]
+    for c in checks:
+        m, result = c.summary(), c.report.result
+        claim = "V̇ ≤ −sᵀHs (eq. 28)" if not (c.claim.sigma_K or c.claim.sigma_W) else "V̇ ≤ −Q + ρ outside Ω"
+        lines.append(
+            f"| {get(result.scenario.controller).title} | {result.scenario.mode} | {claim} "
+            f"| {m['fraction_vdot_nonpositive']:.1%} | {m['n_violations_outside']} of {m['n_samples']} "
             f"| {', '.join(f'{v:.3g}' for v in rms_errors(result.t, result.e))} "
             f"| {', '.join(f'{v:.3g}' for v in total_variation_rate(result.t, result.signals['tau']))} "
             f"| {'yes' if c.holds else 'no'} |")
