@@ -42,8 +42,13 @@ def check_window(duration: float, h: float) -> None:
 
 
 def _window(t: np.ndarray, start: float, stop: float) -> np.ndarray:
+    """The samples of ``t`` in [start, stop] (to rounding); at least two, or a ValueError naming the window."""
     tol = 1e-9 * max(1.0, stop)
-    return (t >= start - tol) & (t <= stop + tol)
+    mask = (t >= start - tol) & (t <= stop + tol)
+    if np.count_nonzero(mask) < 2:
+        raise ValueError(f"the window t = {start:g}..{stop:g} s holds {np.count_nonzero(mask)} of the run's "
+                         f"samples (t = {t[0]:g}..{t[-1]:g} s); the metrics need at least two")
+    return mask
 
 
 def rms_errors(t: np.ndarray, e: np.ndarray, window: tuple[float, float] = WINDOW) -> list[float]:
@@ -75,6 +80,10 @@ def total_variation_rate(t: np.ndarray, tau: np.ndarray, window: tuple[float, fl
     >>> tau = np.stack([0.5 * np.sign(np.sin(np.pi * t / 0.01 + 0.1)), np.zeros_like(t), 0.1 * t], axis=-1)
     >>> [round(v, 3) for v in total_variation_rate(t, tau)]          # N m/s
     [100.0, 0.0, 0.1]
+    >>> total_variation_rate(t[:500], tau[:500])                     # 0.5 s: nothing in t = 1..20 s
+    Traceback (most recent call last):
+    ...
+    ValueError: the window t = 1..20 s holds 0 of the run's samples (t = 0..0.499 s); the metrics need at least two
     """
     mask = _window(t, *window)
     duration = t[mask][-1] - t[mask][0]
