@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -12,6 +13,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
+import ansmc
 from ansmc import Geometry
 from ansmc.export import catalogue, load
 from ansmc.derive.casadi_model import model_functions
@@ -21,6 +23,7 @@ from ansmc.runtime import (
     CModel,
     CompilerNotFoundError,
     cache_dir,
+    UNCOMPILED,
     compile_library,
     find_compiler,
 )
@@ -433,3 +436,12 @@ def test_without_a_compiler_simulate_runs_on_casadi_with_a_note(monkeypatch: pyt
     table = json.loads((tmp_path / "out" / "table3.json").read_text())
     assert set(table["controllers"]) == {"smc"}
     assert not list(tmp_path.rglob("*.so"))                     # nothing was compiled
+
+
+def test_the_modules_left_out_of_the_cache_key_build_nothing() -> None:
+    """Each module of UNCOMPILED exists and does not import CasADi: it builds no expression a
+    library is compiled from, so the key leaves it out."""
+    root = Path(ansmc.__file__).parent
+    for name in UNCOMPILED:
+        text = (root / name).read_text(encoding="utf-8")
+        assert not re.search(r"^\s*(import casadi|from casadi)", text, re.M), name

@@ -122,6 +122,7 @@ __all__ = [
     "load_code",
     "load_group",
     "package_digest",
+    "UNCOMPILED",
     "sample_map_library",
 ]
 
@@ -223,9 +224,17 @@ def find_compiler() -> list[str]:
         "e.g. `export CC=gcc`.")
 
 
+#: The ansmc modules no compiled library is made from: they draw figures, or read the command
+#: line and write pages (none imports CasADi; ``tests/test_runtime.py`` checks it). Left out of
+#: :func:`package_digest`, so that editing them does not rebuild every library.
+UNCOMPILED: tuple[str, ...] = ("__main__.py", "cli.py", "readme.py", "analysis/figures.py",
+                               "analysis/lyapunov_figures.py", "sweep/figures.py")
+
+
 @lru_cache(maxsize=None)
 def package_digest() -> str:
-    """SHA-256 of the ansmc sources: whatever was built from them is stale once they change.
+    """SHA-256 of the ansmc sources (but :data:`UNCOMPILED`): whatever was built from them is
+    stale once they change.
 
     Examples
     --------
@@ -237,8 +246,10 @@ def package_digest() -> str:
     digest = hashlib.sha256()
     root = Path(__file__).parent                      # the ansmc package
     for source in sorted(root.rglob("*.py")):
-        digest.update(f"\0{source.relative_to(root).as_posix()}\0".encode())
-        digest.update(source.read_bytes())
+        name = source.relative_to(root).as_posix()
+        if name not in UNCOMPILED:
+            digest.update(f"\0{name}\0".encode())
+            digest.update(source.read_bytes())
     return digest.hexdigest()
 
 
