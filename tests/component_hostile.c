@@ -2,7 +2,8 @@
  * component_hostile.c: hostile measurements and references through the controller component
  * (tests/test_component.py builds it for the host and for the emulated Cortex-M4F).
  *
- * The controller: -DCTRL_SMC, -DCTRL_ANSMC_PID or ansmc_itsm; the precision: the generated
+ * The controller: -DCTRL_SMC, -DCTRL_ANSMC_PID, -DCTRL_COMPUTED_TORQUE, -DCTRL_SUPER_TWISTING or
+ * ansmc_itsm; the precision: the generated
  * folder on the include path. A context learns for WARMUP good samples along a small motion
  * about home; then each case starts from that context, corrupts some of the 15 input values
  * (NaN, +-inf, +-1e38, huge, denormal, random bit patterns, beyond a limit) and steps once.
@@ -31,6 +32,13 @@
 #elif defined(CTRL_ANSMC_PID)
 #include "ansmc_ctrl_ansmc_pid.h"
 #define CTRL(name) ANSMC_FN(ansmc_pid_ctrl##name)
+#elif defined(CTRL_COMPUTED_TORQUE)
+#include "ansmc_ctrl_computed_torque.h"
+#define CTRL(name) ANSMC_FN(computed_torque_ctrl##name)
+#define NAN_GAIN kp
+#elif defined(CTRL_SUPER_TWISTING)
+#include "ansmc_ctrl_super_twisting.h"
+#define CTRL(name) ANSMC_FN(super_twisting_ctrl##name)
 #else
 #include "ansmc_ctrl_ansmc_itsm.h"
 #define CTRL(name) ANSMC_FN(ansmc_itsm_ctrl##name)
@@ -44,6 +52,11 @@
 #if defined(ANSMC_TABLE_I_FLOAT)
 #define ANSMC_ROBOT_FLOAT 1
 #endif
+#endif
+
+/* A run-time gain of the controller that init() must refuse as NaN. */
+#ifndef NAN_GAIN
+#define NAN_GAIN H
 #endif
 
 #ifndef CASES
@@ -194,7 +207,7 @@ int main(void)
             fail(0u, "bad parameters accepted", -1);
         }
         q = p;
-        q.gains.H[2] = (real)NAN;
+        q.gains.NAN_GAIN[2] = (real)NAN;
         if (CTRL(_init)(&c, &q) != ANSMC_CTRL_FAULT_PARAMS) {
             fail(0u, "NaN gain accepted", -1);
         }

@@ -41,7 +41,9 @@ OPT = ["-O2", "-ffp-contract=off", "-fno-math-errno"]
 FIELDS = ("cases", "failures", "ok", "measurement", "reference", "fk", "pose", "output", "recovered",
           "fenv_cases", "fenv_flagged")
 M4F = ["-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv4-sp-d16"]
-PAPER = ("smc", "ansmc_pid", "ansmc_itsm")  # the hostile program knows these three
+PAPER = ("smc", "ansmc_pid", "ansmc_itsm")
+#: The controllers the hostile program knows (-DCTRL_<NAME>): every listed one.
+HOSTILE_CONTROLLERS = (*PAPER, "computed_torque", "super_twisting")
 M4F_APT = "gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi qemu-system-arm"
 
 
@@ -266,7 +268,7 @@ def _host_run(tmp_path: Path, gen: Path, name: str, extra: list[str]) -> tuple[d
     return _result(run.stdout), run.stdout
 
 
-@pytest.mark.parametrize("name", PAPER)
+@pytest.mark.parametrize("name", HOSTILE_CONTROLLERS)
 @pytest.mark.parametrize("real", ["float", "double"])
 def test_hostile_inputs_on_the_host(tmp_path: Path, real: str, name: str) -> None:
     r, out = _host_run(tmp_path, GEN / real, name, ["-DFENV_CHECK"])
