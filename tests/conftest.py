@@ -167,21 +167,56 @@ SHARED_FOLDERS = {file: "firmware" for file in ("test_mcu.py", "test_mcu_targets
 #: Files whose tests share no fixture and no folder: each test is a group of its own, so that their
 #: long tests (the notebooks, 10-90 s each) run side by side.
 INDEPENDENT = {"test_notebooks.py"}
+#: The longest xdist groups, longest first, with their seconds in a fresh-cache run of the full suite
+#: (2 cores, 2026-12-16, under load). They are handed to the workers first (longest processing time
+#: first; ``--no-loadscope-reorder`` in pyproject.toml keeps this order): xdist's own order, by
+#: number of tests, started the one-test groups (notebook 04, 90 s) last, so that one worker ran
+#: them alone at the end. The other groups follow in collection order (in which pytest's grouping of
+#: the session's parametrised fixtures, ``geom``, sets a few short groups among these).
+LONGEST: dict[str, float] = {
+    "firmware": 190.0,
+    "test_codegen.py": 130.0,
+    "test_identify_accept.py": 124.0,
+    "test_component.py": 100.0,
+    "test_interrupts.py": 95.0,
+    "test_notebooks.py::test_notebook_runs_from_a_clean_kernel[04_geometry_to_mcu]": 90.0,
+    "test_runtime.py": 75.0,
+    "test_generate.py": 60.0,
+    "test_interop.py": 60.0,
+    "test_trajectory_file.py": 56.0,
+    "test_sim.py": 45.0,
+    "test_bench.py": 34.0,
+    "test_mcu_install.py": 33.0,
+    "test_notebooks.py::test_notebook_runs_from_a_clean_kernel[03_reproduction]": 31.0,
+    "test_sweep.py": 30.0,
+    "test_cli_errors.py": 28.0,
+}
+
+
+def xdist_group(item: pytest.Item) -> str:
+    """The xdist group of a test: its file's, ``firmware`` for :data:`SHARED_FOLDERS`, or its own
+    (``file::name[params]``) in an :data:`INDEPENDENT` file."""
+    file = Path(item.fspath).name
+    return f"{file}::{item.name}" if file in INDEPENDENT else SHARED_FOLDERS.get(file, file)
 
 
 @pytest.hookimpl(tryfirst=True)          # before -m deselects
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
-    """Mark the tests of :data:`SLOW`; an entry naming no test function of its file is an error (a stale list)."""
+    """Mark the tests of :data:`SLOW`, put each test in its xdist group and the groups of :data:`LONGEST`
+    first; an entry of either naming no test function of its file is an error (a stale list)."""
     stale = []
-    for key in sorted(SLOW):
+    for key in sorted(SLOW | {key for key in LONGEST if "::" in key}):
         file, name = key.split("::")
         path = Path(__file__).parent / file
-        if not path.is_file() or f"def {name}(" not in path.read_text(encoding="utf-8"):
+        if not path.is_file() or f"def {name.split('[')[0]}(" not in path.read_text(encoding="utf-8"):
             stale.append(key)
+    stale += [key for key in LONGEST if "::" not in key and key not in SHARED_FOLDERS.values()
+              and not (Path(__file__).parent / key).is_file()]
     if stale:
-        raise pytest.UsageError(f"tests/conftest.py SLOW names tests that do not exist: {', '.join(stale)}")
+        raise pytest.UsageError(f"tests/conftest.py SLOW or LONGEST names tests that do not exist: {', '.join(stale)}")
     for item in items:
         file = Path(item.fspath).name
         if f"{file}::{item.originalname}" in SLOW:
             item.add_marker(pytest.mark.slow)
-        item.add_marker(pytest.mark.xdist_group(item.nodeid if file in INDEPENDENT else SHARED_FOLDERS.get(file, file)))
+        item.add_marker(pytest.mark.xdist_group(xdist_group(item)))
+    items.sort(key=lambda item: -LONGEST.get(xdist_group(item), 0.0))      # stable: the rest keep their order

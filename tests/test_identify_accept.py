@@ -27,12 +27,27 @@ def _log(geom, trajectory, duration, seed):
     return JointLog(columns["t"], columns["theta_a"], columns["tau"])
 
 
+@pytest.fixture(scope="module")
+def identified():
+    """``name -> (geometry, identification)`` of the example robot ``name`` from its excitation's 48 s
+    MuJoCo log, the circle's 10 s log held out: each robot's computed once for the module (the paper's
+    robot serves two tests; 20-30 s each)."""
+    done = {}
+
+    def get(name: str):
+        if name not in done:
+            geom = Geometry.from_toml(EXAMPLES / f"{name}.toml")
+            excitation = read_trajectory(ROOT / "examples" / "trajectories" / f"excitation_{name}.toml")
+            done[name] = geom, identify(geom, _log(geom, excitation, 48.0, 0), _log(geom, Circle(), 10.0, 1))
+        return done[name]
+
+    return get
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["table_i", "asymmetric"])
-def test_identified_within_tolerance_on_mujoco_logs(name: str) -> None:
-    geom = Geometry.from_toml(EXAMPLES / f"{name}.toml")
-    excitation = read_trajectory(ROOT / "examples" / "trajectories" / f"excitation_{name}.toml")
-    ident = identify(geom, _log(geom, excitation, 48.0, 0), _log(geom, Circle(), 10.0, 1))
+def test_identified_within_tolerance_on_mujoco_logs(identified, name: str) -> None:
+    geom, ident = identified(name)
     acc = accuracy(ident, base_map(geom) @ standard_parameters(geom))
     # the per-leg inertias, first moments and lumped masses: 12 of the 13 inertial ones (not MY_p, ZZR_P)
     assert len([n for n in acc["well_excited"] if not n.startswith("F")]) >= 9, acc["well_excited"]
@@ -45,7 +60,7 @@ def test_identified_within_tolerance_on_mujoco_logs(name: str) -> None:
 
 
 @pytest.mark.slow
-def test_computed_torque_with_the_identified_model_tracks_like_the_true_one() -> None:
+def test_computed_torque_with_the_identified_model_tracks_like_the_true_one(identified) -> None:
     """Computed-torque control on the MuJoCo robot with eq. (31) friction, reading the robot's encoders
     (those of the log), the paper's circle (held out from the identification): each model is inertia and
     friction (``computed_torque_models``)."""
@@ -53,9 +68,8 @@ def test_computed_torque_with_the_identified_model_tracks_like_the_true_one() ->
     from ansmc.sim.plant import PlantOptions
     from ansmc.sim.scenario import Scenario
 
-    geom = Geometry.table_i()
-    excitation = read_trajectory(ROOT / "examples" / "trajectories" / "excitation_table_i.toml")
-    ident = identify(geom, _log(geom, excitation, 48.0, 0), _log(geom, Circle(), 10.0, 1))
+    geom, ident = identified("table_i")
+    assert geom == Geometry.table_i()                   # examples/geometries/table_i.toml is the paper's robot
     plant = PlantOptions(model_error=0.0, friction=True, disturbance=False)
     scenario = Scenario(controller="computed_torque", mode="sampled", duration=10.0, plant=plant)
     models = computed_torque_models(geom, ident.robot, ident.friction, plant, hold=scenario.h)
