@@ -185,7 +185,6 @@ LONGEST: dict[str, float] = {
     "test_interop.py": 60.0,
     "test_trajectory_file.py": 56.0,
     "test_sim.py": 45.0,
-    "test_bench.py": 34.0,
     "test_mcu_install.py": 33.0,
     "test_notebooks.py::test_notebook_runs_from_a_clean_kernel[03_reproduction]": 31.0,
     "test_sweep.py": 30.0,

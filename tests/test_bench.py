@@ -7,8 +7,9 @@ import json
 from ansmc import cli
 
 
-def test_bench_json_structure(capsys, monkeypatch, tmp_path) -> None:
-    monkeypatch.setenv("ANSMC_CACHE", str(tmp_path / "cache"))
+def test_bench_json_structure(capsys) -> None:
+    # the session's cache of compiled libraries (a private one compiled the paper's closed loop and model
+    # again, which other tests compile too: 39 s -> 12 s here); bench's own timer libraries are its alone
     assert cli.main(["bench", "--json", "--numpy-duration", "0.01"]) == 0
     result = json.loads(capsys.readouterr().out)
     for key in ("scenario_wall_s", "realtime_factor"):

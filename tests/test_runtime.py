@@ -54,14 +54,6 @@ FUNCTIONS = [(group, name) for group, build in catalogue().items()
              for name in build(Geometry.table_i()).functions]
 
 
-@pytest.fixture(scope="module", autouse=True)
-def _private_cache(tmp_path_factory: pytest.TempPathFactory):
-    """Compile into a fresh cache (not the user's), shared by this module's tests."""
-    with pytest.MonkeyPatch.context() as mp:
-        mp.setenv("ANSMC_CACHE", str(tmp_path_factory.mktemp("ansmc_cache")))
-        yield
-
-
 @pytest.fixture(scope="module")
 def samples(table_i: Geometry) -> dict[str, np.ndarray]:
     """N random values of every argument name, (N, rows*cols), matrices column-major.
