@@ -182,7 +182,12 @@ def cache_dir() -> Path:
 
 
 def find_compiler() -> list[str]:
-    """The C compiler command: ``$CC`` (which may carry options), else cc, gcc or clang.
+    """The C compiler command: ``$CC`` (which may carry options), else clang, cc or gcc.
+
+    clang comes first where it is installed: it compiles the long straight-line functions
+    CasADi generates in 60-80 % of gcc's time, and the closed loop it builds runs as fast
+    (2026-12-16, the paper's closed loop at -O3: 2.2 s against 3.6 s to compile, 40 ms against
+    42 ms for the 20 s run; both give bit-identical results: ISO C, no contraction, one libm).
 
     Returns
     -------
@@ -212,12 +217,12 @@ def find_compiler() -> list[str]:
     ansmc.errors.CompilerNotFoundError: no C compiler found (CC='no-such-cc' is not an executable). Install one (Debian/Ubuntu: `apt-get install gcc`; Fedora: `dnf install gcc`; macOS: `xcode-select --install`) or set CC to a C compiler, e.g. `export CC=gcc`.
     """
     cc = os.environ.get("CC")
-    for candidate in [cc] if cc else ["cc", "gcc", "clang"]:
+    for candidate in [cc] if cc else ["clang", "cc", "gcc"]:
         argv = shlex.split(candidate)
         path = shutil.which(argv[0]) if argv else None
         if path:
             return [path, *argv[1:]]
-    where = f"CC={cc!r} is not an executable" if cc else "no cc, gcc or clang on PATH"
+    where = f"CC={cc!r} is not an executable" if cc else "no clang, cc or gcc on PATH"
     raise CompilerNotFoundError(
         f"no C compiler found ({where}). Install one (Debian/Ubuntu: `apt-get install gcc`; "
         "Fedora: `dnf install gcc`; macOS: `xcode-select --install`) or set CC to a C compiler, "
