@@ -168,27 +168,26 @@ SHARED_FOLDERS = {file: "firmware" for file in ("test_mcu.py", "test_mcu_targets
 #: long tests (the notebooks, 10-90 s each) run side by side.
 INDEPENDENT = {"test_notebooks.py"}
 #: The longest xdist groups, longest first, with their seconds in a fresh-cache run of the full suite
-#: (2 cores, 2026-12-16, under load). They are handed to the workers first (longest processing time
-#: first; ``--no-loadscope-reorder`` in pyproject.toml keeps this order): xdist's own order, by
-#: number of tests, started the one-test groups (notebook 04, 90 s) last, so that one worker ran
-#: them alone at the end. The other groups follow in collection order (in which pytest's grouping of
-#: the session's parametrised fixtures, ``geom``, sets a few short groups among these).
+#: (2 cores, 2026-12-16; firmware: its first build in a fresh clone, newlib's libm for 8 platforms
+#: included). They are handed to the workers first (longest processing time first;
+#: ``--no-loadscope-reorder`` in pyproject.toml keeps this order): xdist's own order, by number of
+#: tests, started the one-test groups (notebook 04, 85 s) last, so that one worker ran them alone at
+#: the end. The other groups follow in collection order (in which pytest's grouping of the session's
+#: parametrised fixtures, ``geom``, sets a few short groups among these).
 LONGEST: dict[str, float] = {
-    "firmware": 190.0,
-    "test_codegen.py": 130.0,
-    "test_identify_accept.py": 124.0,
-    "test_component.py": 100.0,
-    "test_interrupts.py": 95.0,
-    "test_notebooks.py::test_notebook_runs_from_a_clean_kernel[04_geometry_to_mcu]": 90.0,
-    "test_runtime.py": 75.0,
-    "test_generate.py": 60.0,
-    "test_interop.py": 60.0,
-    "test_trajectory_file.py": 56.0,
-    "test_sim.py": 45.0,
-    "test_mcu_install.py": 33.0,
-    "test_notebooks.py::test_notebook_runs_from_a_clean_kernel[03_reproduction]": 31.0,
-    "test_sweep.py": 30.0,
-    "test_cli_errors.py": 28.0,
+    "test_interrupts.py": 143.0,
+    "test_component.py": 109.0,
+    "test_generate.py": 97.0,
+    "test_notebooks.py::test_notebook_runs_from_a_clean_kernel[04_geometry_to_mcu]": 84.0,
+    "test_codegen.py": 81.0,
+    "firmware": 80.0,
+    "test_interop.py": 71.0,
+    "test_runtime.py": 59.0,
+    "test_identify_accept.py": 36.0,
+    "test_sim.py": 28.0,
+    "test_notebooks.py::test_notebook_runs_from_a_clean_kernel[03_reproduction]": 22.0,
+    "test_mcu_install.py": 20.0,
+    "test_trajectory_file.py": 20.0,
 }
 
 

@@ -140,8 +140,9 @@ def test_strict_compile(real: str, fresh: Path, tmp_path: Path) -> None:
 
 @needs_cc
 @pytest.mark.skipif(shutil.which("make") is None, reason="needs make")
-def test_makefile_builds_both_libraries_and_the_example_runs(tmp_path: Path) -> None:
-    folder = _generate_both(tmp_path)
+def test_makefile_builds_both_libraries_and_the_example_runs(fresh: Path, tmp_path: Path) -> None:
+    folder = tmp_path / fresh.name                      # a copy of the module's generation, built here
+    shutil.copytree(fresh, folder, ignore=shutil.ignore_patterns("build"))
     run = subprocess.run(["make", "-C", str(folder), "check", f"CC={' '.join(CC)}"],
                          capture_output=True, text=True)
     assert run.returncode == 0, run.stdout + run.stderr
