@@ -19,6 +19,8 @@ from pathlib import Path
 
 import pytest
 
+from ansmc import cli
+from ansmc.interrupts import Interrupted
 from ansmc.outputs import MARK, _listing, file_digest, read_mark
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -190,7 +192,9 @@ def test_an_interrupted_dask_sweep_closes_its_cluster(earlier: dict[str, tuple[P
     code, err, stopped = interrupt(args, out.parent.parent, after, signal.SIGINT)  # no worker outlives it
     assert code == 130 and "Traceback" not in err and "distributed" not in err, err
     assert err.strip().splitlines()[-1].startswith("ansmc sweep: interrupted"), err
-    assert stopped < 5.0, f"the Dask sweep took {stopped:.1f} s to stop"
+    # 1.9 s on an idle machine; the bound catches the old 10 s wait for distributed's own close
+    # timeout, with room for a loaded machine (5.07 s was seen at load 3)
+    assert stopped < 8.0, f"the Dask sweep took {stopped:.1f} s to stop"
     assert_complete(out)
 
 
@@ -207,3 +211,17 @@ def test_random_interrupts(earlier: dict[str, tuple[Path, float]]) -> None:
         outcomes[f"{name} {outcome}"] = outcomes.get(f"{name} {outcome}", 0) + 1
     print(f"{count} interrupts: {outcomes}")
     assert sum(v for k, v in outcomes.items() if "interrupted" in k) >= count // 2
+
+
+@pytest.mark.parametrize("where", ["_load_plugins", "_parser"])
+def test_an_interrupt_before_the_command_is_one_line(where: str, monkeypatch: pytest.MonkeyPatch,
+                                                      capsys: pytest.CaptureFixture[str]) -> None:
+    """SIGTERM while the plugins load or the parser is built (the CLI's first tenth of a second):
+    status 143 and one line, not a traceback (it escaped the error boundary before)."""
+    def interrupted(*args: object) -> None:
+        raise Interrupted(signal.SIGTERM)
+
+    monkeypatch.setattr(cli, where, interrupted)
+    assert cli.main(["simulate", "--help"]) == 143
+    err = capsys.readouterr().err
+    assert err.strip().splitlines() == ["ansmc: interrupted (SIGTERM); earlier outputs are unchanged, nothing partial was left"]

@@ -650,16 +650,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     install_interrupts()
     try:
-        _load_plugins(argv)
-    except ValueError as err:                   # a bad plugin file: before any command
-        _say(f"ansmc: error: {err}")
-        return 2
-    parser = _parser()
-    try:
-        args = parser.parse_args(argv)
+        try:
+            _load_plugins(argv)
+        except ValueError as err:               # a bad plugin file: before any command
+            _say(f"ansmc: error: {err}")
+            return 2
+        args = _parser().parse_args(argv)
     except SystemExit as done:
         return int(done.code or 0) if not isinstance(done.code, str) else 2
-    except KeyboardInterrupt as err:
+    except KeyboardInterrupt as err:            # while the plugins load or the options are read
+        acknowledge()
+        _say(f"ansmc: {_message(err)}")
         return _exit_code(err)
     try:
         return args.run(args)
