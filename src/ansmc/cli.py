@@ -79,7 +79,7 @@ def _cmd_derive(args: argparse.Namespace) -> int:
     geom = _geometry(args.geometry)
     start = time.perf_counter()
     if args.write_memo:
-        _say("running every SymPy step of the derivation and the proof (no stored results) ...")
+        _say("running every SymPy step of the derivation (no stored results) ...")
         path = write_memo()
         _say(f"wrote {path} in {time.perf_counter() - start:.1f} s")
     folder = Path(args.out) / geom.name
