@@ -24,7 +24,7 @@ inequality V̇ ≤ −Q + ρ itself is broken, and the logged V against the enve
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 import casadi as ca
 import numpy as np
@@ -302,25 +302,7 @@ def certificate_markdown(checks: Sequence[CertificateReport]) -> str:
     >>> lines[0][:44], lines[2][:20]
     ('| controller | mode | claim | samples with V', '| smc | continuous |')
     """
-    lines = ["| controller | mode | claim | samples with V̇ ≤ tol | samples outside Ω | outside Ω with V̇ > tol "
-             "| time inside Ω (s) | max V, last 5 s / claimed bound (J) | max \\|s\\|, last 5 s / bound of Ω (rad/s) "
-             "| E per joint (rad) | chattering per joint (N m/s) | claim holds |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    for c in checks:
-        m, result = c.summary(), c.report.result
-        sc = result.scenario
-        claim = ("V̇ ≤ −sᵀHs (eq. 28), Ω = {s = 0}" if not (c.claim.sigma_K or c.claim.sigma_W) else
-                 f"V̇ ≤ −Q + ρ, σ_K = {c.claim.sigma_K:g}, σ_W = {c.claim.sigma_W:g} /s, ρ = {c.rho:.3g} W")
-        bound = "–" if m["ultimate_bound"] is None else f"{m['ultimate_bound']:.6g}"
-        lines.append(
-            f"| {sc.controller} | {sc.mode} | {claim} | {m['fraction_vdot_nonpositive']:.1%} "
-            f"| {m['n_outside']} of {m['n_samples']} | {m['n_violations_outside']} | {m['time_inside']:.2f} "
-            f"| {m['V_final_max']:.6g} / {bound} "
-            f"| {max(m['s_abs_max_final']):.2g} / {max(m['s_bound_of_omega']):.2g} "
-            f"| {', '.join(f'{v:.3g}' for v in rms_errors(result.t, result.e))} "
-            f"| {', '.join(f'{v:.3g}' for v in total_variation_rate(result.t, result.signals['tau']))} "
-            f"| {'yes' if c.holds else 'no'} |")
-    return "\n".join(lines) + "\n"
+    return _table(checks, _FULL)
 
 
 def certificate_summary_markdown(checks: Sequence[CertificateReport]) -> str:
@@ -336,18 +318,58 @@ def certificate_summary_markdown(checks: Sequence[CertificateReport]) -> str:
     >>> certificate_summary_markdown([check_certificate(report)]).splitlines()[2].split(" | ")[:3]
     ['| SMC (eq. 7)', 'continuous', 'V̇ ≤ −sᵀHs (eq. 28)']
     """
-    lines = ["| controller | mode | claim | samples with V̇ ≤ tol | samples outside Ω with V̇ > tol "
-             "| E per joint (rad) | chattering per joint (N m/s) | claim holds |",
-             "|---|---|---|---|---|---|---|---|"]
+    return _table(checks, _SUMMARY)
+
+
+#: A column of the certificate tables: its header, and its cell from a check and its summary().
+_Column = tuple[str, Callable[[CertificateReport, dict[str, Any]], str]]
+
+
+def _paper_claim(c: CertificateReport) -> bool:
+    return not (c.claim.sigma_K or c.claim.sigma_W)
+
+
+def _per_joint(values: Sequence[float]) -> str:
+    return ", ".join(f"{v:.3g}" for v in values)
+
+
+_MODE: _Column = ("mode", lambda c, m: c.report.result.scenario.mode)
+_SHARE: _Column = ("samples with V̇ ≤ tol", lambda c, m: f"{m['fraction_vdot_nonpositive']:.1%}")
+_TRACKING: tuple[_Column, ...] = (
+    ("E per joint (rad)", lambda c, m: _per_joint(rms_errors(c.report.result.t, c.report.result.e))),
+    ("chattering per joint (N m/s)",
+     lambda c, m: _per_joint(total_variation_rate(c.report.result.t, c.report.result.signals["tau"]))))
+_HOLDS: _Column = ("claim holds", lambda c, m: "yes" if c.holds else "no")
+
+#: The columns of :func:`certificate_markdown`.
+_FULL: tuple[_Column, ...] = (
+    ("controller", lambda c, m: c.report.result.scenario.controller), _MODE,
+    ("claim", lambda c, m: "V̇ ≤ −sᵀHs (eq. 28), Ω = {s = 0}" if _paper_claim(c) else
+     f"V̇ ≤ −Q + ρ, σ_K = {c.claim.sigma_K:g}, σ_W = {c.claim.sigma_W:g} /s, ρ = {c.rho:.3g} W"),
+    _SHARE,
+    ("samples outside Ω", lambda c, m: f"{m['n_outside']} of {m['n_samples']}"),
+    ("outside Ω with V̇ > tol", lambda c, m: f"{m['n_violations_outside']}"),
+    ("time inside Ω (s)", lambda c, m: f"{m['time_inside']:.2f}"),
+    ("max V, last 5 s / claimed bound (J)", lambda c, m: f"{m['V_final_max']:.6g} / "
+     + ("–" if m["ultimate_bound"] is None else f"{m['ultimate_bound']:.6g}")),
+    ("max \\|s\\|, last 5 s / bound of Ω (rad/s)",
+     lambda c, m: f"{max(m['s_abs_max_final']):.2g} / {max(m['s_bound_of_omega']):.2g}"),
+    *_TRACKING, _HOLDS)
+#: The columns of :func:`certificate_summary_markdown`.
+_SUMMARY: tuple[_Column, ...] = (
+    ("controller", lambda c, m: get(c.report.result.scenario.controller).title), _MODE,
+    ("claim", lambda c, m: "V̇ ≤ −sᵀHs (eq. 28)" if _paper_claim(c) else "V̇ ≤ −Q + ρ outside Ω"),
+    _SHARE,
+    ("samples outside Ω with V̇ > tol", lambda c, m: f"{m['n_violations_outside']} of {m['n_samples']}"),
+    *_TRACKING, _HOLDS)
+
+
+def _table(checks: Sequence[CertificateReport], columns: Sequence[_Column]) -> str:
+    """A Markdown table of ``checks``, one row each, with ``columns``."""
+    lines = ["| " + " | ".join(header for header, _ in columns) + " |", "|---" * len(columns) + "|"]
     for c in checks:
-        m, result = c.summary(), c.report.result
-        claim = "V̇ ≤ −sᵀHs (eq. 28)" if not (c.claim.sigma_K or c.claim.sigma_W) else "V̇ ≤ −Q + ρ outside Ω"
-        lines.append(
-            f"| {get(result.scenario.controller).title} | {result.scenario.mode} | {claim} "
-            f"| {m['fraction_vdot_nonpositive']:.1%} | {m['n_violations_outside']} of {m['n_samples']} "
-            f"| {', '.join(f'{v:.3g}' for v in rms_errors(result.t, result.e))} "
-            f"| {', '.join(f'{v:.3g}' for v in total_variation_rate(result.t, result.signals['tau']))} "
-            f"| {'yes' if c.holds else 'no'} |")
+        m = c.summary()
+        lines.append("| " + " | ".join(cell(c, m) for _, cell in columns) + " |")
     return "\n".join(lines) + "\n"
 
 
