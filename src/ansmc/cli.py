@@ -377,7 +377,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 def _cmd_lyapunov_map(args: argparse.Namespace) -> int:
     from ansmc.analysis.certificate import certificate_markdown, certificate_summary_markdown, check_certificate
     from ansmc.analysis.lyapunov import lyapunov_monitor
-    from ansmc.readme import link_prefix, replace_sections
+    from ansmc.readme import has_section, link_prefix, replace_sections
     from ansmc.sweep.certificate import MAP_PANELS, SMALL_PANELS, compile_count, map_markdown, points, run_map
 
     geom = _geometry(args.geometry)
@@ -400,11 +400,10 @@ def _cmd_lyapunov_map(args: argparse.Namespace) -> int:
                     None)
     body = map_markdown(rows, panels, MODES, duration, link_prefix(args.out, map_page) if map_page else "")
     certificate = certificate_markdown(checks)
-    # The README's glance: the paper's controller and the variant at its default sigma, both modes.
-    summary = certificate_summary_markdown(checks[:len(CERTIFIED) * len(MODES)])
     sections = {"lyapunov-map": body, "certificate": certificate}
-    if any("<!-- BEGIN certificate-summary -->" in Path(p).read_text(encoding="utf-8") for p in args.readme or []):
-        sections["certificate-summary"] = summary
+    if has_section(args.readme or [], "certificate-summary"):
+        # the README's glance: the paper's controller and the variant at its default sigma, both modes
+        sections["certificate-summary"] = certificate_summary_markdown(checks[:len(CERTIFIED) * len(MODES)])
     updated = replace_sections(args.readme, sections) if args.readme else []
     print(body + "\n" + certificate)
     _say(f"wrote {len(files) + 1} files to {args.out}/ in {time.perf_counter() - start:.0f} s"

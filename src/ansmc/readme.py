@@ -13,11 +13,25 @@ import re
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 
-__all__ = ["check_sections", "link_prefix", "replace_section", "replace_sections"]
+__all__ = ["check_sections", "has_section", "link_prefix", "replace_section", "replace_sections"]
 
 
 def _pattern(name: str) -> re.Pattern[str]:
     return re.compile(rf"(<!-- BEGIN {re.escape(name)} -->\n).*?(<!-- END {re.escape(name)} -->)", re.S)
+
+
+def has_section(paths: Iterable[str | Path], name: str) -> bool:
+    """Whether one of the Markdown files ``paths`` holds section ``name`` (for an optional section).
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from ansmc.readme import has_section
+    >>> _ = Path("page.md").write_text("<!-- BEGIN table -->\n<!-- END table -->\n")
+    >>> has_section(["page.md"], "table"), has_section(["page.md"], "other")
+    (True, False)
+    """
+    return any(_pattern(name).search(Path(p).read_text(encoding="utf-8")) for p in paths)
 
 
 def check_sections(paths: str | Path | Iterable[str | Path], names: Iterable[str]) -> None:
