@@ -255,19 +255,13 @@ def consistent(W: np.ndarray, tau: np.ndarray, K: np.ndarray, nominal: np.ndarra
 
     >>> import numpy as np
     >>> import ansmc
-    >>> from ansmc import kinematics
-    >>> from ansmc.derive import model_functions
     >>> from ansmc.identify import JointLog
     >>> geom = ansmc.Geometry.table_i()
     >>> t = np.arange(0.0, 8.0, 0.002)                  # a noise-free log: 8 s at 500 Hz
     >>> w, a = 2 * np.pi * np.array([0.25, 0.375, 0.5]), np.array([0.02, 0.02, 0.3])
     >>> X = geom.home + a * np.sin(w * t[:, None])
     >>> dX, ddX = a * w * np.cos(w * t[:, None]), -a * w**2 * np.sin(w * t[:, None])
-    >>> theta = kinematics.ik(geom, X)[0]
-    >>> dtheta, ddtheta = kinematics.joint_rates(geom, X, dX)[0], kinematics.joint_accelerations(geom, X, dX, ddX)[0]
-    >>> tau = (model_functions(geom)["inverse_dynamics"].map(t.size)(X.T, dtheta.T, ddtheta.T).full().T
-    ...        + 2.0 * dtheta + 0.01 * np.sign(dtheta))     # eq. (31) friction
-    >>> log = JointLog(t, theta, tau, dtheta, ddtheta)
+    >>> log = JointLog.of_motion(geom, t, X, dX, ddX)          # noise-free, eq. (31) friction
     >>> from ansmc.derive import regressor_function, standard_parameters
     >>> from ansmc.identify import base_map, consistent, prepare
     >>> from ansmc.identify.estimate import stacked_regressor

@@ -30,11 +30,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
+import casadi as ca
 import numpy as np
 import scipy.signal
 
+from ansmc.derive.casadi_model import model_functions
 from ansmc.geometry import Geometry, GeometryError
-from ansmc.kinematics import fk_batch, wrap_angle
+from ansmc.kinematics import fk_batch, ik, joint_accelerations, joint_rates, wrap_angle
+from ansmc.sim.plant import PlantOptions, friction_expr
 
 __all__ = ["MIN_SAMPLES", "JointLog", "FilterOptions", "Samples", "read_log", "write_log", "prepare", "LogError"]
 
@@ -77,6 +80,53 @@ class JointLog:
     tau: np.ndarray
     dtheta_a: np.ndarray | None = None
     ddtheta_a: np.ndarray | None = None
+
+    @classmethod
+    def of_motion(cls, geom: Geometry, t: np.ndarray, X: np.ndarray, dX: np.ndarray, ddX: np.ndarray,
+                  plant: PlantOptions = PlantOptions()) -> JointLog:
+        """The noise-free log of the rigid model moving along a pose path: what an ideal robot records.
+
+        The joint angles by inverse kinematics, their rates and accelerations from the pose's
+        (:func:`ansmc.kinematics.joint_rates`, :func:`~ansmc.kinematics.joint_accelerations`),
+        and the torques by inverse dynamics plus the plant's joint friction (eq. 31, ``plant``'s;
+        no model error or disturbance enters a log of the robot itself).
+
+        Parameters
+        ----------
+        geom : Geometry
+        t : ndarray, (n,)
+            Times, s.
+        X, dX, ddX : ndarray, (n, 3)
+            Poses (m, m, rad) and their first and second time derivatives.
+        plant : PlantOptions
+            The friction (default eq. 31's: 2 N m s/rad viscous, 0.01 N m Coulomb).
+
+        Examples
+        --------
+        8 s at 500 Hz of a small motion about home, the log the identification examples use:
+
+        >>> import numpy as np
+        >>> import ansmc
+        >>> from ansmc.identify import JointLog
+        >>> geom = ansmc.Geometry.table_i()
+        >>> t = np.arange(0.0, 8.0, 0.002)
+        >>> w, a = 2 * np.pi * np.array([0.25, 0.375, 0.5]), np.array([0.02, 0.02, 0.3])
+        >>> X = geom.home + a * np.sin(w * t[:, None])
+        >>> dX, ddX = a * w * np.cos(w * t[:, None]), -a * w**2 * np.sin(w * t[:, None])
+        >>> log = JointLog.of_motion(geom, t, X, dX, ddX)
+        >>> from ansmc.sim.plant import PlantOptions
+        >>> rigid = JointLog.of_motion(geom, t, X, dX, ddX, PlantOptions(friction=False))
+        >>> d = log.dtheta_a
+        >>> log.tau.shape, bool(np.allclose(log.tau - rigid.tau, 2.0 * d + 0.01 * np.sign(d), rtol=0, atol=1e-12))
+        ((4000, 3), True)
+        """
+        theta = ik(geom, X)[0]
+        dtheta, ddtheta = joint_rates(geom, X, dX)[0], joint_accelerations(geom, X, dX, ddX)[0]
+        rate = ca.SX.sym("dtheta_a", 3)
+        friction = ca.Function("friction", [rate], [friction_expr(plant, rate)]).map(t.size)
+        tau = (model_functions(geom)["inverse_dynamics"].map(t.size)(X.T, dtheta.T, ddtheta.T).full().T
+               + friction(dtheta.T).full().T)
+        return cls(t, theta, tau, dtheta, ddtheta)
 
 
 @dataclass(frozen=True)
@@ -122,19 +172,13 @@ class Samples:
 
     >>> import numpy as np
     >>> import ansmc
-    >>> from ansmc import kinematics
-    >>> from ansmc.derive import model_functions
     >>> from ansmc.identify import JointLog
     >>> geom = ansmc.Geometry.table_i()
     >>> t = np.arange(0.0, 8.0, 0.002)                  # a noise-free log: 8 s at 500 Hz
     >>> w, a = 2 * np.pi * np.array([0.25, 0.375, 0.5]), np.array([0.02, 0.02, 0.3])
     >>> X = geom.home + a * np.sin(w * t[:, None])
     >>> dX, ddX = a * w * np.cos(w * t[:, None]), -a * w**2 * np.sin(w * t[:, None])
-    >>> theta = kinematics.ik(geom, X)[0]
-    >>> dtheta, ddtheta = kinematics.joint_rates(geom, X, dX)[0], kinematics.joint_accelerations(geom, X, dX, ddX)[0]
-    >>> tau = (model_functions(geom)["inverse_dynamics"].map(t.size)(X.T, dtheta.T, ddtheta.T).full().T
-    ...        + 2.0 * dtheta + 0.01 * np.sign(dtheta))     # eq. (31) friction
-    >>> log = JointLog(t, theta, tau, dtheta, ddtheta)
+    >>> log = JointLog.of_motion(geom, t, X, dX, ddX)          # noise-free, eq. (31) friction
     >>> from ansmc.identify import prepare
     >>> samples = prepare(geom, log)
     >>> samples.t.size < t.size, samples.X.shape[1], float(samples.t[0])       # decimated, 0.5 s trimmed
@@ -158,19 +202,13 @@ class Samples:
         --------
         >>> import numpy as np
         >>> import ansmc
-        >>> from ansmc import kinematics
-        >>> from ansmc.derive import model_functions
         >>> from ansmc.identify import JointLog
         >>> geom = ansmc.Geometry.table_i()
         >>> t = np.arange(0.0, 8.0, 0.002)                  # a noise-free log: 8 s at 500 Hz
         >>> w, a = 2 * np.pi * np.array([0.25, 0.375, 0.5]), np.array([0.02, 0.02, 0.3])
         >>> X = geom.home + a * np.sin(w * t[:, None])
         >>> dX, ddX = a * w * np.cos(w * t[:, None]), -a * w**2 * np.sin(w * t[:, None])
-        >>> theta = kinematics.ik(geom, X)[0]
-        >>> dtheta, ddtheta = kinematics.joint_rates(geom, X, dX)[0], kinematics.joint_accelerations(geom, X, dX, ddX)[0]
-        >>> tau = (model_functions(geom)["inverse_dynamics"].map(t.size)(X.T, dtheta.T, ddtheta.T).full().T
-        ...        + 2.0 * dtheta + 0.01 * np.sign(dtheta))     # eq. (31) friction
-        >>> log = JointLog(t, theta, tau, dtheta, ddtheta)
+        >>> log = JointLog.of_motion(geom, t, X, dX, ddX)          # noise-free, eq. (31) friction
         >>> from ansmc.identify import prepare
         >>> samples = prepare(geom, log)
         >>> moving = np.all(np.abs(samples.dtheta_a) > 0.05, axis=1)
@@ -300,22 +338,17 @@ def prepare(geom: Geometry, log: JointLog, options: FilterOptions = FilterOption
 
     >>> import numpy as np
     >>> import ansmc
-    >>> from ansmc import kinematics
-    >>> from ansmc.derive import model_functions
     >>> from ansmc.identify import JointLog
     >>> geom = ansmc.Geometry.table_i()
     >>> t = np.arange(0.0, 8.0, 0.002)                  # a noise-free log: 8 s at 500 Hz
     >>> w, a = 2 * np.pi * np.array([0.25, 0.375, 0.5]), np.array([0.02, 0.02, 0.3])
     >>> X = geom.home + a * np.sin(w * t[:, None])
     >>> dX, ddX = a * w * np.cos(w * t[:, None]), -a * w**2 * np.sin(w * t[:, None])
-    >>> theta = kinematics.ik(geom, X)[0]
-    >>> dtheta, ddtheta = kinematics.joint_rates(geom, X, dX)[0], kinematics.joint_accelerations(geom, X, dX, ddX)[0]
-    >>> tau = (model_functions(geom)["inverse_dynamics"].map(t.size)(X.T, dtheta.T, ddtheta.T).full().T
-    ...        + 2.0 * dtheta + 0.01 * np.sign(dtheta))     # eq. (31) friction
-    >>> log = JointLog(t, theta, tau, dtheta, ddtheta)
+    >>> log = JointLog.of_motion(geom, t, X, dX, ddX)          # noise-free, eq. (31) friction
     >>> from ansmc.identify import FilterOptions, prepare
-    >>> samples = prepare(geom, JointLog(t, theta, tau))
-    >>> samples.t.size, float(np.abs(samples.dtheta_a - np.interp(samples.t, t, dtheta[:, 0])[:, None]).max()) < 1
+    >>> samples = prepare(geom, JointLog(t, log.theta_a, log.tau))          # angles and torques only
+    >>> exact = np.stack([np.interp(samples.t, t, log.dtheta_a[:, j]) for j in range(3)], axis=-1)
+    >>> samples.t.size, float(np.abs(samples.dtheta_a - exact).max()) < 1e-4                  # rad/s
     (292, True)
     >>> prepare(geom, log, FilterOptions(cutoff=400.0))
     Traceback (most recent call last):

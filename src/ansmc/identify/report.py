@@ -74,19 +74,13 @@ class Identification:
 
     >>> import numpy as np
     >>> import ansmc
-    >>> from ansmc import kinematics
-    >>> from ansmc.derive import model_functions
     >>> from ansmc.identify import JointLog
     >>> geom = ansmc.Geometry.table_i()
     >>> t = np.arange(0.0, 8.0, 0.002)                  # a noise-free log: 8 s at 500 Hz
     >>> w, a = 2 * np.pi * np.array([0.25, 0.375, 0.5]), np.array([0.02, 0.02, 0.3])
     >>> X = geom.home + a * np.sin(w * t[:, None])
     >>> dX, ddX = a * w * np.cos(w * t[:, None]), -a * w**2 * np.sin(w * t[:, None])
-    >>> theta = kinematics.ik(geom, X)[0]
-    >>> dtheta, ddtheta = kinematics.joint_rates(geom, X, dX)[0], kinematics.joint_accelerations(geom, X, dX, ddX)[0]
-    >>> tau = (model_functions(geom)["inverse_dynamics"].map(t.size)(X.T, dtheta.T, ddtheta.T).full().T
-    ...        + 2.0 * dtheta + 0.01 * np.sign(dtheta))     # eq. (31) friction
-    >>> log = JointLog(t, theta, tau, dtheta, ddtheta)
+    >>> log = JointLog.of_motion(geom, t, X, dX, ddX)          # noise-free, eq. (31) friction
     >>> from ansmc.identify import identify
     >>> ident = identify(geom, log)
     >>> sorted(ident.estimates), ident.robot.name, [round(v, 6) for v in ident.friction["viscous"]]
@@ -112,19 +106,13 @@ class Identification:
         --------
         >>> import numpy as np
         >>> import ansmc
-        >>> from ansmc import kinematics
-        >>> from ansmc.derive import model_functions
         >>> from ansmc.identify import JointLog
         >>> geom = ansmc.Geometry.table_i()
         >>> t = np.arange(0.0, 8.0, 0.002)                  # a noise-free log: 8 s at 500 Hz
         >>> w, a = 2 * np.pi * np.array([0.25, 0.375, 0.5]), np.array([0.02, 0.02, 0.3])
         >>> X = geom.home + a * np.sin(w * t[:, None])
         >>> dX, ddX = a * w * np.cos(w * t[:, None]), -a * w**2 * np.sin(w * t[:, None])
-        >>> theta = kinematics.ik(geom, X)[0]
-        >>> dtheta, ddtheta = kinematics.joint_rates(geom, X, dX)[0], kinematics.joint_accelerations(geom, X, dX, ddX)[0]
-        >>> tau = (model_functions(geom)["inverse_dynamics"].map(t.size)(X.T, dtheta.T, ddtheta.T).full().T
-        ...        + 2.0 * dtheta + 0.01 * np.sign(dtheta))     # eq. (31) friction
-        >>> log = JointLog(t, theta, tau, dtheta, ddtheta)
+        >>> log = JointLog.of_motion(geom, t, X, dX, ddX)          # noise-free, eq. (31) friction
         >>> from ansmc.identify import BASE_NAMES, identify
         >>> mask = identify(geom, log).well_excited()
         >>> mask.shape, [name for name, ok in zip(BASE_NAMES, mask) if not ok]
@@ -164,19 +152,13 @@ def accuracy(ident: Identification, truth: np.ndarray, method: str = "WLS") -> d
     --------
     >>> import numpy as np
     >>> import ansmc
-    >>> from ansmc import kinematics
-    >>> from ansmc.derive import model_functions
     >>> from ansmc.identify import JointLog
     >>> geom = ansmc.Geometry.table_i()
     >>> t = np.arange(0.0, 8.0, 0.002)                  # a noise-free log: 8 s at 500 Hz
     >>> w, a = 2 * np.pi * np.array([0.25, 0.375, 0.5]), np.array([0.02, 0.02, 0.3])
     >>> X = geom.home + a * np.sin(w * t[:, None])
     >>> dX, ddX = a * w * np.cos(w * t[:, None]), -a * w**2 * np.sin(w * t[:, None])
-    >>> theta = kinematics.ik(geom, X)[0]
-    >>> dtheta, ddtheta = kinematics.joint_rates(geom, X, dX)[0], kinematics.joint_accelerations(geom, X, dX, ddX)[0]
-    >>> tau = (model_functions(geom)["inverse_dynamics"].map(t.size)(X.T, dtheta.T, ddtheta.T).full().T
-    ...        + 2.0 * dtheta + 0.01 * np.sign(dtheta))     # eq. (31) friction
-    >>> log = JointLog(t, theta, tau, dtheta, ddtheta)
+    >>> log = JointLog.of_motion(geom, t, X, dX, ddX)          # noise-free, eq. (31) friction
     >>> from ansmc.derive import standard_parameters
     >>> from ansmc.identify import accuracy, base_map, identify
     >>> result = accuracy(identify(geom, log), base_map(geom) @ standard_parameters(geom))
@@ -260,19 +242,13 @@ def identify(geom: Geometry, log: JointLog, validation_log: JointLog | None = No
 
     >>> import numpy as np
     >>> import ansmc
-    >>> from ansmc import kinematics
-    >>> from ansmc.derive import model_functions
     >>> from ansmc.identify import JointLog
     >>> geom = ansmc.Geometry.table_i()
     >>> t = np.arange(0.0, 8.0, 0.002)                  # a noise-free log: 8 s at 500 Hz
     >>> w, a = 2 * np.pi * np.array([0.25, 0.375, 0.5]), np.array([0.02, 0.02, 0.3])
     >>> X = geom.home + a * np.sin(w * t[:, None])
     >>> dX, ddX = a * w * np.cos(w * t[:, None]), -a * w**2 * np.sin(w * t[:, None])
-    >>> theta = kinematics.ik(geom, X)[0]
-    >>> dtheta, ddtheta = kinematics.joint_rates(geom, X, dX)[0], kinematics.joint_accelerations(geom, X, dX, ddX)[0]
-    >>> tau = (model_functions(geom)["inverse_dynamics"].map(t.size)(X.T, dtheta.T, ddtheta.T).full().T
-    ...        + 2.0 * dtheta + 0.01 * np.sign(dtheta))     # eq. (31) friction
-    >>> log = JointLog(t, theta, tau, dtheta, ddtheta)
+    >>> log = JointLog.of_motion(geom, t, X, dX, ddX)          # noise-free, eq. (31) friction
     >>> from ansmc.identify import identify
     >>> ident = identify(geom, log, progress=lambda line: None)
     >>> list(ident.timings), ident.held_out.t.size
@@ -389,19 +365,13 @@ def write_report(ident: Identification, folder: Path, truth: np.ndarray | None =
     --------
     >>> import numpy as np
     >>> import ansmc
-    >>> from ansmc import kinematics
-    >>> from ansmc.derive import model_functions
     >>> from ansmc.identify import JointLog
     >>> geom = ansmc.Geometry.table_i()
     >>> t = np.arange(0.0, 8.0, 0.002)                  # a noise-free log: 8 s at 500 Hz
     >>> w, a = 2 * np.pi * np.array([0.25, 0.375, 0.5]), np.array([0.02, 0.02, 0.3])
     >>> X = geom.home + a * np.sin(w * t[:, None])
     >>> dX, ddX = a * w * np.cos(w * t[:, None]), -a * w**2 * np.sin(w * t[:, None])
-    >>> theta = kinematics.ik(geom, X)[0]
-    >>> dtheta, ddtheta = kinematics.joint_rates(geom, X, dX)[0], kinematics.joint_accelerations(geom, X, dX, ddX)[0]
-    >>> tau = (model_functions(geom)["inverse_dynamics"].map(t.size)(X.T, dtheta.T, ddtheta.T).full().T
-    ...        + 2.0 * dtheta + 0.01 * np.sign(dtheta))     # eq. (31) friction
-    >>> log = JointLog(t, theta, tau, dtheta, ddtheta)
+    >>> log = JointLog.of_motion(geom, t, X, dX, ddX)          # noise-free, eq. (31) friction
     >>> from pathlib import Path
     >>> from ansmc.identify import identify, write_report
     >>> [p.name for p in write_report(identify(geom, log), Path("identified"))]
