@@ -103,6 +103,19 @@ def test_singularity_measures_on_the_paper_circle(table_i: Geometry) -> None:
     assert kinematics.parallel_measure(table_i, X).min() == pytest.approx(0.7418, abs=1e-3)
 
 
+def test_the_closed_form_parallel_measure_is_the_svd_ratio(table_i: Geometry) -> None:
+    # Poses from the home box through orientations to within 2e-3 of the parallel singularity
+    # at phi = 0.72717 (test below), against LAPACK's singular values of the same matrices.
+    phi = np.linspace(-0.7, 0.7271, 4001)
+    X = np.stack([0.25 + 0.01 * np.cos(7 * phi), np.sqrt(3) / 12 + 0.01 * np.sin(5 * phi), phi], axis=-1)
+    _, B = kinematics.jacobian_matrices(table_i, X)
+    sv = np.linalg.svd(B * np.array([1.0, 1.0, 1.0 / table_i.platform.circumradius]), compute_uv=False)
+    expected = sv[:, -1] / sv[:, 0]
+    got = kinematics.parallel_measure(table_i, X)
+    assert expected.min() < 2e-3 and expected.max() > 0.8
+    np.testing.assert_allclose(got, expected, rtol=1e-9, atol=0.0)
+
+
 def test_singularity_measures_vanish_at_singularities(table_i: Geometry) -> None:
     # Parallel: the orientation found by minimising the measure at the home position.
     assert kinematics.parallel_measure(table_i, np.array([0.25, np.sqrt(3) / 12, 0.72717])) < 1e-4
