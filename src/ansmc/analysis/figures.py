@@ -27,7 +27,7 @@ import multiprocessing
 import os
 from functools import partial
 from pathlib import Path
-from typing import Any, Callable, Mapping
+from typing import Any, Callable, Mapping, NamedTuple
 
 import numpy as np
 from matplotlib.axes import Axes
@@ -41,6 +41,7 @@ from ansmc.sim.closed_loop import SimResult
 
 __all__ = [
     "FIGURES",
+    "FigureSpec",
     "fig5_xy",
     "fig6_phi",
     "fig7_errors",
@@ -653,19 +654,37 @@ def fig10_gains(results: Results, geom: Geometry, zoom_end: float = 1.0, floor: 
 
 # --------------------------------------------------------------------------- all
 
-#: File name -> (figure function, needs a neural controller).
-FIGURES: dict[str, tuple[Callable[[Results, Geometry], Figure], bool]] = {
-    "fig5_xy.png": (fig5_xy, False),
-    "fig6_phi.png": (fig6_phi, False),
-    "fig7_errors.png": (fig7_errors, False),
-    "fig8_torques.png": (fig8_torques, False),
-    "fig9_uncertainty.png": (fig9_uncertainty, True),
-    "fig10_gains.png": (fig10_gains, True),
+class FigureSpec(NamedTuple):
+    """One of Figs. 5-10: the function that draws it, whether it needs a neural controller, and its
+    cost, measured (CPU s, 130 dpi, 2026-12-16) as a constant plus a share per run it draws: the
+    pool starts the costliest figure first, so that no core is left with a long one at the end."""
+
+    make: Callable[[Results, Geometry], Figure]
+    neural_only: bool
+    seconds: float
+    seconds_per_run: float
+
+
+#: File name -> figure.
+FIGURES: dict[str, FigureSpec] = {
+    "fig5_xy.png": FigureSpec(fig5_xy, False, 0.15, 0.025),
+    "fig6_phi.png": FigureSpec(fig6_phi, False, 0.11, 0.02),
+    "fig7_errors.png": FigureSpec(fig7_errors, False, 0.43, 0.01),
+    "fig8_torques.png": FigureSpec(fig8_torques, False, 0.0, 0.235),      # a column of panels per run
+    "fig9_uncertainty.png": FigureSpec(fig9_uncertainty, True, 0.02, 0.26),
+    "fig10_gains.png": FigureSpec(fig10_gains, True, 0.47, 0.07),
 }
 
 
-#: A figure to draw: a function that builds it, and the PNG file it goes to.
-FigureJob = tuple[Callable[[], Figure], Path]
+class FigureJob(NamedTuple):
+    """A figure to draw: a function that builds it, the PNG file it goes to and its estimated CPU
+    seconds (only their order matters: :func:`render_figures` starts the costliest first)."""
+
+    make: Callable[[], Figure]
+    path: Path
+    cost: float = 0.5
+
+
 _JOBS: list[tuple[Callable[[], Figure], Path, int]] = []
 
 
@@ -695,7 +714,7 @@ def render_figures(jobs: list[FigureJob], dpi: int = DPI, processes: int | None 
 
     Parameters
     ----------
-    jobs : list of (function building a Figure, Path)
+    jobs : list of FigureJob
     dpi : int
     processes : int, optional
         Default: the cores this process may run on, at most one per figure.
@@ -708,22 +727,25 @@ def render_figures(jobs: list[FigureJob], dpi: int = DPI, processes: int | None 
     cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
     processes = min(processes or cores, len(jobs))
     if processes < 2 or multiprocessing.get_start_method() != "fork":
-        return [save_figure(make(), path, dpi) for make, path in jobs]
-    _JOBS[:] = [(make, path, dpi) for make, path in jobs]
+        return [save_figure(job.make(), job.path, dpi) for job in jobs]
+    _JOBS[:] = [(job.make, job.path, dpi) for job in jobs]
+    costliest_first = sorted(range(len(jobs)), key=lambda k: -jobs[k].cost)
     try:
         with process_pool(processes) as pool:
-            return [Path(p) for p in pool.map(_render, range(len(jobs)))]
+            written = dict(zip(costliest_first, pool.map(_render, costliest_first, chunksize=1)))
     finally:
         _JOBS.clear()
+    return [Path(written[k]) for k in range(len(jobs))]
 
 
 def figure_jobs(results: Results, geom: Geometry, out_dir: str | Path) -> list[FigureJob]:
     """The jobs of Figs. 5-10 for :func:`render_figures` (Figs. 9 and 10 only with a neural controller)."""
     runs = dict(_ordered(results))
     out = Path(out_dir)
-    has_neural = any(is_neural(r) for r in runs.values())
-    return [(partial(make, runs, geom), out / filename) for filename, (make, neural_only) in FIGURES.items()
-            if has_neural or not neural_only]
+    neural = sum(is_neural(r) for r in runs.values())
+    return [FigureJob(partial(spec.make, runs, geom), out / filename,
+                      spec.seconds + spec.seconds_per_run * (neural if spec.neural_only else len(runs)))
+            for filename, spec in FIGURES.items() if neural or not spec.neural_only]
 
 
 def save_figures(results: Results, geom: Geometry, out_dir: str | Path, dpi: int = DPI,

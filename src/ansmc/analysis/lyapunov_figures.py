@@ -147,9 +147,14 @@ def lyapunov_figure(report: LyapunovReport) -> Figure:
     return fig
 
 
+#: CPU seconds of one monitor figure (0.40-0.59 s for the paper's three, 130 dpi, 2026-12-16), for
+#: the order in which :func:`ansmc.analysis.figures.render_figures` starts its jobs.
+LYAPUNOV_FIGURE_SECONDS = 0.45
+
+
 def lyapunov_jobs(reports: Mapping[str, LyapunovReport], out_dir: str | Path) -> list[FigureJob]:
     """``lyapunov_<controller>.png`` of each report, as jobs for :func:`ansmc.analysis.figures.render_figures`."""
-    return [(partial(lyapunov_figure, report), Path(out_dir) / f"lyapunov_{name}.png")
+    return [FigureJob(partial(lyapunov_figure, report), Path(out_dir) / f"lyapunov_{name}.png", LYAPUNOV_FIGURE_SECONDS)
             for name, report in reports.items()]
 
 
