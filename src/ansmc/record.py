@@ -47,11 +47,12 @@ _COORD_LATEX = [r"\theta_{a1}", r"\theta_{a2}", r"\theta_{a3}", r"\theta_{p1}", 
 
 def _pretty(model: SymbolicModel):
     """Substitution q(t) -> plain symbols, so LaTeX reads theta_a1, dot theta_a1."""
-    dots = {d: sp.Symbol(r"\dot{" + n + "}") for d, n in zip(model.dq, _COORD_LATEX)}
-    plain = {q: sp.Symbol(n) for q, n in zip(model.q, _COORD_LATEX)}
+    # xreplace replaces top down, so a rate dq(t)/dt goes whole before the q(t) inside it.
+    plain = {**{d: sp.Symbol(r"\dot{" + n + "}") for d, n in zip(model.dq, _COORD_LATEX)},
+             **{q: sp.Symbol(n) for q, n in zip(model.q, _COORD_LATEX)}}
 
     def latex(expr: sp.Expr) -> str:
-        return sp.latex(sp.factor_terms(sp.sympify(expr).subs(dots).subs(plain)))
+        return sp.latex(sp.factor_terms(sp.sympify(expr).xreplace(plain)))
 
     return latex
 
