@@ -19,6 +19,7 @@ _NON_CODE = re.compile(r"/\*.*?\*/|//[^\n]*|\"(?:\\.|[^\"\\\n])*\"|'(?:\\.|[^'\\
 # A top-level function definition: ``<specifiers and type> name(<params>) {`` in column 0.
 _DEFINITION = re.compile(r"^(?:[A-Za-z_]\w*[ \t*]+)+(?P<name>[A-Za-z_]\w*)\((?P<params>[^()]*)\)\s*\{", re.M)
 _IDENTIFIER = re.compile(r"[A-Za-z_]\w*")
+_BRACE = re.compile(r"[{}]")
 # The declarations opening a body (``casadi_real a00, a01;``): statements go after them.
 _DECLARATIONS = re.compile(r"(?:\n[ \t]+(?!return\b)(?:const[ \t]+)?[A-Za-z_]\w*[ \t*]+[\w \t,*\[\]]*;)*")
 
@@ -56,13 +57,13 @@ def mask_non_code(text: str) -> str:
 
 def _matching_brace(masked: str, open_at: int) -> int:
     depth = 0
-    for i in range(open_at, len(masked)):
-        if masked[i] == "{":
+    for brace in _BRACE.finditer(masked, open_at):
+        if brace.group() == "{":
             depth += 1
-        elif masked[i] == "}":
+        else:
             depth -= 1
             if depth == 0:
-                return i
+                return brace.start()
     raise ValueError(f"unbalanced braces after offset {open_at}")
 
 
@@ -96,7 +97,10 @@ def silence_unused_parameters(text: str) -> str:
     for m in _DEFINITION.finditer(masked):
         open_at = m.end() - 1
         body = masked[open_at + 1:_matching_brace(masked, open_at)]
-        unused = [p for p in _parameter_names(m.group("params")) if not re.search(rf"\b{p}\b", body)]
+        params = _parameter_names(m.group("params"))
+        # One scan of the body for all of them (a body can be 100 kB of straight-line code).
+        used = set(re.findall(rf"\b(?:{'|'.join(map(re.escape, params))})\b", body)) if params else set()
+        unused = [p for p in params if p not in used]
         if unused:
             # Keep CasADi's layout (one statement per line in multi-line bodies) and
             # C89's order (declarations first), which some embedded compilers want.

@@ -36,9 +36,9 @@ from .spec import INT_TYPE, PRECISIONS, GeneratedFunction, GroupCode, WorkSizes,
 __all__ = ["GenerationError", "render_files", "render_group", "symbol_prefix", "write_files"]
 
 
-def _prepared(f: ca.Function, name: str | None = None) -> ca.Function:
-    """``f`` as it is generated (under ``name``, default its own): outputs densified so every
-    argument is a plain array, common subexpressions merged."""
+def _prepared(f: ca.Function) -> ca.Function:
+    """``f`` as it is generated: outputs densified so every argument is a plain array, common
+    subexpressions merged."""
     if not f.is_a("SXFunction"):
         raise GenerationError(f"function {f.name()!r} must be an SX function (try f.expand())")
     if not all(f.sparsity_in(i).is_dense() for i in range(f.n_in())):
@@ -47,18 +47,28 @@ def _prepared(f: ca.Function, name: str | None = None) -> ca.Function:
     outputs = [ca.densify(out) for out in f.call(inputs)]
     # cse: identical subexpressions evaluated once (the ITSM law's |e|^m and |e|^n with
     # m = n share their exp); the values are the same, so are the results.
-    return ca.Function(name or f.name(), inputs, outputs, f.name_in(), f.name_out(), {"cse": True})
+    return ca.Function(f.name(), inputs, outputs, f.name_in(), f.name_out(), {"cse": True})
 
 
-def _work_sizes(text: str, symbol: str, f: ca.Function) -> WorkSizes:
-    """The caller's array sizes, read from the ``<symbol>_work`` function CasADi wrote."""
-    m = re.search(
-        rf"\b{symbol}_work\([^)]*\)\s*\{{\s*"
-        r"if \(sz_arg\) \*sz_arg = (\d+);\s*if \(sz_res\) \*sz_res = (\d+);\s*"
-        r"if \(sz_iw\) \*sz_iw = (\d+);\s*if \(sz_w\) \*sz_w = (\d+);", text)
-    if m is None:
+def _renamed(f: ca.Function, name: str) -> ca.Function:
+    """A :func:`_prepared` ``f`` under ``name``: the same graph, its subexpressions already merged
+    (merging them again changed no byte of the C and cost a fifth of the rendering)."""
+    inputs = f.sx_in()
+    return ca.Function(name, inputs, f.call(inputs), f.name_in(), f.name_out())
+
+
+#: The ``<symbol>_work`` function CasADi writes for each function: the caller's array sizes.
+_WORK = re.compile(r"\b(\w+)_work\([^)]*\)\s*\{\s*"
+                   r"if \(sz_arg\) \*sz_arg = (\d+);\s*if \(sz_res\) \*sz_res = (\d+);\s*"
+                   r"if \(sz_iw\) \*sz_iw = (\d+);\s*if \(sz_w\) \*sz_w = (\d+);")
+
+
+def _work_sizes(written: dict[str, tuple[str, ...]], symbol: str, f: ca.Function) -> WorkSizes:
+    """The caller's array sizes of ``symbol``, from ``written``: symbol -> the four sizes of its
+    ``<symbol>_work`` (:data:`_WORK`, read from the file in one scan)."""
+    if symbol not in written:
         raise GenerationError(f"CasADi {ca.__version__}: no {symbol}_work() in the expected style")
-    sz_arg, sz_res, sz_iw, sz_w = (int(g) for g in m.groups())
+    sz_arg, sz_res, sz_iw, sz_w = (int(g) for g in written[symbol])
     return WorkSizes(sz_arg, sz_res, sz_iw, sz_w, n_locals=int(f.sz_w()),
                      n_in=sum(f.nnz_in(i) for i in range(f.n_in())),
                      n_out=sum(f.nnz_out(i) for i in range(f.n_out())))
@@ -145,13 +155,16 @@ def render_group(geom: Geometry, group: str, real: str, built: Group) -> GroupCo
     # Support functions are named after the group: groups linked together define distinct symbols.
     everything = {**{(name, prefix + name): _prepared(f) for name, f in built.functions.items()},
                   **{(name, f"{prefix}{group}_{name}"): _prepared(f) for name, f in support.items()}}
-    renamed = {key: _prepared(f, key[1]) for key, f in everything.items()}
+    renamed = {key: _renamed(f, key[1]) for key, f in everything.items()}
     for f in renamed.values():
         gen.add(f)
     with tempfile.TemporaryDirectory() as tmp:
         # generate() writes CasADi's complete file (license note, extern "C"); dump() does not.
         raw = Path(gen.generate(tmp + "/")).read_text(encoding="utf-8")
-    generated = [GeneratedFunction(name, symbol, everything[name, symbol], _work_sizes(raw, symbol, f),
+    written: dict[str, tuple[str, ...]] = {}
+    for m in _WORK.finditer(raw):
+        written.setdefault(m.group(1), m.groups()[1:])
+    generated = [GeneratedFunction(name, symbol, everything[name, symbol], _work_sizes(written, symbol, f),
                                    count_operations(f), name not in built.unchecked)
                  for (name, symbol), f in renamed.items()]
     try:
