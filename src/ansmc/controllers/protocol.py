@@ -53,7 +53,7 @@ import casadi as ca
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["ControllerType", "Law", "LyapunovTerms", "Product", "no_state", "zero_state"]
+__all__ = ["ControllerType", "Law", "LyapunovTerms", "Product", "field_at", "no_state", "zero_state"]
 
 #: How a law sees the controller's model: ``a -> M_hat a`` or ``b -> C_hat b``, (3,) -> (3,).
 Product = Callable[[ca.SX], ca.SX]
@@ -129,15 +129,40 @@ class LyapunovTerms:
     adaptive: bool = False
 
 
-def _triple_at(name: str, gains: Any, path: str) -> None:
-    """Raise unless ``path`` (dotted) names a triple of numbers of ``gains``."""
+def field_at(gains: Any, path: str) -> Any:
+    """The value of ``gains`` (a gains dataclass) at the dotted field ``path``, e.g. ``"rbf.Phi"``.
+
+    Raises
+    ------
+    ValueError
+        Naming the first part of ``path`` that is not a field, and the fields there.
+
+    Examples
+    --------
+    >>> from ansmc.controllers import default_gains
+    >>> from ansmc.controllers.protocol import field_at
+    >>> field_at(default_gains("ansmc_itsm"), "rbf.Phi")
+    (500.0, 500.0, 500.0)
+    >>> field_at(default_gains("smc"), "rbf.Phi")
+    Traceback (most recent call last):
+    ...
+    ValueError: 'rbf.Phi' is not a field of SMCGains (fields: c, kappa, H)
+    """
     obj, walked = gains, type(gains).__name__
     for part in path.split("."):
         if not (dataclasses.is_dataclass(obj) and part in {f.name for f in dataclasses.fields(obj)}):
             known = ", ".join(f.name for f in dataclasses.fields(obj)) if dataclasses.is_dataclass(obj) else "none"
-            raise ValueError(f"controller {name!r}: tunable gain {path!r} is not a field of {walked} "
-                             f"(fields: {known})")
+            raise ValueError(f"{path!r} is not a field of {walked} (fields: {known})")
         obj, walked = getattr(obj, part), f"{walked}.{part}"
+    return obj
+
+
+def _triple_at(name: str, gains: Any, path: str) -> None:
+    """Raise unless ``path`` (dotted) names a triple of numbers of ``gains``."""
+    try:
+        obj = field_at(gains, path)
+    except ValueError as err:
+        raise ValueError(f"controller {name!r}: tunable gain {err}") from None
     if not (isinstance(obj, tuple) and len(obj) == 3
             and all(isinstance(v, Real) and not isinstance(v, bool) for v in obj)):
         raise ValueError(f"controller {name!r}: tunable gain {path!r} must be a per-joint triple of numbers "

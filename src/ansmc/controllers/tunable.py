@@ -31,6 +31,7 @@ from numpy.typing import NDArray
 
 from .gains import Gains
 from .laws import INPUT_NAMES
+from .protocol import field_at
 from .registry import get
 
 __all__ = ["SIGNS", "gain_signs", "gain_vector", "tunable_fields", "tunable_law", "tunable_step"]
@@ -53,12 +54,6 @@ def tunable_fields(name: str) -> tuple[str, ...]:
     return tuple(get(name).tunable)
 
 
-def _get(obj: object, path: str) -> tuple[float, ...]:
-    for part in path.split("."):
-        obj = getattr(obj, part)
-    return obj  # type: ignore[return-value]
-
-
 def gain_vector(name: str, gains: Gains | None = None) -> NDArray[np.float64]:
     """The ``gains`` input of :func:`tunable_step` of controller ``name`` at ``gains`` (its defaults
     when None), shape (3 * len(tunable_fields(name)),), each triple in its field's units.
@@ -71,7 +66,7 @@ def gain_vector(name: str, gains: Gains | None = None) -> NDArray[np.float64]:
     array([10. , 10. , 10. ,  1.2,  1.2,  1.2,  5. ,  5. ,  5. ])
     """
     gains = get(name).gains() if gains is None else gains
-    return np.array([v for path in tunable_fields(name) for v in _get(gains, path)], dtype=float)
+    return np.array([v for path in tunable_fields(name) for v in field_at(gains, path)], dtype=float)
 
 
 def _replaced(gains: Any, path: str, value: tuple[float, ...]) -> Any:
@@ -115,11 +110,8 @@ def _symbolic(name: str, gains: Gains, p: ca.SX) -> Gains:
     """
     out = copy.deepcopy(gains)
     for k, path in enumerate(tunable_fields(name)):
-        *parents, name = path.split(".")
-        owner: object = out
-        for part in parents:
-            owner = getattr(owner, part)
-        object.__setattr__(owner, name, tuple(p[_N * k + i] for i in range(_N)))
+        parent, _, leaf = path.rpartition(".")
+        object.__setattr__(field_at(out, parent) if parent else out, leaf, tuple(p[_N * k + i] for i in range(_N)))
     return out
 
 
