@@ -24,6 +24,7 @@ from ansmc.export import build_group, catalogue, generate, group_code, register_
 from ansmc.codegen.cfloat import double_constructs, float_literal, to_single_precision
 from ansmc.codegen.ctext import silence_unused_parameters
 from ansmc.codegen.opcount import count_operations
+from ansmc.errors import OutputError
 from ansmc.outputs import MARK
 from ansmc.runtime import CompilerNotFoundError, find_compiler
 
@@ -273,14 +274,26 @@ def test_committed_generated_code_is_fresh(fresh: Path) -> None:
 
 
 # ------------------------------------------------------------------ API and CLI
-def test_generate_owns_its_precision_folder(tmp_path: Path, table_i: Geometry) -> None:
+def test_generate_removes_its_stale_files_and_never_the_users(tmp_path: Path, table_i: Geometry) -> None:
     folder = generate(table_i, tmp_path, "float")
     assert folder == tmp_path / "table_i" / "float"
-    (folder / "old_group.c").write_text("stale\n")
+    (folder / "ansmc_old_group.c").write_text("/*\n * ansmc_old_group.c: GENERATED FILE, DO NOT EDIT. ...\n */\n")
+    (folder / "main.c").write_text("int main(void) { return 0; }\n")          # the user's
     generate(table_i, tmp_path, "float", groups=["smc"])
-    assert sorted(p.name for p in folder.iterdir()) == ["ansmc_smc.c", "ansmc_smc.h"]
+    assert sorted(p.name for p in folder.iterdir()) == ["ansmc_smc.c", "ansmc_smc.h", "main.c"]
     assert not (tmp_path / "table_i" / "example.c").exists()  # it needs the model group
     assert "ansmc_model" not in (tmp_path / "table_i" / "Makefile").read_text()
+
+
+def test_generate_stops_before_writing_over_a_file_of_the_users(tmp_path: Path, table_i: Geometry) -> None:
+    (tmp_path / "table_i").mkdir()
+    (tmp_path / "table_i" / "Makefile").write_text("all:\n\tcc main.c\n")
+    with pytest.raises(OutputError, match=r"table_i/Makefile exists and ansmc did not generate it: move it away"):
+        generate(table_i, tmp_path, "float", groups=["smc"])
+    assert sorted(p.name for p in (tmp_path / "table_i").iterdir()) == ["Makefile"]
+    (tmp_path / "a_file").write_text("not a folder\n")
+    with pytest.raises(OutputError, match=r"a_file is a file, not a folder: pass another output folder"):
+        generate(table_i, tmp_path / "a_file", "float", groups=["smc"])
 
 
 def test_a_new_group_needs_its_docs(monkeypatch: pytest.MonkeyPatch, table_i: Geometry) -> None:

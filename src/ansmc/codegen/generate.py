@@ -21,7 +21,7 @@ from pathlib import Path
 import casadi as ca
 
 from ansmc.derive.casadi_model import model_terms
-from ansmc.errors import GenerationError
+from ansmc.errors import GenerationError, OutputError
 from ansmc.geometry import Geometry
 
 from . import templates
@@ -218,7 +218,6 @@ def render_files(geom: Geometry, real: str, groups: Mapping[str, Group]) -> dict
     with_example = "model" in names
     files = {f"{real}/{code.stem}{ext}": text
              for code in codes for ext, text in ((".c", code.source), (".h", code.header))}
-    # The controller component of each generated law, when the model is generated too.
     # The controller component of each group that asks for one, when the model is generated too.
     components = [name for name, built in groups.items() if built.component is not None and with_example]
     for name in components:
@@ -228,7 +227,7 @@ def render_files(geom: Geometry, real: str, groups: Mapping[str, Group]) -> dict
         "README.md": templates.readme(geom, codes, with_example, components),
         "Makefile": templates.makefile(geom, codes, with_example, extra),
         "CMakeLists.txt": templates.cmake(geom, codes, extra),
-        ".gitignore": "build/\n",
+        ".gitignore": f"# .gitignore: {templates.GENERATED}\nbuild/\n",
     })
     if with_example:
         files["example.c"] = templates.example(geom, codes[0].prefix)
@@ -238,9 +237,16 @@ def render_files(geom: Geometry, real: str, groups: Mapping[str, Group]) -> dict
 def write_files(geom: Geometry, out_root: str | Path, real: str, groups: Mapping[str, Group]) -> Path:
     """Write the files of ``groups`` into ``<out_root>/<name>/<real>/`` and ``<out_root>/<name>/``.
 
-    The folder then holds exactly what this call generates: stale ``.c`` and ``.h``
+    The folder then holds what this call generates: stale generated ``.c`` and ``.h``
     files of the precision, and ``example.c`` without the model group, are removed.
-    Files whose text is unchanged are not rewritten (``make`` rebuilds nothing).
+    Files whose text is unchanged are not rewritten (``make`` rebuilds nothing). A file
+    ansmc did not generate (no banner, :func:`~ansmc.codegen.templates.is_generated`) is
+    never removed, and one in the way of a generated file stops the call before it writes.
+
+    Raises
+    ------
+    OutputError
+        A file where a folder must go, or a file of the user's where a generated file goes.
 
     Parameters
     ----------
@@ -270,12 +276,20 @@ def write_files(geom: Geometry, out_root: str | Path, real: str, groups: Mapping
     ('generated/table_i/double', ['ansmc_energy.c', 'ansmc_energy.h'])
     """
     root = Path(out_root) / geom.name
-    files = render_files(geom, real, groups)
     folder = root / real
+    for part in (folder, *folder.parents):
+        if part.exists() and not part.is_dir():
+            raise OutputError(f"{part} is a file, not a folder: pass another output folder for the generated C")
+    files = render_files(geom, real, groups)
+    for rel, text in files.items():
+        path = root / rel
+        if path.is_file() and not templates.is_generated(path) and path.read_bytes() != text.encode("utf-8"):
+            raise OutputError(f"{path} exists and ansmc did not generate it: move it away or pass another "
+                              "output folder for the generated C")
     folder.mkdir(parents=True, exist_ok=True)
     for stale in [*sorted(folder.glob("*.[ch]")), root / "example.c"]:
-        if stale.exists() and stale.relative_to(root).as_posix() not in files:
-            stale.unlink()
+        if stale.relative_to(root).as_posix() not in files and templates.is_generated(stale):
+            stale.unlink()                  # a group no longer generated; files of the user's stay
     for rel, text in files.items():
         path = root / rel
         data = text.encode("utf-8")

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Sequence
+from pathlib import Path
 
 import casadi as ca
 
@@ -35,16 +36,46 @@ OPERATION_COUNT = (
 )
 
 
+#: What the first line of every generated file says after its name.
+GENERATED = "GENERATED FILE, DO NOT EDIT."
+
+
 def banner(geom: Geometry, file: str, real: str | None = None) -> list[str]:
     """The lines every generated file starts with (without comment markers)."""
     lines = [
-        f"{file}: GENERATED FILE, DO NOT EDIT. Regenerate with `ansmc codegen [--geometry FILE]`.",
+        f"{file}: {GENERATED} Regenerate with `ansmc codegen [--geometry FILE]`.",
         f"Generator: ansmc {__version__} (ansmc.codegen) with CasADi {ca.__version__}.",
         f"Geometry: {geom.name}, content hash sha256:{geom.content_hash}.",
     ]
     if real is not None:
         lines.append(f"Precision: {_PRECISION[real]}")
     return lines
+
+
+#: Files that ansmc 0.1.0 wrote before they carried the banner.
+_UNMARKED = {".gitignore": b"build/\n"}
+
+
+def is_generated(path: Path) -> bool:
+    """Whether the file ``path`` starts with the banner of a file ansmc generated (so ansmc may
+    replace or remove it; a file of the user's never is).
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from ansmc.codegen.templates import is_generated
+    >>> _ = Path("ansmc_model.c").write_text("/*\\n * ansmc_model.c: GENERATED FILE, DO NOT EDIT. Regenerate ...\\n */\\n")
+    >>> _ = Path("main.c").write_text("int main(void) { return 0; }\\n")
+    >>> is_generated(Path("ansmc_model.c")), is_generated(Path("main.c")), is_generated(Path("absent.c"))
+    (True, False, False)
+    """
+    try:
+        with path.open("rb") as f:
+            head = f.read(256)
+    except OSError:
+        return False
+    return f"{path.name}: {GENERATED}" in head.decode("utf-8", "replace") or head == _UNMARKED.get(path.name)
+
 
 
 def c_comment(lines: list[str]) -> str:
