@@ -41,6 +41,7 @@ import numpy as np
 
 from ansmc import leanmath
 from ansmc.errors import FKConvergenceError, KinematicsError, SingularPoseError, UnreachablePoseError
+from ansmc.linalg3 import inverse_condition
 
 if TYPE_CHECKING:   # kinematics reads a geometry's fields; geometry.py checks its home pose with check_pose
     from ansmc.geometry import Geometry
@@ -50,7 +51,7 @@ __all__ = [
     "SERIAL_THRESHOLD", "PARALLEL_THRESHOLD",
     "Leg", "leg_ik", "leg_angles", "leg_rates", "leg_accelerations",
     "ik", "fk", "fk_batch", "jacobian_matrices", "velocity_map", "joint_rates", "joint_accelerations",
-    "serial_measure", "parallel_measure", "inverse_condition_3x3", "check_pose", "singularity_problem", "check_path", "sample_workspace",
+    "serial_measure", "parallel_measure", "check_pose", "singularity_problem", "check_path", "sample_workspace",
     "wrap_angle",
 ]
 
@@ -435,6 +436,7 @@ def parallel_measure(geom: Geometry, X: np.ndarray) -> np.ndarray:
 
     ``B diag(1, 1, 1/l3)`` (its rotation column made dimensionless by the
     platform's circumradius); 0 at a parallel (type II) singularity, 1 at best.
+    In closed form (:func:`ansmc.linalg3.inverse_condition`).
 
     Examples
     --------
@@ -445,50 +447,7 @@ def parallel_measure(geom: Geometry, X: np.ndarray) -> np.ndarray:
     0.8412
     """
     _, B = jacobian_matrices(geom, X)
-    return inverse_condition_3x3(B * np.array([1.0, 1.0, 1.0 / geom.platform.circumradius]))
-
-
-def inverse_condition_3x3(B: np.ndarray) -> np.ndarray:
-    """sigma_min / sigma_max of each 3x3 matrix of ``B`` (..., 3, 3), in closed form.
-
-    The squared singular values are the eigenvalues of the symmetric ``G = B^T B``:
-    the largest from the trigonometric solution of its characteristic cubic, the
-    other two from their sum (the trace less the largest) and their product
-    (``det(B)^2`` over the largest), so that nothing cancels near a singular B.
-    It agrees with the SVD's ratio to about 1e-10 relative wherever the ratio is
-    above 1e-3 (the parallel threshold is 0.05). A batched SVD costs 7 times as
-    much on the 80,000 poses of the paper's workspace check, because LAPACK is
-    called once per 3x3 matrix.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> from ansmc import kinematics
-    >>> B = np.random.default_rng(0).normal(size=(1000, 3, 3))
-    >>> sv = np.linalg.svd(B, compute_uv=False)
-    >>> bool(np.allclose(kinematics.inverse_condition_3x3(B), sv[:, -1] / sv[:, 0], rtol=1e-9, atol=0))
-    True
-    >>> float(kinematics.inverse_condition_3x3(np.eye(3))), float(kinematics.inverse_condition_3x3(np.zeros((3, 3))))
-    (1.0, 0.0)
-    """
-    b = [[B[..., i, j] for j in range(3)] for i in range(3)]
-    g = [[sum(b[k][i] * b[k][j] for k in range(3)) for j in range(3)] for i in range(3)]    # G = B^T B
-    q = (g[0][0] + g[1][1] + g[2][2]) / 3.0
-    d0, d1, d2 = g[0][0] - q, g[1][1] - q, g[2][2] - q
-    off = g[0][1] ** 2 + g[0][2] ** 2 + g[1][2] ** 2
-    p = np.sqrt((d0 ** 2 + d1 ** 2 + d2 ** 2 + 2.0 * off) / 6.0)
-    det_d = d0 * (d1 * d2 - g[1][2] ** 2) - g[0][1] * (g[0][1] * d2 - g[1][2] * g[0][2]) \
-        + g[0][2] * (g[0][1] * g[1][2] - d1 * g[0][2])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        r = np.clip(np.where(p > 0.0, det_d / (2.0 * p ** 3), 1.0), -1.0, 1.0)     # p = 0: G = q I
-        largest = q + 2.0 * p * np.cos(np.arccos(r) / 3.0)
-        det_b = b[0][0] * (b[1][1] * b[2][2] - b[1][2] * b[2][1]) - b[0][1] * (b[1][0] * b[2][2] - b[1][2] * b[2][0]) \
-            + b[0][2] * (b[1][0] * b[2][1] - b[1][1] * b[2][0])
-        product = det_b ** 2 / largest                  # middle * smallest
-        total = 3.0 * q - largest                       # middle + smallest
-        middle = (total + np.sqrt(np.maximum(total ** 2 - 4.0 * product, 0.0))) / 2.0
-        ratio = np.sqrt(product / (middle * largest))
-    return np.where((largest > 0.0) & (middle > 0.0), np.minimum(ratio, 1.0), 0.0)
+    return inverse_condition(B * np.array([1.0, 1.0, 1.0 / geom.platform.circumradius]))
 
 
 def check_pose(geom: Geometry, X: np.ndarray) -> None:

@@ -69,6 +69,7 @@ from numpy.typing import NDArray
 from ansmc.controllers import ControllerType, LyapunovTerms, get
 from ansmc.controllers.rbf import output, sigma, sigma_numpy
 from ansmc.geometry import Geometry
+from ansmc.linalg3 import symmetric_norm
 from ansmc.runtime import CompilerNotFoundError, CSampleMap, closed_loop_key, compiled_sample_map, sample_map_library
 from ansmc.sim.closed_loop import ClosedLoop, SimResult, build_closed_loop, simulate
 from ansmc.sim.scenario import Scenario
@@ -622,7 +623,7 @@ def lyapunov_monitor(geom: Geometry, run: SimResult | Scenario, tol: float = TOL
     V_dot = np.where(singular, eq27, ad)
     terms = dict(zip(RATE_TERMS, [*rate_terms.T, V_dot - eq27]))
     s = result.signals["s"]
-    scale = np.sum(s ** 2, axis=1) * np.linalg.norm(dM.reshape(n, 3, 3), ord=2, axis=(1, 2))
+    scale = np.sum(s ** 2, axis=1) * symmetric_norm(dM.reshape(n, 3, 3))      # dM/dt is symmetric
     skew_rel = np.divide(np.abs(2 * terms["skew"]), scale, out=np.zeros(n), where=scale > 0)
     V_dot_fd = _increments(result, V_terms[:, 0], W_star, zeta_N) / sc.h
     ref = 0.5 * (V_dot[1:] + V_dot[:-1]) if sc.mode == "continuous" else V_dot[:-1]
