@@ -55,6 +55,7 @@ import tempfile
 import time
 from dataclasses import asdict, dataclass
 from functools import partial
+from multiprocessing.connection import Connection
 from pathlib import Path
 from typing import Callable
 
@@ -71,7 +72,7 @@ from ansmc.geometry import Geometry
 from ansmc.interrupts import worker_signals
 from ansmc.outputs import file_digest, output_folder, write_json
 from ansmc.record import write_record
-from ansmc.runtime import cache_dir, compiled_closed_loop, package_digest
+from ansmc.runtime import cache_dir, package_digest
 from ansmc.sim.closed_loop import simulate
 from ansmc.sim.scenario import Scenario
 from ansmc.sim.trajectory import Circle, trajectory_from_toml
@@ -157,23 +158,39 @@ def _smoke_scenario(traj: Circle) -> Scenario:
     return Scenario(controller="ansmc_itsm", trajectory=traj, duration=1.0)
 
 
-def _in_worker(work: Callable[[], object]) -> None:
-    """Run ``work`` in a worker process: SIGINT ignored, SIGTERM fatal
-    (:func:`ansmc.interrupts.worker_signals`); an error ends it with exit status 1 and no output
-    (the parent does the work itself afterwards, and meets and reports the error there)."""
+def _in_worker(work: Callable[[], Check], send: Connection) -> None:
+    """Run ``work`` in a worker process (SIGINT ignored, SIGTERM fatal:
+    :func:`ansmc.interrupts.worker_signals`) and send its check to the parent; an error ends it
+    with exit status 1 and nothing sent (the parent does the work itself afterwards, and meets
+    and reports the error there)."""
     worker_signals()
     try:
-        work()
+        check = work()
     except Exception:               # reported by the parent, which meets it again
         sys.exit(1)
+    send.send(check)
 
 
-def _generate_ahead(geom: Geometry, traj: Circle, real: str,
-                    generated: Path) -> list[multiprocessing.process.BaseProcess]:
-    """Start the C's generation and compilation in two forked processes, so that they run on the
-    other core while SymPy and the checks run on this one: CasADi's code generation of
-    ``generated/`` and the build of the model group, and the build of the smoke run's closed
-    loop (one gcc run each of 1-3 s; the later steps find both libraries in the cache).
+def _compiled_check(geom: Geometry, real: str) -> Check:
+    return _late(f"compiled_c_{real}", lambda: _compiled_vs_casadi(geom, real),
+                 1e-13 if real == "double" else 1e-5, "compiled model functions vs CasADi")
+
+
+def _smoke_check(geom: Geometry, traj: Circle) -> Check:
+    return _late("smoke_closed_loop", lambda: _smoke(geom, traj), 1e-3,
+                 "1 s closed-loop run (ansmc_itsm, Table II gains, compiled C)")
+
+
+#: A worker of :func:`_generate_ahead`: its process and the end of the pipe its check comes from.
+_Worker = tuple[multiprocessing.process.BaseProcess, Connection]
+
+
+def _generate_ahead(geom: Geometry, traj: Circle, real: str, generated: Path) -> list[_Worker]:
+    """Start the C's generation, compilation and checks in two forked processes, so that they
+    run on the other core while SymPy and the verification run on this one: CasADi's code
+    generation of ``generated/``, the build of the model group and its comparison with CasADi
+    (the ``compiled_c_<real>`` check); and the build of the smoke run's closed loop and the run
+    (the ``smoke_closed_loop`` check). One clang run each of 0.5-1.5 s.
 
     Empty where processes cannot be forked. The caller terminates them if it leaves early
     (:func:`_stopped`).
@@ -181,24 +198,40 @@ def _generate_ahead(geom: Geometry, traj: Circle, real: str,
     if "fork" not in multiprocessing.get_all_start_methods():
         return []
 
-    def write_and_build_model() -> None:
+    def write_build_and_compare() -> Check:
         generate_c(geom, generated, real)
-        load(geom, "model", real)
+        return _compiled_check(geom, real)
 
-    jobs = (write_and_build_model, partial(compiled_closed_loop, geom, _smoke_scenario(traj)))
-    processes = [multiprocessing.get_context("fork").Process(target=_in_worker, args=(job,), daemon=True)
-                 for job in jobs]
-    for process in processes:
+    context = multiprocessing.get_context("fork")
+    workers = []
+    for job in (write_build_and_compare, partial(_smoke_check, geom, traj)):
+        receive, send = context.Pipe(duplex=False)
+        process = context.Process(target=_in_worker, args=(job, send), daemon=True)
         process.start()
-    return processes
+        send.close()                # the worker's end: recv() sees EOF when it leaves without a check
+        workers.append((process, receive))
+    return workers
 
 
-def _stopped(processes: list[multiprocessing.process.BaseProcess]) -> None:
+def _collected(workers: list[_Worker]) -> list[Check | None]:
+    """The check of each worker of :func:`_generate_ahead`, None for one that failed; waits for them."""
+    checks: list[Check | None] = []
+    for process, receive in workers:
+        try:
+            checks.append(receive.recv())
+        except EOFError:            # it ended without sending: the parent does its work
+            checks.append(None)
+        process.join()
+    return checks
+
+
+def _stopped(workers: list[_Worker]) -> None:
     """Terminate and reap the processes of :func:`_generate_ahead` that still run."""
-    for process in processes:
+    for process, receive in workers:
         if process.is_alive():
             process.terminate()
         process.join()
+        receive.close()
 
 
 def _smoke(geom: Geometry, traj: Circle) -> Check:
@@ -305,7 +338,8 @@ def _build(geom: Geometry, traj: Circle, margins: dict[str, float], real: str, w
     ahead = _generate_ahead(geom, traj, real, work / "generated")
     try:
         step("verifying: skew-symmetry, SPD mass matrix, two derivations, KKT, energy, FK"
-             + (f"; generating and compiling the C ({real}) meanwhile" if ahead else ""))
+             + (f"; meanwhile generating and compiling the C ({real}), comparing it with CasADi and "
+                "running the smoke simulation" if ahead else ""))
         checks = run_checks(geom)
         step("writing the derivation record (SymPy, CasADi)")
         write_record(geom, work / "derivation", checks)
@@ -317,19 +351,17 @@ def _build(geom: Geometry, traj: Circle, margins: dict[str, float], real: str, w
                                f"at home {kinematics.serial_measure(geom, home).min():.3g}, "
                                f"{float(kinematics.parallel_measure(geom, home)):.3g})"))
         if ahead:
-            step(f"waiting for the C ({real}) and its compilation")
-            for process in ahead:
-                process.join()
-        if not ahead or ahead[0].exitcode != 0:
+            step(f"waiting for the compiled C ({real}), its comparison with CasADi and the smoke simulation")
+        compiled, smoke = _collected(ahead) if ahead else (None, None)
+        if compiled is None:
             step(f"generating the C ({real}) and compiling it")
             generate_c(geom, work / "generated", real)
     finally:
-        _stopped(ahead)          # an error or an interrupt: the worker goes with the command
-    checks.append(_late(f"compiled_c_{real}", lambda: _compiled_vs_casadi(geom, real),
-                        1e-13 if real == "double" else 1e-5, "compiled model functions vs CasADi"))
-    step("smoke simulation: 1 s of the compiled closed loop")
-    checks.append(_late("smoke_closed_loop", lambda: _smoke(geom, traj), 1e-3,
-                        "1 s closed-loop run (ansmc_itsm, Table II gains, compiled C)"))
+        _stopped(ahead)          # an error or an interrupt: the workers go with the command
+    checks.append(compiled if compiled is not None else _compiled_check(geom, real))
+    if smoke is None:
+        step("smoke simulation: 1 s of the compiled closed loop")
+    checks.append(smoke if smoke is not None else _smoke_check(geom, traj))
     write_json(work / "report.json", {
         "geometry": geom.name, "geometry_hash": geom.content_hash, "trajectory": asdict(traj),
         "margins": margins, "real": real, "passed": all(c.passed for c in checks),
