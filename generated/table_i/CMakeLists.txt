@@ -19,7 +19,19 @@ include(CMakePackageConfigHelpers)
 foreach(real double float)
   set(target ansmc_table_i_${real})
   add_library(${target} STATIC
-    ${real}/ansmc_energy.c
+    ${real}/ansmc_model.c
+    ${real}/ansmc_smc.c
+    ${real}/ansmc_ansmc_pid.c
+    ${real}/ansmc_ansmc_itsm.c
+    ${real}/ansmc_computed_torque.c
+    ${real}/ansmc_super_twisting.c
+    ${real}/ansmc_closed_loop.c
+    ${real}/ansmc_lyapunov_monitor.c
+    ${real}/ansmc_ctrl_smc.c
+    ${real}/ansmc_ctrl_ansmc_pid.c
+    ${real}/ansmc_ctrl_ansmc_itsm.c
+    ${real}/ansmc_ctrl_computed_torque.c
+    ${real}/ansmc_ctrl_super_twisting.c
   )
   add_library(ansmc_table_i::${real} ALIAS ${target})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${real} C_STANDARD 99
@@ -39,7 +51,19 @@ foreach(real double float)
   install(TARGETS ${target} EXPORT ansmc_table_iTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(FILES
-    ${real}/ansmc_energy.h
+    ${real}/ansmc_model.h
+    ${real}/ansmc_smc.h
+    ${real}/ansmc_ansmc_pid.h
+    ${real}/ansmc_ansmc_itsm.h
+    ${real}/ansmc_computed_torque.h
+    ${real}/ansmc_super_twisting.h
+    ${real}/ansmc_closed_loop.h
+    ${real}/ansmc_lyapunov_monitor.h
+    ${real}/ansmc_ctrl_smc.h
+    ${real}/ansmc_ctrl_ansmc_pid.h
+    ${real}/ansmc_ctrl_ansmc_itsm.h
+    ${real}/ansmc_ctrl_computed_torque.h
+    ${real}/ansmc_ctrl_super_twisting.h
     DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ansmc_table_i/${real})
 endforeach()
 

@@ -10,9 +10,9 @@ CFLAGS ?= -O2
 STRICT := -std=c99 -Wall -Wextra -Wpedantic -Wconversion -Wdouble-promotion -Wshadow
 # WERROR=-Werror turns the warnings into errors (the project's tests do; off by default).
 WERROR ?=
-STEMS := ansmc_energy
+STEMS := ansmc_model ansmc_smc ansmc_ansmc_pid ansmc_ansmc_itsm ansmc_computed_torque ansmc_super_twisting ansmc_closed_loop ansmc_lyapunov_monitor ansmc_ctrl_smc ansmc_ctrl_ansmc_pid ansmc_ctrl_ansmc_itsm ansmc_ctrl_computed_torque ansmc_ctrl_super_twisting
 
-.PHONY: all double float clean
+.PHONY: all double float clean check
 all: double float
 double: build/libansmc_table_i_double.a
 float: build/libansmc_table_i_float.a
@@ -26,6 +26,15 @@ build/%.a:
 build/%.o: %.c %.h
 	@mkdir -p $(@D)
 	$(CC) $(STRICT) $(WERROR) $(CFLAGS) -c $< -o $@
+
+check: build/example_double build/example_float
+	./build/example_double
+	./build/example_float
+
+build/example_double: example.c build/libansmc_table_i_double.a
+	$(CC) $(STRICT) $(WERROR) $(CFLAGS) -Idouble $< build/libansmc_table_i_double.a -lm -o $@
+build/example_float: example.c build/libansmc_table_i_float.a
+	$(CC) $(STRICT) $(WERROR) $(CFLAGS) -Ifloat $< build/libansmc_table_i_float.a -lm -o $@
 
 clean:
 	$(RM) -r build
