@@ -5,6 +5,7 @@ so a Ctrl-C or SIGTERM at start-up is one line and status 130/143 too. This modu
 nothing else at its top for that reason (the console script imports it, then calls :func:`run`).
 """
 
+import gc
 import sys
 
 from ansmc.interrupts import Interrupted, install
@@ -13,11 +14,18 @@ from ansmc.interrupts import Interrupted, install
 def run() -> int:
     """Install the interrupt handlers, load the CLI, run it; returns the exit status."""
     install()
+    # The imports make some 100,000 objects that live as long as the process and hold no cycles
+    # to collect: no collections while they are made (0.05 of 0.55 CPU s), none of them scanned
+    # by the collections after (frozen).
+    gc.disable()
     try:
         from ansmc.cli import main  # after install(): the CLI's imports take most of the start-up
     except Interrupted as err:
         print(f"ansmc: interrupted ({err}) while starting", file=sys.stderr)
         return err.exit_code
+    finally:
+        gc.freeze()
+        gc.enable()
     return main()
 
 
