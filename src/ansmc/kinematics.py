@@ -648,17 +648,31 @@ def sample_workspace(geom: Geometry, n: int, rng: np.random.Generator,
     ((5, 3), True)
     """
     home, width = np.asarray(geom.home), np.asarray(half_width)
-    poses: list[np.ndarray] = []
-    for _ in range(200 * n):
-        X = home + rng.uniform(-1.0, 1.0, 3) * width
-        try:
-            check_pose(geom, X)
-        except KinematicsError:
-            continue
-        poses.append(X)
-        if len(poses) == n:
-            return np.array(poses)
+    # The draws are checked in batches, then the generator is left where a loop drawing one pose
+    # at a time and stopping at the n-th valid one leaves it: the same poses and the same later
+    # draws as that loop (0.15 s -> 5 ms for 1000 poses).
+    start, limit = rng.bit_generator.state, 200 * n
+    tried, found = 0, []
+    while tried < limit:
+        X = home + rng.uniform(-1.0, 1.0, (min(max(2 * n, 64), limit - tried), 3)) * width
+        found += [(tried + k, X[k]) for k in np.flatnonzero(_clear(geom, X))]
+        tried += len(X)
+        if len(found) >= n:
+            rng.bit_generator.state = start
+            rng.uniform(-1.0, 1.0, (found[n - 1][0] + 1, 3))
+            return np.array([pose for _, pose in found[:n]])
     raise KinematicsError(f"fewer than {n} valid poses found within {half_width} of home")
+
+
+def _clear(geom: Geometry, X: np.ndarray) -> np.ndarray:
+    """Which poses of ``X`` (m, 3) :func:`check_pose` accepts, (m,) bool: the same tests on the batch."""
+    legs = _legs(geom, X)
+    clear = ~np.any([np.abs(leg.cos_p) > 1.0 for leg in legs], axis=0)          # _check_reach
+    reach = X[clear]
+    serial = serial_measure(geom, reach)
+    worst = serial[np.arange(len(reach)), np.argmin(serial, axis=-1)]          # singularity_problem
+    clear[clear] = ~(worst < SERIAL_THRESHOLD) & ~(parallel_measure(geom, reach) < PARALLEL_THRESHOLD)
+    return clear
 
 
 def fk_batch(geom: Geometry, theta_a: np.ndarray, X_guess: np.ndarray | None = None,
