@@ -8,11 +8,12 @@ import json
 
 import numpy as np
 import pytest
+import sympy as sp
 
 from ansmc import Geometry, Robot
 from ansmc.derive import derive
 from ansmc.derive.memo import MEMO_FILE, Memo
-from ansmc.derive.symbolic import derive_with
+from ansmc.derive.symbolic import derive_with, parameter_values
 from ansmc.derive.numeric import SymPyModel
 from ansmc.kinematics import ik
 from ansmc.verify import free_motion_energy
@@ -125,3 +126,20 @@ def test_the_stored_simplifications_are_what_sympy_gives() -> None:
     assert recording.made == stored, "src/ansmc/derive/memo.json is stale: run `ansmc derive --write-memo`"
     assert fresh.M_q == derive().M_q and fresh.C_q == derive().C_q
     assert len(stored) > 10 and all(fresh.M_q[r, r] != 0 for r in range(9))
+
+
+
+def test_the_numpy_model_substitutes_as_subs_does(table_i: Geometry, monkeypatch: pytest.MonkeyPatch) -> None:
+    """SymPyModel puts q(t), its rates and the geometry into the matrices by xreplace, one
+    parameter at a time in subs' order: the very expressions ``expr.subs(...).subs(values)`` gives."""
+    model = derive()
+    q, dq = sp.symbols("q0:9"), sp.symbols("dq0:9")
+    plain = {**dict(zip(model.dq, dq)), **dict(zip(model.q, q))}
+    values = {model.params[k]: v for k, v in parameter_values(table_i).items()}
+    compiled: list[sp.Matrix] = []
+    lambdify = sp.lambdify
+    monkeypatch.setattr(sp, "lambdify", lambda args, expr, **options: (compiled.append(expr),
+                                                                        lambdify(args, expr, **options))[1])
+    SymPyModel(table_i)
+    for expr, matrix in zip(compiled, (model.M_q, model.C_q, model.Phi, model.Phi_q, model.dPhi_q)):
+        assert sp.srepr(expr) == sp.srepr(matrix.subs(plain).subs(values))

@@ -136,3 +136,21 @@ def test_unreachable_pose_names_the_leg(table_i: Geometry) -> None:
         kinematics.ik(table_i, np.array([np.inf, 0.0, 0.0]))
     with pytest.raises(ValueError, match=r"shape \(\.\.\., 3\)"):
         kinematics.ik(table_i, np.zeros(2))
+
+
+def test_sample_workspace_is_the_one_pose_at_a_time_rejection_loop(geom: Geometry) -> None:
+    """The batched sampler keeps the poses, and leaves the generator where, a loop drawing one pose
+    at a time and keeping those check_pose accepts leaves it (the checks' random states rest on it)."""
+    for half_width in ((0.05, 0.05, 0.4), (0.2, 0.2, 1.5)):        # the default box; many rejections
+        rng, reference = np.random.default_rng(3), np.random.default_rng(3)
+        poses = kinematics.sample_workspace(geom, 60, rng, half_width)
+        kept = []
+        while len(kept) < 60:
+            X = np.asarray(geom.home) + reference.uniform(-1.0, 1.0, 3) * np.asarray(half_width)
+            try:
+                kinematics.check_pose(geom, X)
+            except kinematics.KinematicsError:
+                continue
+            kept.append(X)
+        assert np.array_equal(poses, np.array(kept))
+        assert rng.uniform() == reference.uniform()
