@@ -26,7 +26,11 @@ def run() -> int:
     finally:
         gc.freeze()
         gc.enable()
-    return main()
+    status = main()
+    # What the command made lives until the exit: the interpreter's last collection need not scan
+    # it (after ansmc generate, its SymPy expressions and CasADi graphs: 0.13 of the exit's 0.15 s).
+    gc.freeze()
+    return status
 
 
 if __name__ == "__main__":
