@@ -25,6 +25,10 @@ Examples
 
 from __future__ import annotations
 
+import multiprocessing
+import os
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass
 
 import casadi as ca
@@ -35,6 +39,7 @@ from ansmc.derive.casadi_model import model_functions, model_terms, time_derivat
 from ansmc.derive.numeric import SymPyModel
 from ansmc.derive.skew import prove_skew_symmetry
 from ansmc.geometry import Geometry
+from ansmc.interrupts import process_pool
 from ansmc.sim.integrators import ODE5, integrate
 
 __all__ = ["Check", "run_checks", "skew_check", "energy_check", "skew_residual_function", "free_motion_energy"]
@@ -196,43 +201,60 @@ def run_checks(geom: Geometry, n_states: int = 1000, seed: int = 0) -> list[Chec
     [('skew_symbolic', True), ('skew_numeric', True), ('spd', True), ('sympy_vs_casadi', True), ('kkt_vs_reduced', True), ('energy', True), ('fk_ik', True)]
     """
     X, V, rng = random_states(geom, n_states, seed)
-    checks: list[Check] = []
-
-    cert = prove_skew_symmetry()
-    checks.append(Check("skew_symbolic", 0.0 if cert.holds else 1.0, 0.0,
-                        "K_q + K_q^T = 0 and reduction identity expand to zero: "
-                        f"{cert.full_symmetric_part_is_zero}, {cert.reduction_identity_holds}"))
-
-    checks.append(skew_check(geom, n_states, seed, states=(X, V)))
-
-    fns = model_functions(geom)
-    M = np.moveaxis(fns["mass_matrix"].map(n_states)(X.T).full().reshape(3, n_states, 3), 1, 0)
-    eig = np.linalg.eigvalsh(0.5 * (M + np.swapaxes(M, 1, 2)))
-    asym = np.max(np.abs(M - np.swapaxes(M, 1, 2))) / np.max(np.abs(M))
-    checks.append(Check("spd", float(asym) if eig[:, 0].min() > 0 else float("inf"), 1e-14,
-                        f"relative asymmetry of M; min eigenvalue {eig[:, 0].min():.4g} kg m^2 "
-                        f"(max {eig[:, -1].max():.4g}) over {n_states} states"))
-
     n_slow = min(n_states, 200)
-    sympy_model = SymPyModel(geom)
-    C = np.moveaxis(fns["coriolis_matrix"].map(n_slow)(X[:n_slow].T, V[:n_slow].T).full()
-                    .reshape(3, n_slow, 3), 1, 0)
-    err_M = max(_rel(sympy_model.mass_matrix(X[k]), M[k]) for k in range(n_slow))
-    err_C = max(_rel(sympy_model.coriolis_matrix(X[k], V[k]), C[k]) for k in range(n_slow))
-    checks.append(Check("sympy_vs_casadi", max(err_M, err_C), 1e-12,
-                        f"relative difference of M ({err_M:.2g}) and C ({err_C:.2g}) over {n_slow} states"))
+    checks: list[Check] = []
+    # energy and fk_ik need neither SymPy nor the draws after X: on the other core meanwhile.
+    with _alongside(_numeric_checks, geom, X[:n_slow]) as numeric:
+        cert = prove_skew_symmetry()
+        checks.append(Check("skew_symbolic", 0.0 if cert.holds else 1.0, 0.0,
+                            "K_q + K_q^T = 0 and reduction identity expand to zero: "
+                            f"{cert.full_symmetric_part_is_zero}, {cert.reduction_identity_holds}"))
 
-    tau = rng.normal(0.0, 1.0, (n_slow, 3))
-    fd = fns["forward_dynamics"].map(n_slow)(X[:n_slow].T, V[:n_slow].T, tau.T).full().T
-    err_kkt = max(_rel(sympy_model.kkt_accelerations(X[k], V[k], tau[k])[0][:3], fd[k]) for k in range(n_slow))
-    checks.append(Check("kkt_vs_reduced", err_kkt, 1e-10,
-                        f"Lagrange-multiplier solve of the 9+6 system vs reduced M^-1(tau - C v), {n_slow} states"))
+        checks.append(skew_check(geom, n_states, seed, states=(X, V)))
 
-    checks.append(energy_check(geom))
+        fns = model_functions(geom)
+        M = np.moveaxis(fns["mass_matrix"].map(n_states)(X.T).full().reshape(3, n_states, 3), 1, 0)
+        eig = np.linalg.eigvalsh(0.5 * (M + np.swapaxes(M, 1, 2)))
+        asym = np.max(np.abs(M - np.swapaxes(M, 1, 2))) / np.max(np.abs(M))
+        checks.append(Check("spd", float(asym) if eig[:, 0].min() > 0 else float("inf"), 1e-14,
+                            f"relative asymmetry of M; min eigenvalue {eig[:, 0].min():.4g} kg m^2 "
+                            f"(max {eig[:, -1].max():.4g}) over {n_states} states"))
 
+        sympy_model = SymPyModel(geom)
+        C = np.moveaxis(fns["coriolis_matrix"].map(n_slow)(X[:n_slow].T, V[:n_slow].T).full()
+                        .reshape(3, n_slow, 3), 1, 0)
+        err_M = max(_rel(sympy_model.mass_matrix(X[k]), M[k]) for k in range(n_slow))
+        err_C = max(_rel(sympy_model.coriolis_matrix(X[k], V[k]), C[k]) for k in range(n_slow))
+        checks.append(Check("sympy_vs_casadi", max(err_M, err_C), 1e-12,
+                            f"relative difference of M ({err_M:.2g}) and C ({err_C:.2g}) over {n_slow} states"))
+
+        tau = rng.normal(0.0, 1.0, (n_slow, 3))
+        fd = fns["forward_dynamics"].map(n_slow)(X[:n_slow].T, V[:n_slow].T, tau.T).full().T
+        err_kkt = max(_rel(sympy_model.kkt_accelerations(X[k], V[k], tau[k])[0][:3], fd[k]) for k in range(n_slow))
+        checks.append(Check("kkt_vs_reduced", err_kkt, 1e-10,
+                            f"Lagrange-multiplier solve of the 9+6 system vs reduced M^-1(tau - C v), {n_slow} states"))
+
+        checks += numeric()
+    return checks
+
+
+def _numeric_checks(geom: Geometry, X: np.ndarray) -> list[Check]:
+    """The ``energy`` check, and ``fk_ik`` on the poses ``X``."""
     err_fk = 0.0
-    for k in range(n_slow):
+    for k in range(len(X)):
         theta_a = kinematics.ik(geom, X[k])[0]
         err_fk = max(err_fk, float(np.max(np.abs(kinematics.fk(geom, theta_a) - X[k]))))
-    checks.append(Check("fk_ik", err_fk, 1e-10, f"max |FK(IK(X)) - X| from home over {n_slow} poses"))
-    return checks
+    return [energy_check(geom), Check("fk_ik", err_fk, 1e-10, f"max |FK(IK(X)) - X| from home over {len(X)} poses")]
+
+
+@contextmanager
+def _alongside(work: Callable[..., list[Check]], *args: object) -> Iterator[Callable[[], list[Check]]]:
+    """``work(*args)`` in a forked process while the block runs, where there is a second core and
+    ``fork`` is the start method (:func:`ansmc.interrupts.process_pool`: it stops with an interrupt);
+    the block calls what this yields for the result. Elsewhere the work is done at that call."""
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    if cores < 2 or multiprocessing.get_start_method() != "fork":
+        yield lambda: work(*args)
+        return
+    with process_pool(1) as pool:
+        yield pool.submit(work, *args).result
