@@ -59,8 +59,18 @@ LDFLAGS_$(T) := $(T_ARCH) $(T_LDFLAGS)
 # _IEEE_LIBM: the wrappers do not set errno (no reentrancy structure in RAM). __OBSOLETE_MATH=1:
 # these fdlibm routines on every target (newlib picks its newer float routines by default where
 # the FPU has double precision, M7 and M55, which the host build would not reproduce).
+#
+# Built once per compiler, flags and tarball into a cache that every work folder shares
+# (LIBM_CACHE: <the ansmc cache>/newlib, as ansmc.runtime.cache_dir: $ANSMC_CACHE, else
+# ~/.cache/ansmc; `ansmc mcu` passes it): the sources in src-<tarball's sha256>/, each
+# platform's objects, stack-usage files and libm.a in libm-<key>/, the key a sha256 of the
+# compiler's identity (`cc -v`), its flags, the object list and the tarball's. Each is built in
+# a temporary folder and renamed into place, so that builds running side by side never see half
+# a library; $(BUILD)/<platform>/newlib is a link to the platform's entry.
 NEWLIB_TAR ?= /usr/src/newlib/newlib-3.3.0.tar.xz
-NL_SRC := $(BUILD)/newlib
+LIBM_CACHE ?= $(or $(ANSMC_CACHE),$(HOME)/.cache/ansmc)/newlib
+NL_TAR_SHA := $(firstword $(shell sha256sum $(NEWLIB_TAR) 2>/dev/null))
+NL_SRC := $(LIBM_CACHE)/src-$(NL_TAR_SHA)
 NL_MATH := s_sin s_cos k_sin k_cos e_rem_pio2 k_rem_pio2 s_atan w_exp e_exp w_log e_log \
            e_sqrt w_sqrt s_fabs s_floor w_sincos \
            sf_sin sf_cos kf_sin kf_cos ef_rem_pio2 kf_rem_pio2 sf_atan wf_exp wf_log ef_log \
@@ -75,24 +85,53 @@ ARCH_host :=
 ARCH_$(T) := $(T_ARCH)
 SU_host :=
 SU_$(T) := -fstack-usage -fcallgraph-info=su
-
-$(NL_SRC)/.extracted: $(NEWLIB_TAR)
-	@mkdir -p $(NL_SRC)
-	tar -xJf $< -C $(NL_SRC) --strip-components=2 --wildcards \
-	    '*/newlib/libm/math/*' '*/newlib/libm/common/*' '*/newlib/libc/include/*'
-	touch $@
-
-# $(call libm_rules,PLATFORM)
-define libm_rules
-$(BUILD)/$(1)/newlib/%.o: $(NL_SRC)/.extracted Makefile
-	@mkdir -p $$(@D)
-	$$(CC_$(1)) $(ARCH_$(1)) $(call NL_FLAGS,$(1)) $(SU_$(1)) -c $$(firstword $$(wildcard $(NL_SRC)/libm/math/$$*.c $(NL_SRC)/libm/common/$$*.c)) -o $$@
-$(BUILD)/$(1)/newlib/libm.a: $(NL_MATH:%=$(BUILD)/$(1)/newlib/%.o) $(NL_COMMON:%=$(BUILD)/$(1)/newlib/%.o)
-	$(RM) $$@
-	$(AR_$(1)) rcs $$@ $$^
-endef
 AR_host ?= ar
 AR_$(T) := $(T_AR)
+
+ifeq ($(NL_TAR_SHA),)
+$(NL_SRC)/.extracted:
+	@echo "$(NEWLIB_TAR): not found (libm is compiled from it): apt-get install -y newlib-source" >&2; exit 1
+else
+$(NL_SRC)/.extracted:
+	@mkdir -p $(LIBM_CACHE)
+	@tmp=$$(mktemp -d $(LIBM_CACHE)/.src-XXXXXX) && \
+	  tar -xJf $(NEWLIB_TAR) -C $$tmp --strip-components=2 --wildcards \
+	      '*/newlib/libm/math/*' '*/newlib/libm/common/*' '*/newlib/libc/include/*' && \
+	  touch $$tmp/.extracted && { mv -T $$tmp $(NL_SRC) 2>/dev/null || rm -rf $$tmp; } || { rm -rf $$tmp; exit 1; }
+endif
+
+# A cache entry's contents, made by a make of this Makefile with NL_OUT (its temporary folder)
+# and NL_PLATFORM set (which leaves the work folder's files alone).
+ifneq ($(NL_OUT),)
+$(NL_OUT)/%.o:
+	$(CC_$(NL_PLATFORM)) $(ARCH_$(NL_PLATFORM)) $(call NL_FLAGS,$(NL_PLATFORM)) $(SU_$(NL_PLATFORM)) \
+	    -c $(firstword $(wildcard $(NL_SRC)/libm/math/$*.c $(NL_SRC)/libm/common/$*.c)) -o $@
+$(NL_OUT)/libm.a: $(NL_MATH:%=$(NL_OUT)/%.o) $(NL_COMMON:%=$(NL_OUT)/%.o)
+	$(AR_$(NL_PLATFORM)) rcs $@ $^
+endif
+
+# $(call libm_rules,PLATFORM): its cache entry and the link to it. The key is written to
+# $(BUILD)/PLATFORM/newlib.key when it changes (the link then removed), and what links libm
+# depends on that file too (NL_STAMP_PLATFORM): another key relinks it even when the key's
+# entry is older than it.
+define libm_rules
+NL_KEY_$(1) := $(shell { printf '%s\n' '$(CC_$(1)) $(ARCH_$(1)) $(call NL_FLAGS,$(1)) $(SU_$(1))' \
+    '$(NL_MATH) $(NL_COMMON)' '$(NL_TAR_SHA)'; $(CC_$(1)) $(ARCH_$(1)) -v 2>&1; } | sha256sum | cut -c1-24)
+NL_DIR_$(1) := $(LIBM_CACHE)/libm-$$(NL_KEY_$(1))
+NL_STAMP_$(1) := $(BUILD)/$(1)/newlib.key
+ifeq ($(NL_OUT),)
+$$(shell mkdir -p $(BUILD)/$(1) && echo $$(NL_KEY_$(1)) > $(BUILD)/$(1)/newlib.key.new && \
+    { cmp -s $(BUILD)/$(1)/newlib.key.new $(BUILD)/$(1)/newlib.key || \
+      { mv $(BUILD)/$(1)/newlib.key.new $(BUILD)/$(1)/newlib.key && rm -rf $(BUILD)/$(1)/newlib; }; }; \
+    rm -f $(BUILD)/$(1)/newlib.key.new)
+endif
+$$(NL_DIR_$(1))/libm.a: | $(NL_SRC)/.extracted
+	+@tmp=$$$$(mktemp -d $(LIBM_CACHE)/.libm-XXXXXX) && \
+	  $$(MAKE) --no-print-directory NL_OUT=$$$$tmp NL_PLATFORM=$(1) $$$$tmp/libm.a && \
+	  { mv -T $$$$tmp $$(NL_DIR_$(1)) 2>/dev/null || rm -rf $$$$tmp; } || { rm -rf $$$$tmp; exit 1; }
+$(BUILD)/$(1)/newlib/libm.a: $$(NL_DIR_$(1))/libm.a
+	rm -rf $(BUILD)/$(1)/newlib && ln -s $$(NL_DIR_$(1)) $(BUILD)/$(1)/newlib
+endef
 $(eval $(call libm_rules,host))
 ifeq ($(T_LIBM),newlib)
 $(eval $(call libm_rules,$(T)))
@@ -103,9 +142,11 @@ endif
 # STEPS and FK_STEPS reach the C through a header that is rewritten only when they change,
 # so that changing them rebuilds what depends on them.
 OPTIONS_H := $(BUILD)/ansmc_options.h
+ifeq ($(NL_OUT),)
 $(shell mkdir -p $(BUILD) && printf '#define ANSMC_HARNESS_STEPS %s\n#define ANSMC_CTRL_FK_STEPS %s\n' \
     '$(STEPS)' '$(FK_STEPS)' > $(OPTIONS_H).new && \
     (cmp -s $(OPTIONS_H).new $(OPTIONS_H) || mv $(OPTIONS_H).new $(OPTIONS_H)); rm -f $(OPTIONS_H).new)
+endif
 
 INC = -Iinclude -Isrc -I$(GEN)/$(1) -Igen/$(1) -Igen
 
@@ -133,7 +174,7 @@ $(BUILD)/$(1)/$(2)/$(3)/ansmc_ctrl.o: src/ansmc_ctrl.c include/ansmc_ctrl.h gen/
 HARNESS_$(1) += $(BUILD)/$(1)/$(3)_$(2)$(EXE_$(1))
 LOGS += $(BUILD)/$(1)/$(3)_$(2).log
 $(BUILD)/$(1)/$(3)_$(2)$(EXE_$(1)): $(BUILD)/$(1)/$(2)/$(3)/ansmc_ctrl.o $(BUILD)/$(1)/$(2)/harness.o $$($(1)_$(2)_LIB) \
-        $(PORT_$(1)) $(BUILD)/$(1)/plant/ansmc_plant.o $(BUILD)/$(1)/plant/harness_plant.o $(LIBM_$(1))
+        $(PORT_$(1)) $(BUILD)/$(1)/plant/ansmc_plant.o $(BUILD)/$(1)/plant/harness_plant.o $(LIBM_$(1)) $(NL_STAMP_$(1))
 	$$(CC_$(1)) $(LDFLAGS_$(1)) $$(filter %.o,$$^) $(LIBS_$(1)) -o $$@
 endef
 
@@ -170,7 +211,7 @@ $(BUILD)/$(T)/%.o: $(T_PORT_DIR)/%.S port/$(T)/target.mk
 	$(CC_$(T)) $(CFLAGS_$(T)) $(T_CPPFLAGS) -c $< -o $@
 
 # The port's instruction counter against a loop of known length (port/common/counter_check.c).
-$(BUILD)/$(T)/counter_check.elf: $(BUILD)/$(T)/counter_check.o $(PORT_$(T)) $(LIBM_$(T))
+$(BUILD)/$(T)/counter_check.elf: $(BUILD)/$(T)/counter_check.o $(PORT_$(T)) $(LIBM_$(T)) $(NL_STAMP_$(T))
 	$(CC_$(T)) $(LDFLAGS_$(T)) $(filter %.o,$^) $(LIBS_$(T)) -o $@
 
 # ----- The stand-alone firmware image (flash, RAM): no semihosting library, no stdio -------
@@ -184,7 +225,7 @@ FIRMWARE += $(BUILD)/$(T)/$(2)_$(1)_fw.elf
 FW_STATUS += $(BUILD)/$(T)/$(2)_$(1)_fw.status
 $(BUILD)/$(T)/$(2)_$(1)_fw.elf: $(T_FW_PORT:%=$(BUILD)/$(T)/%.o) $(BUILD)/$(T)/$(1)/firmware_main.o \
         $(BUILD)/$(T)/$(1)/$(2)/ansmc_ctrl.o $(BUILD)/$(T)/$(1)/ansmc_model.o $(BUILD)/$(T)/$(1)/ansmc_reference.o \
-        $(BUILD)/$(T)/$(1)/ansmc_$(2).o $(BUILD)/$(T)/$(1)/ansmc_ctrl_$(2).o $(LIBM_$(T))
+        $(BUILD)/$(T)/$(1)/ansmc_$(2).o $(BUILD)/$(T)/$(1)/ansmc_ctrl_$(2).o $(LIBM_$(T)) $(NL_STAMP_$(T))
 	$(CC_$(T)) $(LDFLAGS_$(T)) $(T_FW_LIBS) -Wl,-Map=$$(@:.elf=.map) $$(filter %.o,$$^) $(LIBM_$(T)) -o $$@
 endef
 $(foreach r,$(REALS),$(eval $(call firmware_main_rule,$(r))))

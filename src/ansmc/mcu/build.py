@@ -8,6 +8,7 @@ from pathlib import Path
 
 from ansmc.mcu.logs import parse_size
 from ansmc.mcu.targets import Target
+from ansmc.runtime import cache_dir
 
 __all__ = ["make", "image_size"]
 
@@ -15,6 +16,10 @@ __all__ = ["make", "image_size"]
 def make(folder: Path, target: Target, goals: Sequence[str], steps: int, fk_steps: int, jobs: int,
          generated: Path | None = None) -> None:
     """``make -C folder TARGET=<target> ...``: build (and with goal ``run``, run) everything.
+
+    newlib's libm is compiled once per compiler and flags into ``<cache>/newlib``
+    (:func:`ansmc.runtime.cache_dir`), which every work folder shares (the Makefile's
+    ``LIBM_CACHE``).
 
     Parameters
     ----------
@@ -36,7 +41,8 @@ def make(folder: Path, target: Target, goals: Sequence[str], steps: int, fk_step
     RuntimeError
         If make fails; the message holds the last 30 lines of its output.
     """
-    cmd = ["make", "-C", str(folder), f"-j{jobs}", f"TARGET={target.name}", f"STEPS={steps}", f"FK_STEPS={fk_steps}"]
+    cmd = ["make", "-C", str(folder), f"-j{jobs}", f"TARGET={target.name}", f"STEPS={steps}", f"FK_STEPS={fk_steps}",
+           f"LIBM_CACHE={cache_dir() / 'newlib'}"]
     if generated is not None:
         cmd.append(f"GEN={Path(generated).resolve()}")
     proc = subprocess.run([*cmd, *goals], capture_output=True, text=True, check=False)
