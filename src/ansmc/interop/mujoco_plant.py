@@ -179,10 +179,27 @@ def compiled_step(geom: Geometry, controller: Controller) -> CFunction:
     return load_group(geom, controller.name, "double", built)[controller.step.name()]
 
 
-def _external_torque(options: PlantOptions) -> ca.Function:
-    """``(t, dtheta_a) -> F_a + rho``: friction (eq. 31) plus disturbance (eq. 32), N m."""
-    t, v = ca.SX.sym("t"), ca.SX.sym("dtheta_a", 3)
-    return ca.Function("external_torque", [t, v], [friction_expr(options, v) + disturbance_expr(options, t)])
+class _ExternalTorque:
+    """``(t, dtheta_a) -> F_a + rho``: friction (eq. 31) plus disturbance (eq. 32), N m, shape (3,).
+
+    The CasADi function evaluated through its buffer interface: the same evaluation, 0.5 us a
+    call instead of 25 us through ``Function.__call__`` (it runs at every MuJoCo timestep, 80,000
+    times in the 20 s scenario). The returned array is overwritten by the next call.
+    """
+
+    def __init__(self, options: PlantOptions) -> None:
+        t, v = ca.SX.sym("t"), ca.SX.sym("dtheta_a", 3)
+        function = ca.Function("external_torque", [t, v], [friction_expr(options, v) + disturbance_expr(options, t)])
+        self._buffer, self._evaluate = function.buffer()      # the buffer owns what _evaluate points to
+        self._t, self._v, self._out = np.zeros(1), np.zeros(3), np.zeros(3)
+        self._buffer.set_arg(0, memoryview(self._t))
+        self._buffer.set_arg(1, memoryview(self._v))
+        self._buffer.set_res(0, memoryview(self._out))
+
+    def __call__(self, t: float, dtheta_a: np.ndarray) -> np.ndarray:
+        self._t[0], self._v[:] = t, dtheta_a
+        self._evaluate()
+        return self._out
 
 
 def _kinematics(geom: Geometry) -> tuple:
@@ -255,7 +272,7 @@ def simulate_mujoco(geom: Geometry, scenario: Scenario, progress: Callable[[floa
         raise ValueError(f"the model robot {model_geom.name!r} has other kinematics than the plant {geom.name!r}")
     model = load(model_geom, "model")
     fk, mass_matrix, coriolis_matrix = model["fk"], model["mass_matrix"], model["coriolis_matrix"]
-    external = _external_torque(scenario.plant)
+    external = _ExternalTorque(scenario.plant)
     k_hat = 1.0 - scenario.plant.model_error
 
     t = scenario.times
@@ -287,7 +304,7 @@ def simulate_mujoco(geom: Geometry, scenario: Scenario, progress: Callable[[floa
                                       M_hat, C_hat, h)
         e = wrap_angle(theta_d[k] - theta_a)
         d.ctrl[:] = tau[:, 0]
-        d.qfrc_applied[va] = -external(t[k], v).full()[:, 0]
+        d.qfrc_applied[va] = -external(t[k], v)
         mujoco.mj_forward(m, d)                             # accelerations and sites at t_k
         ddtheta = d.qacc[va]
         xs[k] = np.concatenate([d.qpos[robot.idx_q[6:]], v, xc])
@@ -301,7 +318,7 @@ def simulate_mujoco(geom: Geometry, scenario: Scenario, progress: Callable[[floa
             break
         for j in range(substeps):
             if j:
-                d.qfrc_applied[va] = -external(t[k] + j * dt, d.qvel[va]).full()[:, 0]
+                d.qfrc_applied[va] = -external(t[k] + j * dt, d.qvel[va])
             mujoco.mj_step(m, d)
         if not np.all(np.isfinite(d.qpos)):
             raise FloatingPointError(f"{scenario.controller}: the MuJoCo plant diverged before t = {t[k + 1]:.3f} s")
