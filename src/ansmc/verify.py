@@ -38,6 +38,7 @@ from ansmc import kinematics
 from ansmc.derive.casadi_model import model_functions, model_terms, time_derivative
 from ansmc.derive.numeric import SymPyModel
 from ansmc.derive.skew import prove_skew_symmetry
+from ansmc.derive.symbolic import derive
 from ansmc.geometry import Geometry
 from ansmc.interrupts import process_pool
 from ansmc.sim.integrators import ODE5, integrate
@@ -202,9 +203,12 @@ def run_checks(geom: Geometry, n_states: int = 1000, seed: int = 0) -> list[Chec
     """
     X, V, rng = random_states(geom, n_states, seed)
     n_slow = min(n_states, 200)
+    tau = rng.normal(0.0, 1.0, (n_slow, 3))
+    derive()                    # before the fork: the checks there use this derivation too
     checks: list[Check] = []
-    # energy and fk_ik need neither SymPy nor the draws after X: on the other core meanwhile.
-    with _alongside(_numeric_checks, geom, X[:n_slow]) as numeric:
+    # The checks of the first n_slow states (the SymPy model's, energy, FK) run on the other core
+    # while this one proves skew-symmetry and checks skew and SPD on all n_states.
+    with _alongside(_model_checks, geom, X[:n_slow], V[:n_slow], tau) as model_checks:
         cert = prove_skew_symmetry()
         checks.append(Check("skew_symbolic", 0.0 if cert.holds else 1.0, 0.0,
                             "K_q + K_q^T = 0 and reduction identity expand to zero: "
@@ -212,39 +216,45 @@ def run_checks(geom: Geometry, n_states: int = 1000, seed: int = 0) -> list[Chec
 
         checks.append(skew_check(geom, n_states, seed, states=(X, V)))
 
-        fns = model_functions(geom)
-        M = np.moveaxis(fns["mass_matrix"].map(n_states)(X.T).full().reshape(3, n_states, 3), 1, 0)
+        M = _mass_matrices(geom, X)
         eig = np.linalg.eigvalsh(0.5 * (M + np.swapaxes(M, 1, 2)))
         asym = np.max(np.abs(M - np.swapaxes(M, 1, 2))) / np.max(np.abs(M))
         checks.append(Check("spd", float(asym) if eig[:, 0].min() > 0 else float("inf"), 1e-14,
                             f"relative asymmetry of M; min eigenvalue {eig[:, 0].min():.4g} kg m^2 "
                             f"(max {eig[:, -1].max():.4g}) over {n_states} states"))
 
-        sympy_model = SymPyModel(geom)
-        C = np.moveaxis(fns["coriolis_matrix"].map(n_slow)(X[:n_slow].T, V[:n_slow].T).full()
-                        .reshape(3, n_slow, 3), 1, 0)
-        err_M = max(_rel(sympy_model.mass_matrix(X[k]), M[k]) for k in range(n_slow))
-        err_C = max(_rel(sympy_model.coriolis_matrix(X[k], V[k]), C[k]) for k in range(n_slow))
-        checks.append(Check("sympy_vs_casadi", max(err_M, err_C), 1e-12,
-                            f"relative difference of M ({err_M:.2g}) and C ({err_C:.2g}) over {n_slow} states"))
-
-        tau = rng.normal(0.0, 1.0, (n_slow, 3))
-        fd = fns["forward_dynamics"].map(n_slow)(X[:n_slow].T, V[:n_slow].T, tau.T).full().T
-        err_kkt = max(_rel(sympy_model.kkt_accelerations(X[k], V[k], tau[k])[0][:3], fd[k]) for k in range(n_slow))
-        checks.append(Check("kkt_vs_reduced", err_kkt, 1e-10,
-                            f"Lagrange-multiplier solve of the 9+6 system vs reduced M^-1(tau - C v), {n_slow} states"))
-
-        checks += numeric()
+        checks += model_checks()
     return checks
 
 
-def _numeric_checks(geom: Geometry, X: np.ndarray) -> list[Check]:
-    """The ``energy`` check, and ``fk_ik`` on the poses ``X``."""
+def _mass_matrices(geom: Geometry, X: np.ndarray) -> np.ndarray:
+    """The CasADi model's M at the poses ``X`` (n, 3), (n, 3, 3)."""
+    n = len(X)
+    return np.moveaxis(model_functions(geom)["mass_matrix"].map(n)(X.T).full().reshape(3, n, 3), 1, 0)
+
+
+def _model_checks(geom: Geometry, X: np.ndarray, V: np.ndarray, tau: np.ndarray) -> list[Check]:
+    """``sympy_vs_casadi`` and ``kkt_vs_reduced`` at the states (X, V) and torques ``tau`` (n, 3
+    each), ``energy``, and ``fk_ik`` at the poses X."""
+    n = len(X)
+    fns = model_functions(geom)
+    M = _mass_matrices(geom, X)
+    sympy_model = SymPyModel(geom)
+    C = np.moveaxis(fns["coriolis_matrix"].map(n)(X.T, V.T).full().reshape(3, n, 3), 1, 0)
+    err_M = max(_rel(sympy_model.mass_matrix(X[k]), M[k]) for k in range(n))
+    err_C = max(_rel(sympy_model.coriolis_matrix(X[k], V[k]), C[k]) for k in range(n))
+    fd = fns["forward_dynamics"].map(n)(X.T, V.T, tau.T).full().T
+    err_kkt = max(_rel(sympy_model.kkt_accelerations(X[k], V[k], tau[k])[0][:3], fd[k]) for k in range(n))
     err_fk = 0.0
-    for k in range(len(X)):
+    for k in range(n):
         theta_a = kinematics.ik(geom, X[k])[0]
         err_fk = max(err_fk, float(np.max(np.abs(kinematics.fk(geom, theta_a) - X[k]))))
-    return [energy_check(geom), Check("fk_ik", err_fk, 1e-10, f"max |FK(IK(X)) - X| from home over {len(X)} poses")]
+    return [Check("sympy_vs_casadi", max(err_M, err_C), 1e-12,
+                  f"relative difference of M ({err_M:.2g}) and C ({err_C:.2g}) over {n} states"),
+            Check("kkt_vs_reduced", err_kkt, 1e-10,
+                  f"Lagrange-multiplier solve of the 9+6 system vs reduced M^-1(tau - C v), {n} states"),
+            energy_check(geom),
+            Check("fk_ik", err_fk, 1e-10, f"max |FK(IK(X)) - X| from home over {n} poses")]
 
 
 @contextmanager
