@@ -47,7 +47,7 @@ NOT_RUN: dict[str, tuple[str, ...]] = {
         "ansmc.runtime.CModel", "ansmc.runtime.CClosedLoop", "ansmc.runtime.closed_loop_key",
         "ansmc.runtime.closed_loop_library", "ansmc.runtime.compiled_closed_loop", "ansmc.runtime.CSampleMap",
         "ansmc.runtime.sample_map_library", "ansmc.runtime.compiled_sample_map", "ansmc.runtime.c_runner",
-        "ansmc.runtime.c_loader"),
+        "ansmc.runtime.c_loader", "ansmc.runtime.unoptimised_c_runner"),
     # cvxpy's physically consistent estimate, about 1 s, inside identify (1.5 s); tests/test_identify.py.
     "solves cvxpy programs": (
         "ansmc.identify.consistent", "ansmc.identify.identify", "ansmc.identify.Identification",

@@ -397,6 +397,23 @@ def test_a_cached_closed_loop_is_loaded_without_building_the_graph(monkeypatch: 
 
 
 @needs_cc
+def test_the_unoptimised_closed_loop_gives_the_optimised_states(monkeypatch: pytest.MonkeyPatch, tmp_path: Path,
+                                                                table_i: Geometry) -> None:
+    """generate's smoke run of a file's own reference builds its loop at -O0 (runtime.UNOPTIMISED_FLAGS):
+    the states and the log are the -O3 build's to the bit, from a cache entry of its own."""
+    from ansmc.runtime import c_runner, unoptimised_c_runner
+    from ansmc.sim.closed_loop import simulate
+    from ansmc.sim.scenario import Scenario
+
+    monkeypatch.setenv("ANSMC_CACHE", str(tmp_path))
+    scenario = Scenario(controller="ansmc_itsm", duration=0.3)
+    quick, optimised = simulate(table_i, scenario, backend=unoptimised_c_runner), simulate(table_i, scenario, backend=c_runner)
+    assert np.array_equal(quick.x, optimised.x)
+    assert all(np.array_equal(quick.signals[name], optimised.signals[name]) for name in quick.signals)
+    assert len(list(tmp_path.glob("*closed_loop-*.so"))) == 2
+
+
+@needs_cc
 def test_an_unwritable_cache_is_bypassed_with_a_warning(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
     import ansmc.runtime as runtime
     from ansmc.runtime import CacheWarning

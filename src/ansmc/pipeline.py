@@ -72,7 +72,7 @@ from ansmc.geometry import Geometry
 from ansmc.interrupts import worker_signals
 from ansmc.outputs import file_digest, output_folder, write_json
 from ansmc.record import write_record
-from ansmc.runtime import cache_dir, package_digest
+from ansmc.runtime import cache_dir, closed_loop_key, package_digest, unoptimised_c_runner
 from ansmc.sim.closed_loop import simulate
 from ansmc.sim.scenario import Scenario
 from ansmc.sim.trajectory import Circle, trajectory_from_toml
@@ -190,7 +190,7 @@ def _generate_ahead(geom: Geometry, traj: Circle, real: str, generated: Path) ->
     run on the other core while SymPy and the verification run on this one: CasADi's code
     generation of ``generated/``, the build of the model group and its comparison with CasADi
     (the ``compiled_c_<real>`` check); and the build of the smoke run's closed loop and the run
-    (the ``smoke_closed_loop`` check). One clang run each of 0.5-1.5 s.
+    (the ``smoke_closed_loop`` check, see :func:`_smoke`). One clang run each of 0.2-1.5 s.
 
     Empty where processes cannot be forked. The caller terminates them if it leaves early
     (:func:`_stopped`).
@@ -235,8 +235,16 @@ def _stopped(workers: list[_Worker]) -> None:
 
 
 def _smoke(geom: Geometry, traj: Circle) -> Check:
-    """1 s of the compiled closed loop (ansmc_itsm, the paper's scenario on this robot)."""
-    result = simulate(geom, _smoke_scenario(traj), backend="c")
+    """1 s of the compiled closed loop (ansmc_itsm, the paper's scenario on this robot).
+
+    The loop of the default scenario is the library ``ansmc simulate`` loads for this robot, so it
+    is built optimised and cached for it; a loop of the file's own ``[trajectory]``, which no other
+    command follows, is built unoptimised for this one run (:func:`ansmc.runtime.unoptimised_c_runner`:
+    0.2 s of clang instead of 1.4, the same states to the bit).
+    """
+    scenario = _smoke_scenario(traj)
+    shared = closed_loop_key(geom, scenario) == closed_loop_key(geom, Scenario())
+    result = simulate(geom, scenario, backend="c" if shared else unoptimised_c_runner)
     late = result.t >= 0.8 - 1e-9
     worst = float(np.max(np.abs(result.e[late]))) if np.all(np.isfinite(result.x)) else float("inf")
     return Check("smoke_closed_loop", worst, 1e-3,

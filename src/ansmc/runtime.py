@@ -123,6 +123,7 @@ __all__ = [
     "load_group",
     "package_digest",
     "UNCOMPILED",
+    "unoptimised_c_runner",
     "sample_map_library",
 ]
 
@@ -132,6 +133,10 @@ __all__ = [
 #: -march=native is safe here: the library is built for, and cached on, this machine.
 COMPILE_FLAGS: tuple[str, ...] = ("-std=c99", "-O3", "-march=native", "-ffp-contract=off", "-fno-math-errno",
                                   "-fPIC", "-shared")
+#: The same without optimisation, for a library built for one short run (:func:`unoptimised_c_runner`):
+#: clang takes a seventh of the time (0.2 s for a closed loop, not 1.4), the loop runs some
+#: times slower, and the results are the same to the bit (ISO C, no contraction, the same libm).
+UNOPTIMISED_FLAGS: tuple[str, ...] = tuple("-O0" if flag == "-O3" else flag for flag in COMPILE_FLAGS)
 _DTYPES = {"double": np.float64, "float": np.float32}
 
 
@@ -290,8 +295,8 @@ def _writable_cache() -> Path:
         return _TEMPORARY[0]
 
 
-def _command() -> list[str]:
-    return [*find_compiler(), *COMPILE_FLAGS]
+def _command(flags: tuple[str, ...] = COMPILE_FLAGS) -> list[str]:
+    return [*find_compiler(), *flags]
 
 
 def _build(sources: Mapping[str, str], target: Path, command: list[str], meta: Mapping[str, Any]) -> None:
@@ -316,7 +321,7 @@ def _build(sources: Mapping[str, str], target: Path, command: list[str], meta: M
 
 
 def compile_library(sources: Mapping[str, str], name: str, meta: Mapping[str, Any] | None = None,
-                    key: str | None = None) -> Path:
+                    key: str | None = None, flags: tuple[str, ...] = COMPILE_FLAGS) -> Path:
     """Compile C sources into a cached shared library.
 
     Parameters
@@ -330,6 +335,8 @@ def compile_library(sources: Mapping[str, str], name: str, meta: Mapping[str, An
         JSON-ready metadata stored in the entry's manifest.
     key : str, optional
         The entry's key; default the hash of the sources, the compiler and its flags.
+    flags : tuple of str
+        The compiler's options, default :data:`COMPILE_FLAGS`.
 
     Returns
     -------
@@ -354,7 +361,7 @@ def compile_library(sources: Mapping[str, str], name: str, meta: Mapping[str, An
     >>> twice(21.0), compile_library({"twice.c": "double twice(double x) { return 2.0 * x; }\\n"}, "doctest_twice") == path
     (42.0, True)
     """
-    command = _command()
+    command = _command(flags)
     if key is None:
         digest = hashlib.sha256("\0".join(command).encode())
         for file in sorted(sources):
@@ -799,6 +806,8 @@ class CClosedLoop:
         Names the generated symbols.
     h : float
         The step, s.
+    flags : tuple of str
+        The compiler's options (:data:`COMPILE_FLAGS`; :data:`UNOPTIMISED_FLAGS` for one short run).
 
     :func:`compiled_closed_loop` makes one from the cache without the step function.
 
@@ -817,10 +826,10 @@ class CClosedLoop:
     ((11, 6), (10, 24), True)
     """
 
-    def __init__(self, step: ca.Function, geom: Geometry, h: float) -> None:
+    def __init__(self, step: ca.Function, geom: Geometry, h: float, flags: tuple[str, ...] = COMPILE_FLAGS) -> None:
         sources, meta = _closed_loop_sources(step, geom)
         code_prefix, symbol = meta["info_prefix"], meta["symbol"]
-        path = compile_library(sources, f"{code_prefix}closed_loop")
+        path = compile_library(sources, f"{code_prefix}closed_loop", flags=flags)
         self._bind(_load(path, code_prefix, "double"), symbol, meta["n_x"], meta["n_log"], h)
 
     def _bind(self, library: ctypes.CDLL, symbol: str, n_x: int, n_log: int, h: float) -> None:
@@ -1192,6 +1201,26 @@ def c_runner(step: ca.Function, geom: Geometry, h: float) -> Run:
     True
     """
     return CClosedLoop(step, geom, h).run
+
+
+def unoptimised_c_runner(step: ca.Function, geom: Geometry, h: float) -> Run:
+    """:func:`c_runner` with the C built at :data:`UNOPTIMISED_FLAGS`: for a run too short to pay back
+    the optimiser (``ansmc generate``'s 1 s smoke run of a scenario no other command loads).
+
+    Examples
+    --------
+    The same states as the optimised build, to the bit:
+
+    >>> import ansmc
+    >>> import numpy as np
+    >>> from ansmc.runtime import c_runner, unoptimised_c_runner
+    >>> from ansmc.sim import Scenario, simulate
+    >>> geom, scenario = ansmc.Geometry.table_i(), Scenario(controller="smc", duration=0.01)
+    >>> bool(np.array_equal(simulate(geom, scenario, backend=unoptimised_c_runner).x,
+    ...                     simulate(geom, scenario, backend=c_runner).x))
+    True
+    """
+    return CClosedLoop(step, geom, h, UNOPTIMISED_FLAGS).run
 
 
 def c_loader(geom: Geometry, scenario: Scenario) -> tuple[Advance, np.ndarray]:
