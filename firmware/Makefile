@@ -27,7 +27,7 @@ STEPS ?= 2000
 FK_STEPS ?= 1
 PYTHON ?= python3
 BUILD ?= build
-# CTRLS (the registered controllers) and GEN_STEMS (their generated C), written by `ansmc mcu`.
+# CTRLS (the registered controllers), written by `ansmc mcu`.
 include gen/controllers.mk
 REALS ?= float double
 
@@ -150,6 +150,9 @@ endif
 
 INC = -Iinclude -Isrc -I$(GEN)/$(1) -Igen/$(1) -Igen
 
+# The laws whose steps every harness times (src/harness.c, bench_blocks), whichever controller it runs.
+HARNESS_LAWS := smc ansmc_pid ansmc_itsm
+
 # $(call precision_rules,PLATFORM,REAL): generated model, laws and reference, harness.
 define precision_rules
 $(BUILD)/$(1)/$(2)/%.o: $(GEN)/$(2)/%.c $(GEN)/$(2)/%.h
@@ -161,10 +164,12 @@ $(BUILD)/$(1)/$(2)/ansmc_reference.o: gen/$(2)/ansmc_reference.c gen/$(2)/ansmc_
 $(BUILD)/$(1)/$(2)/harness.o: src/harness.c include/ansmc_ctrl.h include/port.h src/harness_plant.h gen/ansmc_robot.h $(OPTIONS_H)
 	@mkdir -p $$(@D)
 	$$(CC_$(1)) $(WARN) $(WARN_$(2)) $$(CFLAGS_$(1)) $(call INC,$(2)) -include $(OPTIONS_H) -c $$< -o $$@
-$(1)_$(2)_LIB := $(GEN_STEMS:%=$(BUILD)/$(1)/$(2)/%.o) $(BUILD)/$(1)/$(2)/ansmc_reference.o
+$(1)_$(2)_LIB := $(BUILD)/$(1)/$(2)/ansmc_model.o $(HARNESS_LAWS:%=$(BUILD)/$(1)/$(2)/ansmc_%.o) \
+    $(BUILD)/$(1)/$(2)/ansmc_reference.o
 endef
 
-# $(call controller_rules,PLATFORM,REAL,CTRL): the control loop and its harness.
+# $(call controller_rules,PLATFORM,REAL,CTRL): the control loop and its harness (the generated C
+# of CTRL and of HARNESS_LAWS only: a build of some controllers compiles no other's).
 define controller_rules
 $(BUILD)/$(1)/$(2)/$(3)/ansmc_ctrl.o: src/ansmc_ctrl.c include/ansmc_ctrl.h gen/ansmc_scenario.h gen/ansmc_robot.h gen/ansmc_controllers.h \
         $(GEN)/$(2)/ansmc_ctrl_$(3).h $(OPTIONS_H)
@@ -174,6 +179,7 @@ $(BUILD)/$(1)/$(2)/$(3)/ansmc_ctrl.o: src/ansmc_ctrl.c include/ansmc_ctrl.h gen/
 HARNESS_$(1) += $(BUILD)/$(1)/$(3)_$(2)$(EXE_$(1))
 LOGS += $(BUILD)/$(1)/$(3)_$(2).log
 $(BUILD)/$(1)/$(3)_$(2)$(EXE_$(1)): $(BUILD)/$(1)/$(2)/$(3)/ansmc_ctrl.o $(BUILD)/$(1)/$(2)/harness.o $$($(1)_$(2)_LIB) \
+        $(BUILD)/$(1)/$(2)/ansmc_$(3).o $(BUILD)/$(1)/$(2)/ansmc_ctrl_$(3).o \
         $(PORT_$(1)) $(BUILD)/$(1)/plant/ansmc_plant.o $(BUILD)/$(1)/plant/harness_plant.o $(LIBM_$(1)) $(NL_STAMP_$(1))
 	$$(CC_$(1)) $(LDFLAGS_$(1)) $$(filter %.o,$$^) $(LIBS_$(1)) -o $$@
 endef

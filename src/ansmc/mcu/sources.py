@@ -160,11 +160,10 @@ def _controllers_header(geom: Geometry) -> str:
 
 
 def _controllers_make() -> str:
-    """``gen/controllers.mk``: the registered controllers the Makefile builds, and their objects."""
+    """``gen/controllers.mk``: the registered controllers the Makefile builds."""
     return ("# GENERATED FILE, DO NOT EDIT. Regenerate with `ansmc mcu --write-sources`.\n"
-            "# The registered controllers (ansmc.controllers.names()) and the generated C the loop links.\n"
-            f"CTRLS ?= {' '.join(names())}\n"
-            f"GEN_STEMS := ansmc_model {' '.join(f'ansmc_{name} ansmc_ctrl_{name}' for name in names())}\n")
+            "# The registered controllers (ansmc.controllers.names()).\n"
+            f"CTRLS ?= {' '.join(names())}\n")
 
 
 def render_firmware_sources(geom: Geometry | None = None, trajectory: Any = None,
