@@ -151,7 +151,7 @@ int main(int argc, char** argv) {
 
 
 @pytest.fixture(scope="module")
-def gains_program(tmp_path_factory: pytest.TempPathFactory):
+def gains_program(tmp_path_factory: pytest.TempPathFactory, host_sources):
     """``name -> run(field, values)``: the double component of ``name`` built with a small main that
     sets one run-time gain before init (built once per controller)."""
     built: dict[str, Path] = {}
@@ -166,7 +166,7 @@ def gains_program(tmp_path_factory: pytest.TempPathFactory):
             main.write_text(_GAINS_MAIN.replace("@NAME@", name).replace("@BASE@", f"ansmc_table_i_{name}_ctrl")
                             .replace("@CASES@", cases))
             exe = folder / "gains"
-            build = subprocess.run(["cc", *STRICT, "-Werror", *OPT, f"-I{gen}", str(main), *_sources(gen, name), "-lm",
+            build = subprocess.run(["cc", *STRICT, "-Werror", *OPT, f"-I{gen}", str(main), *host_sources(gen, name), "-lm",
                                     "-o", str(exe)], capture_output=True, text=True)
             assert build.returncode == 0, build.stderr
             built[name] = exe
@@ -258,10 +258,37 @@ def _sources(gen: Path, name: str) -> list[str]:
     return [str(gen / f"ansmc_ctrl_{name}.c"), str(gen / "ansmc_model.c"), str(gen / f"ansmc_{name}.c")]
 
 
-def _host_run(tmp_path: Path, gen: Path, name: str, extra: list[str]) -> tuple[dict[str, int], str]:
+@pytest.fixture(scope="module")
+def host_sources(tmp_path_factory: pytest.TempPathFactory):
+    """``(gen, name) ->`` :func:`_sources` for the host, the model compiled once per folder.
+
+    Compiled alone the model is the same object as in one ``cc`` command with the program and
+    the controller: the -D flags of those commands (the controller, FENV_CHECK, the non-paper
+    robot's names and precision, CASES) are names the model's C never reads (checked here). A
+    build of the 150 kB model per controller and precision was 1 CPU s each, 14 of them.
+    """
+    built: dict[Path, Path] = {}
+
+    def sources(gen: Path, name: str) -> list[str]:
+        if gen not in built:
+            model = [gen / "ansmc_model.c", gen / "ansmc_model.h"]
+            read = [macro for path in model for macro in ("CTRL_", "FENV", "ANSMC_FN", "ANSMC_ROBOT", "CASES")
+                    if macro in path.read_text()]
+            assert not read, f"the model's C reads {read}: compile it with each program's flags"
+            obj = tmp_path_factory.mktemp("model") / "ansmc_model.o"
+            build = subprocess.run(["cc", *STRICT, "-Werror", *OPT, f"-I{gen}", "-c", str(model[0]), "-o", str(obj)],
+                                   capture_output=True, text=True)
+            assert build.returncode == 0, build.stderr
+            built[gen] = obj
+        return [str(gen / f"ansmc_ctrl_{name}.c"), str(built[gen]), str(gen / f"ansmc_{name}.c")]
+
+    return sources
+
+
+def _host_run(tmp_path: Path, gen: Path, name: str, extra: list[str], sources) -> tuple[dict[str, int], str]:
     exe = tmp_path / "hostile"
     build = subprocess.run(["cc", *STRICT, "-Werror", *OPT, f"-I{gen}", *_controller_flag(name), *extra,
-                            str(HOSTILE), *_sources(gen, name), "-lm", "-o", str(exe)], capture_output=True, text=True)
+                            str(HOSTILE), *sources(gen, name), "-lm", "-o", str(exe)], capture_output=True, text=True)
     assert build.returncode == 0, build.stderr
     run = subprocess.run([str(exe)], capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stdout[-3000:]
@@ -270,8 +297,8 @@ def _host_run(tmp_path: Path, gen: Path, name: str, extra: list[str]) -> tuple[d
 
 @pytest.mark.parametrize("name", HOSTILE_CONTROLLERS)
 @pytest.mark.parametrize("real", ["float", "double"])
-def test_hostile_inputs_on_the_host(tmp_path: Path, real: str, name: str) -> None:
-    r, out = _host_run(tmp_path, GEN / real, name, ["-DFENV_CHECK"])
+def test_hostile_inputs_on_the_host(tmp_path: Path, real: str, name: str, host_sources) -> None:
+    r, out = _host_run(tmp_path, GEN / real, name, ["-DFENV_CHECK"], host_sources)
     _check(r, out)
     assert r["fenv_cases"] == 10_000 and r["fenv_flagged"] == 0, out[-2000:]
 
@@ -283,7 +310,7 @@ def _m4f_tools() -> None:
 
 
 @pytest.mark.parametrize("real", ["float", "double"])
-def test_hostile_inputs_on_the_emulated_m4f(tmp_path: Path, real: str) -> None:
+def test_hostile_inputs_on_the_emulated_m4f(tmp_path: Path, real: str, host_sources) -> None:
     """The same cases on QEMU mps2-an386: the same outcome, case for case counted."""
     _m4f_tools()
     gen, port = GEN / real, FIRMWARE / "port"
@@ -303,7 +330,7 @@ def test_hostile_inputs_on_the_emulated_m4f(tmp_path: Path, real: str) -> None:
     assert run.returncode == 0, run.stdout[-3000:]
     target = _result(run.stdout)
     _check(target, run.stdout)
-    host, _ = _host_run(tmp_path, gen, "ansmc_itsm", [])
+    host, _ = _host_run(tmp_path, gen, "ansmc_itsm", [], host_sources)
     assert target == host  # the same outcome counts on both
 
 
@@ -385,7 +412,7 @@ def test_consumer_cmake_project_builds_against_the_installed_package(tmp_path: P
 
 
 # ------------------------------------------------------------------ another robot
-def test_generate_writes_the_component_of_a_non_paper_robot(tmp_path: Path) -> None:
+def test_generate_writes_the_component_of_a_non_paper_robot(tmp_path: Path, host_sources) -> None:
     geometry = ROOT / "examples" / "geometries" / "asymmetric.toml"
     env = {**os.environ, "PYTHONPATH": str(ROOT / "src") + os.pathsep + os.environ.get("PYTHONPATH", "")}
     proc = subprocess.run([sys.executable, "-m", "ansmc", "generate", "--geometry", str(geometry), "--out",
@@ -398,7 +425,7 @@ def test_generate_writes_the_component_of_a_non_paper_robot(tmp_path: Path) -> N
     assert "ansmc_asymmetric_ansmc_itsm_ctrl_step(" in header
     assert re.search(r"GEOMETRY_SHA256 \"" + Geometry.from_toml(geometry).content_hash, (gen / "ansmc_model.h").read_text())
     r, out = _host_run(tmp_path, gen, "ansmc_itsm", ["-DANSMC_FN(name)=ansmc_asymmetric_##name", "-DANSMC_ROBOT_REAL=float",
-                                                        "-DANSMC_ROBOT_FLOAT", "-DCASES=20000"])
+                                                        "-DANSMC_ROBOT_FLOAT", "-DCASES=20000"], host_sources)
     _check(r, out, cases=20_000)
 
 
