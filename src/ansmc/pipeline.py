@@ -54,7 +54,6 @@ import sys
 import tempfile
 import time
 from dataclasses import asdict, dataclass
-from functools import partial
 from multiprocessing.connection import Connection
 from pathlib import Path
 from typing import Callable
@@ -158,17 +157,17 @@ def _smoke_scenario(traj: Circle) -> Scenario:
     return Scenario(controller="ansmc_itsm", trajectory=traj, duration=1.0)
 
 
-def _in_worker(work: Callable[[], Check], send: Connection) -> None:
+def _in_worker(work: Callable[[], tuple[Check, ...]], send: Connection) -> None:
     """Run ``work`` in a worker process (SIGINT ignored, SIGTERM fatal:
-    :func:`ansmc.interrupts.worker_signals`) and send its check to the parent; an error ends it
+    :func:`ansmc.interrupts.worker_signals`) and send its checks to the parent; an error ends it
     with exit status 1 and nothing sent (the parent does the work itself afterwards, and meets
     and reports the error there)."""
     worker_signals()
     try:
-        check = work()
+        checks = work()
     except Exception:               # reported by the parent, which meets it again
         sys.exit(1)
-    send.send(check)
+    send.send(checks)
 
 
 def _compiled_check(geom: Geometry, real: str) -> Check:
@@ -181,16 +180,17 @@ def _smoke_check(geom: Geometry, traj: Circle) -> Check:
                  "1 s closed-loop run (ansmc_itsm, Table II gains, compiled C)")
 
 
-#: A worker of :func:`_generate_ahead`: its process and the end of the pipe its check comes from.
+#: A worker of :func:`_generate_ahead`: its process and the end of the pipe its checks come from.
 _Worker = tuple[multiprocessing.process.BaseProcess, Connection]
 
 
 def _generate_ahead(geom: Geometry, traj: Circle, real: str, generated: Path) -> list[_Worker]:
     """Start the C's generation, compilation and checks in two forked processes, so that they
     run on the other core while SymPy and the verification run on this one: CasADi's code
-    generation of ``generated/``, the build of the model group and its comparison with CasADi
-    (the ``compiled_c_<real>`` check); and the build of the smoke run's closed loop and the run
-    (the ``smoke_closed_loop`` check, see :func:`_smoke`). One clang run each of 0.2-1.5 s.
+    generation of ``generated/`` (0.9 CPU s, no check); and the build of the model group and its
+    comparison with CasADi (the ``compiled_c_<real>`` check), then the build of the smoke run's
+    closed loop and the run (``smoke_closed_loop``, see :func:`_smoke`): about 0.7 + 0.5 CPU s,
+    clang's included.
 
     Empty where processes cannot be forked. The caller terminates them if it leaves early
     (:func:`_stopped`).
@@ -198,24 +198,27 @@ def _generate_ahead(geom: Geometry, traj: Circle, real: str, generated: Path) ->
     if "fork" not in multiprocessing.get_all_start_methods():
         return []
 
-    def write_build_and_compare() -> Check:
+    def write() -> tuple[Check, ...]:
         generate_c(geom, generated, real)
-        return _compiled_check(geom, real)
+        return ()
+
+    def compile_and_run() -> tuple[Check, ...]:
+        return _compiled_check(geom, real), _smoke_check(geom, traj)
 
     context = multiprocessing.get_context("fork")
     workers = []
-    for job in (write_build_and_compare, partial(_smoke_check, geom, traj)):
+    for job in (write, compile_and_run):
         receive, send = context.Pipe(duplex=False)
         process = context.Process(target=_in_worker, args=(job, send), daemon=True)
         process.start()
-        send.close()                # the worker's end: recv() sees EOF when it leaves without a check
+        send.close()                # the worker's end: recv() sees EOF when it leaves without checks
         workers.append((process, receive))
     return workers
 
 
-def _collected(workers: list[_Worker]) -> list[Check | None]:
-    """The check of each worker of :func:`_generate_ahead`, None for one that failed; waits for them."""
-    checks: list[Check | None] = []
+def _collected(workers: list[_Worker]) -> list[tuple[Check, ...] | None]:
+    """The checks of each worker of :func:`_generate_ahead`, None for one that failed; waits for them."""
+    checks: list[tuple[Check, ...] | None] = []
     for process, receive in workers:
         try:
             checks.append(receive.recv())
@@ -360,16 +363,18 @@ def _build(geom: Geometry, traj: Circle, margins: dict[str, float], real: str, w
                                f"{float(kinematics.parallel_measure(geom, home)):.3g})"))
         if ahead:
             step(f"waiting for the compiled C ({real}), its comparison with CasADi and the smoke simulation")
-        compiled, smoke = _collected(ahead) if ahead else (None, None)
-        if compiled is None:
+        written, built = _collected(ahead) if ahead else (None, None)
+        if written is None:
             step(f"generating the C ({real}) and compiling it")
             generate_c(geom, work / "generated", real)
     finally:
         _stopped(ahead)          # an error or an interrupt: the workers go with the command
-    checks.append(compiled if compiled is not None else _compiled_check(geom, real))
-    if smoke is None:
+    if built is None:
+        checks.append(_compiled_check(geom, real))
         step("smoke simulation: 1 s of the compiled closed loop")
-    checks.append(smoke if smoke is not None else _smoke_check(geom, traj))
+        checks.append(_smoke_check(geom, traj))
+    else:
+        checks += built
     write_json(work / "report.json", {
         "geometry": geom.name, "geometry_hash": geom.content_hash, "trajectory": asdict(traj),
         "margins": margins, "real": real, "passed": all(c.passed for c in checks),
