@@ -187,10 +187,11 @@ _Worker = tuple[multiprocessing.process.BaseProcess, Connection]
 def _generate_ahead(geom: Geometry, traj: Circle, real: str, generated: Path) -> list[_Worker]:
     """Start the C's generation, compilation and checks in two forked processes, so that they
     run on the other core while SymPy and the verification run on this one: CasADi's code
-    generation of ``generated/`` (0.9 CPU s, no check); and the build of the model group and its
-    comparison with CasADi (the ``compiled_c_<real>`` check), then the build of the smoke run's
-    closed loop and the run (``smoke_closed_loop``, see :func:`_smoke`): about 0.7 + 0.5 CPU s,
-    clang's included.
+    generation of ``generated/`` (0.9 CPU s); the build of the model group and its comparison
+    with CasADi (the ``compiled_c_<real>`` check, 0.7 CPU s with clang's); and the build of the
+    smoke run's closed loop and the run (``smoke_closed_loop``, 0.5 or 1.5 CPU s: :func:`_smoke`).
+    The model's check goes with the generation where the smoke loop is built optimised, else
+    with the smoke run, so that the two workers take about as long.
 
     Empty where processes cannot be forked. The caller terminates them if it leaves early
     (:func:`_stopped`).
@@ -198,16 +199,18 @@ def _generate_ahead(geom: Geometry, traj: Circle, real: str, generated: Path) ->
     if "fork" not in multiprocessing.get_all_start_methods():
         return []
 
+    model_first = _optimised_smoke(geom, traj)
+
     def write() -> tuple[Check, ...]:
         generate_c(geom, generated, real)
-        return ()
+        return (_compiled_check(geom, real),) if model_first else ()
 
-    def compile_and_run() -> tuple[Check, ...]:
-        return _compiled_check(geom, real), _smoke_check(geom, traj)
+    def run() -> tuple[Check, ...]:
+        return (_smoke_check(geom, traj),) if model_first else (_compiled_check(geom, real), _smoke_check(geom, traj))
 
     context = multiprocessing.get_context("fork")
     workers = []
-    for job in (write, compile_and_run):
+    for job in (write, run):
         receive, send = context.Pipe(duplex=False)
         process = context.Process(target=_in_worker, args=(job, send), daemon=True)
         process.start()
@@ -237,6 +240,11 @@ def _stopped(workers: list[_Worker]) -> None:
         receive.close()
 
 
+def _optimised_smoke(geom: Geometry, traj: Circle) -> bool:
+    """Whether the smoke run's loop is the default scenario's, which ``ansmc simulate`` loads."""
+    return closed_loop_key(geom, _smoke_scenario(traj)) == closed_loop_key(geom, Scenario())
+
+
 def _smoke(geom: Geometry, traj: Circle) -> Check:
     """1 s of the compiled closed loop (ansmc_itsm, the paper's scenario on this robot).
 
@@ -245,9 +253,8 @@ def _smoke(geom: Geometry, traj: Circle) -> Check:
     command follows, is built unoptimised for this one run (:func:`ansmc.runtime.unoptimised_c_runner`:
     0.2 s of clang instead of 1.4, the same states to the bit).
     """
-    scenario = _smoke_scenario(traj)
-    shared = closed_loop_key(geom, scenario) == closed_loop_key(geom, Scenario())
-    result = simulate(geom, scenario, backend="c" if shared else unoptimised_c_runner)
+    result = simulate(geom, _smoke_scenario(traj),
+                      backend="c" if _optimised_smoke(geom, traj) else unoptimised_c_runner)
     late = result.t >= 0.8 - 1e-9
     worst = float(np.max(np.abs(result.e[late]))) if np.all(np.isfinite(result.x)) else float("inf")
     return Check("smoke_closed_loop", worst, 1e-3,
@@ -363,18 +370,17 @@ def _build(geom: Geometry, traj: Circle, margins: dict[str, float], real: str, w
                                f"{float(kinematics.parallel_measure(geom, home)):.3g})"))
         if ahead:
             step(f"waiting for the compiled C ({real}), its comparison with CasADi and the smoke simulation")
-        written, built = _collected(ahead) if ahead else (None, None)
-        if written is None:
+        results = _collected(ahead) if ahead else [None, None]
+        if results[0] is None:
             step(f"generating the C ({real}) and compiling it")
             generate_c(geom, work / "generated", real)
     finally:
         _stopped(ahead)          # an error or an interrupt: the workers go with the command
-    if built is None:
-        checks.append(_compiled_check(geom, real))
+    done = {check.name: check for result in results if result is not None for check in result}
+    checks.append(done.get(f"compiled_c_{real}") or _compiled_check(geom, real))
+    if "smoke_closed_loop" not in done:
         step("smoke simulation: 1 s of the compiled closed loop")
-        checks.append(_smoke_check(geom, traj))
-    else:
-        checks += built
+    checks.append(done.get("smoke_closed_loop") or _smoke_check(geom, traj))
     write_json(work / "report.json", {
         "geometry": geom.name, "geometry_hash": geom.content_hash, "trajectory": asdict(traj),
         "margins": margins, "real": real, "passed": all(c.passed for c in checks),
