@@ -230,8 +230,9 @@ def derive_with(memo: Memo) -> SymbolicModel:
     # 5. Lagrange: M_q = Hessian of T in the velocities; C_q from Christoffel symbols
     dq = q.diff(t)
     v = sp.Matrix(sp.symbols("v0:9"))                     # placeholders for the Hessian
-    T_v = T.subs(dict(zip(dq, v)))
-    M_q = sp.Matrix(9, 9, lambda r, s: memo.simplify(T_v.diff(v[r], v[s])))
+    T_v = T.xreplace(dict(zip(dq, v)))                    # the rates as they stand in T: structural
+    T_dv = [T_v.diff(v[r]) for r in range(9)]             # the gradient first: 9 + 81 small diffs
+    M_q = sp.Matrix(9, 9, lambda r, s: memo.simplify(T_dv[r].diff(v[s])))
     C_q = christoffel(M_q, q, dq).applyfunc(memo.simplify)
     Phi_q = Phi.jacobian(q)
     dPhi_q = Phi_q.diff(t)
