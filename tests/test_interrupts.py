@@ -105,14 +105,15 @@ def check_one(name: str, out: Path, after: float, sig: signal.Signals, extra: tu
 @pytest.fixture(scope="module")
 def earlier(tmp_path_factory: pytest.TempPathFactory) -> dict[str, tuple[Path, float]]:
     """An uninterrupted run of each command into its folder: the earlier output, and the duration
-    of a run with warm caches (``generate`` and ``sweep`` run twice: the first run fills the
-    caches; ``reproduce``'s first run is long enough to interrupt at a few seconds anyway)."""
+    of a run with warm caches (each command runs twice: the first run fills the caches; a warm
+    ``reproduce`` now takes a few seconds, so the cold run's duration put the interrupts of
+    test_interrupt_midway after its end)."""
     base = tmp_path_factory.mktemp("interrupts")
     made = {}
     for name, args in COMMANDS.items():
         out = base / name / "out"
         out.parent.mkdir()
-        for _ in range(1 if name == "reproduce" else 2):
+        for _ in range(2):
             begin = time.perf_counter()
             proc = start([*args, "--out", str(out)], base)
             _, err = proc.communicate(timeout=900)
