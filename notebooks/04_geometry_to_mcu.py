@@ -235,11 +235,12 @@ plt.show()
 # %% [markdown]
 # ## Step 5: on an emulated Cortex-M4F
 #
-# `ansmc mcu` cross-compiles the generated single-precision C for a Cortex-M4F
-# (`arm-none-eabi-gcc -mcpu=cortex-m4 -mfpu=fpv4-sp-d16 -mfloat-abi=hard`), runs it under QEMU
-# (`mps2-an386`) and reports what each function costs there. It needs the ARM toolchain, QEMU and the
-# `ansmc mcu` command itself; the cell runs it when all three are present and otherwise says what is
-# missing and how to install it.
+# `ansmc mcu` cross-compiles the generated single-precision C of the proposed controller for a
+# Cortex-M4F (`arm-none-eabi-gcc -mcpu=cortex-m4 -mfpu=fpv4-sp-d16 -mfloat-abi=hard`), runs it under
+# QEMU (`mps2-an386`) and reports what each function costs there. (Without `--controller` and
+# `--precision` it builds every controller in both precisions; `docs/firmware.md` has that matrix for
+# every target.) It needs the ARM toolchain, QEMU and the `ansmc mcu` command itself; the cell runs it
+# when all three are present and otherwise says what is missing and how to install it.
 
 # %%
 tools = {name: shutil.which(name) for name in ("arm-none-eabi-gcc", "qemu-system-arm")}
@@ -258,7 +259,7 @@ elif not missing:
         pass
 
 if not missing:
-    command = [sys.executable, "-m", "ansmc", "mcu", "--json"]
+    command = [sys.executable, "-m", "ansmc", "mcu", "--json", "--controller", "ansmc_itsm", "--precision", "float"]
     if "--geometry" in mcu_help:                               # the new robot, if the command takes one
         command += ["--geometry", str(geometry_path)]
     if "--out" in mcu_help:                                    # keep its build out of the repository
