@@ -159,9 +159,9 @@ def test_an_interrupt_inside_a_destructor_is_raised_again_silently() -> None:
 def test_interrupt_midway(earlier: dict[str, tuple[Path, float]], name: str, sig: signal.Signals) -> None:
     out, duration = earlier[name]
     if name == "generate":  # cached, it finishes in a second or two: interrupt the whole pipeline
-        # --no-cache with the libraries compiled takes about 3 s on an idle machine: 1.5 s is in
+        # --no-cache with the libraries compiled takes 1.6-2.3 s on an idle machine: 1.0 s is in
         # the verification, with the workers running (4.0 s came after the end there).
-        assert check_one(name, out, 1.5, sig, ("--no-cache",)) == "interrupted"
+        assert check_one(name, out, 1.0, sig, ("--no-cache",)) == "interrupted"
     else:
         assert check_one(name, out, min(0.5 * duration, 5.0), sig) == "interrupted"
 
