@@ -14,6 +14,7 @@ exception, so no worker outlives the command.
 from __future__ import annotations
 
 import gc
+import os
 import signal
 import sys
 import threading
@@ -23,7 +24,7 @@ from types import FrameType
 from typing import Any, Iterator
 
 __all__ = ["Interrupted", "SweepInterrupted", "acknowledge", "blocked", "deferred_signals",
-           "ignored_by_children", "install", "process_pool", "worker_signals"]
+           "ignored_by_children", "install", "process_pool", "usable_cores", "worker_signals"]
 
 _SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
@@ -158,6 +159,19 @@ def worker_signals() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     signal.pthread_sigmask(signal.SIG_UNBLOCK, _SIGNALS)
+
+
+def usable_cores() -> int:
+    """The cores this process may run on (its CPU affinity where the system has one), for sizing
+    a :func:`process_pool`.
+
+    Examples
+    --------
+    >>> from ansmc.interrupts import usable_cores
+    >>> usable_cores() >= 1
+    True
+    """
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
 
 
 @contextmanager

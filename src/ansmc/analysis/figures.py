@@ -24,7 +24,6 @@ other results passed to them are ignored.
 from __future__ import annotations
 
 import multiprocessing
-import os
 from functools import partial
 from pathlib import Path
 from typing import Any, Callable, Mapping, NamedTuple
@@ -36,7 +35,7 @@ from matplotlib.figure import Figure
 
 from ansmc.controllers import get, names
 from ansmc.geometry import Geometry
-from ansmc.interrupts import process_pool
+from ansmc.interrupts import process_pool, usable_cores
 from ansmc.sim.closed_loop import SimResult
 
 __all__ = [
@@ -724,7 +723,7 @@ def render_figures(jobs: list[FigureJob], dpi: int = DPI, processes: int | None 
     list of Path
         The files written, in the order of ``jobs``.
     """
-    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    cores = usable_cores()
     processes = min(processes or cores, len(jobs))
     if processes < 2 or multiprocessing.get_start_method() != "fork":
         return [save_figure(job.make(), job.path, dpi) for job in jobs]

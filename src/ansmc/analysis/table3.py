@@ -9,14 +9,13 @@ false`` in the JSON, no paper columns).
 
 from __future__ import annotations
 
-import os
 from typing import Any, Callable, Mapping, Sequence
 
 from ansmc.analysis.lyapunov import compiled_monitor, monitor_library, monitored
 from ansmc.analysis.metrics import PAPER_TABLE_III, summary
 from ansmc.controllers import get, names
 from ansmc.geometry import Geometry
-from ansmc.interrupts import process_pool
+from ansmc.interrupts import process_pool, usable_cores
 from ansmc.runtime import closed_loop_library, compiled_closed_loop, is_cached
 from ansmc.sim.closed_loop import SimResult, progress_bar, simulate
 from ansmc.sim.scenario import Scenario
@@ -52,7 +51,7 @@ def compile_ahead(geom: Geometry, scenarios: Sequence[Scenario], lyapunov: bool 
     if lyapunov:
         tasks += [(compiled_monitor, sc) for sc in scenarios
                   if monitored(sc.controller) and not is_cached(monitor_library(geom, sc))]
-    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    cores = usable_cores()
     if len(tasks) > 1 and cores > 1:
         with process_pool(min(cores, len(tasks))) as pool:
             list(pool.map(_build_library, *zip(*[(build, geom, sc) for build, sc in tasks])))
