@@ -669,8 +669,7 @@ def _clear(geom: Geometry, X: np.ndarray) -> np.ndarray:
     legs = _legs(geom, X)
     clear = ~np.any([np.abs(leg.cos_p) > 1.0 for leg in legs], axis=0)          # _check_reach
     reach = X[clear]
-    serial = serial_measure(geom, reach)
-    worst = serial[np.arange(len(reach)), np.argmin(serial, axis=-1)]          # singularity_problem
+    worst = serial_measure(geom, reach).min(axis=-1)                          # singularity_problem
     clear[clear] = ~(worst < SERIAL_THRESHOLD) & ~(parallel_measure(geom, reach) < PARALLEL_THRESHOLD)
     return clear
 

@@ -77,7 +77,6 @@ def is_generated(path: Path) -> bool:
     return f"{path.name}: {GENERATED}" in head.decode("utf-8", "replace") or head == _UNMARKED.get(path.name)
 
 
-
 def c_comment(lines: list[str]) -> str:
     """A C block comment of ``lines``."""
     body = "\n".join(f" * {line}".rstrip() for line in lines)
