@@ -279,3 +279,77 @@ def test_save_figures_smc_only(runs, table_i, tmp_path: Path) -> None:
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(FILES[:4])
     w_in, h_in = fig5_xy(only, table_i).get_size_inches()
     assert png_size(paths[0]) == (round(w_in * 40), round(h_in * 40))
+
+
+# --------------------------------------------------------------------------- drawing with fewer objects
+
+def _pixels(fig: Figure, dpi: int = 60) -> np.ndarray:
+    """The figure drawn on its Agg canvas at ``dpi``, RGBA."""
+    fig.set_dpi(dpi)
+    fig.canvas.draw()
+    return np.asarray(fig.canvas.buffer_rgba()).copy()
+
+
+@pytest.mark.parametrize("make", [fig7_errors, fig10_gains])
+def test_lightened_ticks_draw_the_same_pixels(make, runs, table_i) -> None:
+    """The log axes' minor ticks as one line of markers, and unlabelled axes not laid out: the
+    figure drawn by matplotlib's own tick objects is the reference, pixel for pixel."""
+    reference, light = make(runs, table_i), make(runs, table_i)
+    figures.lighten_ticks(light)
+    minor = [axis for ax in reference.axes for axis in (ax.xaxis, ax.yaxis) if axis.get_scale() == "log"]
+    assert any(len(axis.get_minorticklocs()) > 0 for axis in minor)
+    assert all(len(axis.get_minorticklocs()) == 0 for ax in light.axes for axis in (ax.xaxis, ax.yaxis))
+    assert np.array_equal(_pixels(reference), _pixels(light))
+
+
+def test_lighten_ticks_keeps_minor_ticks_with_grid_lines_or_labels() -> None:
+    """Minor ticks that draw a grid line or a label stay matplotlib's; the pixels are the same."""
+    def make() -> Figure:
+        fig = Figure(figsize=(4, 3))
+        FigureCanvasAgg(fig)
+        gridded, labelled = fig.subplots(1, 2)
+        for ax in (gridded, labelled):
+            ax.semilogy([1, 2, 3], [2.0, 3.0, 5.0])
+        gridded.grid(True, which="minor")
+        labelled.set_ylim(2.0, 5.0)     # less than a decade: the log formatter labels the minor ticks
+        return fig
+
+    reference, light = make(), make()
+    figures.lighten_ticks(light)
+    assert all(len(ax.yaxis.get_minorticklocs()) > 0 for ax in light.axes)
+    assert any(t.get_text() for t in light.axes[1].yaxis.get_minorticklabels())
+    assert np.array_equal(_pixels(reference), _pixels(light))
+
+
+def test_decimated_lines_draw_the_same_line() -> None:
+    """A 20,000-sample line reduced to its per-pixel envelope: the reference is the same line drawn
+    from every sample. The same pixel columns are inked, and in each the ink reaches as high and as
+    low to within 3 px (the antialiased edges of the joins differ), for a smooth line and for one
+    that chatters many times per pixel."""
+    t = np.linspace(0.0, 20.0, 20001)
+    lines = {"smooth": np.sin(2 * t) + 0.3 * np.sin(11 * t),
+             "chattering": np.sin(t) + 0.2 * np.sign(np.sin(3000 * t)) + 0.01 * np.sin(900 * t)}
+    for name, y in lines.items():
+        def make() -> Figure:
+            fig = Figure(figsize=(4, 2))
+            FigureCanvasAgg(fig)
+            ax = fig.add_subplot()
+            ax.plot(t, y, color="black", linewidth=0.8)
+            ax.set_xlim(0, 20)
+            ax.axis("off")
+            return fig
+
+        reference, light = make(), make()
+        figures.decimate_lines(light, dpi=130)
+        x_kept, y_kept = light.axes[0].get_lines()[0].get_data()
+        assert x_kept.size < t.size / 4, name
+        assert y_kept.max() == y.max() and y_kept.min() == y.min(), name
+        extents = []
+        for fig in (reference, light):
+            ink = _pixels(fig, dpi=130)[..., 0] < 250
+            rows = np.arange(ink.shape[0])[:, None]
+            extents.append((ink.any(axis=0), np.where(ink, rows, ink.shape[0]).min(axis=0),
+                            np.where(ink, rows, -1).max(axis=0)))
+        (inked, top, bottom), (inked_light, top_light, bottom_light) = extents
+        assert np.array_equal(inked, inked_light), name
+        assert np.abs(top - top_light)[inked].max() <= 3 and np.abs(bottom - bottom_light)[inked].max() <= 3, name

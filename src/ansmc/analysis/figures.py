@@ -32,6 +32,8 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.ticker import NullLocator
 
 from ansmc.controllers import get, names
 from ansmc.geometry import Geometry
@@ -50,6 +52,7 @@ __all__ = [
     "is_neural",
     "FigureJob",
     "decimate_lines",
+    "lighten_ticks",
     "figure_jobs",
     "render_figures",
     "save_figure",
@@ -124,8 +127,9 @@ def envelope_indices(x: np.ndarray, y: np.ndarray, x0: float, x1: float, columns
 
     Per column (M4 decimation): the first and the last point, and the ones with the smallest and
     the largest y, in their order along the line; a non-finite y (a gap) is kept as it is. A line
-    drawn through these points covers the same pixels as the whole line: the exact min/max
-    envelope in every column, and the same segments between columns.
+    drawn through these points has the exact min/max envelope of the whole line in every column
+    and the same segments between columns: it inks the same pixel columns, each as high and as low
+    to within the antialiased edge of a join (3 px at most in ``test_decimated_lines_draw_the_same_line``).
 
     Parameters
     ----------
@@ -158,8 +162,8 @@ def decimate_lines(fig: Figure, dpi: float, oversample: float = 2.0) -> None:
 
     Lines without markers whose x is non-decreasing and that have more than 4 points per pixel
     column of their axes (at ``dpi``, ``oversample`` columns per pixel) are replaced by the points
-    of their envelope over the axes' x range: the picture is the same and a 20,000-sample line
-    becomes a few thousand points. The layout must be final (the axes' widths are read).
+    of their envelope over the axes' x range: the picture is the same to the antialiased edges and a
+    20,000-sample line becomes a few thousand points. The layout must be final (the axes' widths are read).
     """
     for ax in fig.axes:
         if ax.get_xscale() != "linear":
@@ -174,6 +178,62 @@ def decimate_lines(fig: Figure, dpi: float, oversample: float = 2.0) -> None:
                 continue
             keep = envelope_indices(x, y, x0, x1, max(int(np.ceil(width)), 1))
             line.set_data(x[keep], y[keep])
+
+
+def lighten_ticks(fig: Figure) -> None:
+    """Draw the same tick marks and labels of ``fig`` with fewer matplotlib objects; call it last, before drawing.
+
+    matplotlib makes five artists per tick (two marks, two labels, a grid line) and lays out
+    every axis label by measuring the tick labels of its axis again. On these figures that is
+    most of the drawing time, so:
+
+    * the minor ticks of an axis (the log axes' 2-9 subdivisions: some 150 ticks in each of
+      Figs. 7 and 10) become one line of tick-mark markers, at the same places, with the same
+      marker, size, width, colour and transform, when they have no label and no grid line;
+    * an axis whose label is empty is not laid out (nothing of it is drawn).
+
+    The pixels are the same (the PNGs of ``ansmc reproduce`` compared pixel by pixel). The
+    limits must be final: the minor ticks' places are taken from them.
+    """
+    merged = []
+    for ax in fig.axes:
+        for axis in (ax.xaxis, ax.yaxis):
+            if not axis.label.get_text():
+                axis.set_label_coords(*axis.label.get_position())
+            if isinstance(axis.get_minor_locator(), NullLocator):
+                continue
+            places = _minor_places(axis)
+            tick = axis.get_minor_ticks(1)[0]
+            labelled = tick.label1.get_visible() or tick.label2.get_visible()
+            if tick.gridline.get_visible() or (labelled and any(axis.get_minor_formatter().format_ticks(places))):
+                continue
+            for mark in (tick.tick1line, tick.tick2line):
+                if mark.get_visible():
+                    # A mark's other coordinate is in axes units, 0 or 1 (its side of the axes).
+                    side = np.full(places.size, (mark.get_xdata() if axis is ax.yaxis else mark.get_ydata())[0],
+                                   dtype=float)
+                    marks = Line2D(*((side, places) if axis is ax.yaxis else (places, side)))
+                    marks.update_from(mark)
+                    # Drawn right after the axes' Axis artists, as their own ticks are (grid lines of
+                    # the other axis and spines composite over them in the same order).
+                    marks.set(transform=mark.get_transform(), clip_on=False,
+                              zorder=float(np.nextafter(axis.get_zorder(), np.inf)))
+                    ax.add_artist(marks)
+            merged.append(axis)
+    # Shared axes share their locators: the minor ones go only once every axis has its marks.
+    for axis in merged:
+        axis.set_minor_locator(NullLocator())
+
+
+def _minor_places(axis: Any) -> np.ndarray:
+    """The minor tick places that ``axis`` draws: those in its view, as matplotlib selects them
+    (closeness 1e-10 relative in the scale's coordinates)."""
+    places = np.asarray(axis.get_minorticklocs(), dtype=float)
+    scale = axis.get_transform()
+    lo, hi = np.sort(scale.transform(np.asarray(axis.get_view_interval(), dtype=float)))
+    scaled = scale.transform(places)
+    tol = 1e-10 * max(abs(lo), abs(hi), hi - lo)
+    return places[(scaled >= lo - tol) & (scaled <= hi + tol)]
 
 
 def is_neural(result: SimResult) -> bool:
@@ -693,8 +753,10 @@ PNG_COMPRESSION = 3
 
 
 def save_figure(fig: Figure, path: Path, dpi: int = DPI) -> Path:
-    """Write ``fig`` as PNG at ``dpi``, its long lines reduced to what the pixels show first."""
+    """Write ``fig`` as PNG at ``dpi``, its long lines reduced to what the pixels show and its ticks
+    drawn with fewer objects first (:func:`decimate_lines`, :func:`lighten_ticks`)."""
     decimate_lines(fig, dpi)
+    lighten_ticks(fig)
     fig.savefig(path, dpi=dpi, pil_kwargs={"compress_level": PNG_COMPRESSION})
     return path
 
