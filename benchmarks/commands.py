@@ -7,14 +7,22 @@ each. The last column divides the warm time by the compiled closed loop's own ti
 paper's 20 s scenario (all 20,000 steps in one C call, best of 5, measured in this process),
 so the ratio shows how far a command is from the simulation it exists for.
 
+The package's bytecode is compiled first (``compileall``), as ``pip install`` does and as Python
+does at a module's first import: a user's commands find it. Where ``PYTHONDONTWRITEBYTECODE`` is
+set (this project's development containers set it) and nothing compiled it, every process
+compiles ansmc's modules from source again; the table's last row times the start-up that way
+(a copy of the package without bytecode), so the difference shows.
+
 ``--readme`` writes the table into the ``bench-commands`` section of docs/benchmarks.md.
 """
 
 from __future__ import annotations
 
 import argparse
+import compileall
 import datetime
 import os
+import shutil
 import statistics
 import subprocess
 import sys
@@ -22,6 +30,7 @@ import tempfile
 import time
 from pathlib import Path
 
+import ansmc
 from ansmc.bench import machine
 from ansmc.geometry import Geometry
 from ansmc.readme import replace_section
@@ -41,6 +50,8 @@ COMMANDS: dict[str, list[str]] = {
     "`ansmc generate --geometry examples/geometries/larger.toml`":
         ["-m", "ansmc", "generate", "--geometry", str(LARGER), "--out", "{out}"],
 }
+#: The start-up again, ansmc's modules compiled from source in every process (no bytecode).
+NO_BYTECODE = "process start and `import ansmc.cli`, without ansmc's bytecode"
 
 
 def _run(args: list[str], cache: Path, work: Path, env: dict[str, str]) -> float:
@@ -55,21 +66,33 @@ def _run(args: list[str], cache: Path, work: Path, env: dict[str, str]) -> float
     return wall
 
 
-def time_commands(runs: int, commands: dict[str, list[str]],
-                  source: Path | None = None) -> dict[str, tuple[float, float]]:
-    """Median cold-cache and warm-cache wall time of each command, s (``source``: another ansmc ``src/``)."""
+def time_commands(runs: int, commands: dict[str, list[str]], source: Path | None = None,
+                  no_bytecode: bool = True) -> dict[str, tuple[float, float]]:
+    """Median cold-cache and warm-cache wall time of each command, s (``source``: another ansmc ``src/``),
+    the package's bytecode compiled; then, with ``no_bytecode``, :data:`NO_BYTECODE`'s start-up."""
+    package = (source / "ansmc") if source is not None else Path(ansmc.__file__).parent
+    compileall.compile_dir(str(package), quiet=1)
     env = dict(os.environ) if source is None else os.environ | {"PYTHONPATH": str(source)}
     times = {}
     with tempfile.TemporaryDirectory(prefix="ansmc-bench-commands-") as tmp:
         work = Path(tmp)
         warm = work / "warm-cache"
-        for label, args in commands.items():
+
+        def measure(label: str, args: list[str], env: dict[str, str]) -> None:
             cold = statistics.median(_run(args, Path(tempfile.mkdtemp(dir=work)) / "cache", work, env)
                                      for _ in range(runs))
             _run(args, warm, work, env)                 # fills the warm cache
             hot = statistics.median(_run(args, warm, work, env) for _ in range(runs))
             times[label] = (cold, hot)
             print(f"{label}: cold {cold:.2f} s, warm {hot:.2f} s", file=sys.stderr, flush=True)
+
+        for label, args in commands.items():
+            measure(label, args, env)
+        if no_bytecode:
+            bare = work / "no-bytecode"
+            shutil.copytree(package, bare / "ansmc", ignore=shutil.ignore_patterns("__pycache__"))
+            measure(NO_BYTECODE, ["-c", "import ansmc.cli"],
+                    env | {"PYTHONPATH": str(bare), "PYTHONDONTWRITEBYTECODE": "1"})
     return times
 
 
@@ -88,8 +111,8 @@ def compiled_loop_time() -> float:
 def markdown(times: dict[str, tuple[float, float]], loop: float, runs: int, note: str) -> str:
     """The table, with the machine and the date."""
     lines = [f"Measured {datetime.date.today().isoformat()} on {machine()} with `python3 benchmarks/commands.py` "
-             f"(fresh processes, median of {runs}; cold: an empty cache, so every C library is compiled; warm: "
-             f"a cache filled by one run first){note}. The compiled closed loop alone runs the 20 s scenario in "
+             f"(fresh processes, median of {runs}, the package's bytecode compiled first; cold: an empty cache, so "
+             f"every C library is compiled; warm: a cache filled by one run first){note}. The compiled closed loop alone runs the 20 s scenario in "
              f"{loop * 1e3:.0f} ms; the last column is the warm time over that.", "",
              "| command | cold cache | warm cache | warm / compiled loop |", "|---|---|---|---|"]
     for label, (cold, warm) in times.items():
@@ -108,7 +131,8 @@ def main() -> None:
                         "contains one of these")
     args = parser.parse_args()
     commands = {k: v for k, v in COMMANDS.items() if not args.only or any(part in k for part in args.only)}
-    times = time_commands(args.runs, commands, args.source)
+    no_bytecode = not args.only or any(part in NO_BYTECODE for part in args.only)
+    times = time_commands(args.runs, commands, args.source, no_bytecode)
     table = markdown(times, compiled_loop_time(), args.runs, args.note)
     print(table)
     if args.readme and args.source is None:
