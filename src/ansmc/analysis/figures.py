@@ -715,8 +715,9 @@ def fig10_gains(results: Results, geom: Geometry, zoom_end: float = 1.0, floor: 
 
 class FigureSpec(NamedTuple):
     """One of Figs. 5-10: the function that draws it, whether it needs a neural controller, and its
-    cost, measured (CPU s, 130 dpi, 2026-12-16) as a constant plus a share per run it draws: the
-    pool starts the costliest figure first, so that no core is left with a long one at the end."""
+    cost, measured (CPU s, 130 dpi, 2026-12-16, with :func:`lighten_ticks`; fitted to the runs of
+    ``simulate`` and ``reproduce``) as a constant plus a share per run it draws: the pool starts the
+    costliest figure first, so that no core is left with a long one at the end."""
 
     make: Callable[[Results, Geometry], Figure]
     neural_only: bool
@@ -726,12 +727,12 @@ class FigureSpec(NamedTuple):
 
 #: File name -> figure.
 FIGURES: dict[str, FigureSpec] = {
-    "fig5_xy.png": FigureSpec(fig5_xy, False, 0.15, 0.025),
-    "fig6_phi.png": FigureSpec(fig6_phi, False, 0.11, 0.02),
-    "fig7_errors.png": FigureSpec(fig7_errors, False, 0.43, 0.01),
-    "fig8_torques.png": FigureSpec(fig8_torques, False, 0.0, 0.235),      # a column of panels per run
-    "fig9_uncertainty.png": FigureSpec(fig9_uncertainty, True, 0.02, 0.26),
-    "fig10_gains.png": FigureSpec(fig10_gains, True, 0.47, 0.07),
+    "fig5_xy.png": FigureSpec(fig5_xy, False, 0.165, 0.007),
+    "fig6_phi.png": FigureSpec(fig6_phi, False, 0.125, 0.01),
+    "fig7_errors.png": FigureSpec(fig7_errors, False, 0.365, 0.015),
+    "fig8_torques.png": FigureSpec(fig8_torques, False, 0.0, 0.23),      # a column of panels per run
+    "fig9_uncertainty.png": FigureSpec(fig9_uncertainty, True, 0.055, 0.22),
+    "fig10_gains.png": FigureSpec(fig10_gains, True, 0.415, 0.04),
 }
 
 

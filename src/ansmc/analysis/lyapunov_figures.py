@@ -147,9 +147,9 @@ def lyapunov_figure(report: LyapunovReport) -> Figure:
     return fig
 
 
-#: CPU seconds of one monitor figure (0.40-0.59 s for the paper's three, 130 dpi, 2026-12-16), for
+#: CPU seconds of one monitor figure (0.36-0.48 s for the paper's three, 130 dpi, 2026-12-16), for
 #: the order in which :func:`ansmc.analysis.figures.render_figures` starts its jobs.
-LYAPUNOV_FIGURE_SECONDS = 0.45
+LYAPUNOV_FIGURE_SECONDS = 0.41
 
 
 def lyapunov_jobs(reports: Mapping[str, LyapunovReport], out_dir: str | Path) -> list[FigureJob]:
