@@ -246,13 +246,15 @@ def test_operation_counts_and_sizes_match_the_c(table_i: Geometry) -> None:
 
 
 # ------------------------------------------------------------------ reproducible, fresh
-def test_regeneration_is_byte_identical_across_processes(tmp_path: Path) -> None:
+def test_regeneration_is_byte_identical_across_processes(fresh: Path, tmp_path: Path) -> None:
+    """Another process, of another string-hash seed than this one, generates the same bytes as the
+    module's generation in this process (a second subprocess generated table_i a third time)."""
     code = ("import sys; from ansmc import Geometry; from ansmc.export import generate\n"
             "for real in ('double', 'float'): generate(Geometry.table_i(), sys.argv[1], real)\n")
-    for seed, out in (("0", "a"), ("12345", "b")):
-        env = {**os.environ, "PYTHONHASHSEED": seed}
-        subprocess.run([sys.executable, "-c", code, str(tmp_path / out)], env=env, check=True)
-    a, b = _tree(tmp_path / "a" / "table_i"), _tree(tmp_path / "b" / "table_i")
+    seed = "12345" if os.environ.get("PYTHONHASHSEED") == "0" else "0"      # this process's is random, or set
+    env = {**os.environ, "PYTHONHASHSEED": seed}
+    subprocess.run([sys.executable, "-c", code, str(tmp_path / "b")], env=env, check=True)
+    a, b = _tree(fresh), _tree(tmp_path / "b" / "table_i")
     assert a == b
     for rel, data in a.items():
         text = data.decode()

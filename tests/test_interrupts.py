@@ -102,18 +102,38 @@ def check_one(name: str, out: Path, after: float, sig: signal.Signals, extra: tu
     return outcome
 
 
+#: What ``reproduce --backend c --mode sampled`` and ``sweep --preset quick`` compile (the CLI's own
+#: calls: the closed loops and Lyapunov monitors of every controller, the sweep loop of each of the
+#: preset's controllers), compiled before their timed runs.
+WARM_UP = """if True:
+    from ansmc import Geometry
+    from ansmc.analysis.table3 import compile_ahead, controller_scenarios
+    from ansmc.sim.scenario import Scenario
+    from ansmc.sweep import preset
+    from ansmc.sweep.loop import library_for
+    geom = Geometry.table_i()
+    compile_ahead(geom, list(controller_scenarios(Scenario(mode="sampled")).values()), lyapunov=True)
+    for controller in preset("quick").controllers:
+        library_for(geom, controller)
+"""
+
+
 @pytest.fixture(scope="module")
 def earlier(tmp_path_factory: pytest.TempPathFactory) -> dict[str, tuple[Path, float]]:
     """An uninterrupted run of each command into its folder: the earlier output, and the duration
-    of a run with warm caches (each command runs twice: the first run fills the caches; a warm
-    ``reproduce`` now takes a few seconds, so the cold run's duration put the interrupts of
-    test_interrupt_midway after its end)."""
+    of a run with warm caches (a warm ``reproduce`` takes a few seconds, so a cold run's duration
+    put the interrupts of test_interrupt_midway after its end). ``generate`` runs twice (the first
+    derives, compiles and fills its own cache); the libraries of ``reproduce`` and ``sweep`` are
+    compiled first by :data:`WARM_UP` (a whole first run of each, only to fill the cache, cost
+    10 CPU s more)."""
     base = tmp_path_factory.mktemp("interrupts")
+    warm = subprocess.run([sys.executable, "-c", WARM_UP], env=ENV, capture_output=True, text=True, timeout=900)
+    assert warm.returncode == 0, warm.stderr
     made = {}
     for name, args in COMMANDS.items():
         out = base / name / "out"
         out.parent.mkdir()
-        for _ in range(2):
+        for _ in range(2 if name == "generate" else 1):
             begin = time.perf_counter()
             proc = start([*args, "--out", str(out)], base)
             _, err = proc.communicate(timeout=900)
