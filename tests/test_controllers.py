@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import pickle
 import re
 from dataclasses import replace
 
@@ -83,6 +84,18 @@ def test_rate_matches_numpy_reference(ctrl):
         dead_zone.update(np.abs(ref[2]) > 2.0)
     assert regimes == {True, False}  # both exponent regimes were exercised
     assert dead_zone == {True, False}  # both sides of the K̂ dead zone were exercised
+
+
+def test_a_pickled_controller_is_the_same_law(ctrl):
+    """Pickled as its name and gains and rebuilt: the same layout, gains and outputs to the bit
+    (a run travels to the figures' process this way)."""
+    original = make_controller(ctrl.name, default_gains(ctrl.name))
+    copy = pickle.loads(pickle.dumps(original))
+    assert (copy.name, copy.gains, dict(copy.layout), copy.n_state) == \
+        (original.name, original.gains, dict(original.layout), original.n_state)
+    args = random_inputs(np.random.default_rng(5), original)
+    for got, ref in zip(evaluate(copy.rate, args), evaluate(original.rate, args)):
+        assert np.array_equal(got, ref)
 
 
 def test_step_is_forward_euler(ctrl):

@@ -353,3 +353,32 @@ def test_decimated_lines_draw_the_same_line() -> None:
         (inked, top, bottom), (inked_light, top_light, bottom_light) = extents
         assert np.array_equal(inked, inked_light), name
         assert np.abs(top - top_light)[inked].max() <= 3 and np.abs(bottom - bottom_light)[inked].max() <= 3, name
+
+
+# --------------------------------------------------------------------------- the figures' process
+
+def test_the_figure_server_draws_what_this_process_draws(runs, table_i, tmp_path: Path) -> None:
+    """The runs pickled to the figures' process and drawn there: the same files, byte for byte, as
+    drawn here; the process and its figure workers are gone after the block."""
+    import multiprocessing
+
+    from ansmc.analysis.figure_server import draw_run_figures, figure_server
+
+    with figure_server() as draw:
+        served = draw(runs, {}, table_i, tmp_path / "served")
+    here = draw_run_figures(runs, {}, table_i, tmp_path / "here")
+    assert [p.name for p in served] == [p.name for p in here] == list(FILES)
+    assert all(a.read_bytes() == b.read_bytes() for a, b in zip(served, here))
+    assert multiprocessing.active_children() == []
+
+
+def test_the_figure_server_leaves_with_an_error(runs, table_i, tmp_path: Path) -> None:
+    """An error in the block (an interrupt, a failed run) terminates the figures' process."""
+    import multiprocessing
+
+    from ansmc.analysis.figure_server import figure_server
+
+    with pytest.raises(RuntimeError, match="a run failed"):
+        with figure_server():
+            raise RuntimeError("a run failed")
+    assert multiprocessing.active_children() == []

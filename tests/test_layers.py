@@ -60,8 +60,10 @@ def test_a_broken_contract_fails(tmp_path: Path) -> None:
 
 def test_no_import_inside_a_function_reaches_into_ansmc_below_cli() -> None:
     """Imports of ansmc modules sit at the top of the module, except the few listed with their reason."""
-    # start-up time only (see the comments); __main__ loads the CLI after installing the signal handlers
-    allowed = {("cli", None), ("robot", "ansmc.derive.numeric"), ("__main__", "ansmc.cli")}
+    # start-up time only (see the comments); __main__ loads the CLI after installing the signal handlers;
+    # the figure server loads matplotlib's figure modules in its own process, never in the command's
+    allowed = {("cli", None), ("robot", "ansmc.derive.numeric"), ("__main__", "ansmc.cli"),
+               ("analysis.figure_server", None)}
     found = []
     for path in sorted(SRC.rglob("*.py")):
         module = path.relative_to(SRC).with_suffix("").as_posix().replace("/", ".")

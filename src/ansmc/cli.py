@@ -14,10 +14,12 @@ import dataclasses
 import sys
 import time
 import traceback
+from contextlib import ExitStack
 from functools import partial
 from pathlib import Path
 from typing import Sequence
 
+from ansmc.analysis.figure_server import DrawFigures, draw_run_figures, figure_server
 from ansmc.controllers import (SigmaGains, controllers, default_gains, gains_from_toml, get, load_file, names,
                                with_overrides)
 from ansmc.errors import (CompilationError, CompilerNotFoundError, GeometryError, MissingToolError,
@@ -191,27 +193,22 @@ def _backend(choice: str) -> str:
         return "casadi"
 
 
-def _write_run(results: dict, geom: Geometry, out: Path, lyapunov: bool) -> list[Path]:
-    """table3.json, table3.md, Figs. 5-10 and (with ``lyapunov``) lyapunov.json and its figures.
-
-    Every figure is drawn in one pool of processes (:func:`ansmc.analysis.figures.render_figures`).
-    """
-    from ansmc.analysis.figures import figure_jobs, render_figures
+def _write_run(results: dict, geom: Geometry, out: Path, lyapunov: bool, draw: DrawFigures) -> list[Path]:
+    """table3.json, table3.md, (with ``lyapunov``) lyapunov.json, and the figures drawn by ``draw``
+    (Figs. 5-10 and the Lyapunov figures, in one pool: :mod:`ansmc.analysis.figure_server`)."""
     from ansmc.analysis.table3 import table3, table3_markdown
 
     table = table3(results)
     written = [write_json(out / "table3.json", table), out / "table3.md"]
     written[1].write_text(table3_markdown(table))
-    jobs = figure_jobs(results, geom, out)
-    n_figures = len(jobs)
+    reports = {}
     if lyapunov:
-        from ansmc.analysis.lyapunov import lyapunov_monitor, monitored
-        from ansmc.analysis.lyapunov_figures import lyapunov_jobs, write_lyapunov
+        from ansmc.analysis.lyapunov import lyapunov_data, lyapunov_monitor, monitored
 
         reports = {n: lyapunov_monitor(geom, r) for n, r in results.items() if monitored(n)}
-        written += write_lyapunov(reports, out, figures=False)
-        jobs += lyapunov_jobs(reports, out)
-    figures = render_figures(jobs)
+        written.append(write_json(out / "lyapunov.json", lyapunov_data(reports)))
+    figures = draw(results, reports, geom, out)
+    n_figures = len(figures) - len(reports)
     return written[:2] + figures[:n_figures] + written[2:] + figures[n_figures:]
 
 
@@ -238,6 +235,15 @@ def _compare_with_model_plant(geom: Geometry, scenario: Scenario, mujoco: dict, 
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
+    with ExitStack() as early:
+        # The figures' process starts now and loads matplotlib while the runs go (the MuJoCo runs
+        # stay in this process: their figures are drawn here).
+        draw = draw_run_figures if args.plant == "mujoco" else early.enter_context(figure_server())
+        return _run_and_write(args, draw, early)
+
+
+def _run_and_write(args: argparse.Namespace, draw: DrawFigures, early: ExitStack) -> int:
+    """``_cmd_run`` once the figures' process is started (``early`` holds it)."""
     from ansmc.analysis.table3 import compile_ahead, controller_scenarios, run_controllers, table3, table3_markdown
 
     from ansmc.analysis.metrics import check_window
@@ -267,10 +273,12 @@ def _cmd_run(args: argparse.Namespace) -> int:
         for sc in needed:
             sc.check_workspace(geom)     # a refused scenario before any compiler runs
         compile_ahead(geom, needed, lyapunov)
+    # The figures' process leaves inside the output folder's block: terminated on an error before
+    # the staged folder is removed, so that nothing writes into it afterwards.
     with output_folder(args.out, args.command, {"geometry": args.geometry, "gains": getattr(args, "gains", None)},
-                       _options(args)) as stage:
+                       _options(args)) as stage, early.pop_all():
         results = run_controllers(geom, scenario, chosen, simulate_fn=simulate_fn)
-        written = _write_run(results, geom, stage, lyapunov)
+        written = _write_run(results, geom, stage, lyapunov, draw)
         if args.plant == "mujoco":
             written.append(draw_mujoco_run(results[chosen[-1]], geom, stage / "mujoco_run.png"))
             written += _compare_with_model_plant(geom, scenario, results, stage)

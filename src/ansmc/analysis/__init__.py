@@ -6,10 +6,12 @@ study and the Lyapunov monitor.
 * :mod:`~ansmc.analysis.table3`: :func:`run_controllers` on a scenario, :func:`table3` beside the
   paper's, :func:`table3_markdown`;
 * :mod:`~ansmc.analysis.figures`: :func:`fig5_xy` … :func:`fig10_gains`, :func:`save_figures`;
+* :mod:`~ansmc.analysis.figure_server`: a run's figures drawn by a process started before the
+  runs, matplotlib loading there while they go (``ansmc simulate`` and ``reproduce``);
 * :mod:`~ansmc.analysis.study`: :class:`Case`, :func:`run_cases` and
   :func:`reproduction_report` (both modes, friction on and off, the sensitivities);
 * :mod:`~ansmc.analysis.lyapunov`: :func:`lyapunov_monitor` (V and V̇ along a run, eqs. 23-28,
-  conventions §8), :func:`lyapunov_markdown`, :func:`write_lyapunov`;
+  conventions §8), :func:`lyapunov_markdown`, ``lyapunov_data`` and :func:`write_lyapunov` (``lyapunov.json``);
 * :mod:`~ansmc.analysis.certificate`: :func:`check_certificate`, a controller's Lyapunov claim
   (:class:`Claim`, :func:`claim_of`) checked along a run with the run's own bounds,
   :func:`certificate_markdown`, and :func:`certificate_function` for firmware.

@@ -23,6 +23,7 @@ other results passed to them are ignored.
 
 from __future__ import annotations
 
+import io
 import multiprocessing
 from functools import partial
 from pathlib import Path
@@ -62,6 +63,7 @@ __all__ = [
     "new_figure",
     "panel_title",
     "save_figures",
+    "warm_up",
 ]
 #: Line style of the desired trajectory.
 DESIRED = {"color": "black", "linestyle": "--", "linewidth": 1.2, "label": "desired"}
@@ -760,6 +762,22 @@ def save_figure(fig: Figure, path: Path, dpi: int = DPI) -> Path:
     lighten_ticks(fig)
     fig.savefig(path, dpi=dpi, pil_kwargs={"compress_level": PNG_COMPRESSION})
     return path
+
+
+def warm_up(dpi: int = DPI) -> None:
+    """Draw a small figure with a log axis and math text, and write it as PNG to memory.
+
+    What a process loads at its first figure (the math-text parser, the fonts, the PNG writer)
+    then is loaded already in the workers that :func:`render_figures` forks from it: about
+    0.05-0.1 CPU s less in each (measured on forked children drawing Figs. 7 and 10).
+    """
+    fig = new_figure(2.0, 1.5, margins=(0.5, 0.1, 0.3, 0.3))
+    ax = fig.add_subplot()
+    ax.semilogy([0.0, 1.0], [1e-3, 1.0], linewidth=1.0)
+    ax.set_ylabel("|e$_1$| $\\hat{K}_1$")
+    panel_title(ax, "joint 1", fontsize=10, loc="left")
+    lighten_ticks(fig)
+    fig.savefig(io.BytesIO(), format="png", dpi=dpi, pil_kwargs={"compress_level": PNG_COMPRESSION})
 
 
 def _render(index: int) -> str:

@@ -60,7 +60,7 @@ dM̂/dt by AD of M̂(X) along the plant's velocity: zero to rounding (convention
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any, Mapping, Sequence
 
 import casadi as ca
 import numpy as np
@@ -84,6 +84,7 @@ __all__ = [
     "Violation",
     "LyapunovReport",
     "fit_network",
+    "lyapunov_data",
     "lyapunov_markdown",
     "lyapunov_monitor",
     "compiled_monitor",
@@ -504,7 +505,7 @@ class LyapunovReport:
         return after
 
     def summary(self) -> dict[str, Any]:
-        """The ``lyapunov.json`` entry of this run (see :func:`write_lyapunov`).
+        """The ``lyapunov.json`` entry of this run (see :func:`lyapunov_data`).
 
         Examples
         --------
@@ -629,6 +630,41 @@ def lyapunov_monitor(geom: Geometry, run: SimResult | Scenario, tol: float = TOL
     ref = 0.5 * (V_dot[1:] + V_dot[:-1]) if sc.mode == "continuous" else V_dot[:-1]
     return LyapunovReport(result, dict(zip(V_TERMS, V_terms.T)), V_dot, terms, V_dot_fd, V_dot_fd - ref,
                           skew_rel, singular, zeta, zeta_N, W_star, window, rcond, tol)
+
+
+def lyapunov_data(reports: Mapping[str, LyapunovReport]) -> dict[str, Any]:
+    """The content of ``lyapunov.json``: the mode, :data:`DEFINITION` and each report's
+    :meth:`LyapunovReport.summary` (``ansmc.analysis.lyapunov_figures.write_lyapunov`` writes it
+    with the figures).
+
+    Parameters
+    ----------
+    reports : Mapping[str, LyapunovReport]
+        ``{controller_name: report}``, all of one mode.
+
+    Raises
+    ------
+    ValueError
+        Reports of several modes, or a key that is not its report's controller.
+
+    Examples
+    --------
+    >>> import ansmc
+    >>> from ansmc.analysis.lyapunov import lyapunov_data, lyapunov_monitor
+    >>> from ansmc.sim import Scenario
+    >>> report = lyapunov_monitor(ansmc.Geometry.table_i(), Scenario(controller="smc", duration=1.0))
+    >>> data = lyapunov_data({"smc": report})
+    >>> list(data), data["mode"], list(data["controllers"])
+    (['mode', 'definition', 'controllers'], 'continuous', ['smc'])
+    """
+    modes = {r.result.scenario.mode for r in reports.values()}
+    if len(modes) != 1:
+        raise ValueError(f"lyapunov.json needs reports of one mode, got {sorted(modes) or 'none'}")
+    for name, report in reports.items():
+        if report.result.scenario.controller != name:
+            raise ValueError(f"reports[{name!r}] is a run of {report.result.scenario.controller!r}")
+    return {"mode": modes.pop(), "definition": DEFINITION,
+            "controllers": {name: r.summary() for name, r in reports.items()}}
 
 
 def _vector(values: Sequence[float], fmt: str = ".2g") -> str:

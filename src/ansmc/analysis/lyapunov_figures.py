@@ -18,7 +18,7 @@ from matplotlib.figure import Figure
 
 from ansmc.analysis.figures import (DPI, FigureJob, disturbance_onset, figure_title, mark_onset, new_figure, panel_title,
                                     render_figures)
-from ansmc.analysis.lyapunov import DEFINITION, LyapunovReport
+from ansmc.analysis.lyapunov import LyapunovReport, lyapunov_data
 from ansmc.controllers import get
 from ansmc.outputs import write_json
 
@@ -178,7 +178,7 @@ def write_lyapunov(reports: Mapping[str, LyapunovReport], out_dir: str | Path, f
     Raises
     ------
     ValueError
-        Reports of several modes, or a key that is not its report's controller.
+        As :func:`ansmc.analysis.lyapunov.lyapunov_data` (one mode, each key its report's controller).
 
     Examples
     --------
@@ -193,16 +193,8 @@ def write_lyapunov(reports: Mapping[str, LyapunovReport], out_dir: str | Path, f
     >>> list(json.loads(Path("lyapunov/lyapunov.json").read_text()))[:3]
     ['mode', 'definition', 'controllers']
     """
-    modes = {r.result.scenario.mode for r in reports.values()}
-    if len(modes) != 1:
-        raise ValueError(f"write_lyapunov needs reports of one mode, got {sorted(modes) or 'none'}")
-    for name, report in reports.items():
-        if report.result.scenario.controller != name:
-            raise ValueError(f"reports[{name!r}] is a run of {report.result.scenario.controller!r}")
+    data = lyapunov_data(reports)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    path = out / "lyapunov.json"
-    data = {"mode": modes.pop(), "definition": DEFINITION,
-            "controllers": {name: r.summary() for name, r in reports.items()}}
-    write_json(path, data)
+    path = write_json(out / "lyapunov.json", data)
     return [path, *(render_figures(lyapunov_jobs(reports, out)) if figures else [])]

@@ -96,6 +96,11 @@ class Controller:
     law: Callable[..., tuple[ca.SX, ca.SX, ca.SX, ca.SX]]
     kind: ControllerType
 
+    def __reduce__(self) -> tuple[Callable[..., Controller], tuple[str, Gains]]:
+        # Pickled as its name and gains: the CasADi functions and the SX law are rebuilt from them
+        # (a few ms), the same controller, so a run can be sent to another process.
+        return make_controller, (self.name, self.gains)
+
     def initial_state(self) -> NDArray[np.float64]:
         """Controller state at t = 0 (``kind.initial_state``; the paper's: integrals 0,
         Ŵ(0) = W0·eye(L, 3), K̂(0) = K0).
