@@ -64,7 +64,8 @@ LDFLAGS_$(T) := $(T_ARCH) $(T_LDFLAGS)
 # (LIBM_CACHE: <the ansmc cache>/newlib, as ansmc.runtime.cache_dir: $ANSMC_CACHE, else
 # ~/.cache/ansmc; `ansmc mcu` passes it): the sources in src-<tarball's sha256>/, each
 # platform's objects, stack-usage files and libm.a in libm-<key>/, the key a sha256 of the
-# compiler's identity (`cc -v`), its flags, the object list and the tarball's. Each is built in
+# compiler's identity (`cc -v`), its flags (the cache's own path left out: a cache reached by
+# another path, a link, shares the entries), the object list and the tarball's. Each is built in
 # a temporary folder and renamed into place, so that builds running side by side never see half
 # a library; $(BUILD)/<platform>/newlib is a link to the platform's entry.
 NEWLIB_TAR ?= /usr/src/newlib/newlib-3.3.0.tar.xz
@@ -115,7 +116,7 @@ endif
 # depends on that file too (NL_STAMP_PLATFORM): another key relinks it even when the key's
 # entry is older than it.
 define libm_rules
-NL_KEY_$(1) := $(shell { printf '%s\n' '$(CC_$(1)) $(ARCH_$(1)) $(call NL_FLAGS,$(1)) $(SU_$(1))' \
+NL_KEY_$(1) := $(shell { printf '%s\n' '$(CC_$(1)) $(ARCH_$(1)) $(subst $(NL_SRC),NL_SRC,$(call NL_FLAGS,$(1))) $(SU_$(1))' \
     '$(NL_MATH) $(NL_COMMON)' '$(NL_TAR_SHA)'; $(CC_$(1)) $(ARCH_$(1)) -v 2>&1; } | sha256sum | cut -c1-24)
 NL_DIR_$(1) := $(LIBM_CACHE)/libm-$$(NL_KEY_$(1))
 NL_STAMP_$(1) := $(BUILD)/$(1)/newlib.key

@@ -15,9 +15,20 @@ import pytest
 
 from ansmc import Geometry
 from ansmc.kinematics import sample_workspace
+from ansmc.runtime import cache_dir
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples" / "geometries"
+
+
+def share_newlib(cache: Path) -> None:
+    """Make the newlib libm cache of the private ansmc cache ``cache`` the session's (``$ANSMC_CACHE``,
+    else ``~/.cache/ansmc``): it is compiled once per compiler and flags (the firmware Makefile's
+    ``LIBM_CACHE``), so a private cache compiled the host's and a target's libm again, 1.5 CPU s each."""
+    session = cache_dir() / "newlib"
+    session.mkdir(parents=True, exist_ok=True)
+    cache.mkdir(parents=True, exist_ok=True)
+    (cache / "newlib").symlink_to(session, target_is_directory=True)
 
 
 @pytest.fixture(scope="session")
