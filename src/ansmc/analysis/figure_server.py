@@ -3,9 +3,14 @@
 Importing matplotlib and the figure modules takes about 0.3 s, as long as the runs, the Lyapunov
 monitors and the JSON files of ``ansmc reproduce`` together, and the figures cannot start before
 both. :func:`figure_server` forks a process that imports them while the command runs its
-simulations; the runs then travel to it (pickled, some 40 MB for ``reproduce``, 0.1 s) and it
-draws them in its own pool of figure workers (:func:`ansmc.analysis.figures.render_figures`),
-which fork from it with matplotlib loaded. The command's process never imports matplotlib.
+simulations; the runs then travel to it and it draws them in its own pool of figure workers
+(:func:`ansmc.analysis.figures.render_figures`), which fork from it with matplotlib loaded. The
+command's process never imports matplotlib.
+
+The runs travel through memory the two processes share (an anonymous mapping made before the
+fork, :data:`CHANNEL_BYTES`): pickled with protocol 5, the contiguous arrays out of band, so the
+server reads them in place. Some 40 MB for ``reproduce``: 0.09 s instead of 0.19 s through the
+pool's pipe (measured side by side, loaded machine). Larger runs go through the pipe.
 
 Where there is one core, or ``fork`` is not the start method, the figures are drawn in the
 command's process as before (:func:`draw_run_figures`).
@@ -13,23 +18,42 @@ command's process as before (:func:`draw_run_figures`).
 
 from __future__ import annotations
 
+import mmap
 import multiprocessing
 import os
+import pickle
 import signal
 from contextlib import contextmanager
 from pathlib import Path
 from types import FrameType
-from typing import Callable, Iterator, Mapping
+from multiprocessing.synchronize import Event
+from typing import Any, Callable, Iterator, Mapping, NamedTuple
 
 from ansmc.analysis.lyapunov import LyapunovReport
 from ansmc.geometry import Geometry
 from ansmc.interrupts import process_pool, usable_cores
 from ansmc.sim.closed_loop import SimResult
 
-__all__ = ["DrawFigures", "draw_run_figures", "figure_server"]
+__all__ = ["CHANNEL_BYTES", "DrawFigures", "draw_run_figures", "figure_server"]
 
 #: ``(results, reports, geom, out_dir) -> files``, as :func:`draw_run_figures`.
 DrawFigures = Callable[[Mapping[str, SimResult], Mapping[str, LyapunovReport], Geometry, Path], list[Path]]
+
+#: Size of the memory shared with the server for the runs, bytes: reserved, not used, until
+#: written (``reproduce`` writes some 42 MB; a run of 10 times the paper's length would not fit).
+CHANNEL_BYTES = 256 * 2**20
+
+
+
+class _Shared(NamedTuple):
+    """What the command's process and the server being started share (inherited at the fork)."""
+
+    channel: mmap.mmap | None
+    #: Set when the runs are being handed over: the server then skips its warm-up.
+    handing_over: Event
+
+
+_SHARED: list[_Shared] = []
 
 
 def draw_run_figures(results: Mapping[str, SimResult], reports: Mapping[str, LyapunovReport], geom: Geometry,
@@ -51,15 +75,44 @@ def draw_run_figures(results: Mapping[str, SimResult], reports: Mapping[str, Lya
     return render_figures(figure_jobs(results, geom, out_dir) + lyapunov_jobs(reports, out_dir))
 
 
+def _hand_over(channel: mmap.mmap, data: Any) -> list[tuple[int, int]] | None:
+    """Write ``data`` into ``channel``: its protocol-5 pickle, then the out-of-band buffers; the
+    (start, length) of each, or None if they do not fit."""
+    buffers: list[pickle.PickleBuffer] = []
+    head = pickle.dumps(data, protocol=5, buffer_callback=buffers.append)
+    parts = [memoryview(head), *(buffer.raw() for buffer in buffers)]
+    if sum(part.nbytes for part in parts) > len(channel):
+        return None
+    spans, start = [], 0
+    for part in parts:
+        channel[start:start + part.nbytes] = part
+        spans.append((start, part.nbytes))
+        start += part.nbytes
+    return spans
+
+
+def _draw_handed_over(spans: list[tuple[int, int]]) -> list[Path]:
+    """In the server: the runs that :func:`_hand_over` wrote (their arrays read in place), drawn."""
+    channel = _SHARED[0].channel
+    assert channel is not None          # spans are only handed over through a channel
+    view = memoryview(channel)
+    (start, length), *arrays = spans
+    data = pickle.loads(view[start:start + length], buffers=[view[a:a + n] for a, n in arrays])
+    return draw_run_figures(*data)
+
+
 def _load() -> None:
-    """The server's first task: load the figure modules and what every figure worker would load
-    at its first figure (:func:`ansmc.analysis.figures.warm_up`), and see that its own figure
-    workers go with it when it is terminated (an interrupt of the command)."""
+    """The server's first task: load the figure modules, see that its own figure workers go with it
+    when it is terminated (an interrupt of the command), and, if the runs are not on their way yet,
+    load what every figure worker would load at its first figure (:func:`ansmc.analysis.figures.warm_up`:
+    done once here, not in each worker; skipped when it would make the runs wait, as after the one
+    run of ``ansmc simulate``)."""
     signal.signal(signal.SIGTERM, _terminate_with_workers)
     from ansmc.analysis.figures import warm_up
     import ansmc.analysis.lyapunov_figures  # noqa: F401 (loaded now, while the command runs)
 
-    warm_up()
+    if not _SHARED[0].handing_over.is_set():
+        warm_up()
 
 
 def _terminate_with_workers(signum: int, frame: FrameType | None) -> None:
@@ -95,12 +148,28 @@ def figure_server() -> Iterator[DrawFigures]:
     if usable_cores() < 2 or multiprocessing.get_start_method() != "fork":
         yield draw_run_figures
         return
-    with process_pool(1) as server:
-        loaded = server.submit(_load)
+    try:
+        channel = mmap.mmap(-1, CHANNEL_BYTES)
+    except OSError:                     # no memory to set aside: the runs go through the pool's pipe
+        channel = None
+    shared = _Shared(channel, multiprocessing.Event())
+    _SHARED[:] = [shared]               # inherited by the server, which forks now
+    try:
+        with process_pool(1) as server:
+            loaded = server.submit(_load)
 
-        def draw(results: Mapping[str, SimResult], reports: Mapping[str, LyapunovReport], geom: Geometry,
-                 out_dir: Path) -> list[Path]:
-            loaded.result()
-            return server.submit(draw_run_figures, dict(results), dict(reports), geom, Path(out_dir)).result()
+            def draw(results: Mapping[str, SimResult], reports: Mapping[str, LyapunovReport], geom: Geometry,
+                     out_dir: Path) -> list[Path]:
+                shared.handing_over.set()
+                data = (dict(results), dict(reports), geom, Path(out_dir))
+                loaded.result()
+                spans = _hand_over(shared.channel, data) if shared.channel is not None else None
+                handed = (server.submit(_draw_handed_over, spans) if spans is not None
+                          else server.submit(draw_run_figures, *data))
+                return handed.result()
 
-        yield draw
+            yield draw
+    finally:
+        _SHARED.clear()
+        if shared.channel is not None:
+            shared.channel.close()
