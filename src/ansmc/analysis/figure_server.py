@@ -24,9 +24,9 @@ import os
 import pickle
 import signal
 from contextlib import contextmanager
+from multiprocessing.synchronize import Event
 from pathlib import Path
 from types import FrameType
-from multiprocessing.synchronize import Event
 from typing import Any, Callable, Iterator, Mapping, NamedTuple
 
 from ansmc.analysis.lyapunov import LyapunovReport
@@ -42,7 +42,6 @@ DrawFigures = Callable[[Mapping[str, SimResult], Mapping[str, LyapunovReport], G
 #: Size of the memory shared with the server for the runs, bytes: reserved, not used, until
 #: written (``reproduce`` writes some 42 MB; a run of 10 times the paper's length would not fit).
 CHANNEL_BYTES = 256 * 2**20
-
 
 
 class _Shared(NamedTuple):
