@@ -22,6 +22,7 @@ SECTIONS = {
     "bench-generate": "docs/benchmarks.md",        # benchmarks/generate.py --readme
     "bench-backends": "docs/benchmarks.md",        # ansmc bench --readme docs/benchmarks.md
     "bench-commands": "docs/benchmarks.md",        # benchmarks/commands.py --readme
+    "bench-timeline": "docs/benchmarks.md",        # benchmarks/timeline.py --readme
     "reproduction-report": "docs/reproduction.md",  # ansmc report --readme ... --readme ...
     "lyapunov": "docs/lyapunov.md",                # ansmc report --readme ... --readme ...
     "certificate": "docs/lyapunov.md",             # ansmc lyapunov-map --readme ... --readme ...
@@ -60,7 +61,7 @@ def test_generated_sections_live_on_their_pages() -> None:
 def test_benchmark_scripts_write_the_pages_that_hold_their_sections() -> None:
     for script, names in {"derive_verify.py": ("bench-derive", "verify-figures"),
                           "generate.py": ("bench-generate",), "sweep.py": ("robustness",),
-                          "commands.py": ("bench-commands",)}.items():
+                          "commands.py": ("bench-commands",), "timeline.py": ("bench-timeline",)}.items():
         source = (ROOT / "benchmarks" / script).read_text(encoding="utf-8")
         assert "README.md" not in source, f"benchmarks/{script} still names README.md"
         for name in names:
