@@ -40,6 +40,15 @@ T := $(TARGET)
 CC_HOST ?= cc
 CC_host = $(CC_HOST)
 CC_$(T) := $(T_CC)
+# The objects of the robot's generated C and of the plant are compiled once per compiler, flags and
+# source into a cache that every work folder shares (OBJ_CACHE: <the ansmc cache>/objects, as
+# LIBM_CACHE below; `ansmc mcu` passes it), by src/objcache.sh; CC_ID_<platform>, the compiler's
+# identity (`cc -v`), is in its key.
+OBJ_CACHE ?= $(or $(ANSMC_CACHE),$(HOME)/.cache/ansmc)/objects
+ifeq ($(NL_OUT),)
+CC_ID_host := $(firstword $(shell $(CC_host) -v 2>&1 | sha256sum))
+CC_ID_$(T) := $(firstword $(shell $(CC_$(T)) $(T_ARCH) -v 2>&1 | sha256sum))
+endif
 WARN := -std=c99 -Wall -Wextra -Werror -pedantic
 WARN_float := -Wdouble-promotion -Wfloat-conversion
 WARN_double :=
@@ -158,7 +167,7 @@ HARNESS_LAWS := smc ansmc_pid ansmc_itsm
 define precision_rules
 $(BUILD)/$(1)/$(2)/%.o: $(GEN)/$(2)/%.c $(GEN)/$(2)/%.h
 	@mkdir -p $$(@D)
-	$$(CC_$(1)) $(WARN) $(WARN_$(2)) $$(CFLAGS_$(1)) -c $$< -o $$@
+	sh src/objcache.sh $(OBJ_CACHE) $(CC_ID_$(1)) $$< $$@ $$(CC_$(1)) $(WARN) $(WARN_$(2)) $$(CFLAGS_$(1)) -c $$< -o $$@
 $(BUILD)/$(1)/$(2)/ansmc_reference.o: gen/$(2)/ansmc_reference.c gen/$(2)/ansmc_reference.h
 	@mkdir -p $$(@D)
 	$$(CC_$(1)) $(WARN) $(WARN_$(2)) $$(CFLAGS_$(1)) -c $$< -o $$@
@@ -200,7 +209,7 @@ $(foreach p,host $(T),$(foreach r,$(REALS),$(foreach c,$(CTRLS),$(eval $(call co
 # The plant is double on every build: it is the world, not the firmware.
 $(BUILD)/%/plant/ansmc_plant.o: gen/plant/ansmc_plant.c gen/plant/ansmc_plant.h
 	@mkdir -p $(@D)
-	$(CC_$*) $(WARN) $(CFLAGS_$*) -c $< -o $@
+	sh src/objcache.sh $(OBJ_CACHE) $(CC_ID_$*) $< $@ $(CC_$*) $(WARN) $(CFLAGS_$*) -c $< -o $@
 $(BUILD)/%/plant/harness_plant.o: src/harness_plant.c src/harness_plant.h gen/plant/ansmc_plant.h gen/ansmc_scenario.h gen/ansmc_robot.h
 	@mkdir -p $(@D)
 	$(CC_$*) $(WARN) $(CFLAGS_$*) -Isrc -Igen/plant -Igen -c $< -o $@

@@ -21,14 +21,16 @@ ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples" / "geometries"
 
 
-def share_newlib(cache: Path) -> None:
-    """Make the newlib libm cache of the private ansmc cache ``cache`` the session's (``$ANSMC_CACHE``,
-    else ``~/.cache/ansmc``): it is compiled once per compiler and flags (the firmware Makefile's
-    ``LIBM_CACHE``), so a private cache compiled the host's and a target's libm again, 1.5 CPU s each."""
-    session = cache_dir() / "newlib"
-    session.mkdir(parents=True, exist_ok=True)
+def share_firmware_caches(cache: Path) -> None:
+    """Make the firmware's caches in the private ansmc cache ``cache`` the session's (``$ANSMC_CACHE``,
+    else ``~/.cache/ansmc``): newlib's libm and the objects of the generated C and the plant, compiled
+    once per compiler, flags (and source) (the firmware Makefile's ``LIBM_CACHE`` and ``OBJ_CACHE``);
+    a private cache compiled the host's and a target's libm again, 1.5 CPU s each."""
     cache.mkdir(parents=True, exist_ok=True)
-    (cache / "newlib").symlink_to(session, target_is_directory=True)
+    for name in ("newlib", "objects"):
+        session = cache_dir() / name
+        session.mkdir(parents=True, exist_ok=True)
+        (cache / name).symlink_to(session, target_is_directory=True)
 
 
 @pytest.fixture(scope="session")

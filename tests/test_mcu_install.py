@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from ansmc import mcu
-from conftest import share_newlib
+from conftest import share_firmware_caches
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -39,8 +39,8 @@ def test_mcu_runs_from_an_installed_wheel(tmp_path: Path) -> None:
     helped = _python(prefix, tmp_path, "-m", "ansmc", "mcu", "--help")
     assert helped.returncode == 0 and "--target" in helped.stdout, helped.stderr
     # One build from outside the repository: the C generated and the sources copied into the
-    # cache's work folder, not into the installed package (newlib's libm: the session's).
-    share_newlib(tmp_path / "cache")
+    # cache's work folder, not into the installed package (the firmware's caches: the session's).
+    share_firmware_caches(tmp_path / "cache")
     ran = _python(prefix, tmp_path, "-m", "ansmc", "mcu", "--json", "--target", "m4f", "--controller", "ansmc_itsm",
                   "--precision", "float", "--steps", "50")
     assert ran.returncode == 0, ran.stderr[-3000:]

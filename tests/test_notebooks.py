@@ -4,8 +4,8 @@ committed ``.ipynb`` is the Jupytext pairing of its ``.py`` (same cells, no stor
 The notebooks are executed from the ``.ipynb`` with nbclient, in the ``notebooks/`` folder, with
 their outputs redirected to a temporary folder (``ANSMC_NOTEBOOK_OUTPUT``) and a private ansmc
 cache (``ANSMC_CACHE``), so that a run writes nothing into the repository and ``ansmc generate``
-really derives and compiles (newlib's libm, which the firmware of 04 links, is the session's: it
-depends on the compiler and flags alone). Skipped with the reason when nbclient, nbformat, jupytext or
+really derives and compiles (the firmware caches of 04's ``ansmc mcu``, newlib's libm and the
+objects of the generated C, are the session's: keyed on the compiler, flags and source). Skipped with the reason when nbclient, nbformat, jupytext or
 ipykernel is not installed (``python3 -m pip install -e ".[test]"`` installs them).
 """
 
@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import share_newlib
+from conftest import share_firmware_caches
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = ROOT / "notebooks"
@@ -87,7 +87,7 @@ def test_notebook_runs_from_a_clean_kernel(script: Path, tmp_path: Path, monkeyp
 
     out = tmp_path / "output"
     monkeypatch.setenv("ANSMC_NOTEBOOK_OUTPUT", str(out))
-    share_newlib(tmp_path / "ansmc_cache")                # but newlib's libm (04's firmware): the session's
+    share_firmware_caches(tmp_path / "ansmc_cache")        # but the firmware caches: the session's
     monkeypatch.setenv("ANSMC_CACHE", str(tmp_path / "ansmc_cache"))
     monkeypatch.delenv("MPLBACKEND", raising=False)        # the kernel's own inline backend
     nb = nbformat.read(script.with_suffix(".ipynb"), as_version=4)

@@ -18,8 +18,9 @@ def make(folder: Path, target: Target, goals: Sequence[str], steps: int, fk_step
     """``make -C folder TARGET=<target> ...``: build (and with goal ``run``, run) everything.
 
     newlib's libm is compiled once per compiler and flags into ``<cache>/newlib``
-    (:func:`ansmc.runtime.cache_dir`), which every work folder shares (the Makefile's
-    ``LIBM_CACHE``).
+    (:func:`ansmc.runtime.cache_dir`), and the objects of the robot's generated C and of the
+    plant once per compiler, flags and source into ``<cache>/objects``, which every work folder
+    shares (the Makefile's ``LIBM_CACHE`` and ``OBJ_CACHE``).
 
     Parameters
     ----------
@@ -42,7 +43,7 @@ def make(folder: Path, target: Target, goals: Sequence[str], steps: int, fk_step
         If make fails; the message holds the last 30 lines of its output.
     """
     cmd = ["make", "-C", str(folder), f"-j{jobs}", f"TARGET={target.name}", f"STEPS={steps}", f"FK_STEPS={fk_steps}",
-           f"LIBM_CACHE={cache_dir() / 'newlib'}"]
+           f"LIBM_CACHE={cache_dir() / 'newlib'}", f"OBJ_CACHE={cache_dir() / 'objects'}"]
     if generated is not None:
         cmd.append(f"GEN={Path(generated).resolve()}")
     proc = subprocess.run([*cmd, *goals], capture_output=True, text=True, check=False)
