@@ -193,12 +193,12 @@ def _backend(choice: str) -> str:
         return "casadi"
 
 
-def _write_run(results: dict, geom: Geometry, out: Path, lyapunov: bool, draw: DrawFigures) -> list[Path]:
-    """table3.json, table3.md, (with ``lyapunov``) lyapunov.json, and the figures drawn by ``draw``
-    (Figs. 5-10 and the Lyapunov figures, in one pool: :mod:`ansmc.analysis.figure_server`)."""
-    from ansmc.analysis.table3 import table3, table3_markdown
+def _write_run(results: dict, table: dict, geom: Geometry, out: Path, lyapunov: bool, draw: DrawFigures) -> list[Path]:
+    """table3.json, table3.md (of ``table``, :func:`ansmc.analysis.table3.table3` of ``results``),
+    (with ``lyapunov``) lyapunov.json, and the figures drawn by ``draw`` (Figs. 5-10 and the
+    Lyapunov figures, in one pool: :mod:`ansmc.analysis.figure_server`)."""
+    from ansmc.analysis.table3 import table3_markdown
 
-    table = table3(results)
     written = [write_json(out / "table3.json", table), out / "table3.md"]
     written[1].write_text(table3_markdown(table))
     reports = {}
@@ -278,11 +278,12 @@ def _run_and_write(args: argparse.Namespace, draw: DrawFigures, early: ExitStack
     with output_folder(args.out, args.command, {"geometry": args.geometry, "gains": getattr(args, "gains", None)},
                        _options(args)) as stage, early.pop_all():
         results = run_controllers(geom, scenario, chosen, simulate_fn=simulate_fn)
-        written = _write_run(results, geom, stage, lyapunov, draw)
+        table = table3(results)
+        written = _write_run(results, table, geom, stage, lyapunov, draw)
         if args.plant == "mujoco":
             written.append(draw_mujoco_run(results[chosen[-1]], geom, stage / "mujoco_run.png"))
             written += _compare_with_model_plant(geom, scenario, results, stage)
-    print(table3_markdown(table3(results)))
+    print(table3_markdown(table))
     _say(f"wrote {len(written)} files to {args.out}/ in {time.perf_counter() - start:.1f} s: "
          + ", ".join(p.name for p in written))
     return 0
