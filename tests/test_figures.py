@@ -364,8 +364,8 @@ def test_the_figure_server_draws_what_this_process_draws(runs, table_i, tmp_path
 
     from ansmc.analysis.figure_server import draw_run_figures, figure_server
 
-    with figure_server() as draw:
-        served = draw(runs, {}, table_i, tmp_path / "served")
+    with figure_server() as start:
+        served = start(runs, {}, table_i, tmp_path / "served")()
     here = draw_run_figures(runs, {}, table_i, tmp_path / "here")
     assert [p.name for p in served] == [p.name for p in here] == list(FILES)
     assert all(a.read_bytes() == b.read_bytes() for a, b in zip(served, here))

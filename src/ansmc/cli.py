@@ -19,7 +19,7 @@ from functools import partial
 from pathlib import Path
 from typing import Sequence
 
-from ansmc.analysis.figure_server import DrawFigures, draw_run_figures, figure_server
+from ansmc.analysis.figure_server import StartFigures, draw_here, figure_server
 from ansmc.controllers import (SigmaGains, controllers, default_gains, gains_from_toml, get, load_file, names,
                                with_overrides)
 from ansmc.errors import (CompilationError, CompilerNotFoundError, GeometryError, MissingToolError,
@@ -193,21 +193,24 @@ def _backend(choice: str) -> str:
         return "casadi"
 
 
-def _write_run(results: dict, table: dict, geom: Geometry, out: Path, lyapunov: bool, draw: DrawFigures) -> list[Path]:
+def _write_run(results: dict, table: dict, geom: Geometry, out: Path, lyapunov: bool,
+               start_figures: StartFigures) -> list[Path]:
     """table3.json, table3.md (of ``table``, :func:`ansmc.analysis.table3.table3` of ``results``),
-    (with ``lyapunov``) lyapunov.json, and the figures drawn by ``draw`` (Figs. 5-10 and the
-    Lyapunov figures, in one pool: :mod:`ansmc.analysis.figure_server`)."""
+    (with ``lyapunov``) lyapunov.json, and the figures (Figs. 5-10 and the Lyapunov figures, in one
+    pool: :mod:`ansmc.analysis.figure_server`), drawn while the other files are written."""
     from ansmc.analysis.table3 import table3_markdown
 
-    written = [write_json(out / "table3.json", table), out / "table3.md"]
-    written[1].write_text(table3_markdown(table))
     reports = {}
     if lyapunov:
         from ansmc.analysis.lyapunov import lyapunov_data, lyapunov_monitor, monitored
 
         reports = {n: lyapunov_monitor(geom, r) for n, r in results.items() if monitored(n)}
+    figures_written = start_figures(results, reports, geom, out)
+    written = [write_json(out / "table3.json", table), out / "table3.md"]
+    written[1].write_text(table3_markdown(table))
+    if reports:
         written.append(write_json(out / "lyapunov.json", lyapunov_data(reports)))
-    figures = draw(results, reports, geom, out)
+    figures = figures_written()
     n_figures = len(figures) - len(reports)
     return written[:2] + figures[:n_figures] + written[2:] + figures[n_figures:]
 
@@ -238,11 +241,11 @@ def _cmd_run(args: argparse.Namespace) -> int:
     with ExitStack() as early:
         # The figures' process starts now and loads matplotlib while the runs go (the MuJoCo runs
         # stay in this process: their figures are drawn here).
-        draw = draw_run_figures if args.plant == "mujoco" else early.enter_context(figure_server())
-        return _run_and_write(args, draw, early)
+        start_figures = draw_here if args.plant == "mujoco" else early.enter_context(figure_server())
+        return _run_and_write(args, start_figures, early)
 
 
-def _run_and_write(args: argparse.Namespace, draw: DrawFigures, early: ExitStack) -> int:
+def _run_and_write(args: argparse.Namespace, start_figures: StartFigures, early: ExitStack) -> int:
     """``_cmd_run`` once the figures' process is started (``early`` holds it)."""
     from ansmc.analysis.table3 import compile_ahead, controller_scenarios, run_controllers, table3, table3_markdown
 
@@ -279,7 +282,7 @@ def _run_and_write(args: argparse.Namespace, draw: DrawFigures, early: ExitStack
                        _options(args)) as stage, early.pop_all():
         results = run_controllers(geom, scenario, chosen, simulate_fn=simulate_fn)
         table = table3(results)
-        written = _write_run(results, table, geom, stage, lyapunov, draw)
+        written = _write_run(results, table, geom, stage, lyapunov, start_figures)
         if args.plant == "mujoco":
             written.append(draw_mujoco_run(results[chosen[-1]], geom, stage / "mujoco_run.png"))
             written += _compare_with_model_plant(geom, scenario, results, stage)

@@ -34,10 +34,12 @@ from ansmc.geometry import Geometry
 from ansmc.interrupts import process_pool, usable_cores
 from ansmc.sim.closed_loop import SimResult
 
-__all__ = ["CHANNEL_BYTES", "DrawFigures", "draw_run_figures", "figure_server"]
+__all__ = ["CHANNEL_BYTES", "StartFigures", "draw_here", "draw_run_figures", "figure_server"]
 
-#: ``(results, reports, geom, out_dir) -> files``, as :func:`draw_run_figures`.
-DrawFigures = Callable[[Mapping[str, SimResult], Mapping[str, LyapunovReport], Geometry, Path], list[Path]]
+#: ``(results, reports, geom, out_dir) -> wait``: starts drawing what :func:`draw_run_figures`
+#: draws; ``wait()`` returns its files once they are written.
+StartFigures = Callable[[Mapping[str, SimResult], Mapping[str, LyapunovReport], Geometry, Path],
+                        Callable[[], list[Path]]]
 
 #: Size of the memory shared with the server for the runs, bytes: reserved, not used, until
 #: written (``reproduce`` writes some 42 MB; a run of 10 times the paper's length would not fit).
@@ -72,6 +74,13 @@ def draw_run_figures(results: Mapping[str, SimResult], reports: Mapping[str, Lya
 
     Path(out_dir).mkdir(parents=True, exist_ok=True)
     return render_figures(figure_jobs(results, geom, out_dir) + lyapunov_jobs(reports, out_dir))
+
+
+def draw_here(results: Mapping[str, SimResult], reports: Mapping[str, LyapunovReport], geom: Geometry,
+              out_dir: Path) -> Callable[[], list[Path]]:
+    """:data:`StartFigures` in this process: draws at once (:func:`draw_run_figures`)."""
+    files = draw_run_figures(results, reports, geom, out_dir)
+    return lambda: files
 
 
 def _hand_over(channel: mmap.mmap, data: Any) -> list[tuple[int, int]] | None:
@@ -124,13 +133,14 @@ def _terminate_with_workers(signum: int, frame: FrameType | None) -> None:
 
 
 @contextmanager
-def figure_server() -> Iterator[DrawFigures]:
-    """A function that draws a run's figures (as :func:`draw_run_figures`) in a process started now.
+def figure_server() -> Iterator[StartFigures]:
+    """A function that has a run's figures drawn (as :func:`draw_run_figures`) by a process started now.
 
     The process is forked on entry and starts loading matplotlib; the function hands it the runs
-    and returns the files once they are written. It leaves with the block: on an exception (an
-    interrupt included) it is terminated with its figure workers, so that a folder the block
-    removes is not written to afterwards.
+    and returns at once a ``wait()`` that returns the files once they are written (the caller
+    writes its other files meanwhile). It leaves with the block: on an exception (an interrupt
+    included) it is terminated with its figure workers, so that a folder the block removes is
+    not written to afterwards.
 
     Examples
     --------
@@ -138,14 +148,15 @@ def figure_server() -> Iterator[DrawFigures]:
     >>> from ansmc.analysis.figure_server import figure_server
     >>> from ansmc.sim import Scenario, simulate
     >>> geom = ansmc.Geometry.table_i()
-    >>> with figure_server() as draw:
+    >>> with figure_server() as start:
     ...     run = simulate(geom, Scenario(controller="smc", duration=0.3))
-    ...     files = draw({"smc": run}, {}, geom, Path("figures"))
+    ...     wait = start({"smc": run}, {}, geom, Path("figures"))
+    ...     files = wait()
     >>> [path.name for path in files]
     ['fig5_xy.png', 'fig6_phi.png', 'fig7_errors.png', 'fig8_torques.png']
     """
     if usable_cores() < 2 or multiprocessing.get_start_method() != "fork":
-        yield draw_run_figures
+        yield draw_here
         return
     try:
         channel = mmap.mmap(-1, CHANNEL_BYTES)
@@ -157,17 +168,17 @@ def figure_server() -> Iterator[DrawFigures]:
         with process_pool(1) as server:
             loaded = server.submit(_load)
 
-            def draw(results: Mapping[str, SimResult], reports: Mapping[str, LyapunovReport], geom: Geometry,
-                     out_dir: Path) -> list[Path]:
+            def start(results: Mapping[str, SimResult], reports: Mapping[str, LyapunovReport], geom: Geometry,
+                      out_dir: Path) -> Callable[[], list[Path]]:
                 shared.handing_over.set()
                 data = (dict(results), dict(reports), geom, Path(out_dir))
                 loaded.result()
                 spans = _hand_over(shared.channel, data) if shared.channel is not None else None
                 handed = (server.submit(_draw_handed_over, spans) if spans is not None
                           else server.submit(draw_run_figures, *data))
-                return handed.result()
+                return handed.result
 
-            yield draw
+            yield start
     finally:
         _SHARED.clear()
         if shared.channel is not None:
