@@ -183,9 +183,10 @@ INDEPENDENT = {"test_notebooks.py"}
 #: The longest xdist groups, longest first, with their seconds (the sum of their tests' setup, call
 #: and teardown) in a fresh-cache run of the full suite on a fresh clone (2 cores, 2026-12-16 13:50,
 #: 844 passed in 7:28 with other work on the machine; firmware: its first build, newlib's libm for
-#: 8 platforms included; test_cli_errors: its 1000 in-process malformed files then took 16 s, 4.5 s
-#: before the figures' process started ahead of the runs). They are handed to the workers first
-#: (longest processing time first; ``--no-loadscope-reorder`` in pyproject.toml keeps this order):
+#: 8 platforms included; test_cli_errors: 12 s alone since the figures' process starts only after a
+#: command's input is read, its 1000 in-process malformed files had taken 16 s of its 29 before).
+#: They are handed to the workers first (longest processing time first; ``--no-loadscope-reorder``
+#: in pyproject.toml keeps this order):
 #: xdist's own order, by number of tests, started the one-test groups (notebook 04, 85 s) last, so
 #: that one worker ran them alone at the end. The other groups follow in collection order (in which
 #: pytest's grouping of the session's parametrised fixtures, ``geom``, sets a few short groups among
@@ -199,8 +200,8 @@ LONGEST: dict[str, float] = {
     "test_generate.py": 69.0,
     "test_runtime.py": 50.0,
     "test_interop.py": 46.0,
-    "test_cli_errors.py": 29.0,
     "test_identify_accept.py": 29.0,
+    "test_cli_errors.py": 17.0,
     # 84 s before its emulated Cortex-M4F step ran one controller in one precision (its text's)
     "test_notebooks.py::test_notebook_runs_from_a_clean_kernel[04_geometry_to_mcu]": 25.0,
     "test_notebooks.py::test_notebook_runs_from_a_clean_kernel[03_reproduction]": 20.0,

@@ -238,15 +238,6 @@ def _compare_with_model_plant(geom: Geometry, scenario: Scenario, mujoco: dict, 
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    with ExitStack() as early:
-        # The figures' process starts now and loads matplotlib while the runs go (the MuJoCo runs
-        # stay in this process: their figures are drawn here).
-        start_figures = draw_here if args.plant == "mujoco" else early.enter_context(figure_server())
-        return _run_and_write(args, start_figures, early)
-
-
-def _run_and_write(args: argparse.Namespace, start_figures: StartFigures, early: ExitStack) -> int:
-    """``_cmd_run`` once the figures' process is started (``early`` holds it)."""
     from ansmc.analysis.table3 import compile_ahead, controller_scenarios, run_controllers, table3, table3_markdown
 
     from ansmc.analysis.metrics import check_window
@@ -271,21 +262,25 @@ def _run_and_write(args: argparse.Namespace, start_figures: StartFigures, early:
     else:
         simulate_fn = partial(simulate, backend=_backend(args.backend))
     lyapunov = args.plant != "mujoco" and (args.command == "reproduce" or args.lyapunov)
-    if args.plant != "mujoco" and simulate_fn.keywords["backend"] == "c":
-        needed = list(controller_scenarios(scenario, chosen).values())
-        for sc in needed:
-            sc.check_workspace(geom)     # a refused scenario before any compiler runs
-        compile_ahead(geom, needed, lyapunov)
-    # The figures' process leaves inside the output folder's block: terminated on an error before
-    # the staged folder is removed, so that nothing writes into it afterwards.
-    with output_folder(args.out, args.command, {"geometry": args.geometry, "gains": getattr(args, "gains", None)},
-                       _options(args)) as stage, early.pop_all():
-        results = run_controllers(geom, scenario, chosen, simulate_fn=simulate_fn)
-        table = table3(results)
-        written = _write_run(results, table, geom, stage, lyapunov, start_figures)
-        if args.plant == "mujoco":
-            written.append(draw_mujoco_run(results[chosen[-1]], geom, stage / "mujoco_run.png"))
-            written += _compare_with_model_plant(geom, scenario, results, stage)
+    with ExitStack() as early:
+        # The figures' process starts once the options and files are read (a refused command forks
+        # nothing) and loads matplotlib while the runs go; the MuJoCo runs draw theirs here.
+        start_figures = draw_here if args.plant == "mujoco" else early.enter_context(figure_server())
+        if args.plant != "mujoco" and simulate_fn.keywords["backend"] == "c":
+            needed = list(controller_scenarios(scenario, chosen).values())
+            for sc in needed:
+                sc.check_workspace(geom)     # a refused scenario before any compiler runs
+            compile_ahead(geom, needed, lyapunov)
+        # The figures' process leaves inside the output folder's block: terminated on an error
+        # before the staged folder is removed, so that nothing writes into it afterwards.
+        with output_folder(args.out, args.command, {"geometry": args.geometry, "gains": getattr(args, "gains", None)},
+                           _options(args)) as stage, early.pop_all():
+            results = run_controllers(geom, scenario, chosen, simulate_fn=simulate_fn)
+            table = table3(results)
+            written = _write_run(results, table, geom, stage, lyapunov, start_figures)
+            if args.plant == "mujoco":
+                written.append(draw_mujoco_run(results[chosen[-1]], geom, stage / "mujoco_run.png"))
+                written += _compare_with_model_plant(geom, scenario, results, stage)
     print(table3_markdown(table))
     _say(f"wrote {len(written)} files to {args.out}/ in {time.perf_counter() - start:.1f} s: "
          + ", ".join(p.name for p in written))
