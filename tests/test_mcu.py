@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import re
 import struct
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -23,6 +24,24 @@ def test_firmware_sources_are_fresh() -> None:
             f"firmware/gen/{rel} is stale: run 'ansmc mcu --write-sources' and commit it"
     present = {p.relative_to(gen).as_posix() for p in gen.rglob("*") if p.is_file()}
     assert present == set(rendered), f"unexpected files in firmware/gen/: {sorted(present - set(rendered))}"
+
+
+def test_cached_firmware_objects_depend_only_on_their_own_folder() -> None:
+    """firmware/src/objcache.sh keys an object on its source and the headers of the source's own
+    folder: the C it caches (the robot's generated C, the plant) must include nothing else but the
+    C library, or a changed header elsewhere would be served a stale object."""
+    root = Path(__file__).resolve().parents[1]
+    libc = {"math.h", "stddef.h", "stdint.h", "string.h", "float.h", "limits.h", "stdbool.h"}
+    sources = [*(root / "generated").glob("*/*/*.c"), *(root / "firmware" / "gen" / "plant").glob("*.c")]
+    makefile = (root / "firmware" / "Makefile").read_text()
+    assert makefile.count("sh src/objcache.sh") == 2, "the cached rules changed: check which sources they take"
+    assert sources
+    for source in sources:
+        for quoted, angled in re.findall(r'^\s*#\s*include\s*(?:"([^"]+)"|<([^>]+)>)', source.read_text(), re.M):
+            if quoted:
+                assert (source.parent / quoted).is_file() and "/" not in quoted, f"{source}: {quoted}"
+            else:
+                assert angled in libc, f"{source}: <{angled}>"
 
 
 def test_rendering_leaves_the_codegen_registries_as_they_were() -> None:
