@@ -31,6 +31,7 @@ from typing import Any, Callable, Mapping, NamedTuple
 
 import numpy as np
 from matplotlib.axes import Axes
+from matplotlib.axis import Axis
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
@@ -227,7 +228,7 @@ def lighten_ticks(fig: Figure) -> None:
         axis.set_minor_locator(NullLocator())
 
 
-def _minor_places(axis: Any) -> np.ndarray:
+def _minor_places(axis: Axis) -> np.ndarray:
     """The minor tick places that ``axis`` draws: those in its view, as matplotlib selects them
     (closeness 1e-10 relative in the scale's coordinates)."""
     places = np.asarray(axis.get_minorticklocs(), dtype=float)
