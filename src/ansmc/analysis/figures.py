@@ -23,6 +23,7 @@ other results passed to them are ignored.
 
 from __future__ import annotations
 
+import gc
 import io
 import multiprocessing
 from functools import partial
@@ -782,6 +783,9 @@ def warm_up(dpi: int = DPI) -> None:
 
 
 def _render(index: int) -> str:
+    # A figure worker lives for a few figures: it collects no garbage (their cycles, about 5 MB a
+    # figure, go with the process). Side by side: reproduce 5.51 -> 5.38 CPU s, simulate 2.54 -> 2.46.
+    gc.disable()
     make, path, dpi = _JOBS[index]
     return str(save_figure(make(), path, dpi))
 
