@@ -14,6 +14,7 @@ exception, so no worker outlives the command.
 from __future__ import annotations
 
 import gc
+import multiprocessing
 import os
 import signal
 import sys
@@ -21,10 +22,10 @@ import threading
 from concurrent.futures import ProcessPoolExecutor
 from contextlib import contextmanager
 from types import FrameType
-from typing import Any, Iterator
+from typing import Any, Iterable, Iterator
 
 __all__ = ["Interrupted", "SweepInterrupted", "acknowledge", "blocked", "deferred_signals",
-           "ignored_by_children", "install", "process_pool", "usable_cores", "worker_signals"]
+           "ignored_by_children", "install", "process_pool", "terminate", "usable_cores", "worker_signals"]
 
 _SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
@@ -174,6 +175,30 @@ def usable_cores() -> int:
     return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
 
 
+def terminate(processes: Iterable[multiprocessing.process.BaseProcess]) -> None:
+    """Stop ``processes`` now: SIGTERM to each, then up to 2 s for each to end, then SIGKILL to any
+    that has not; all are reaped. Those that have ended already are only reaped.
+
+    Examples
+    --------
+    >>> import multiprocessing, time
+    >>> from ansmc.interrupts import terminate
+    >>> sleeper = multiprocessing.get_context("fork").Process(target=time.sleep, args=(60,))
+    >>> sleeper.start()
+    >>> terminate([sleeper])
+    >>> sleeper.is_alive(), sleeper.exitcode
+    (False, -15)
+    """
+    processes = list(processes)
+    for process in processes:
+        process.terminate()
+    for process in processes:
+        process.join(timeout=2.0)
+        if process.is_alive():
+            process.kill()
+            process.join()
+
+
 @contextmanager
 def process_pool(max_workers: int | None = None) -> Iterator[ProcessPoolExecutor]:
     """A process pool whose workers leave with the block: on any exception (an interrupt
@@ -199,12 +224,6 @@ def process_pool(max_workers: int | None = None) -> Iterator[ProcessPoolExecutor
         with deferred_signals():  # no second interrupt between the terminations
             processes = list((pool._processes or {}).values())
             pool.shutdown(wait=False, cancel_futures=True)
-            for process in processes:
-                process.terminate()
-            for process in processes:
-                process.join(timeout=2.0)
-                if process.is_alive():
-                    process.kill()
-                    process.join()
+            terminate(processes)
         raise
     pool.shutdown()

@@ -68,7 +68,7 @@ from ansmc.derive.casadi_model import model_functions
 from ansmc.export import generate as generate_c
 from ansmc.export import load
 from ansmc.geometry import Geometry
-from ansmc.interrupts import worker_signals
+from ansmc.interrupts import terminate, worker_signals
 from ansmc.outputs import file_digest, output_folder, write_json
 from ansmc.record import write_record
 from ansmc.runtime import cache_dir, closed_loop_key, package_digest, unoptimised_c_runner
@@ -233,10 +233,8 @@ def _collected(workers: list[_Worker]) -> list[tuple[Check, ...] | None]:
 
 def _stopped(workers: list[_Worker]) -> None:
     """Terminate and reap the processes of :func:`_generate_ahead` that still run."""
-    for process, receive in workers:
-        if process.is_alive():
-            process.terminate()
-        process.join()
+    terminate([process for process, _ in workers])
+    for _, receive in workers:
         receive.close()
 
 

@@ -31,7 +31,7 @@ from typing import Any, Callable, Iterator, Mapping, NamedTuple
 
 from ansmc.analysis.lyapunov import LyapunovReport
 from ansmc.geometry import Geometry
-from ansmc.interrupts import process_pool, usable_cores
+from ansmc.interrupts import process_pool, terminate, usable_cores
 from ansmc.sim.closed_loop import SimResult
 
 __all__ = ["CHANNEL_BYTES", "StartFigures", "draw_here", "draw_run_figures", "figure_server"]
@@ -124,11 +124,7 @@ def _load() -> None:
 
 
 def _terminate_with_workers(signum: int, frame: FrameType | None) -> None:
-    workers = multiprocessing.active_children()
-    for worker in workers:
-        worker.terminate()
-    for worker in workers:
-        worker.join(1.0)
+    terminate(multiprocessing.active_children())
     os._exit(128 + signum)
 
 
