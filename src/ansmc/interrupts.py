@@ -25,7 +25,8 @@ from types import FrameType
 from typing import Any, Iterable, Iterator
 
 __all__ = ["Interrupted", "SweepInterrupted", "acknowledge", "blocked", "deferred_signals",
-           "ignored_by_children", "install", "process_pool", "terminate", "usable_cores", "worker_signals"]
+           "forks_in_parallel", "ignored_by_children", "install", "process_pool", "terminate", "usable_cores",
+           "worker_signals"]
 
 _SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
@@ -173,6 +174,19 @@ def usable_cores() -> int:
     True
     """
     return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+
+
+def forks_in_parallel(processes: int) -> bool:
+    """Whether ``processes`` processes can share work here by forking: two or more, and ``fork``
+    the start method (the workers then inherit what they work on instead of receiving it).
+
+    Examples
+    --------
+    >>> from ansmc.interrupts import forks_in_parallel
+    >>> forks_in_parallel(1)
+    False
+    """
+    return processes >= 2 and multiprocessing.get_start_method() == "fork"
 
 
 def terminate(processes: Iterable[multiprocessing.process.BaseProcess]) -> None:

@@ -25,7 +25,6 @@ Examples
 
 from __future__ import annotations
 
-import multiprocessing
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import asdict, dataclass
@@ -39,7 +38,7 @@ from ansmc.derive.numeric import SymPyModel
 from ansmc.derive.skew import prove_skew_symmetry
 from ansmc.derive.symbolic import derive
 from ansmc.geometry import Geometry
-from ansmc.interrupts import process_pool, usable_cores
+from ansmc.interrupts import forks_in_parallel, process_pool, usable_cores
 from ansmc.sim.integrators import ODE5, integrate
 
 __all__ = ["Check", "run_checks", "skew_check", "energy_check", "skew_residual_function", "free_motion_energy"]
@@ -261,8 +260,7 @@ def _alongside(work: Callable[..., list[Check]], *args: object) -> Iterator[Call
     """``work(*args)`` in a forked process while the block runs, where there is a second core and
     ``fork`` is the start method (:func:`ansmc.interrupts.process_pool`: it stops with an interrupt);
     the block calls what this yields for the result. Elsewhere the work is done at that call."""
-    cores = usable_cores()
-    if cores < 2 or multiprocessing.get_start_method() != "fork":
+    if not forks_in_parallel(usable_cores()):
         yield lambda: work(*args)
         return
     with process_pool(1) as pool:

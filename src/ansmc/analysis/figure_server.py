@@ -31,7 +31,7 @@ from typing import Any, Callable, Iterator, Mapping, NamedTuple
 
 from ansmc.analysis.lyapunov import LyapunovReport
 from ansmc.geometry import Geometry
-from ansmc.interrupts import process_pool, terminate, usable_cores
+from ansmc.interrupts import forks_in_parallel, process_pool, terminate, usable_cores
 from ansmc.sim.closed_loop import SimResult
 
 __all__ = ["CHANNEL_BYTES", "StartFigures", "draw_here", "draw_run_figures", "figure_server"]
@@ -151,7 +151,7 @@ def figure_server() -> Iterator[StartFigures]:
     >>> [path.name for path in files]
     ['fig5_xy.png', 'fig6_phi.png', 'fig7_errors.png', 'fig8_torques.png']
     """
-    if usable_cores() < 2 or multiprocessing.get_start_method() != "fork":
+    if not forks_in_parallel(usable_cores()):
         yield draw_here
         return
     try:

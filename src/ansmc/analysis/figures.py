@@ -25,7 +25,6 @@ from __future__ import annotations
 
 import gc
 import io
-import multiprocessing
 from functools import partial
 from pathlib import Path
 from typing import Any, Callable, Mapping, NamedTuple
@@ -40,7 +39,7 @@ from matplotlib.ticker import NullLocator
 
 from ansmc.controllers import get, names
 from ansmc.geometry import Geometry
-from ansmc.interrupts import process_pool, usable_cores
+from ansmc.interrupts import forks_in_parallel, process_pool, usable_cores
 from ansmc.sim.closed_loop import SimResult
 
 __all__ = [
@@ -811,7 +810,7 @@ def render_figures(jobs: list[FigureJob], dpi: int = DPI, processes: int | None 
     """
     cores = usable_cores()
     processes = min(processes or cores, len(jobs))
-    if processes < 2 or multiprocessing.get_start_method() != "fork":
+    if not forks_in_parallel(processes):
         return [save_figure(job.make(), job.path, dpi) for job in jobs]
     _JOBS[:] = [(job.make, job.path, dpi) for job in jobs]
     costliest_first = sorted(range(len(jobs)), key=lambda k: -jobs[k].cost)
