@@ -27,7 +27,7 @@ import gc
 import io
 from functools import partial
 from pathlib import Path
-from typing import Any, Callable, Mapping, NamedTuple
+from typing import Any, BinaryIO, Callable, Mapping, NamedTuple
 
 import numpy as np
 from matplotlib.axes import Axes
@@ -759,10 +759,14 @@ PNG_COMPRESSION = 3
 def save_figure(fig: Figure, path: Path, dpi: int = DPI) -> Path:
     """Write ``fig`` as PNG at ``dpi``, its long lines reduced to what the pixels show and its ticks
     drawn with fewer objects first (:func:`decimate_lines`, :func:`lighten_ticks`)."""
+    _write_png(fig, path, dpi)
+    return path
+
+
+def _write_png(fig: Figure, target: Path | BinaryIO, dpi: int) -> None:
     decimate_lines(fig, dpi)
     lighten_ticks(fig)
-    fig.savefig(path, dpi=dpi, pil_kwargs={"compress_level": PNG_COMPRESSION})
-    return path
+    fig.savefig(target, format="png", dpi=dpi, pil_kwargs={"compress_level": PNG_COMPRESSION})
 
 
 def warm_up(dpi: int = DPI) -> None:
@@ -777,8 +781,7 @@ def warm_up(dpi: int = DPI) -> None:
     ax.semilogy([0.0, 1.0], [1e-3, 1.0], linewidth=1.0)
     ax.set_ylabel("|e$_1$| $\\hat{K}_1$")
     panel_title(ax, "joint 1", fontsize=10, loc="left")
-    lighten_ticks(fig)
-    fig.savefig(io.BytesIO(), format="png", dpi=dpi, pil_kwargs={"compress_level": PNG_COMPRESSION})
+    _write_png(fig, io.BytesIO(), dpi)
 
 
 def _render(index: int) -> str:
