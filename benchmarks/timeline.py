@@ -36,12 +36,9 @@ START = float(sys.argv[1])
 def mark(name):
     sys.stderr.write(f"TIMELINE {name}|{time.time() - START:.4f}\n")
     sys.stderr.flush()
-import gc
-from ansmc.__main__ import run
-gc.disable()                    # as ansmc.__main__.run imports the CLI
+from ansmc.__main__ import load_cli, run
+load_cli()                      # as run() loads it; run() then finds it loaded
 import ansmc.cli as cli
-gc.freeze()
-gc.enable()
 import ansmc.analysis.figure_server as server
 mark("main: the CLI imported")
 def wrap(module, name, before, after):

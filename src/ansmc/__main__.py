@@ -7,25 +7,34 @@ nothing else at its top for that reason (the console script imports it, then cal
 
 import gc
 import sys
+from typing import Callable
 
 from ansmc.interrupts import Interrupted, install
 
 
-def run() -> int:
-    """Install the interrupt handlers, load the CLI, run it; returns the exit status."""
-    install()
+def load_cli() -> Callable[..., int]:
+    """Import the CLI and return :func:`ansmc.cli.main`: no garbage collection while its modules
+    load, which are frozen after (:func:`run` installs the interrupt handlers first)."""
     # The imports make some 100,000 objects that live as long as the process and hold no cycles
     # to collect: no collections while they are made (0.05 of 0.55 CPU s), none of them scanned
     # by the collections after (frozen).
     gc.disable()
     try:
         from ansmc.cli import main  # after install(): the CLI's imports take most of the start-up
-    except Interrupted as err:
-        print(f"ansmc: interrupted ({err}) while starting", file=sys.stderr)
-        return err.exit_code
     finally:
         gc.freeze()
         gc.enable()
+    return main
+
+
+def run() -> int:
+    """Install the interrupt handlers, load the CLI, run it; returns the exit status."""
+    install()
+    try:
+        main = load_cli()
+    except Interrupted as err:
+        print(f"ansmc: interrupted ({err}) while starting", file=sys.stderr)
+        return err.exit_code
     status = main()
     # What the command made lives until the exit: the interpreter's last collection need not scan
     # it (after ansmc generate, its SymPy expressions and CasADi graphs: 0.13 of the exit's 0.15 s).
