@@ -193,13 +193,11 @@ def _backend(choice: str) -> str:
         return "casadi"
 
 
-def _write_run(results: dict, table: dict, geom: Geometry, out: Path, lyapunov: bool,
+def _write_run(results: dict, table: dict, markdown: str, geom: Geometry, out: Path, lyapunov: bool,
                start_figures: StartFigures) -> list[Path]:
-    """table3.json, table3.md (of ``table``, :func:`ansmc.analysis.table3.table3` of ``results``),
-    (with ``lyapunov``) lyapunov.json, and the figures (Figs. 5-10 and the Lyapunov figures, in one
-    pool: :mod:`ansmc.analysis.figure_server`), drawn while the other files are written."""
-    from ansmc.analysis.table3 import table3_markdown
-
+    """table3.json and table3.md (``table``, :func:`ansmc.analysis.table3.table3` of ``results``, and
+    its ``markdown``), (with ``lyapunov``) lyapunov.json, and the figures (Figs. 5-10 and the Lyapunov
+    figures, in one pool: :mod:`ansmc.analysis.figure_server`), drawn while the other files are written."""
     reports = {}
     if lyapunov:
         from ansmc.analysis.lyapunov import lyapunov_data, lyapunov_monitor, monitored
@@ -207,7 +205,7 @@ def _write_run(results: dict, table: dict, geom: Geometry, out: Path, lyapunov: 
         reports = {n: lyapunov_monitor(geom, r) for n, r in results.items() if monitored(n)}
     figures_written = start_figures(results, reports, geom, out)
     written = [write_json(out / "table3.json", table), out / "table3.md"]
-    written[1].write_text(table3_markdown(table))
+    written[1].write_text(markdown)
     if reports:
         written.append(write_json(out / "lyapunov.json", lyapunov_data(reports)))
     figures = figures_written()
@@ -277,11 +275,12 @@ def _cmd_run(args: argparse.Namespace) -> int:
                            _options(args)) as stage, early.pop_all():
             results = run_controllers(geom, scenario, chosen, simulate_fn=simulate_fn)
             table = table3(results)
-            written = _write_run(results, table, geom, stage, lyapunov, start_figures)
+            markdown = table3_markdown(table)
+            written = _write_run(results, table, markdown, geom, stage, lyapunov, start_figures)
             if args.plant == "mujoco":
                 written.append(draw_mujoco_run(results[chosen[-1]], geom, stage / "mujoco_run.png"))
                 written += _compare_with_model_plant(geom, scenario, results, stage)
-    print(table3_markdown(table))
+    print(markdown)
     _say(f"wrote {len(written)} files to {args.out}/ in {time.perf_counter() - start:.1f} s: "
          + ", ".join(p.name for p in written))
     return 0
