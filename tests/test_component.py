@@ -254,8 +254,9 @@ def _controller_flag(name: str) -> list[str]:
     return [] if name == "ansmc_itsm" else [f"-DCTRL_{name.upper()}"]
 
 
-def _sources(gen: Path, name: str) -> list[str]:
-    return [str(gen / f"ansmc_ctrl_{name}.c"), str(gen / "ansmc_model.c"), str(gen / f"ansmc_{name}.c")]
+def _sources(gen: Path, name: str, model: Path | None = None) -> list[str]:
+    """The component's C of controller ``name`` in ``gen``; ``model``: the model's object instead of its C."""
+    return [str(gen / f"ansmc_ctrl_{name}.c"), str(model or gen / "ansmc_model.c"), str(gen / f"ansmc_{name}.c")]
 
 
 @pytest.fixture(scope="module")
@@ -280,7 +281,7 @@ def host_sources(tmp_path_factory: pytest.TempPathFactory):
                                    capture_output=True, text=True)
             assert build.returncode == 0, build.stderr
             built[gen] = obj
-        return [str(gen / f"ansmc_ctrl_{name}.c"), str(built[gen]), str(gen / f"ansmc_{name}.c")]
+        return _sources(gen, name, built[gen])
 
     return sources
 
