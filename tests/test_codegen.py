@@ -139,14 +139,18 @@ def test_strict_compile(real: str, fresh: Path, tmp_path: Path) -> None:
         assert run.returncode == 0 and run.stderr == "", f"{source.name}:\n{run.stderr}"
 
 
-@needs_cc
-@pytest.mark.skipif(shutil.which("make") is None, reason="needs make")
+@pytest.mark.skipif(shutil.which("make") is None or shutil.which("gcc") is None, reason="needs make and gcc")
 def test_makefile_builds_both_libraries_and_the_example_runs(fresh: Path, tmp_path: Path) -> None:
+    """``make check`` with gcc at the Makefile's own -O2, warnings as errors: the project's one
+    optimised gcc build of every generated file (the warnings of gcc's flow analysis need the
+    optimiser; test_component's CMake builds use the compilers' default -O0)."""
     folder = tmp_path / fresh.name                      # a copy of the module's generation, built here
     shutil.copytree(fresh, folder, ignore=shutil.ignore_patterns("build"))
-    run = subprocess.run(["make", "-C", str(folder), "check", f"CC={' '.join(CC)}"],
+    run = subprocess.run(["make", "-C", str(folder), "check", "CC=gcc", "WERROR=-Werror"],
                          capture_output=True, text=True)
     assert run.returncode == 0, run.stdout + run.stderr
+    assert "warning" not in (run.stdout + run.stderr).lower(), run.stderr[-3000:]
+    assert "-Werror -O2 -c" in run.stdout
     for real in ("double", "float"):
         assert (folder / "build" / f"libansmc_table_i_{real}.a").stat().st_size > 0
         assert f"./build/example_{real}" in run.stdout

@@ -392,9 +392,10 @@ def _cmake(*args: str, cwd: Path | None = None) -> str:
 def test_consumer_cmake_project_builds_against_the_installed_package(tmp_path: Path, cc: str) -> None:
     if shutil.which("cmake") is None or shutil.which(cc) is None:
         pytest.skip(f"missing cmake or {cc}: apt-get install -y cmake {cc}")
+    # The commands the package's README gives (no build type: the compiler's own default, -O0).
+    # The warnings an optimiser adds (gcc's flow analysis at -O2) are test_codegen's Makefile build.
     prefix = tmp_path / "prefix"
-    out = _cmake("-S", str(GEN), "-B", str(tmp_path / "pkg"), f"-DCMAKE_C_COMPILER={cc}", "-DANSMC_WERROR=ON",
-                 "-DCMAKE_BUILD_TYPE=Release")
+    out = _cmake("-S", str(GEN), "-B", str(tmp_path / "pkg"), f"-DCMAKE_C_COMPILER={cc}", "-DANSMC_WERROR=ON")
     out += _cmake("--build", str(tmp_path / "pkg"), "--verbose")
     out += _cmake("--install", str(tmp_path / "pkg"), "--prefix", str(prefix))
     app = tmp_path / "app"
@@ -402,7 +403,7 @@ def test_consumer_cmake_project_builds_against_the_installed_package(tmp_path: P
     (app / "CMakeLists.txt").write_text(_CONSUMER_CMAKE.replace("@FLAGS@", " ".join(STRICT)))
     (app / "main.c").write_text(_CONSUMER_MAIN)
     out += _cmake("-S", str(app), "-B", str(app / "build"), f"-DCMAKE_C_COMPILER={cc}",
-                  f"-DCMAKE_PREFIX_PATH={prefix}", "-DCMAKE_BUILD_TYPE=Release")
+                  f"-DCMAKE_PREFIX_PATH={prefix}")
     out += _cmake("--build", str(app / "build"), "--verbose")
     assert "warning" not in out.lower(), [line for line in out.splitlines() if "warning" in line.lower()][:10]
     assert "-Wconversion" in out and "-Werror" in out  # the strict flags were on, for the package and the app
