@@ -9,11 +9,13 @@ about two minutes; the acceptance run of issue 14 used 200) over ``generate``,
 
 from __future__ import annotations
 
+import json
 import os
 import random
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -59,10 +61,38 @@ def assert_complete(out: Path) -> None:
     assert sorted(p.name for p in out.parent.iterdir()) == [out.name], f"stray files beside {out}"
 
 
-def interrupt(args: list[str], cwd: Path, after: float, sig: signal.Signals) -> tuple[int, str, float]:
-    """Run, send ``sig`` after ``after`` s (SIGINT to the process group, as a terminal does;
-    SIGTERM to the process only, as ``kill`` does); returns exit code, stderr, seconds to stop."""
+#: The first line each command writes once its work is under way (stderr is a pipe, so the
+#: progress bars write one line each when they finish): generate's verification (--no-cache, with the
+#: libraries compiled, its verification and build take 1.6-2.3 s after it on an idle machine), the
+#: first of reproduce's five runs (the others, the hand-over and the nine figures follow: 2 s or
+#: more), and the sweep's start (its libraries are cached: the runs start at once).
+UNDER_WAY = {"generate": "verifying:", "reproduce": "(sampled)", "sweep": " runs on the "}
+
+
+def interrupt(args: list[str], cwd: Path, after: float, sig: signal.Signals,
+              sign: str | None = None) -> tuple[int, str, float, float]:
+    """Run, send ``sig`` after ``after`` s, counted from the first stderr line holding ``sign`` if
+    one is given (SIGINT to the process group, as a terminal does; SIGTERM to the process only, as
+    ``kill`` does); returns exit code, stderr, seconds to stop and seconds from start to exit.
+    Waiting for a line, not for a fraction of an earlier run's duration, keeps the moment inside
+    the run however loaded the machine was when that duration was measured."""
+    begin = time.perf_counter()
     proc = start(args, cwd)
+    lines: list[str] = []
+    seen = threading.Event()
+
+    def read() -> None:
+        assert proc.stderr is not None
+        for line in proc.stderr:
+            lines.append(line)
+            if sign is not None and sign in line:
+                seen.set()
+        seen.set()  # the end of the run came first: the signal finds it finished (or gone)
+
+    reader = threading.Thread(target=read, daemon=True)
+    reader.start()
+    if sign is not None:
+        seen.wait(timeout=120)
     time.sleep(after)
     sent = time.perf_counter()
     try:
@@ -73,20 +103,25 @@ def interrupt(args: list[str], cwd: Path, after: float, sig: signal.Signals) -> 
     except ProcessLookupError:
         pass
     try:
-        _, err = proc.communicate(timeout=30)
+        proc.wait(timeout=30)
     finally:
         if proc.poll() is None:  # pragma: no cover - the assertions below fail first
             os.killpg(proc.pid, signal.SIGKILL)
-    stopped = time.perf_counter() - sent
+    ended = time.perf_counter()
+    reader.join(timeout=10)
     deadline = time.perf_counter() + 5.0
     while group_alive(proc.pid) and time.perf_counter() < deadline:
         time.sleep(0.05)
     assert not group_alive(proc.pid), f"worker processes of {args[0]} outlived it"
-    return proc.returncode, err, stopped
+    return proc.returncode, "".join(lines), ended - sent, ended - begin
 
 
-def check_one(name: str, out: Path, after: float, sig: signal.Signals, extra: tuple[str, ...] = ()) -> str:
-    code, err, stopped = interrupt([*COMMANDS[name], *extra, "--out", str(out)], out.parent.parent, after, sig)
+def check_one(name: str, out: Path, after: float, sig: signal.Signals, extra: tuple[str, ...] = (),
+              sign: str | None = None) -> tuple[str, float]:
+    """Interrupt one run of ``name`` into ``out`` (see :func:`interrupt`) and check what it left:
+    the outcome (finished, killed at exit, interrupted) and the run's seconds from start to exit."""
+    code, err, stopped, elapsed = interrupt([*COMMANDS[name], *extra, "--out", str(out)], out.parent.parent,
+                                            after, sig, sign)
     lines = err.strip().splitlines()
     assert "Traceback" not in err, err
     if code == 0:
@@ -99,7 +134,7 @@ def check_one(name: str, out: Path, after: float, sig: signal.Signals, extra: tu
         assert stopped < 3.0, f"{name} took {stopped:.1f} s to stop"
         outcome = "interrupted"
     assert_complete(out)
-    return outcome
+    return outcome, elapsed
 
 
 #: What ``reproduce --backend c --mode sampled`` and ``sweep --preset quick`` compile (the CLI's own
@@ -121,8 +156,8 @@ WARM_UP = """if True:
 @pytest.fixture(scope="module")
 def earlier(tmp_path_factory: pytest.TempPathFactory) -> dict[str, tuple[Path, float]]:
     """An uninterrupted run of each command into its folder: the earlier output, and the duration
-    of a run with warm caches (a warm ``reproduce`` takes a few seconds, so a cold run's duration
-    put the interrupts of test_interrupt_midway after its end). ``generate`` runs twice (the first
+    of a run with warm caches (test_random_interrupts draws its moments from it; a cold run's
+    duration would put them after the end of a warm one). ``generate`` runs twice (the first
     derives, compiles and fills its own cache); the libraries of ``reproduce`` and ``sweep`` are
     compiled first by :data:`WARM_UP` (a whole first run of each, only to fill the cache, cost
     10 CPU s more)."""
@@ -177,26 +212,21 @@ def test_an_interrupt_inside_a_destructor_is_raised_again_silently() -> None:
 @pytest.mark.parametrize("name", sorted(COMMANDS))
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
 def test_interrupt_midway(earlier: dict[str, tuple[Path, float]], name: str, sig: signal.Signals) -> None:
-    out, duration = earlier[name]
-    if name == "generate":  # cached, it finishes in a second or two: interrupt the whole pipeline
-        # --no-cache with the libraries compiled takes 1.6-2.3 s on an idle machine: 1.0 s is in
-        # the verification, with the workers running (4.0 s came after the end there).
-        assert check_one(name, out, 1.0, sig, ("--no-cache",)) == "interrupted"
-    else:
-        assert check_one(name, out, min(0.5 * duration, 5.0), sig) == "interrupted"
+    out, _ = earlier[name]
+    extra = ("--no-cache",) if name == "generate" else ()  # cached, generate finishes in a second or two:
+    # interrupt the whole pipeline, inside its verification (the workers running)
+    outcome, _ = check_one(name, out, 0.3, sig, extra, sign=UNDER_WAY[name])
+    assert outcome == "interrupted"
 
 
 def test_an_interrupted_sweep_keeps_its_finished_runs(earlier: dict[str, tuple[Path, float]]) -> None:
-    import json
-
-    out, duration = earlier["sweep"]
-    proc = start([*COMMANDS["sweep"][:-4], "--runs", "400", "--workers", "2", "--out", str(out)], out.parent.parent)
+    out, _ = earlier["sweep"]
     summary = out / "summary.json"
     first = json.loads(summary.read_text())["runs"]
-    time.sleep(duration + 4.0)  # the libraries are cached: runs are under way
-    os.killpg(proc.pid, signal.SIGINT)
-    _, err = proc.communicate(timeout=30)
-    assert proc.returncode == 130 and "kept the" in err.strip().splitlines()[-1], err
+    # 400 runs take about 30 s; 3 s after the start some have finished (the libraries are cached)
+    code, err, _, _ = interrupt([*COMMANDS["sweep"][:-4], "--runs", "400", "--workers", "2", "--out", str(out)],
+                                out.parent.parent, 3.0, signal.SIGINT, sign=UNDER_WAY["sweep"])
+    assert code == 130 and "kept the" in err.strip().splitlines()[-1], err
     data = json.loads(summary.read_text())
     assert data["partial"]["requested"] == 400 and data["partial"]["finished"] == data["runs"] < 400
     assert data["runs"] != first or data["partial"]
@@ -205,14 +235,17 @@ def test_an_interrupted_sweep_keeps_its_finished_runs(earlier: dict[str, tuple[P
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("after", [2.0, 12.0])  # while the cluster starts; while the runs are under way
+@pytest.mark.parametrize("after", [0.5, 6.0])  # while the cluster starts; while the runs are under way
 def test_an_interrupted_dask_sweep_closes_its_cluster(earlier: dict[str, tuple[Path, float]], after: float) -> None:
     """A terminal's Ctrl-C reaches the Dask workers too: they ignore it (no traceback of theirs, no
-    log lines), the parent stops, closes the cluster and keeps what finished."""
+    log lines), the parent stops, closes the cluster and keeps what finished. ``after`` counts from
+    the sweep's first line; its cluster starts in about 2 s on an idle machine (a 48-run sweep:
+    5.7 s, 3.5 s of them runs), and the 2000 runs take minutes."""
     pytest.importorskip("distributed")
     out, _ = earlier["sweep"]
     args = [*COMMANDS["sweep"][:-4], "--runs", "2000", "--dask", "--workers", "2", "--out", str(out)]
-    code, err, stopped = interrupt(args, out.parent.parent, after, signal.SIGINT)  # no worker outlives it
+    code, err, stopped, _ = interrupt(args, out.parent.parent, after, signal.SIGINT,  # no worker outlives it
+                                      sign=UNDER_WAY["sweep"])
     assert code == 130 and "Traceback" not in err and "distributed" not in err, err
     assert err.strip().splitlines()[-1].startswith("ansmc sweep: interrupted"), err
     # 1.9 s on an idle machine; the bound catches the old 10 s wait for distributed's own close
@@ -223,14 +256,19 @@ def test_an_interrupted_dask_sweep_closes_its_cluster(earlier: dict[str, tuple[P
 
 @pytest.mark.slow
 def test_random_interrupts(earlier: dict[str, tuple[Path, float]]) -> None:
+    """Random moments (:func:`moment`) over the earlier warm runs' durations. Those were measured
+    at the file's start, beside whatever the other worker ran then; a run that finishes bounds its
+    command's duration, so the next moments come from the shorter one."""
     count = int(os.environ.get("ANSMC_INTERRUPTS", "12"))
     rng = random.Random(14)
+    durations = {name: duration for name, (_, duration) in earlier.items()}
     outcomes: dict[str, int] = {}
     for k in range(count):
         name = sorted(COMMANDS)[k % len(COMMANDS)]
-        out, duration = earlier[name]
         sig = rng.choice([signal.SIGINT, signal.SIGTERM])
-        outcome = check_one(name, out, moment(rng, duration), sig)
+        outcome, elapsed = check_one(name, earlier[name][0], moment(rng, durations[name]), sig)
+        if outcome == "finished":
+            durations[name] = min(durations[name], elapsed)
         outcomes[f"{name} {outcome}"] = outcomes.get(f"{name} {outcome}", 0) + 1
     print(f"{count} interrupts: {outcomes}")
     assert sum(v for k, v in outcomes.items() if "interrupted" in k) >= count // 2
