@@ -7,6 +7,7 @@ import re
 import shutil
 import subprocess
 import sys
+from functools import lru_cache
 from pathlib import Path
 
 import casadi as ca
@@ -50,8 +51,16 @@ FLOAT_RTOL_CLOSED_LOOP = 5e-5
 # fk's residual is a convergence diagnostic at rounding level (1e-16 rad in double,
 # 1e-7 in float): checked absolutely.
 RESIDUAL_ATOL = {"double": 1e-13, "float": 1e-5}
-FUNCTIONS = [(group, name) for group, build in catalogue().items()
-             for name in build(Geometry.table_i()).functions]
+
+
+@lru_cache(maxsize=None)
+def _reference(group: str) -> dict[str, ca.Function]:
+    """The CasADi functions of catalogue group ``group`` for table_i, built once per process (the
+    closed-loop group builds five closed loops, 0.5 s; 68 comparisons rebuilt them each time)."""
+    return catalogue()[group](Geometry.table_i()).functions
+
+
+FUNCTIONS = [(group, name) for group in catalogue() for name in _reference(group)]
 
 
 @pytest.fixture(scope="module")
@@ -160,7 +169,7 @@ def _sensitivity_scale(reference, columns: list[np.ndarray], out: int) -> np.nda
 def _compare(group: str, name: str, real: str, samples: dict[str, np.ndarray], record_property) -> None:
     """Assert the C of ``real`` precision agrees with CasADi; record the worst case."""
     geom = Geometry.table_i()
-    reference = catalogue()[group](geom).functions[name]
+    reference = _reference(group)[name]
     f = load(geom, group, real)[name]
     exact = _arguments(f, samples)
     # The float build rounds its inputs: against the reference at the rounded inputs its
@@ -223,8 +232,8 @@ def test_float_c_within_1e5_of_casadi(group: str, name: str, samples, record_pro
 def test_metadata_matches_casadi_and_library(real: str, table_i: Geometry) -> None:
     import ctypes
 
-    for group, build in catalogue().items():
-        functions = build(table_i).functions
+    for group in catalogue():
+        functions = _reference(group)
         loaded = load(table_i, group, real)
         assert list(loaded) == list(functions)
         for name, ref in functions.items():
