@@ -433,6 +433,12 @@ class CFunction:
         self._in = [np.zeros(r * c, self.dtype) for r, c in self.shape_in]
         self._out = [np.zeros(r * c, self.dtype) for r, c in self.shape_out]
         self._out_views = [buf.reshape(shape, order="F") for buf, shape in zip(self._out, self.shape_out)]
+        # The shapes of an argument found by a look-up: its own, and for a vector of n, (n,), (n, 1),
+        # (1, n) and for n = 1 a scalar (:meth:`_column_major` accepts any array of n entries with at
+        # most two dimensions).
+        self._shapes = [{(r, c)} | ({(r * c,), (r * c, 1), (1, r * c)} | ({()} if r * c == 1 else set())
+                                    if r == 1 or c == 1 else set())
+                        for r, c in self.shape_in]
         work = generated.work
         self._arg = _pointers(self._in, work.sz_arg)
         self._res = _pointers(self._out, work.sz_res)
@@ -500,9 +506,13 @@ class CFunction:
         """
         if len(args) != self.n_in:
             raise ValueError(f"{self.name} takes {self.n_in} arguments ({', '.join(self.name_in)}), got {len(args)}")
-        with np.errstate(over="ignore"):  # a double beyond float's range becomes inf: the C rejects it
+        if self.dtype == np.float64:
             for i, value in enumerate(args):
                 np.copyto(self._in[i], self._column_major(i, value), casting="same_kind")
+        else:
+            with np.errstate(over="ignore"):  # a double beyond float's range becomes inf: the C rejects it
+                for i, value in enumerate(args):
+                    np.copyto(self._in[i], self._column_major(i, value), casting="same_kind")
         status = self._fn(*self._call)
         out = tuple(view.copy() for view in self._out_views)
         return status, out[0] if self.n_out == 1 else out
@@ -551,9 +561,11 @@ class CFunction:
 
     def _column_major(self, i: int, value: np.ndarray) -> np.ndarray:
         a = np.asarray(value)
-        rows, cols = self.shape_in[i]
-        vector = rows == 1 or cols == 1
-        if a.shape != (rows, cols) and not (vector and a.size == rows * cols and a.ndim <= 2):
+        if a.shape not in self._shapes[i]:      # the common shapes, looked up; the rule itself here
+            rows, cols = self.shape_in[i]
+            vector = rows == 1 or cols == 1
+            if vector and a.size == rows * cols and a.ndim <= 2:
+                return a.ravel(order="F")
             raise ValueError(f"{self.name}: argument {self.name_in[i]} must have shape ({rows}, {cols})"
                              f"{f' or ({rows * cols},)' if vector else ''}, got {a.shape}")
         return a.ravel(order="F")

@@ -98,6 +98,20 @@ class MujocoResult(SimResult):
     mujoco: MujocoLog
 
 
+def _closure_distance(gaps: np.ndarray) -> np.ndarray:
+    """max_i |C_i(leg) - C_i(platform)| of gaps (..., 3, 3) (:meth:`MujocoRobot.closure_gaps`), m."""
+    return np.max(np.linalg.norm(gaps, axis=-1), axis=-1)
+
+
+def _view_index(index: np.ndarray) -> slice | np.ndarray:
+    """``index`` as a slice where it is an arithmetic progression (indexing with it gives a view),
+    else itself."""
+    steps = np.diff(index)
+    if index.size > 1 and steps[0] > 0 and np.all(steps == steps[0]):
+        return slice(int(index[0]), int(index[-1]) + 1, int(steps[0]))
+    return index
+
+
 class MujocoRobot:
     """The MJCF robot compiled by MuJoCo, with the map to the full coordinates (conventions §2).
 
@@ -130,10 +144,14 @@ class MujocoRobot:
         """Ids of the objects ``<stem>1..3`` of one kind."""
         return [mujoco.mj_name2id(self.model, kind, f"{stem}{i + 1}") for i in range(3)]
 
+    def closure_gaps(self) -> np.ndarray:
+        """C_i(leg) - C_i(platform) at the last computed kinematics, one row per leg, (3, 3), m."""
+        x = self.data.site_xpos
+        return x[self._tips] - x[self._vertices]
+
     def loop_closure(self) -> float:
         """max_i |C_i(leg) - C_i(platform)| at the last computed kinematics, m."""
-        x = self.data.site_xpos
-        return float(np.max(np.linalg.norm(x[self._tips] - x[self._vertices], axis=1)))
+        return float(_closure_distance(self.closure_gaps()))
 
     def points(self, qpos: np.ndarray) -> dict[str, np.ndarray]:
         """World positions of the robot's points for a qpos in the order of conventions §2, by MuJoCo's kinematics.
@@ -280,9 +298,15 @@ def simulate_mujoco(geom: Geometry, scenario: Scenario, progress: Callable[[floa
     theta_d, dtheta_d, ddtheta_d = joint_reference(geom, scenario.trajectory, t)
     xs = np.empty((n, 6 + ctrl.n_state))
     signals = {name: np.empty((n, 3)) for name in LOG}
+    theta_a_log, v_log, tau_log, s_log, f_hat_log, f_true_log = (
+        signals[name] for name in ("theta_a", "dtheta_a", "tau", "s", "f_hat", "f_true"))
     qpos = np.empty((n, 9))
-    closure = np.empty(n)
+    gaps = np.empty((n, 3, 3))
     X, xc, zero = np.array(geom.home, dtype=float), ctrl.initial_state(), np.zeros(3)
+    # Views, not copies, of MuJoCo's active coordinates where their addresses allow (the loop runs
+    # 20,000 times); what depends on one step only is computed for the whole run after it.
+    qa, va = _view_index(qa), _view_index(va)
+    platform = _view_index(robot.idx_q[6:])
 
     quantum, reading = (None if counts is None else 2.0 * np.pi / counts), None
     for k in range(n):
@@ -302,18 +326,16 @@ def simulate_mujoco(geom: Geometry, scenario: Scenario, progress: Callable[[floa
         # Like the closed loop, the controller gets (e, 0) for (theta_d, theta_a): immune to the wrap at +-pi.
         tau, xc_next, s, f_hat = step(xc, wrap_angle(theta_d[k] - theta_m), dtheta_d[k], ddtheta_d[k], zero, v_m,
                                       M_hat, C_hat, h)
-        e = wrap_angle(theta_d[k] - theta_a)
-        d.ctrl[:] = tau[:, 0]
+        tau = tau[:, 0]
+        d.ctrl[:] = tau
         d.qfrc_applied[va] = -external(t[k], v)
         mujoco.mj_forward(m, d)                             # accelerations and sites at t_k
         ddtheta = d.qacc[va]
-        xs[k] = np.concatenate([d.qpos[robot.idx_q[6:]], v, xc])
-        for name, value in (("theta_a", theta_a), ("dtheta_a", v), ("theta_d", theta_a + e),
-                            ("dtheta_d", dtheta_d[k]), ("tau", tau[:, 0]), ("s", s[:, 0]), ("f_hat", f_hat[:, 0]),
-                            ("f_true", tau[:, 0] - M_hat @ ddtheta - C_hat @ v)):
-            signals[name][k] = value
+        xs[k, :3], xs[k, 3:6], xs[k, 6:] = d.qpos[platform], v, xc
+        theta_a_log[k], v_log[k], tau_log[k], s_log[k], f_hat_log[k] = theta_a, v, tau, s[:, 0], f_hat[:, 0]
+        f_true_log[k] = tau - M_hat @ ddtheta - C_hat @ v
         qpos[k] = d.qpos[robot.idx_q]
-        closure[k] = robot.loop_closure()
+        gaps[k] = robot.closure_gaps()
         if k + 1 == n:
             break
         for j in range(substeps):
@@ -325,6 +347,10 @@ def simulate_mujoco(geom: Geometry, scenario: Scenario, progress: Callable[[floa
         xc = xc_next[:, 0]
         if progress is not None and (k + 1) % 1000 == 0:
             progress((k + 1) / (n - 1))
+    e = wrap_angle(theta_d - theta_a_log)
+    signals["theta_d"][:] = theta_a_log + e
+    signals["dtheta_d"][:] = dtheta_d
+    closure = _closure_distance(gaps)
     if progress is not None:
         progress(1.0)
     return MujocoResult(scenario, ctrl, t, xs, signals, MujocoLog(t, qpos, closure, settings))
