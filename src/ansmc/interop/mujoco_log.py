@@ -114,7 +114,7 @@ def log_robot(geom: Geometry, trajectory: Any, options: RobotLogOptions = RobotL
         raise ValueError(f"the sample time h = {h} s is not a whole number of MuJoCo timesteps {dt} s")
     robot = MujocoRobot(geom, options.settings)
     m, d = robot.model, robot.data
-    qa, va = robot.idx_q[:3], robot.idx_v[:3]
+    qa, va = robot.active_q, robot.active_v
     fric = options.friction
     fv = np.array(fric.viscous) * fric.friction_scale if fric.friction else np.zeros(3)
     fc = np.array(fric.coulomb) * fric.friction_scale if fric.friction else np.zeros(3)
@@ -125,7 +125,8 @@ def log_robot(geom: Geometry, trajectory: Any, options: RobotLogOptions = RobotL
     alpha = h / (options.velocity_tau + h)
     theta_m_log, tau_log = np.empty((n, 3)), np.empty((n, 3))
     true = {k: np.empty((n, 3)) for k in ("theta_a", "dtheta_a", "ddtheta_a")}
-    closure = 0.0
+    theta_log, v_log, a_log = true["theta_a"], true["dtheta_a"], true["ddtheta_a"]
+    gaps = np.empty((n, 3, 3))
     omega, previous = np.zeros(3), None
     for k in range(n):
         theta = wrap_angle(d.qpos[qa])
@@ -138,8 +139,8 @@ def log_robot(geom: Geometry, trajectory: Any, options: RobotLogOptions = RobotL
         d.qfrc_applied[va] = -(fv * d.qvel[va] + fc * np.sign(d.qvel[va]))
         mujoco.mj_forward(m, d)
         theta_m_log[k], tau_log[k] = theta_m, tau
-        true["theta_a"][k], true["dtheta_a"][k], true["ddtheta_a"][k] = theta, d.qvel[va], d.qacc[va]
-        closure = max(closure, robot.loop_closure())
+        theta_log[k], v_log[k], a_log[k] = theta, d.qvel[va], d.qacc[va]
+        gaps[k] = robot.closure_gaps()
         if k + 1 == n:
             break
         for j in range(substeps):
@@ -150,6 +151,7 @@ def log_robot(geom: Geometry, trajectory: Any, options: RobotLogOptions = RobotL
             raise FloatingPointError(f"the MuJoCo robot diverged before t = {t[k + 1]:.3f} s")
         if progress is not None and (k + 1) % 2000 == 0:
             progress((k + 1) / n)
+    closure = float(np.max(robot.closure_distance(gaps)))
     rng = np.random.default_rng(options.seed)
     rms = np.sqrt(np.mean(tau_log ** 2, axis=0))
     measured = tau_log + rng.normal(0.0, 1.0, tau_log.shape) * (options.noise * rms)

@@ -98,11 +98,6 @@ class MujocoResult(SimResult):
     mujoco: MujocoLog
 
 
-def _closure_distance(gaps: np.ndarray) -> np.ndarray:
-    """max_i |C_i(leg) - C_i(platform)| of gaps (..., 3, 3) (:meth:`MujocoRobot.closure_gaps`), m."""
-    return np.max(np.linalg.norm(gaps, axis=-1), axis=-1)
-
-
 def _view_index(index: np.ndarray) -> slice | np.ndarray:
     """``index`` as a slice where it is an arithmetic progression (indexing with it gives a view),
     else itself."""
@@ -127,12 +122,17 @@ class MujocoRobot:
         Reset to the keyframe ``home`` (assembled at the home pose, at rest).
     idx_q, idx_v : numpy.ndarray of int, shape (9,)
         qpos and qvel addresses of the full coordinates (conventions §2).
+    active_q, active_v : slice or numpy.ndarray of int
+        ``idx_q[:3]`` and ``idx_v[:3]`` (the active joints), as slices where the addresses allow:
+        ``data.qpos[active_q]`` is then a view.
     """
 
     def __init__(self, geom: Geometry, settings: MujocoSettings = MujocoSettings()) -> None:
         self.model = build_model(geom, settings)
         self.data = mujoco.MjData(self.model)
         self.idx_q, self.idx_v = spec_indices(self.model)
+        # The active joints' addresses, as slices where they allow (indexing gives views, not copies).
+        self.active_q, self.active_v = _view_index(self.idx_q[:3]), _view_index(self.idx_v[:3])
         self._tips = self._ids(mujoco.mjtObj.mjOBJ_SITE, "tip")
         self._vertices = self._ids(mujoco.mjtObj.mjOBJ_SITE, "vertex")
         self._active = self._ids(mujoco.mjtObj.mjOBJ_BODY, "active")
@@ -149,9 +149,14 @@ class MujocoRobot:
         x = self.data.site_xpos
         return x[self._tips] - x[self._vertices]
 
+    @staticmethod
+    def closure_distance(gaps: np.ndarray) -> np.ndarray:
+        """max_i |C_i(leg) - C_i(platform)| of ``gaps`` (..., 3, 3) (:meth:`closure_gaps`), m."""
+        return np.max(np.linalg.norm(gaps, axis=-1), axis=-1)
+
     def loop_closure(self) -> float:
         """max_i |C_i(leg) - C_i(platform)| at the last computed kinematics, m."""
-        return float(_closure_distance(self.closure_gaps()))
+        return float(self.closure_distance(self.closure_gaps()))
 
     def points(self, qpos: np.ndarray) -> dict[str, np.ndarray]:
         """World positions of the robot's points for a qpos in the order of conventions §2, by MuJoCo's kinematics.
@@ -282,7 +287,7 @@ def simulate_mujoco(geom: Geometry, scenario: Scenario, progress: Callable[[floa
 
     robot = MujocoRobot(geom, settings)
     m, d = robot.model, robot.data
-    qa, va = robot.idx_q[:3], robot.idx_v[:3]
+    qa, va = robot.active_q, robot.active_v
     ctrl = make_controller(scenario.controller, scenario.gains)
     step = compiled_step(geom, ctrl)
     model_geom = geom if model_geom is None else model_geom
@@ -303,9 +308,7 @@ def simulate_mujoco(geom: Geometry, scenario: Scenario, progress: Callable[[floa
     qpos = np.empty((n, 9))
     gaps = np.empty((n, 3, 3))
     X, xc, zero = np.array(geom.home, dtype=float), ctrl.initial_state(), np.zeros(3)
-    # Views, not copies, of MuJoCo's active coordinates where their addresses allow (the loop runs
-    # 20,000 times); what depends on one step only is computed for the whole run after it.
-    qa, va = _view_index(qa), _view_index(va)
+    # What depends on one step only is computed for the whole run after the loop (20,000 steps).
     platform = _view_index(robot.idx_q[6:])
 
     quantum, reading = (None if counts is None else 2.0 * np.pi / counts), None
@@ -350,7 +353,7 @@ def simulate_mujoco(geom: Geometry, scenario: Scenario, progress: Callable[[floa
     e = wrap_angle(theta_d - theta_a_log)
     signals["theta_d"][:] = theta_a_log + e
     signals["dtheta_d"][:] = dtheta_d
-    closure = _closure_distance(gaps)
+    closure = robot.closure_distance(gaps)
     if progress is not None:
         progress(1.0)
     return MujocoResult(scenario, ctrl, t, xs, signals, MujocoLog(t, qpos, closure, settings))
