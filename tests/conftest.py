@@ -181,31 +181,31 @@ SHARED_FOLDERS = {file: "firmware" for file in ("test_mcu.py", "test_mcu_targets
 #: long tests (the notebooks, 10-90 s each) run side by side.
 INDEPENDENT = {"test_notebooks.py"}
 #: The longest xdist groups, longest first, with their seconds (the sum of their tests' setup, call
-#: and teardown) in a fresh-cache run of the full suite on a fresh clone (2 cores, 2026-12-16 13:50,
-#: 844 passed in 7:28 with other work on the machine; firmware: its first build, newlib's libm for
-#: 8 platforms included; test_cli_errors: 12 s alone since the figures' process starts only after a
-#: command's input is read, its 1000 in-process malformed files had taken 16 s of its 29 before).
+#: and teardown) in a fresh-cache run of the full suite on a fresh clone (2 cores, 2026-12-16 16:00,
+#: 845 passed in 5:42 with the machine otherwise idle; firmware: its first build, newlib's libm for
+#: 8 platforms included).
 #: They are handed to the workers first (longest processing time first; ``--no-loadscope-reorder``
 #: in pyproject.toml keeps this order):
 #: xdist's own order, by number of tests, started the one-test groups (notebook 04, 85 s) last, so
 #: that one worker ran them alone at the end. The other groups follow in collection order (in which
 #: pytest's grouping of the session's parametrised fixtures, ``geom``, sets a few short groups among
 #: these). test_mcu_install (22 s) and test_trajectory_file (29 s) left the list when their
-#: firmware builds took the session's compiled objects (8 and 6 s).
+#: firmware builds took the session's compiled objects (8 and 6 s), test_cli_errors (17 s) when the
+#: figures' process started only after a command's input is read (9 s).
 LONGEST: dict[str, float] = {
-    "test_interrupts.py": 133.0,
-    "test_component.py": 113.0,
-    "firmware": 105.0,
-    "test_codegen.py": 77.0,
-    "test_generate.py": 69.0,
-    "test_runtime.py": 50.0,
-    "test_interop.py": 46.0,
-    "test_identify_accept.py": 29.0,
-    "test_cli_errors.py": 17.0,
+    "firmware": 108.0,
+    "test_interrupts.py": 80.0,
+    "test_codegen.py": 66.0,
+    "test_runtime.py": 49.0,
+    "test_component.py": 44.0,
+    "test_generate.py": 38.0,
+    "test_interop.py": 29.0,
     # 84 s before its emulated Cortex-M4F step ran one controller in one precision (its text's)
-    "test_notebooks.py::test_notebook_runs_from_a_clean_kernel[04_geometry_to_mcu]": 25.0,
-    "test_notebooks.py::test_notebook_runs_from_a_clean_kernel[03_reproduction]": 20.0,
-    "test_sim.py": 19.0,
+    "test_notebooks.py::test_notebook_runs_from_a_clean_kernel[04_geometry_to_mcu]": 24.0,
+    "test_identify_accept.py": 23.0,
+    "test_notebooks.py::test_notebook_runs_from_a_clean_kernel[03_reproduction]": 21.0,
+    "test_figures.py": 20.0,
+    "test_sim.py": 18.0,
 }
 
 
