@@ -179,10 +179,12 @@ def earlier(tmp_path_factory: pytest.TempPathFactory) -> dict[str, tuple[Path, f
 
 
 def moment(rng: random.Random, duration: float) -> float:
-    """A random moment of a run: mostly in its first seconds (start-up, compilation, the first
-    results), a quarter of the time around its end (writing and switching the output in)."""
+    """A random moment of a run: mostly in its first seconds or four fifths (start-up, compilation,
+    the first results), a quarter of the time around its end (writing and switching the output in).
+    The first kind ends at 0.8 of the duration, not at its end: a duration measured beside other
+    load overstates a later run's (they are 1.5-3 s), and moments at 0.9 of it came after the end."""
     if rng.random() < 0.75:
-        return rng.uniform(0.0, min(duration, 6.0))
+        return rng.uniform(0.0, min(0.8 * duration, 6.0))
     return rng.uniform(0.8 * duration, 1.05 * duration)
 
 
@@ -271,7 +273,11 @@ def test_random_interrupts(earlier: dict[str, tuple[Path, float]]) -> None:
             durations[name] = min(durations[name], elapsed)
         outcomes[f"{name} {outcome}"] = outcomes.get(f"{name} {outcome}", 0) + 1
     print(f"{count} interrupts: {outcomes}")
-    assert sum(v for k, v in outcomes.items() if "interrupted" in k) >= count // 2
+    # Each command was interrupted at least once, and a third of the runs in all: a warm reproduce
+    # took 2.9-3.8 s here after 5.3 s in the fixture (beside another file's compiles), so a fixed
+    # share of moments inside the runs cannot be promised (12 gave 8-10 interrupted, once 5 of 12).
+    assert all(outcomes.get(f"{name} interrupted", 0) for name in COMMANDS) or count < len(COMMANDS), outcomes
+    assert sum(v for k, v in outcomes.items() if "interrupted" in k) >= count // 3, outcomes
 
 
 @pytest.mark.parametrize("where", ["_load_plugins", "_parser"])
