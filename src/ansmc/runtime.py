@@ -79,6 +79,7 @@ import subprocess
 import tempfile
 import warnings
 from collections.abc import Mapping
+from contextlib import nullcontext
 from functools import lru_cache
 from pathlib import Path
 from typing import Any, Callable
@@ -506,13 +507,11 @@ class CFunction:
         """
         if len(args) != self.n_in:
             raise ValueError(f"{self.name} takes {self.n_in} arguments ({', '.join(self.name_in)}), got {len(args)}")
-        if self.dtype == np.float64:
+        # A double beyond float's range becomes inf (the C rejects it); a double copy cannot overflow,
+        # so it skips numpy's error state (a microsecond of every call).
+        with np.errstate(over="ignore") if self.dtype != np.float64 else nullcontext():
             for i, value in enumerate(args):
                 np.copyto(self._in[i], self._column_major(i, value), casting="same_kind")
-        else:
-            with np.errstate(over="ignore"):  # a double beyond float's range becomes inf: the C rejects it
-                for i, value in enumerate(args):
-                    np.copyto(self._in[i], self._column_major(i, value), casting="same_kind")
         status = self._fn(*self._call)
         out = tuple(view.copy() for view in self._out_views)
         return status, out[0] if self.n_out == 1 else out

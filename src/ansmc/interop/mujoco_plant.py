@@ -308,7 +308,6 @@ def simulate_mujoco(geom: Geometry, scenario: Scenario, progress: Callable[[floa
     qpos = np.empty((n, 9))
     gaps = np.empty((n, 3, 3))
     X, xc, zero = np.array(geom.home, dtype=float), ctrl.initial_state(), np.zeros(3)
-    # What depends on one step only is computed for the whole run after the loop (20,000 steps).
     platform = _view_index(robot.idx_q[6:])
 
     quantum, reading = (None if counts is None else 2.0 * np.pi / counts), None
@@ -350,6 +349,7 @@ def simulate_mujoco(geom: Geometry, scenario: Scenario, progress: Callable[[floa
         xc = xc_next[:, 0]
         if progress is not None and (k + 1) % 1000 == 0:
             progress((k + 1) / (n - 1))
+    # What needs no step of the loop is computed for the whole run after it (20,000 steps).
     e = wrap_angle(theta_d - theta_a_log)
     signals["theta_d"][:] = theta_a_log + e
     signals["dtheta_d"][:] = dtheta_d
