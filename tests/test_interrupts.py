@@ -3,7 +3,7 @@ second or so with one line and exit 130/143, and leaves the complete old or the 
 output, no staging folder, no live worker process.
 
 ``test_random_interrupts`` is the stress test: ``ANSMC_INTERRUPTS`` interrupts (default 12,
-about two minutes; the acceptance run of issue 14 used 200) over ``generate``,
+24-29 s in the full suite on 2 cores, 2026-12-16; the acceptance run of issue 14 used 200) over ``generate``,
 ``reproduce`` and ``sweep`` into folders that hold an earlier output.
 """
 
