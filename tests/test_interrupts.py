@@ -67,6 +67,8 @@ def assert_complete(out: Path) -> None:
 #: first of reproduce's five runs (the others, the hand-over and the nine figures follow: 2 s or
 #: more), and the sweep's start (its libraries are cached: the runs start at once).
 UNDER_WAY = {"generate": "verifying:", "reproduce": "(sampled)", "sweep": " runs on the "}
+#: A line of the sweep's progress in a log: one at each tenth of its runs.
+SWEEP_PROGRESS = " %"
 
 
 def interrupt(args: list[str], cwd: Path, after: float, sig: signal.Signals,
@@ -225,9 +227,10 @@ def test_an_interrupted_sweep_keeps_its_finished_runs(earlier: dict[str, tuple[P
     out, _ = earlier["sweep"]
     summary = out / "summary.json"
     first = json.loads(summary.read_text())["runs"]
-    # 400 runs take about 30 s; 3 s after the start some have finished (the libraries are cached)
+    # 400 runs take about 30 s in batches of 25: interrupt at the log's first progress line (a tenth
+    # of the runs finished). A fixed 3 s after the start was less than the first two batches in CI.
     code, err, _, _ = interrupt([*COMMANDS["sweep"][:-4], "--runs", "400", "--workers", "2", "--out", str(out)],
-                                out.parent.parent, 3.0, signal.SIGINT, sign=UNDER_WAY["sweep"])
+                                out.parent.parent, 0.3, signal.SIGINT, sign=SWEEP_PROGRESS)
     assert code == 130 and "kept the" in err.strip().splitlines()[-1], err
     data = json.loads(summary.read_text())
     assert data["partial"]["requested"] == 400 and data["partial"]["finished"] == data["runs"] < 400

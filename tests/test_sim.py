@@ -15,7 +15,7 @@ from ansmc.analysis.table3 import run_controllers
 from ansmc.controllers import make_controller, with_overrides
 from ansmc.derive.casadi_model import model_functions
 from ansmc.kinematics import KinematicsError, ik
-from ansmc.sim.closed_loop import LOG, build_closed_loop, simulate
+from ansmc.sim.closed_loop import LOG, build_closed_loop, progress_bar, simulate
 from ansmc.sim.plant import PlantOptions, disturbance_expr, friction_expr
 from ansmc.sim.scenario import Scenario
 from ansmc.sim.trajectory import Circle, joint_reference, joint_reference_expr
@@ -183,3 +183,17 @@ def test_c_backend_reproduces_table_iii(table_i: Geometry, mode: str) -> None:
         for key in ("E", "tv", "tau_peak"):
             assert np.allclose(fresh[key], report["settings"][f"{mode}, friction on"][name][key],
                                rtol=1e-9, atol=0), (mode, name, key)
+
+
+@pytest.mark.parametrize("log_lines", [1, 10])
+def test_progress_in_a_log_writes_its_lines_at_each_step(log_lines: int, capsys: pytest.CaptureFixture[str]) -> None:
+    """stderr not a terminal: ``log_lines`` whole lines (no carriage return), at each tenth for a
+    sweep's ten, the last at 100 %, whatever the number of updates (48 batches here)."""
+    show = progress_bar("sweep quick", log_lines)
+    for done in range(1, 49):
+        show(done / 48)
+    lines = capsys.readouterr().err.splitlines()
+    assert len(lines) == log_lines and "\r" not in "".join(lines)
+    assert lines[-1].endswith("100.0 %") and lines[0].startswith("sweep quick ")
+    if log_lines == 10:
+        assert [float(line.split()[-2]) for line in lines[:3]] == [10.4, 20.8, 31.2]

@@ -355,7 +355,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         _say(f"sweep {study.name}: {args.runs} runs on the {engine} engine ...")
         try:
             output = run_sweep(geom, study, args.runs, stage, engine=engine, workers=args.workers,
-                               scheduler=args.scheduler, progress=progress_bar(f"sweep {study.name}"),
+                               scheduler=args.scheduler, progress=progress_bar(f"sweep {study.name}", log_lines=10),
                                trajectory=trajectory)
         except SweepInterrupted as err:
             if err.output is None:

@@ -332,17 +332,27 @@ class SimResult:
 Progress = Callable[[float], None]
 
 
-def progress_bar(label: str) -> Progress:
-    """A one-line progress display on stderr: call with the fraction done."""
+def progress_bar(label: str, log_lines: int = 1) -> Progress:
+    """A progress display on stderr: call with the fraction done (0 to 1).
+
+    On a terminal, one live line. In a log (stderr not a terminal) ``log_lines`` lines, one at
+    each ``1 / log_lines`` of the work, the last at its end: one for a run of seconds, ten for a
+    sweep of minutes (so a log shows that it moves and how far it got).
+    """
     interactive = sys.stderr.isatty()
+    logged = 0  # the log lines written so far
 
     def show(fraction: float) -> None:
-        if not interactive and fraction < 1.0:
-            return                              # one line per run in logs, a live bar on a terminal
+        nonlocal logged
+        if not interactive:
+            reached = min(log_lines, int(fraction * log_lines))
+            if reached <= logged:
+                return
+            logged = reached
         width = 30
         done = int(round(width * fraction))
-        end = "\n" if fraction >= 1.0 else ""
-        print(f"\r{label:<28} [{'#' * done}{'.' * (width - done)}] {100 * fraction:5.1f} %", end=end,
+        start, end = ("\r", "\n" if fraction >= 1.0 else "") if interactive else ("", "\n")
+        print(f"{start}{label:<28} [{'#' * done}{'.' * (width - done)}] {100 * fraction:5.1f} %", end=end,
               file=sys.stderr, flush=True)
     return show
 
