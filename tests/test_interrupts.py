@@ -61,8 +61,8 @@ def assert_complete(out: Path) -> None:
     assert sorted(p.name for p in out.parent.iterdir()) == [out.name], f"stray files beside {out}"
 
 
-#: The first line each command writes once its work is under way (stderr is a pipe, so the
-#: progress bars write one line each when they finish): generate's verification (--no-cache, with the
+#: The first line each command writes once its work is under way (stderr is a pipe, so a run's
+#: progress bar writes one line, when it finishes; a sweep's one at each tenth): generate's verification (--no-cache, with the
 #: libraries compiled, its verification and build take 1.6-2.3 s after it on an idle machine), the
 #: first of reproduce's five runs (the others, the hand-over and the nine figures follow: 2 s or
 #: more), and the sweep's start (its libraries are cached: the runs start at once).
