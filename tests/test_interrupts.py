@@ -62,10 +62,11 @@ def assert_complete(out: Path) -> None:
 
 
 #: The first line each command writes once its work is under way (stderr is a pipe, so a run's
-#: progress bar writes one line, when it finishes; a sweep's one at each tenth): generate's verification (--no-cache, with the
-#: libraries compiled, its verification and build take 1.6-2.3 s after it on an idle machine), the
-#: first of reproduce's five runs (the others, the hand-over and the nine figures follow: 2 s or
-#: more), and the sweep's start (its libraries are cached: the runs start at once).
+#: progress bar writes one line, when it finishes; a sweep's one at each tenth): generate's
+#: verification (--no-cache, with the libraries compiled, its verification and build take 1.6-2.3 s
+#: after it on an idle machine), the first of reproduce's five runs (the others, the hand-over and
+#: the nine figures follow: 2 s or more), and the sweep's start (its libraries are cached: the runs
+#: start at once).
 UNDER_WAY = {"generate": "verifying:", "reproduce": "(sampled)", "sweep": " runs on the "}
 #: A line of the sweep's progress in a log: one at each tenth of its runs.
 SWEEP_PROGRESS = " %"
